@@ -1,0 +1,104 @@
+# The offshore boom crane of Bak & Hansen (2013), exactly as ../shared/reference/crane.md fixes it.
+# Values marked (ref) are the reference page's reconstruction; the others are the paper's.
+name: crane
+description: Boom crane with pressure-compensated DCV and counterbalance valve (paper Fig. 1-2)
+
+fluid:
+  bulk_modulus: 1.0e9 Pa          # (ref) effective, everywhere
+  laminar_pressure_drop: 0.2 bar  # (ref) orifice law's laminar region
+
+parameters:
+  psi: {value: 3, doc: CBV pilot area ratio ψ (Table 2; design variable of section 5)}
+  cv_bt: {value: 2.0e-6 m^3/s/Pa^0.5, doc: DCV return edge B→T flow coefficient (section 5)}
+  mass: {value: 5000 kg, doc: mass of boom and load (section 2)}
+
+components:
+  supply: {type: supply, pressure: 210 bar}
+  tank: {type: tank, pressure: 0 bar}
+  dcv:
+    type: directional_valve
+    bandwidth: 30 rad/s            # Table 2
+    damping: 0.8                   # Table 2
+    flow_coefficient: 2.0e-6 m^3/s/Pa^0.5
+    flow_coefficient_bt: $cv_bt
+    compensator_pressure: 7 bar    # Table 2, p_0
+    edges:
+      PB: {overlap: 0.1}           # 10 % overlap (Table 2)
+      PA: {overlap: 0.1}
+      AT: {points: [[-0.02, 0], [0.10, 0.03], [1.0, 1.0]]}     # (ref) underlapped return edge
+      BT: {points: [[-1.0, 1.0], [-0.10, 0.03], [0.02, 0]]}    # (ref) ξ_BT(y) = ξ_AT(-y)
+  line_volume: {type: volume, volume: 1.5 l}   # (ref) 3 m, 25 mm hose DCV B → CBV
+  cbv:
+    type: counterbalance_valve
+    pilot_ratio: $psi
+    crack_pressure: 235 bar
+    spring_stiffness: 300 bar
+    flow_coefficient: 1.58e-6 m^3/s/Pa^0.5
+    check_crack_pressure: 2 bar
+    check_spring_stiffness: 1 bar
+    check_flow_coefficient: 1.58e-6 m^3/s/Pa^0.5   # (ref) Table 2 gives none
+  cylinder:
+    type: cylinder
+    piston_diameter: 125 mm
+    rod_diameter: 80 mm
+    stroke: 1 m
+    piston_dead_volume: 0.5 l      # (ref) end dead volume plus the flange-mounted CBV block
+    rod_dead_volume: 1.8 l         # (ref) includes a 3 m, 25 mm hose
+    static_friction: 580 N         # eq. 9, Ottestad (2012)
+    pressure_friction: 0.02        # eq. 9, C_p
+    friction_velocity: 0.005 m/s   # eq. 8, v_0
+    end_stop_stiffness: 1.0e8 N/m  # (ref)
+    end_stop_damping: 3.0e6 N*s/m  # (ref)
+  boom:
+    type: boom
+    base_x: 0.70 m                 # (ref) joint B
+    base_y: -0.98 m
+    rod_eye_distance: 2.0 m        # (ref) joint C on the boom axis
+    min_length: 1.536 m            # Table 1, l_min
+    cog_distance: 4 m              # section 2
+    gyration_radius: 1.5 m         # (ref) k_G
+    mass: $mass
+    initial_stroke: 0 m
+  reference:
+    type: velocity_reference
+    start_time: 1 s
+    duration: 10 s                 # Table 1, Δt
+    ramp_time: 1.5 s               # Table 1
+    pause: 2 s                     # (ref)
+    stroke: 1 m
+  controller:
+    type: controller
+    kv_lift: 7.4 s/m               # Table 2, K_v1
+    kv_lower: 4.3 s/m              # Table 2, K_v2
+    kp: 0 1/m                      # feedforward only, as Fig. 11-13
+    ki: 0 1/m/s
+
+connections:
+  supply_line: [supply.p, dcv.P]
+  return_line: [tank.t, dcv.T]
+  line: [dcv.B, line_volume.a, cbv.valve]             # p1
+  piston_side: [cbv.load, cylinder.piston]            # p2
+  rod_side: [dcv.A, cylinder.rod, cbv.pilot]          # p3, also the CBV pilot
+  rod: [cylinder.mech, boom.mech]
+  position: [cylinder.position, controller.position]
+  v_ref: [reference.velocity, controller.velocity_ref]
+  s_ref: [reference.position, controller.position_ref]
+  u_ref: [controller.command, dcv.command]
+
+initial:
+  piston_side: hold                # the closed CBV holds the boom at rest at s = 0
+
+inputs:
+  u_ref: {net: u_ref, unit: "-"}   # measured valve command; without data the controller drives it
+
+outputs:
+  p1: {signal: line.p, unit: bar}
+  p2: {signal: piston_side.p, unit: bar}
+  p3: {signal: rod_side.p, unit: bar}
+  s: {signal: rod.s, unit: m}
+
+metrics:                           # section 5.3 as the reference page defines it
+  t_end: 25 s
+  lowering: [13 s, 23 s]
+  steady: [14.5 s, 21.5 s]
+  filter_cutoff: 0.5 Hz

@@ -1,0 +1,410 @@
+"""The circuit file: YAML → a checked `CircuitSpec` (components with SI values, nets, signals).
+
+Every error names file:line:col and the key path; all errors are collected before stopping.
+"""
+from __future__ import annotations
+
+import difflib
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import components  # noqa: F401  (fills the registry)
+from .component import REGISTRY, Component, Param
+from .components.dcv import EDGE_POINTS, overlap_table
+from .errors import HydroError
+from .units import QUANTITIES, _dims, describe_dims, registry, to_si
+from .yamlsrc import Source, load, loads
+
+NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+SECTIONS = ("name", "description", "fluid", "parameters", "components", "connections", "inputs",
+            "outputs", "initial", "metrics", "sizing", "optimize", "calibration")
+
+
+class CircuitErrors(HydroError):
+    """Several user errors at once, one per line."""
+
+    def __init__(self, errors: list[HydroError]):
+        self.errors = errors
+        super().__init__("\n".join(str(e) for e in errors))
+
+    def __str__(self) -> str:
+        return "\n".join(str(e) for e in self.errors)
+
+
+@dataclass
+class CircuitParameter:
+    name: str
+    value: float
+    quantity: str
+    doc: str = ""
+
+
+@dataclass
+class Signal:
+    """A declared input or output: a name the data columns use, what it refers to, its unit."""
+    name: str
+    ref: str
+    unit: str
+
+
+@dataclass
+class CircuitSpec:
+    name: str
+    source: Source
+    fluid: Component
+    components: dict[str, Component]
+    nets: dict[str, list[tuple[str, str]]]          # net name -> [(component, port)]
+    parameters: dict[str, CircuitParameter]
+    bindings: dict[tuple[str, str], str]            # (component, param) -> circuit parameter
+    inputs: dict[str, Signal]
+    outputs: dict[str, Signal]
+    sections: dict[str, Any] = field(default_factory=dict)
+    path: Path | None = None
+
+    def component_of_type(self, type_: str) -> list[Component]:
+        return [c for c in self.components.values() if c.type == type_]
+
+
+def load_circuit(path: str | Path, overrides: dict[str, str] | None = None) -> CircuitSpec:
+    src = load(path)
+    spec = build(src, overrides or {})
+    spec.path = Path(path)
+    return spec
+
+
+def loads_circuit(text: str, filename: str = "<string>", overrides: dict[str, str] | None = None) -> CircuitSpec:
+    return build(loads(text, filename), overrides or {})
+
+
+def build(src: Source, overrides: dict[str, str]) -> CircuitSpec:
+    b = _Builder(src)
+    spec = b.build(overrides)
+    if b.errors:
+        raise CircuitErrors(b.errors)
+    return spec
+
+
+def did_you_mean(word: str, options) -> str:
+    close = difflib.get_close_matches(str(word), [str(o) for o in options], n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+class _Builder:
+    def __init__(self, src: Source):
+        self.src, self.errors = src, []
+
+    def err(self, path, message):
+        self.errors.append(self.src.error(tuple(path), message))
+
+    def section(self, key, kind=dict):
+        data = self.src.data
+        value = data.get(key, kind()) if isinstance(data, dict) else kind()
+        if value is None:
+            value = kind()
+        if not isinstance(value, kind):
+            self.err((key,), f"expected a {'mapping' if kind is dict else 'list'}")
+            return kind()
+        return value
+
+    def build(self, overrides) -> CircuitSpec:
+        data = self.src.data
+        if not isinstance(data, dict):
+            raise self.src.error((), "a circuit file is a mapping with 'components' and 'connections'")
+        for key in data:
+            if key not in SECTIONS:
+                self.err((key,), f"unknown section '{key}'{did_you_mean(key, SECTIONS)}")
+        params = self.parameters(overrides)
+        self.bindings: dict[tuple[str, str], str] = {}
+        fluid = self.component("fluid", {"type": "fluid", **self.section("fluid")}, params, ("fluid",))
+        comps = {}
+        for name, body in self.section("components").items():
+            if not NAME.match(name) or name == "fluid":
+                self.err(("components", name), "a component name is a plain identifier (letters, digits, _), not 'fluid'")
+                continue
+            if not isinstance(body, dict):
+                self.err(("components", name), "expected a mapping with 'type' and parameters")
+                continue
+            comp = self.component(name, body, params, ("components", name))
+            if comp is not None:
+                comps[name] = comp
+        nets = self.connections(comps)
+        inputs = self.signals("inputs", "net")
+        outputs = self.signals("outputs", "signal")
+        sections = {k: data[k] for k in ("initial", "metrics", "sizing", "optimize", "calibration") if k in data}
+        name = str(data.get("name", "circuit"))
+        if not NAME.match(name):
+            self.err(("name",), "the circuit name is a plain identifier")
+        return CircuitSpec(name, self.src, fluid, comps, nets, params, self.bindings, inputs, outputs, sections)
+
+    # --- circuit parameters -------------------------------------------------------------------
+    def parameters(self, overrides) -> dict[str, CircuitParameter]:
+        out = {}
+        for name, body in self.section("parameters").items():
+            path = ("parameters", name)
+            doc = ""
+            if isinstance(body, dict):
+                doc = str(body.get("doc", ""))
+                body = body.get("value")
+            q = self.quantity_of(body, path)
+            if q is None:
+                continue
+            out[name] = CircuitParameter(name, self.si(body, q, path), q, doc)
+        for name, text in overrides.items():
+            if name not in out:
+                raise HydroError(f"--set {name}: no circuit parameter '{name}'{did_you_mean(name, out)}; "
+                                 f"declared: {', '.join(out) or 'none'}", self.src.filename)
+            try:
+                out[name].value = to_si(_number_or_text(text), out[name].quantity, allow_bare=True)
+            except ValueError as exc:
+                raise HydroError(f"--set {name}={text}: {exc}", self.src.filename) from None
+        return out
+
+    def quantity_of(self, value, path) -> str | None:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return "dimensionless"
+        if isinstance(value, str):
+            try:
+                q = registry().Quantity(value)
+            except Exception:
+                self.err(path, f"cannot read '{value}' as a quantity")
+                return None
+            desc = describe_dims(q)
+            for name in QUANTITIES:
+                if desc == f"a {name.replace('_', ' ')}":
+                    return name
+            if q.dimensionless:
+                return "dimensionless"
+            self.err(path, f"'{value}' is {desc}, not a quantity hydro knows")
+            return None
+        self.err(path, "expected a number or a value with a unit")
+        return None
+
+    def si(self, value, quantity, path) -> float:
+        try:
+            return to_si(value, quantity)
+        except ValueError as exc:
+            self.err(path, str(exc))
+            return float("nan")
+
+    # --- components ---------------------------------------------------------------------------
+    def component(self, name, body, params, path) -> Component | None:
+        type_ = body.get("type")
+        cls = REGISTRY.get(type_) if isinstance(type_, str) else None
+        if cls is None:
+            self.err(path + ("type",), f"unknown component type '{type_}'"
+                     f"{did_you_mean(type_, [t for t in REGISTRY if t != 'fluid'])}")
+            return None
+        comp = cls(name=name)
+        declared = {p.name: p for p in cls.params}
+        datasheet = getattr(cls, "datasheet", {})
+        ds_keys = {k for pair in datasheet.values() for k in pair}
+        tables = {t.name: t for t in cls.tables}
+        table_key = "edges" if cls.type == "directional_valve" else "points"
+        known = set(declared) | ds_keys | {"type", "effects", "doc"} | ({table_key} if tables else set())
+        for key, value in body.items():
+            kpath = path + (key,)
+            if key not in known:
+                self.err(kpath, f"'{cls.type}' has no parameter '{key}'{did_you_mean(key, known - {'type'})}")
+            elif key in declared:
+                comp.values[key] = self.value(value, declared[key], params, kpath, name)
+            elif key in ds_keys:
+                q = "flow" if key in ("nominal_flow", "rated_flow") else "pressure"
+                comp.values[key] = self.si(self.resolve(value, params, kpath), q, kpath)
+        for cv_name, (q_key, dp_key) in datasheet.items():
+            q = comp.values.pop(q_key, None)
+            dp = comp.values.get(dp_key, declared[dp_key].default) if dp_key in declared else comp.values.pop(dp_key, None)
+            if q is not None and cv_name in body:
+                self.err(path + (q_key,), f"give either '{cv_name}' or '{q_key}' with '{dp_key}', not both")
+            elif q is not None and dp is None:
+                self.err(path + (q_key,), f"'{q_key}' needs '{dp_key}' too (eq. 6)")
+            elif q is not None:
+                comp.values[cv_name] = q / dp ** 0.5  # eq. 6: Cv = Q_nom / sqrt(dp_nom)
+        for p in cls.params:
+            if p.name not in comp.values:
+                if p.default is None:
+                    self.err(path, f"missing parameter '{p.name}' ({p.doc})")
+                comp.values[p.name] = p.default if p.default is not None else float("nan")
+        if tables:
+            self.tables(comp, body.get(table_key), path + (table_key,))
+        self.effects(comp, body.get("effects"), params, path + ("effects",))
+        return comp
+
+    def resolve(self, value, params, path):
+        if isinstance(value, str) and value.startswith("$"):
+            ref = value[1:]
+            if ref not in params:
+                self.err(path, f"no circuit parameter '{ref}'{did_you_mean(ref, params)}")
+                return None
+            return params[ref]
+        return value
+
+    def value(self, value, param: Param, params, path, comp_name) -> float:
+        v = self.resolve(value, params, path)
+        if v is None:
+            return float("nan")
+        if isinstance(v, CircuitParameter):
+            if not same_dimension(v.quantity, param.quantity):
+                self.err(path, f"circuit parameter '{v.name}' is a {v.quantity.replace('_', ' ')}, "
+                         f"'{param.name}' needs a {param.quantity.replace('_', ' ')}")
+                return float("nan")
+            self.bindings[(comp_name, param.name)] = v.name
+            x = v.value
+        else:
+            x = self.si(v, param.quantity, path)
+        if x == x and not (param.lo <= x <= param.hi):
+            self.err(path, f"{x:g} is outside the range of '{param.name}' [{param.lo:g}, {param.hi:g}] (SI)")
+        return x
+
+    def effects(self, comp, body, params, path):
+        for eff in comp.effects:
+            for p in eff.params:
+                comp.values.setdefault(f"{eff.name}.{p.name}", p.default)
+        if body is None:
+            return
+        if isinstance(body, list):
+            body = {str(k): {} for k in body}
+        if not isinstance(body, dict):
+            self.err(path, "expected a list of effect names or a mapping effect -> parameters")
+            return
+        known = {e.name: e for e in comp.effects}
+        for name, values in body.items():
+            if name not in known:
+                self.err(path + (name,), f"'{comp.type}' has no effect '{name}'{did_you_mean(name, known)}"
+                         f"; effects: {', '.join(known) or 'none'}")
+                continue
+            comp.effects_on.add(name)
+            eff_params = {p.name: p for p in known[name].params}
+            for key, v in (values or {}).items():
+                if key not in eff_params:
+                    self.err(path + (name, key), f"effect '{name}' has no parameter '{key}'{did_you_mean(key, eff_params)}")
+                    continue
+                comp.values[f"{name}.{key}"] = self.value(v, eff_params[key], params, path + (name, key), comp.name)
+
+    def tables(self, comp, body, path):
+        if comp.type == "directional_valve":
+            if not isinstance(body, dict):
+                self.err(path, "expected edges PA, PB, AT, BT, each {overlap: x} or {points: [[y, xi], ...]}")
+                return
+            for edge in ("PA", "PB", "AT", "BT"):
+                if edge not in body:
+                    self.err(path, f"missing edge '{edge}'")
+                    continue
+                table = self.edge(edge, body[edge], path + (edge,))
+                if table:
+                    comp.table_values[edge] = table
+            for extra in set(body) - {"PA", "PB", "AT", "BT"}:
+                self.err(path + (extra,), f"unknown edge '{extra}' (edges are PA, PB, AT, BT)")
+        else:
+            pts = self.points(body, path, "time", None)
+            if pts:
+                comp.table_values["points"] = pts
+
+    def edge(self, edge, body, path):
+        if isinstance(body, dict) and set(body) == {"overlap"}:
+            try:
+                o = to_si(body["overlap"], "dimensionless")
+            except ValueError as exc:
+                self.err(path + ("overlap",), str(exc))
+                return None
+            return overlap_table(edge, o)
+        if isinstance(body, dict) and set(body) == {"points"}:
+            return self.points(body["points"], path + ("points",), "dimensionless", "dimensionless", EDGE_POINTS)
+        self.err(path, "expected {overlap: x} or {points: [[spool, opening], ...]}")
+        return None
+
+    def points(self, body, path, xq, yq, limit=16):
+        if not isinstance(body, list) or len(body) < 1 or len(body) > limit:
+            self.err(path, f"expected a list of 1 to {limit} [x, y] points")
+            return None
+        xs, ys = [], []
+        for i, pt in enumerate(body):
+            if not (isinstance(pt, list) and len(pt) == 2):
+                self.err(path + (i,), "expected a point [x, y]")
+                return None
+            try:
+                xs.append(to_si(pt[0], xq))
+                ys.append(to_si(pt[1], yq) if yq else _base_si(pt[1]))
+            except ValueError as exc:
+                self.err(path + (i,), str(exc))
+                return None
+        if any(b <= a for a, b in zip(xs, xs[1:])):
+            self.err(path, "the x values of the points must increase strictly")
+            return None
+        return xs, ys
+
+    # --- nets and signals ---------------------------------------------------------------------
+    def connections(self, comps) -> dict[str, list[tuple[str, str]]]:
+        nets, seen = {}, {}
+        for net, ports in self.section("connections").items():
+            path = ("connections", net)
+            if not NAME.match(net):
+                self.err(path, "a net name is a plain identifier")
+                continue
+            if not isinstance(ports, list):
+                self.err(path, "expected a list of ports 'component.port'")
+                continue
+            nets[net] = []
+            for i, ref in enumerate(ports):
+                cp = self.port_ref(ref, comps, path + (i,))
+                if cp is None:
+                    continue
+                if cp in seen:
+                    self.err(path + (i,), f"port '{ref}' is already in net '{seen[cp]}'; a port belongs to one net")
+                    continue
+                seen[cp] = net
+                nets[net].append(cp)
+        for name, comp in comps.items():
+            for port in comp.ports:
+                if not port.optional and (name, port.name) not in seen:
+                    self.err(("components", name), f"port '{name}.{port.name}' ({port.doc}) is in no net")
+        return nets
+
+    def port_ref(self, ref, comps, path):
+        if not isinstance(ref, str) or "." not in ref:
+            self.err(path, f"expected 'component.port', got {ref!r}")
+            return None
+        comp, port = ref.split(".", 1)
+        if comp not in comps:
+            self.err(path, f"no component '{comp}'{did_you_mean(comp, comps)}")
+            return None
+        if comps[comp].port(port) is None:
+            names = [p.name for p in comps[comp].ports]
+            self.err(path, f"'{comps[comp].type}' has no port '{port}'{did_you_mean(port, names)}; ports: {', '.join(names)}")
+            return None
+        return comp, port
+
+    def signals(self, key, ref_key) -> dict[str, Signal]:
+        out = {}
+        for name, body in self.section(key).items():
+            path = (key, name)
+            if isinstance(body, str):
+                body = {ref_key: body}
+            if not isinstance(body, dict) or ref_key not in body or set(body) - {ref_key, "unit", "doc"}:
+                self.err(path, f"expected {{{ref_key}: ..., unit: ...}}")
+                continue
+            out[name] = Signal(name, str(body[ref_key]), str(body.get("unit", "")))
+        return out
+
+
+def same_dimension(a: str, b: str) -> bool:
+    return a == b or _dims(QUANTITIES[a][0] or "dimensionless") == _dims(QUANTITIES[b][0] or "dimensionless")
+
+
+def _number_or_text(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _base_si(value) -> float:
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, str):
+        try:
+            return float(registry().Quantity(value).to_base_units().magnitude)
+        except Exception:
+            pass
+    raise ValueError(f"cannot read {value!r} as a value with a unit")

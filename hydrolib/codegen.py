@@ -1,0 +1,66 @@
+"""Turns generated source into a module: numba-compiled and cached on disk, or plain Python.
+
+Both are the same text; only `jit` differs. Only checked identifiers and indices reach the text
+(component, net and parameter names never do), so a circuit file cannot inject code.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+from pathlib import Path
+
+try:
+    import numba  # noqa: F401
+    HAVE_NUMBA = os.environ.get("HYDRO_NO_NUMBA", "") == ""
+except ImportError:  # pragma: no cover - numba is a dependency; this keeps debugging possible
+    HAVE_NUMBA = False
+
+_TEMPLATE = Path(__file__).parent / "solver" / "rodas.py"
+
+HEADER_COMPILED = """import math
+import numpy as np
+import numba
+from numba import prange
+jit = numba.njit(cache=True, error_model="numpy")
+jit_parallel = numba.njit(cache=True, error_model="numpy", parallel=True)
+"""
+HEADER_PLAIN = """import math
+import numpy as np
+prange = range
+def jit(f):
+    return f
+jit_parallel = jit
+"""
+
+
+def cache_dir() -> Path:
+    root = os.environ.get("HYDRO_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "hydro")
+    return Path(root)
+
+
+def full_source(source: str, compiled: bool) -> str:
+    template = _TEMPLATE.read_text().split("# --- template begins ---", 1)[1]
+    return (HEADER_COMPILED if compiled else HEADER_PLAIN) + "\n" + source + "\n" + template
+
+
+def load(source: str, compiled: bool):
+    text = full_source(source, compiled)
+    digest = hashlib.sha256(text.encode()).hexdigest()[:16]
+    name = f"hydro_gen_{digest}_{'nb' if compiled else 'py'}"
+    if name in sys.modules:
+        return sys.modules[name]
+    folder = cache_dir()
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.py"
+    if not path.exists() or path.read_text() != text:
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(text)
+        os.replace(tmp, path)  # atomic: parallel workers never see half a file
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module

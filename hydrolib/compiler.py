@@ -1,0 +1,270 @@
+"""The netlist compiler: checks the structure, lays out states and theta, emits one rhs.
+
+Every hydraulic net without a fixed pressure gets one pressure state,
+dp/dt = β_eff(p)/ΣV · ΣQ (eq. 7, 10-11). Components only see names; this module owns every index.
+"""
+from __future__ import annotations
+
+import inspect
+import textwrap
+from dataclasses import dataclass, field
+
+from .circuit import CircuitSpec
+from .component import HYDRAULIC, MECHANICAL, SIGNAL, Component
+from .components.fluid import effective_bulk_modulus
+from .errors import HydroError
+from .regularize import clip01, follow_band, pwl, sat, signed_sqrt
+from .model import CompiledModel, Layout
+
+SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, follow_band, effective_bulk_modulus)
+
+
+def compile_circuit(spec: CircuitSpec) -> CompiledModel:
+    nets = check_structure(spec)
+    layout = lay_out(spec, nets)
+    e = Emitter(spec, nets, layout)
+    for comp in order(spec, nets):
+        e.comp = comp
+        comp.emit(e)
+    for comp in spec.components.values():
+        e.comp = comp
+        comp.emit_dynamics(e)
+    e.finish_nets()
+    source = generate(spec, e)
+    return CompiledModel(spec, layout, source)
+
+
+@dataclass
+class Net:
+    name: str
+    domain: str
+    ports: list[tuple[str, str]]
+    owner: str | None = None         # component that sets its pressure / motion / value
+    input: str | None = None         # circuit input that may drive it (signal nets)
+
+
+def check_structure(spec: CircuitSpec) -> dict[str, Net]:
+    errors, nets = [], {}
+    for name, ports in spec.nets.items():
+        where = spec.source.where(("connections", name))
+        domains = {spec.components[c].port(p).domain for c, p in ports}
+        if len(domains) > 1:
+            errors.append(HydroError(f"net '{name}' mixes {' and '.join(sorted(domains))} ports", where))
+            continue
+        if not ports:
+            errors.append(HydroError(f"net '{name}' has no ports", where))
+            continue
+        domain = domains.pop()
+        owners = [c for c, p in ports if spec.components[c].port(p).role in ("pressure", "motion", "out")]
+        if len(owners) > 1:
+            what = {HYDRAULIC: "fix its pressure", MECHANICAL: "own its motion", SIGNAL: "drive it"}[domain]
+            errors.append(HydroError(f"net '{name}': {', '.join(owners)} all {what}; only one may", where))
+            continue
+        nets[name] = Net(name, domain, ports, owners[0] if owners else None)
+        if domain == MECHANICAL and not owners:
+            errors.append(HydroError(f"mechanical net '{name}' has nothing that moves (a boom, a mass)", where))
+    for sig in spec.inputs.values():
+        net = nets.get(sig.ref)
+        if net is None or net.domain != SIGNAL:
+            errors.append(HydroError(f"input '{sig.name}' must name a signal net; '{sig.ref}' is not one",
+                                     spec.source.where(("inputs", sig.name))))
+        else:
+            net.input = sig.name
+    for net in nets.values():
+        if net.domain == SIGNAL and net.owner is None and net.input is None:
+            errors.append(HydroError(f"signal net '{net.name}' has no driver", spec.source.where(("connections", net.name))))
+    if errors:
+        from .circuit import CircuitErrors
+        raise CircuitErrors(errors)
+    return nets
+
+
+def lay_out(spec: CircuitSpec, nets: dict[str, Net]) -> Layout:
+    lay = Layout()
+    for net in nets.values():
+        if net.domain == HYDRAULIC and net.owner is None:
+            lay.add_state(f"{net.name}.p", "pressure", 10.0, 1e6)
+    for comp in [spec.fluid, *spec.components.values()]:
+        for st in comp.states:
+            lay.add_state(f"{comp.name}.{st.name}", st.quantity, st.atol, st.typical)
+        for p in comp.all_params():
+            lay.add_param(f"{comp.name}.{p.name}", comp.values[p.name], p)
+        for eff in comp.effects:
+            lay.add_switch(f"{comp.name}.{eff.name}.on", eff.name in comp.effects_on)
+        for t in comp.tables:
+            xs, ys = comp.table_values.get(t.name, ([0.0], [0.0]))
+            lay.add_table(f"{comp.name}.{t.name}", t.size, xs, ys)
+    for (comp, param), cparam in spec.bindings.items():
+        lay.bind(cparam, f"{comp}.{param}")
+    for name in spec.inputs:
+        lay.add_input(name)
+    return lay
+
+
+def order(spec: CircuitSpec, nets: dict[str, Net]) -> list[Component]:
+    """Components sorted so that whoever sets a net's pressure, motion or value comes first."""
+    after: dict[str, set[str]] = {c: set() for c in spec.components}
+    for net in nets.values():
+        if net.owner:
+            for c, _ in net.ports:
+                if c != net.owner:
+                    after[c].add(net.owner)
+    done, out = set(), []
+    while len(out) < len(after):
+        ready = [c for c in after if c not in done and after[c] <= done]
+        if not ready:
+            loop = sorted(c for c in after if c not in done)
+            raise HydroError(f"algebraic loop through {', '.join(loop)}: a signal depends on itself",
+                             spec.source.where(("connections",)))
+        for c in ready:
+            done.add(c)
+            out.append(spec.components[c])
+    return out
+
+
+@dataclass
+class Emitter:
+    """What components write into: code lines, and per net its flows, volumes and forces."""
+    spec: CircuitSpec
+    nets: dict[str, Net]
+    layout: Layout
+    comp: Component | None = None
+    lines: list[str] = field(default_factory=list)
+    flows: dict[str, list[str]] = field(default_factory=dict)
+    volumes: dict[str, list[str]] = field(default_factory=dict)
+    forces: dict[str, list[str]] = field(default_factory=dict)
+    kernels: list = field(default_factory=list)
+    counter: int = 0
+
+    def __post_init__(self):
+        self.port_net = {cp: n for n in self.nets.values() for cp in n.ports}
+        self.ids = {name: i for i, name in enumerate(self.nets)}
+        for name in self.nets:
+            if f"{name}.p" in self.layout.state_index:
+                self.lines.append(f"p_{self.ids[name]} = y[{self.layout.state_index[name + '.p']}]")
+
+    def _net(self, port) -> Net | None:
+        return self.port_net.get((self.comp.name, port))
+
+    def th(self, param) -> str:
+        return f"th[{self.layout.param_index[f'{self.comp.name}.{param}']}]"
+
+    def on(self, effect) -> str:
+        return f"th[{self.layout.param_index[f'{self.comp.name}.{effect}.on']}]"
+
+    def table(self, name) -> tuple[str, str]:
+        a, n = self.layout.tables[f"{self.comp.name}.{name}"]
+        return f"th[{a}:{a + n}]", f"th[{a + n}:{a + 2 * n}]"
+
+    def dp_t(self) -> str:
+        return f"th[{self.layout.param_index['fluid.laminar_pressure_drop']}]"
+
+    def state(self, name) -> str:
+        return f"y[{self.layout.state_index[f'{self.comp.name}.{name}']}]"
+
+    def deriv(self, name, expr) -> None:
+        self.lines.append(f"dy[{self.layout.state_index[f'{self.comp.name}.{name}']}] = {expr}")
+
+    def local(self, hint, expr) -> str:
+        self.counter += 1
+        var = f"{hint}_{self.counter}"
+        self.lines.append(f"{var} = {expr}")
+        return var
+
+    def call(self, fn, *args, n=1):
+        if fn not in self.kernels:
+            self.kernels.append(fn)
+        self.counter += 1
+        outs = [f"x{self.counter}_{i}" for i in range(n)]
+        self.lines.append(f"{', '.join(outs)} = {fn.__name__}({', '.join(map(str, args))})")
+        return outs[0] if n == 1 else outs
+
+    def p(self, port) -> str:
+        return f"p_{self.ids[self._net(port).name]}"
+
+    def set_pressure(self, port, expr) -> None:
+        self.lines.append(f"{self.p(port)} = {expr}")
+
+    def flow(self, port, expr) -> None:
+        self.flows.setdefault(self._net(port).name, []).append(f"({expr})")
+
+    def volume(self, port, expr) -> None:
+        self.volumes.setdefault(self._net(port).name, []).append(str(expr))
+
+    def sig_in(self, port) -> str | None:
+        net = self._net(port)
+        return f"sig_{self.ids[net.name]}" if net else None
+
+    def sig_out(self, port, expr) -> None:
+        net = self._net(port)
+        if net is None:
+            return
+        self.lines.append(f"sig_{self.ids[net.name]} = {self._maybe_input(net, expr)}")
+
+    def _maybe_input(self, net: Net, expr) -> str:
+        if net.input is None:
+            return str(expr)
+        row, flag = self.layout.inputs[net.input]
+        return f"np.interp(t, tab[0], tab[{row}]) if th[{flag}] > 0.5 else {expr}"
+
+    def motion(self, port) -> tuple[str, str]:
+        i = self.ids[self._net(port).name]
+        return f"s_{i}", f"v_{i}"
+
+    def set_motion(self, port, s, v) -> None:
+        ms, mv = self.motion(port)
+        self.lines += [f"{ms} = {s}", f"{mv} = {v}"]
+
+    def force(self, port, expr) -> None:
+        self.forces.setdefault(self._net(port).name, []).append(str(expr))
+
+    def total_force(self, port) -> str:
+        return " + ".join(self.forces.get(self._net(port).name, ["0.0"]))
+
+    def record(self, name, expr, quantity) -> None:
+        k = self.layout.add_record(f"{self.comp.name}.{name}", quantity)
+        self.lines.append(f"rec[{k}] = {expr}")
+
+    def finish_nets(self) -> None:
+        lay, fluid = self.layout, "fluid"
+        beta_args = ", ".join(f"th[{lay.param_index[f'{fluid}.{n}']}]" for n in
+                              ("bulk_modulus", "entrained_air.on", "entrained_air.air_fraction",
+                               "entrained_air.polytropic_exponent"))
+        for net in self.nets.values():
+            i = self.ids[net.name]
+            if net.domain == HYDRAULIC:
+                self.lines.append(f"rec[{lay.add_record(net.name + '.p', 'pressure')}] = p_{i}")
+                if net.owner is None:
+                    vols = self.volumes.get(net.name)
+                    if not vols:
+                        raise HydroError(f"net '{net.name}' has no volume: add a volume component or a "
+                                         "cylinder chamber to it", self.spec.source.where(("connections", net.name)))
+                    flows = " + ".join(self.flows.get(net.name, ["0.0"]))
+                    k = lay.state_index[f"{net.name}.p"]
+                    self.lines.append(f"dy[{k}] = effective_bulk_modulus(p_{i}, {beta_args}) / "
+                                      f"({' + '.join(vols)}) * ({flows})")
+            elif net.domain == MECHANICAL:
+                for q, var, qty in (("s", f"s_{i}", "length"), ("v", f"v_{i}", "velocity")):
+                    self.lines.append(f"rec[{lay.add_record(f'{net.name}.{q}', qty)}] = {var}")
+                self.lines.append(f"rec[{lay.add_record(net.name + '.F', 'force')}] = "
+                                  f"{' + '.join(self.forces.get(net.name, ['0.0']))}")
+            else:
+                if net.owner is None:   # driven by data only
+                    self.lines.insert(0, f"sig_{i} = {self._maybe_input(net, '0.0')}")
+                self.lines.append(f"rec[{lay.add_record(net.name, 'any')}] = sig_{i}")
+
+
+def generate(spec: CircuitSpec, e: Emitter) -> str:
+    kernels = []
+    declared = [fn for comp in spec.components.values() for fn in comp.kernels]
+    for fn in [*SHARED_KERNELS, *declared, *e.kernels]:
+        if fn.__name__ not in {k.__name__ for k in kernels}:
+            kernels.append(fn)
+    parts = [f"N_REC = {max(1, len(e.layout.records))}", f"P_ATM = 1e5", ""]
+    for fn in kernels:
+        parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
+    body = "\n".join("    " + line for line in e.lines)
+    parts += ["@jit", "def rhs(t, y, th, tab, dy, rec):",
+              f'    """{spec.name}: {len(e.layout.states)} states, {len(e.layout.theta0)} parameters."""',
+              body, ""]
+    return "\n".join(parts)

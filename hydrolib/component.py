@@ -1,0 +1,129 @@
+"""What a component declares: ports, parameters, states, effects — and the registry by YAML type.
+
+A component is declarations plus `emit`, which writes its kernel calls into the one generated
+right-hand side through the compiler's `Emitter` (it never sees an index).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, ClassVar
+
+HYDRAULIC, MECHANICAL, SIGNAL = "hydraulic", "mechanical", "signal"
+
+
+@dataclass(frozen=True)
+class Port:
+    name: str
+    domain: str
+    doc: str = ""
+    # signal: "in" or "out"; mechanical: "motion" (owns s, v) or "force"; hydraulic: "" or "pressure"
+    role: str = ""
+    optional: bool = False
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    quantity: str
+    default: float | None
+    doc: str
+    lo: float = float("-inf")
+    hi: float = float("inf")
+    group: str = "dynamics"
+
+
+@dataclass(frozen=True)
+class Table:
+    """A piecewise-linear function with `size` points, stored in theta as xs then ys."""
+    name: str
+    size: int
+    x_quantity: str
+    y_quantity: str
+    doc: str
+
+
+@dataclass(frozen=True)
+class State:
+    name: str
+    quantity: str
+    doc: str
+    atol: float   # absolute tolerance [SI]
+    typical: float  # magnitude for finite-difference steps [SI]
+
+
+@dataclass(frozen=True)
+class Effect:
+    """Switchable physics of a component: off by default, with its own parameters."""
+    name: str
+    doc: str
+    params: tuple[Param, ...] = ()
+
+
+@dataclass
+class Component:
+    """One instance in a circuit: its name and its values (SI), as the loader checked them."""
+
+    type: ClassVar[str] = ""
+    doc: ClassVar[str] = ""
+    ports: ClassVar[tuple[Port, ...]] = ()
+    params: ClassVar[tuple[Param, ...]] = ()
+    tables: ClassVar[tuple[Table, ...]] = ()
+    states: ClassVar[tuple[State, ...]] = ()
+    effects: ClassVar[tuple[Effect, ...]] = ()
+    kernels: ClassVar[tuple[Callable, ...]] = ()  # functions whose source goes into the rhs
+
+    name: str = ""
+    values: dict[str, float] = field(default_factory=dict)
+    table_values: dict[str, tuple[list[float], list[float]]] = field(default_factory=dict)
+    effects_on: set[str] = field(default_factory=set)
+
+    def emit(self, e) -> None:  # pragma: no cover - every component overrides
+        raise NotImplementedError
+
+    def emit_dynamics(self, e) -> None:
+        """Derivatives that need every force on a mechanical net (mechanisms only)."""
+
+    def initial(self, value) -> dict[str, float]:
+        """Initial values of the internal states, given `value(name)` of this component's params."""
+        return {s.name: 0.0 for s in self.states}
+
+    @classmethod
+    def port(cls, name: str) -> Port | None:
+        return next((p for p in cls.ports if p.name == name), None)
+
+    @classmethod
+    def all_params(cls) -> list[Param]:
+        """Own parameters, then every effect's, named `effect.param`, then the effect switches."""
+        out = list(cls.params)
+        for eff in cls.effects:
+            out += [Param(f"{eff.name}.{p.name}", p.quantity, p.default, p.doc, p.lo, p.hi, "effect")
+                    for p in eff.params]
+        return out
+
+
+REGISTRY: dict[str, type[Component]] = {}
+
+
+def register(cls: type[Component]) -> type[Component]:
+    if cls.type in REGISTRY:
+        raise RuntimeError(f"component type {cls.type!r} registered twice")
+    REGISTRY[cls.type] = cls
+    return cls
+
+
+def state(name, quantity, doc) -> State:
+    """A State with tolerances from its quantity (what 'accurate' means for it)."""
+    atol, typical = _TOL.get(quantity, (1e-8, 1.0))
+    return State(name, quantity, doc, atol, typical)
+
+
+_TOL = {
+    "pressure": (10.0, 1e6),             # 1e-4 bar
+    "angle": (1e-8, 1.0),
+    "angular_velocity": (1e-8, 0.1),
+    "length": (1e-8, 0.1),
+    "velocity": (1e-8, 0.1),
+    "dimensionless": (1e-8, 1.0),
+    "spool_velocity": (1e-7, 10.0),
+    "integral": (1e-10, 0.01),
+}

@@ -1,0 +1,86 @@
+"""The double-acting cylinder: chambers that add volume to their nets, friction, end stops (eq. 8-11)."""
+import math
+
+from ..component import HYDRAULIC, MECHANICAL, SIGNAL, Component, Effect, Param, Port, register
+from ..regularize import sat
+
+
+def cylinder_chambers(s, d_p, d_r, h, v_dead_a, v_dead_b):
+    """(A_p, φ, V1, V2): piston area, area ratio and chamber volumes [m^3] at stroke s (eq. 10-11).
+
+    Each volume is clamped below at 20 % of its dead volume so that an end-stop overshoot never
+    drives it to zero (a modelling choice of the reference page).
+    """
+    a_p = 0.25 * math.pi * d_p * d_p
+    phi = 1.0 - (d_r / d_p) ** 2
+    v1 = max(v_dead_a + a_p * s, 0.2 * v_dead_a)
+    v2 = max(v_dead_b + phi * a_p * (h - s), 0.2 * v_dead_b)
+    return a_p, phi, v1, v2
+
+
+def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end,
+                   visc_on, visc_b, pf_on, pf_c):
+    """Rod force along extension [N]: F_h minus friction (eq. 8-9), plus end stops and effects."""
+    f_h = (p_a - phi * p_b) * a_p
+    f_fric = f_s + (c_p + pf_on * pf_c) * abs(f_h)
+    f = f_h - f_fric * sat(v, v0) - visc_on * visc_b * v
+    if s < 0.0:
+        f += max(0.0, -k_end * s - c_end * v)
+    elif s > h:
+        f += min(0.0, -k_end * (s - h) - c_end * v)
+    return f
+
+
+@register
+class Cylinder(Component):
+    type = "cylinder"
+    doc = "Double-acting cylinder; piston side A, rod side B (eq. 8-11). s from fully retracted."
+    ports = (
+        Port("piston", HYDRAULIC, "piston-side chamber (p2 in the paper)"),
+        Port("rod", HYDRAULIC, "rod-side chamber (p3)"),
+        Port("mech", MECHANICAL, "rod, force along extension", role="force"),
+        Port("position", SIGNAL, "stroke s [m] (optional)", role="out", optional=True),
+        Port("force", SIGNAL, "rod force [N] (optional)", role="out", optional=True),
+    )
+    params = (
+        Param("piston_diameter", "length", None, "piston diameter D_p (eq. 1)", 1e-3, 2.0, "sizing"),
+        Param("rod_diameter", "length", None, "rod diameter D_r (eq. 2)", 1e-3, 2.0, "sizing"),
+        Param("stroke", "length", None, "stroke h (eq. 3)", 1e-3, 20.0, "sizing"),
+        Param("piston_dead_volume", "volume", None, "piston-side volume at s = 0 (eq. 10)", 1e-9, 1.0),
+        Param("rod_dead_volume", "volume", None, "rod-side volume at s = h (eq. 11)", 1e-9, 1.0),
+        Param("static_friction", "force", 0.0, "static friction F_s (eq. 9)", 0, 1e7),
+        Param("pressure_friction", "dimensionless", 0.0, "pressure-dependent friction C_p (eq. 9)", 0, 0.5),
+        Param("friction_velocity", "velocity", 0.005, "transition speed v_0 (eq. 8)", 1e-6, 1.0),
+        Param("end_stop_stiffness", "stiffness", 1e8, "end-stop spring (reference page)", 0, 1e12),
+        Param("end_stop_damping", "damping", 3e6, "end-stop damper (reference page)", 0, 1e10),
+    )
+    effects = (
+        Effect("viscous_friction", "viscous friction force b·v",
+               (Param("coefficient", "damping", 1e4, "viscous friction b", 0.0, 1e8),)),
+        Effect("pressure_friction", "pressure-dependent friction C_p·|F_h| of eq. 9 (beyond the declared)",
+               (Param("coefficient", "dimensionless", 0.02, "added C_p", 0.0, 0.5),)),
+        Effect("leakage", "internal leakage across the piston, Q = C_l (p_A - p_B)",
+               (Param("coefficient", "flow_per_pressure", 1e-12, "leakage coefficient C_l", 0.0, 1e-8),)),
+    )
+    kernels = (cylinder_chambers, cylinder_force)
+
+    def emit(self, e):
+        s, v = e.motion("mech")
+        a_p, phi, v1, v2 = e.call(cylinder_chambers, s, e.th("piston_diameter"), e.th("rod_diameter"),
+                                  e.th("stroke"), e.th("piston_dead_volume"), e.th("rod_dead_volume"), n=4)
+        p_a, p_b = e.p("piston"), e.p("rod")
+        q_leak = e.local("q_leak", f"{e.on('leakage')} * {e.th('leakage.coefficient')} * ({p_a} - {p_b})")
+        e.volume("piston", v1)
+        e.volume("rod", v2)
+        e.flow("piston", f"-{a_p} * {v} - {q_leak}")
+        e.flow("rod", f"{phi} * {a_p} * {v} + {q_leak}")
+        f = e.call(cylinder_force, p_a, p_b, s, v, a_p, phi, e.th("stroke"), e.th("static_friction"),
+                   e.th("pressure_friction"), e.th("friction_velocity"), e.th("end_stop_stiffness"),
+                   e.th("end_stop_damping"), e.on("viscous_friction"), e.th("viscous_friction.coefficient"),
+                   e.on("pressure_friction"), e.th("pressure_friction.coefficient"))
+        e.force("mech", f)
+        e.sig_out("position", s)
+        e.sig_out("force", f)
+        e.record("force", f, "force")
+        e.record("position", s, "length")
+        e.record("velocity", v, "velocity")

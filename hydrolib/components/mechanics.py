@@ -1,0 +1,108 @@
+"""Mechanisms that own a coordinate: the crane boom (1-DOF, Fig. 1) and a lifted mass."""
+import math
+
+from scipy.optimize import brentq
+
+from ..component import MECHANICAL, Component, Param, Port, register, state
+
+G = 9.81
+
+
+def boom_kinematics(theta, bx, by, a, l_min):
+    """(s, r): stroke s = l(θ) - l_min and moment arm r = dl/dθ [m] of the cylinder on the boom.
+
+    Pivot at (0, 0); base joint B = (bx, by); rod eye on the boom axis at distance a.
+    """
+    cx, cy = a * math.cos(theta), a * math.sin(theta)
+    l = math.sqrt((cx - bx) ** 2 + (cy - by) ** 2)
+    return l - l_min, a * (bx * math.sin(theta) - by * math.cos(theta)) / l
+
+
+def boom_acceleration(theta, f, r, m, r_g, k_g, g):
+    """θ'' from J_A θ'' = F·r(θ) - m g r_G cos θ, with J_A = m (r_G² + k_G²)."""
+    return (f * r - m * g * r_g * math.cos(theta)) / (m * (r_g * r_g + k_g * k_g))
+
+
+@register
+class Boom(Component):
+    type = "boom"
+    doc = "Planar boom about pivot A = (0, 0), driven by a cylinder from B to a rod eye on its axis."
+    ports = (Port("mech", MECHANICAL, "cylinder attachment: gives s and v, takes the rod force", role="motion"),)
+    params = (
+        Param("base_x", "length", None, "cylinder base joint B, x (Fig. 1)", -100, 100, "geometry"),
+        Param("base_y", "length", None, "cylinder base joint B, y (Fig. 1)", -100, 100, "geometry"),
+        Param("rod_eye_distance", "length", None, "pivot to rod eye C along the boom axis", 1e-3, 100, "geometry"),
+        Param("min_length", "length", None, "cylinder pin-to-pin length at s = 0, l_min (Table 1)", 1e-3, 100, "geometry"),
+        Param("cog_distance", "length", None, "pivot to centre of gravity r_G (section 2)", 0, 100, "geometry"),
+        Param("gyration_radius", "length", 0.0, "radius of gyration about the COG, k_G", 0, 100, "geometry"),
+        Param("mass", "mass", None, "mass of boom and load m (section 2)", 1e-3, 1e7),
+        Param("gravity", "acceleration", G, "gravitational acceleration g", 0, 100),
+        Param("initial_stroke", "length", 0.0, "stroke s at t = 0, at rest", -1, 100, "initial"),
+    )
+    states = (state("angle", "angle", "boom angle θ above horizontal"),
+              state("angular_velocity", "angular_velocity", "dθ/dt"))
+    kernels = (boom_kinematics, boom_acceleration)
+    velocity_state = "angular_velocity"
+
+    def emit(self, e):
+        theta, omega = e.state("angle"), e.state("angular_velocity")
+        s, r = e.call(boom_kinematics, theta, e.th("base_x"), e.th("base_y"), e.th("rod_eye_distance"),
+                      e.th("min_length"), n=2)
+        v = e.local("v", f"{r} * {omega}")
+        e.set_motion("mech", s, v)
+        self._r = r
+        e.record("moment_arm", r, "length")
+
+    def emit_dynamics(self, e):
+        theta = e.state("angle")
+        e.deriv("angle", e.state("angular_velocity"))
+        e.deriv("angular_velocity", e.call(
+            boom_acceleration, theta, e.total_force("mech"), self._r, e.th("mass"), e.th("cog_distance"),
+            e.th("gyration_radius"), e.th("gravity")))
+
+    def initial(self, value):
+        return {"angle": boom_angle(value("initial_stroke"), value), "angular_velocity": 0.0}
+
+
+def boom_angle(s, value) -> float:
+    """θ where the stroke is s (l(θ) rises monotonically between the two dead points)."""
+    args = (value("base_x"), value("base_y"), value("rod_eye_distance"), value("min_length"))
+    lo = math.atan2(args[1], args[0])  # rod eye nearest the base: l is shortest here, longest at +π
+    hi = lo + math.pi
+    return brentq(lambda th: boom_kinematics(th, *args)[0] - s, lo, hi, xtol=1e-14)
+
+
+def static_force(s, value) -> float:
+    """Cylinder force [N] that holds the boom at rest at stroke s (the sizing checkpoint)."""
+    th = boom_angle(s, value)
+    _, r = boom_kinematics(th, value("base_x"), value("base_y"), value("rod_eye_distance"), value("min_length"))
+    return value("mass") * value("gravity") * value("cog_distance") * math.cos(th) / r
+
+
+def mass_acceleration(f, m, g):
+    return f / m - g
+
+
+@register
+class Mass(Component):
+    type = "mass"
+    doc = "A mass lifted vertically by the rod, against gravity (teaching circuits)."
+    ports = (Port("mech", MECHANICAL, "gives s and v, takes the rod force", role="motion"),)
+    params = (
+        Param("mass", "mass", None, "lifted mass m", 1e-6, 1e8),
+        Param("gravity", "acceleration", G, "gravitational acceleration g", 0, 100),
+        Param("initial_position", "length", 0.0, "stroke at t = 0", -100, 100, "initial"),
+    )
+    states = (state("position", "length", "stroke s"), state("velocity", "velocity", "ds/dt"))
+    kernels = (mass_acceleration,)
+    velocity_state = "velocity"
+
+    def emit(self, e):
+        e.set_motion("mech", e.state("position"), e.state("velocity"))
+
+    def emit_dynamics(self, e):
+        e.deriv("position", e.state("velocity"))
+        e.deriv("velocity", e.call(mass_acceleration, e.total_force("mech"), e.th("mass"), e.th("gravity")))
+
+    def initial(self, value):
+        return {"position": value("initial_position"), "velocity": 0.0}

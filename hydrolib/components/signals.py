@@ -1,0 +1,99 @@
+"""Signals: the trapezoidal velocity reference (eq. 3, Fig. 10), the controller (section 3.7), profiles."""
+from ..component import SIGNAL, Component, Param, Port, Table, register, state
+from ..regularize import pwl
+
+PROFILE_POINTS = 16
+
+
+def trapezoid(tau, dt, t_r, v_max):
+    """(v, s) of one trapezoid of length dt and ramps t_r, at time tau from its start."""
+    if tau <= 0.0:
+        return 0.0, 0.0
+    if tau >= dt:
+        return 0.0, v_max * (dt - t_r)
+    if tau < t_r:
+        return v_max * tau / t_r, 0.5 * v_max * tau * tau / t_r
+    if tau <= dt - t_r:
+        return v_max, v_max * (tau - 0.5 * t_r)
+    left = dt - tau
+    return v_max * left / t_r, v_max * (dt - t_r) - 0.5 * v_max * left * left / t_r
+
+
+def lift_pause_lower(t, t_start, dt, t_r, pause, stroke, s0):
+    """(v_ref, s_ref): lift by `stroke` from t_start, pause, lower back; v_max = h/(Δt - t_ramp) (eq. 3)."""
+    v_max = stroke / (dt - t_r)
+    v1, s1 = trapezoid(t - t_start, dt, t_r, v_max)
+    v2, s2 = trapezoid(t - t_start - dt - pause, dt, t_r, v_max)
+    return v1 - v2, s0 + s1 - s2
+
+
+@register
+class VelocityReference(Component):
+    type = "velocity_reference"
+    doc = "Trapezoidal lift-pause-lower velocity reference and its integral (eq. 3, Fig. 10-11)."
+    ports = (Port("velocity", SIGNAL, "v_ref [m/s]", role="out", optional=True),
+             Port("position", SIGNAL, "s_ref [m]", role="out", optional=True))
+    params = (
+        Param("start_time", "time", 1.0, "rest before lifting", 0, 1e4),
+        Param("duration", "time", 10.0, "time of lifting (and of lowering) Δt (eq. 3)", 1e-3, 1e4, "sizing"),
+        Param("ramp_time", "time", 1.5, "ramp time t_ramp (eq. 3)", 0, 1e4, "sizing"),
+        Param("pause", "time", 2.0, "pause between lifting and lowering", 0, 1e4),
+        Param("stroke", "length", None, "travel Δs = h (eq. 3)", 0, 100, "sizing"),
+        Param("initial_position", "length", 0.0, "s_ref at t = 0", -100, 100, "initial"),
+    )
+    kernels = (trapezoid, lift_pause_lower)
+
+    def emit(self, e):
+        v, s = e.call(lift_pause_lower, "t", e.th("start_time"), e.th("duration"), e.th("ramp_time"),
+                      e.th("pause"), e.th("stroke"), e.th("initial_position"), n=2)
+        e.sig_out("velocity", v)
+        e.sig_out("position", s)
+        e.record("velocity", v, "velocity")
+        e.record("position", s, "length")
+
+
+def controller_output(v_ref, s_ref, s, integral, kv1, kv2, kp, ki):
+    """u_ref = u_FF + K_p e_s + K_i ∫e_s, u_FF = K_v1 v_ref lifting, K_v2 v_ref lowering (eq. 28)."""
+    u_ff = kv1 * v_ref if v_ref >= 0.0 else kv2 * v_ref
+    return u_ff + kp * (s_ref - s) + ki * integral
+
+
+@register
+class Controller(Component):
+    type = "controller"
+    doc = "Feedforward K_v1/K_v2 plus PI on position (section 3.7); K_p = K_i = 0 is feedforward only."
+    ports = (
+        Port("velocity_ref", SIGNAL, "v_ref [m/s]", role="in"),
+        Port("position_ref", SIGNAL, "s_ref [m]", role="in"),
+        Port("position", SIGNAL, "measured s [m]", role="in"),
+        Port("command", SIGNAL, "valve command u_ref", role="out"),
+    )
+    params = (
+        Param("kv_lift", "inverse_velocity", None, "feedforward gain K_v1 (eq. 29)", 0, 1e4, "sizing"),
+        Param("kv_lower", "inverse_velocity", None, "feedforward gain K_v2 (eq. 29)", 0, 1e4, "sizing"),
+        Param("kp", "per_length", 0.0, "position gain K_p of the PI", 0, 1e6),
+        Param("ki", "integral_gain", 0.0, "integral gain K_i of the PI", 0, 1e6),
+    )
+    states = (state("error_integral", "position_integral", "∫(s_ref - s) dt"),)
+    kernels = (controller_output,)
+
+    def emit(self, e):
+        s_ref, s = e.sig_in("position_ref"), e.sig_in("position")
+        e.deriv("error_integral", f"{s_ref} - {s}")
+        u = e.call(controller_output, e.sig_in("velocity_ref"), s_ref, s, e.state("error_integral"),
+                   e.th("kv_lift"), e.th("kv_lower"), e.th("kp"), e.th("ki"))
+        e.sig_out("command", u)
+        e.record("command", u, "dimensionless")
+
+
+@register
+class Profile(Component):
+    type = "profile"
+    doc = "A signal given by points (time, value), linear between them and held outside."
+    ports = (Port("out", SIGNAL, "the value [SI]", role="out"),)
+    tables = (Table("points", PROFILE_POINTS, "time", "any", "(time, value) points, values with units"),)
+    kernels = (pwl,)
+
+    def emit(self, e):
+        xs, ys = e.table("points")
+        e.sig_out("out", e.call(pwl, "t", xs, ys))

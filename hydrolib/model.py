@@ -1,0 +1,104 @@
+"""A compiled circuit: state and parameter layout, the generated module, names ↔ indices."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import codegen
+
+
+@dataclass
+class Layout:
+    states: list[str] = field(default_factory=list)
+    state_quantity: list[str] = field(default_factory=list)
+    atol: list[float] = field(default_factory=list)
+    typical: list[float] = field(default_factory=list)
+    state_index: dict[str, int] = field(default_factory=dict)
+    theta0: list[float] = field(default_factory=list)
+    theta_names: list[str] = field(default_factory=list)
+    param_index: dict[str, int] = field(default_factory=dict)
+    params: dict[str, object] = field(default_factory=dict)       # qualified name -> Param
+    tables: dict[str, tuple[int, int]] = field(default_factory=dict)
+    bindings: dict[str, list[str]] = field(default_factory=dict)  # circuit parameter -> qualified names
+    inputs: dict[str, tuple[int, int]] = field(default_factory=dict)  # input -> (tab row, flag index)
+    records: list[str] = field(default_factory=list)
+    record_quantity: list[str] = field(default_factory=list)
+
+    def add_state(self, name, quantity, atol, typical):
+        self.state_index[name] = len(self.states)
+        self.states.append(name)
+        self.state_quantity.append(quantity)
+        self.atol.append(atol)
+        self.typical.append(typical)
+
+    def _slot(self, name, value) -> int:
+        self.param_index[name] = len(self.theta0)
+        self.theta_names.append(name)
+        self.theta0.append(float(value))
+        return self.param_index[name]
+
+    def add_param(self, name, value, param):
+        self._slot(name, value)
+        self.params[name] = param
+
+    def add_switch(self, name, on: bool):
+        self._slot(name, 1.0 if on else 0.0)
+
+    def add_table(self, name, size, xs, ys):
+        xs, ys = list(xs), list(ys)
+        while len(xs) < size:  # pad beyond the last point: np.interp-like clamping keeps the end value
+            xs.append(xs[-1] + 1.0 + len(xs))
+            ys.append(ys[-1])
+        start = len(self.theta0)
+        for i, v in enumerate(xs + ys):
+            self._slot(f"{name}[{i}]", v)
+        self.tables[name] = (start, size)
+
+    def bind(self, cparam, qualified):
+        self.bindings.setdefault(cparam, []).append(qualified)
+
+    def add_input(self, name):
+        self.inputs[name] = (len(self.inputs) + 1, self._slot(f"input.{name}.on", 0.0))
+
+    def add_record(self, name, quantity) -> int:
+        if name in self.records:
+            raise RuntimeError(f"recorded twice: {name}")
+        self.records.append(name)
+        self.record_quantity.append(quantity)
+        return len(self.records) - 1
+
+
+class CompiledModel:
+    """The one ODE of a circuit. Parameters by qualified or circuit name; results by name."""
+
+    def __init__(self, spec, layout: Layout, source: str):
+        self.spec, self.layout, self.source = spec, layout, source
+        self._modules = {}
+
+    @property
+    def n_states(self) -> int:
+        return len(self.layout.states)
+
+    def module(self, compiled: bool = True):
+        """The generated module: numba-compiled (cached on disk) or the plain-Python twin."""
+        key = bool(compiled) and codegen.HAVE_NUMBA
+        if key not in self._modules:
+            self._modules[key] = codegen.load(self.source, compiled=key)
+        return self._modules[key]
+
+    def theta(self, values: dict[str, float] | None = None, base=None) -> np.ndarray:
+        """theta with circuit parameters (`psi`) or qualified names (`cbv.pilot_ratio`) set, in SI."""
+        th = np.array(self.layout.theta0 if base is None else base, dtype=float)
+        for name, v in (values or {}).items():
+            for q in self.layout.bindings.get(name, [name] if name in self.layout.param_index else []):
+                th[self.layout.param_index[q]] = v
+            if name not in self.layout.bindings and name not in self.layout.param_index:
+                raise KeyError(f"no parameter '{name}'")
+        return th
+
+    def value(self, th, qualified: str) -> float:
+        return float(th[self.layout.param_index[qualified]])
+
+    def component_value(self, th, comp: str):
+        return lambda name: self.value(th, f"{comp}.{name}")

@@ -1,0 +1,152 @@
+"""Running a compiled circuit: initial state, inputs from data, the integrator, named results."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import HydroError, SolverError
+from .model import CompiledModel
+from .units import to_si
+
+STATUS = {1: "the step size fell below its floor", 2: "the iteration matrix became singular",
+          3: "the step limit was reached"}
+
+
+@dataclass
+class SolverOptions:
+    rtol: float = 1e-6
+    h_max: float = 0.01          # [s] so that no input feature is stepped over
+    max_steps: int = 2_000_000
+    output_rate: float = 1000.0  # [Hz] uniform output grid
+    compiled: bool = True
+
+
+@dataclass
+class Solution:
+    """Uniformly sampled results; index by state, recorded quantity, or declared input/output name."""
+    model: CompiledModel
+    t: np.ndarray
+    y: np.ndarray
+    rec: np.ndarray
+    theta: np.ndarray
+    stats: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        lay = self.model.layout
+        spec = self.model.spec
+        if name in spec.outputs:
+            name = spec.outputs[name].ref
+        elif name in spec.inputs:
+            name = spec.inputs[name].ref
+        if name in lay.state_index:
+            return self.y[:, lay.state_index[name]]
+        if name in lay.records:
+            return self.rec[:, lay.records.index(name)]
+        raise KeyError(f"no signal '{name}' in the results")
+
+    def names(self) -> list[str]:
+        return list(self.model.layout.states) + list(self.model.layout.records)
+
+
+def default_t_end(model: CompiledModel) -> float:
+    return to_si(model.spec.sections.get("metrics", {}).get("t_end", "25 s"), "time")
+
+
+def input_table(model: CompiledModel, th: np.ndarray, data: dict | None) -> np.ndarray:
+    """tab[0] = time, tab[row] = each input; sets the input flags in th for the inputs given."""
+    inputs = model.layout.inputs
+    if not data:
+        return np.zeros((len(inputs) + 1, 2)) + np.array([0.0, 1.0])
+    names = [n for n in data if n in inputs]
+    t = np.asarray(data[names[0]][0], float)
+    tab = np.zeros((len(inputs) + 1, t.size))
+    tab[0] = t
+    for name in names:
+        tn, v = (np.asarray(a, float) for a in data[name])
+        ok = np.isfinite(v)
+        tab[inputs[name][0]] = np.interp(t, tn[ok], v[ok])
+        th[inputs[name][1]] = 1.0
+    return tab
+
+
+def initial_state(model: CompiledModel, th: np.ndarray, tab: np.ndarray, module) -> np.ndarray:
+    lay, spec = model.layout, model.spec
+    y0 = np.zeros(model.n_states)
+    for comp in spec.components.values():
+        for k, v in comp.initial(model.component_value(th, comp.name)).items():
+            y0[lay.state_index[f"{comp.name}.{k}"]] = v
+    hold = []
+    for net, value in spec.sections.get("initial", {}).items():
+        key = f"{net}.p"
+        if key not in lay.state_index:
+            raise spec.source.error(("initial", net), f"'{net}' is not a net with a pressure state")
+        if value == "hold":
+            hold.append(lay.state_index[key])
+        else:
+            try:
+                y0[lay.state_index[key]] = to_si(value, "pressure")
+            except ValueError as exc:
+                raise spec.source.error(("initial", net), str(exc)) from None
+    if hold:
+        _hold(model, y0, th, tab, module, hold)
+    return y0
+
+
+def _hold(model, y0, th, tab, module, hold):
+    """Pressures of the `hold` nets that keep every mechanism at rest (linear: two calls suffice)."""
+    lay = model.layout
+    acc = [lay.state_index[f"{c.name}.{c.velocity_state}"] for c in model.spec.components.values()
+           if hasattr(c, "velocity_state")]
+    if len(acc) != len(hold):
+        raise HydroError(f"'hold' needs one held net per mechanism ({len(acc)} mechanisms, {len(hold)} nets)")
+    dy, rec = np.zeros(model.n_states), np.zeros(max(1, len(lay.records)))
+
+    def residual(p):
+        y0[hold] = p
+        module.rhs(0.0, y0, th, tab, dy, rec)
+        return dy[acc].copy()
+
+    p0 = np.full(len(hold), 1e6)
+    r0 = residual(p0)
+    jac = np.array([(residual(p0 + 1e5 * np.eye(len(hold))[j]) - r0) / 1e5 for j in range(len(hold))]).T
+    y0[hold] = p0 - np.linalg.solve(jac, r0)
+
+
+def simulate(model: CompiledModel, t_end: float | None = None, values: dict | None = None,
+             theta: np.ndarray | None = None, data: dict | None = None,
+             options: SolverOptions | None = None, progress=None) -> Solution:
+    """Integrate the circuit from rest. `values` sets circuit parameters (SI); `data` maps input
+    names to (t, value) arrays that drive them."""
+    opt = options or SolverOptions()
+    th = model.theta(values, base=theta)
+    tab = input_table(model, th, data)
+    t_end = default_t_end(model) if t_end is None else t_end
+    mod = model.module(opt.compiled)
+    y0 = initial_state(model, th, tab, mod)
+    t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
+    y_out = np.zeros((t_out.size, model.n_states))
+    stats, y_last = np.zeros(5), np.zeros(model.n_states)
+    atol, typ = np.array(model.layout.atol), np.array(model.layout.typical)
+    t0 = time.perf_counter()
+    status = mod.integrate(y0, th, tab, t_out, opt.rtol, atol, typ, opt.h_max, opt.max_steps, y_out, stats, y_last)
+    wall = time.perf_counter() - t0
+    if status != 0:
+        raise SolverError(failure_message(model, status, stats[4], y_last, th, tab, mod))
+    rec = np.zeros((t_out.size, max(1, len(model.layout.records))))
+    mod.observe(t_out, y_out, th, tab, rec)
+    info = {"method": "RODAS4 (numba)" if opt.compiled and mod.__name__.endswith("nb") else "RODAS4 (python)",
+            "rhs_evals": int(stats[0]), "jacobians": int(stats[1]), "steps": int(stats[2]),
+            "rejected": int(stats[3]), "wall_s": wall, "success": True, "rtol": opt.rtol}
+    return Solution(model, t_out, y_out, rec, th, info)
+
+
+def failure_message(model, status, t, y, th, tab, mod) -> str:
+    lay = model.layout
+    dy, rec = np.zeros(model.n_states), np.zeros(max(1, len(lay.records)))
+    mod.rhs(t, y, th, tab, dy, rec)
+    score = np.where(np.isfinite(y) & np.isfinite(dy), np.abs(dy) / np.array(lay.typical), np.inf)
+    worst = [lay.states[i] for i in np.argsort(-score)[:3]]
+    state = ", ".join(f"{n} = {y[lay.state_index[n]]:.4g}" for n in worst)
+    return f"solver failed at t = {t:.6g} s: {STATUS.get(status, 'unknown failure')}; fastest-changing states: {state}"

@@ -1,0 +1,1 @@
+"""Solvers: the Rosenbrock integrator template compiled with each circuit, and the run driver."""

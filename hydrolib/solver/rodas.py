@@ -1,0 +1,233 @@
+"""RODAS4 (Hairer & Wanner, Solving ODEs II, §IV.7): L-stable, stiffly accurate Rosenbrock 4(3).
+
+This file is a template, not an importable module: the compiler appends its text to the generated
+module, after `rhs`, `jit`, `prange`, `np` and `N_REC` are defined there, so that the integrator and
+the right-hand side are compiled together (numba) or run together as plain Python (debugging).
+Why not a library: no maintained stiff integrator calls a numba right-hand side without a Python
+round trip per call, except numbalsoda, which has no wheels and needs a Fortran compiler.
+The Jacobian is a forward difference (n + 1 calls a step), reused after a rejected step.
+"""
+# ruff: noqa: F821
+# --- template begins ---
+RO_ALPHA = np.array([0.0, 0.386, 0.210, 0.630, 1.0, 1.0])
+RO_GAMMA_I = np.array([0.25, -0.1043, 0.1035, -0.0362, 0.0, 0.0])
+RO_GAMMA = 0.25
+RO_A = np.zeros((6, 6))
+RO_C = np.zeros((6, 6))
+RO_A[1, 0] = 1.544
+RO_A[2, 0], RO_A[2, 1] = 0.9466785280815826, 0.2557011698983284
+RO_A[3, 0], RO_A[3, 1], RO_A[3, 2] = 3.314825187068521, 2.896124015972201, 0.9986419139977817
+RO_A[4, 0:4] = [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950]
+RO_A[5, 0:5] = [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950, 1.0]
+RO_C[1, 0] = -5.6688
+RO_C[2, 0], RO_C[2, 1] = -2.430093356833875, -0.2063599157091915
+RO_C[3, 0], RO_C[3, 1], RO_C[3, 2] = -0.1073529058151375, -9.594562251023355, -20.47028614809616
+RO_C[4, 0:4] = [7.496443313967647, -10.24680431464352, -33.99990352819905, 11.70890893206160]
+RO_C[5, 0:5] = [8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136,
+                -6.058818238834054]
+RO_M = np.array([1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950, 1.0, 1.0])
+
+
+@jit
+def lu_factor(m, piv):
+    """In-place LU with partial pivoting; False if singular (n is small: no LAPACK call overhead)."""
+    n = m.shape[0]
+    for k in range(n):
+        p = k
+        big = abs(m[k, k])
+        for i in range(k + 1, n):
+            if abs(m[i, k]) > big:
+                big = abs(m[i, k])
+                p = i
+        piv[k] = p
+        if big == 0.0 or not math.isfinite(big):
+            return False
+        if p != k:
+            for j in range(n):
+                m[k, j], m[p, j] = m[p, j], m[k, j]
+        inv = 1.0 / m[k, k]
+        for i in range(k + 1, n):
+            f = m[i, k] * inv
+            m[i, k] = f
+            if f != 0.0:
+                for j in range(k + 1, n):
+                    m[i, j] -= f * m[k, j]
+    return True
+
+
+@jit
+def lu_solve(m, piv, b):
+    n = b.shape[0]
+    for k in range(n):
+        p = piv[k]
+        if p != k:
+            b[k], b[p] = b[p], b[k]
+    for i in range(n):
+        acc = b[i]
+        for j in range(i):
+            acc -= m[i, j] * b[j]
+        b[i] = acc
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, n):
+            acc -= m[i, j] * b[j]
+        b[i] = acc / m[i, i]
+
+
+@jit
+def error_norm(e, y, y1, rtol, atol):
+    acc = 0.0
+    n = e.shape[0]
+    for i in range(n):
+        sc = atol[i] + rtol * max(abs(y[i]), abs(y1[i]))
+        acc += (e[i] / sc) ** 2
+    r = math.sqrt(acc / n)
+    return r if math.isfinite(r) else 1e300
+
+
+@jit
+def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec):
+    """Forward-difference Jacobian and ∂f/∂t at (t, y); returns the calls made."""
+    n = y.shape[0]
+    for j in range(n):
+        d = 1.5e-8 * max(abs(y[j]), typ[j])
+        yj = y[j]
+        y[j] = yj + d
+        rhs(t, y, th, tab, tmp, rec)
+        y[j] = yj
+        for i in range(n):
+            jac[i, j] = (tmp[i] - f0[i]) / d
+    dt = 1.5e-8 * max(abs(t), 1.0)
+    rhs(t + dt, y, th, tab, tmp, rec)
+    for i in range(n):
+        ft[i] = (tmp[i] - f0[i]) / dt
+    return n + 1
+
+
+@jit
+def rodas_step(t, h, y, f0, jac, ft, th, tab, mat, piv, ks, ys, fs, y1, rec):
+    """One RODAS4 step from (t, y) of size h into y1; returns False if the matrix is singular."""
+    n = y.shape[0]
+    g = 1.0 / (h * RO_GAMMA)
+    for i in range(n):
+        for j in range(n):
+            mat[i, j] = -jac[i, j]
+        mat[i, i] += g
+    if not lu_factor(mat, piv):
+        return False
+    for s in range(6):
+        if s == 0:
+            for i in range(n):
+                fs[i] = f0[i]
+        else:
+            for i in range(n):
+                acc = y[i]
+                for j in range(s):
+                    acc += RO_A[s, j] * ks[j, i]
+                ys[i] = acc
+            rhs(t + RO_ALPHA[s] * h, ys, th, tab, fs, rec)
+        for i in range(n):
+            acc = fs[i] + h * RO_GAMMA_I[s] * ft[i]
+            for j in range(s):
+                acc += RO_C[s, j] / h * ks[j, i]
+            ks[s, i] = acc
+        lu_solve(mat, piv, ks[s])
+    for i in range(n):
+        acc = y[i]
+        for j in range(6):
+            acc += RO_M[j] * ks[j, i]
+        y1[i] = acc
+    return True
+
+
+@jit
+def hermite(t0, y0, f0, t1, y1, f1, t, out):
+    h = t1 - t0
+    s = (t - t0) / h
+    h00 = (1.0 + 2.0 * s) * (1.0 - s) ** 2
+    h10 = s * (1.0 - s) ** 2
+    h01 = s * s * (3.0 - 2.0 * s)
+    h11 = s * s * (s - 1.0)
+    for i in range(y0.shape[0]):
+        out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
+
+
+@jit
+def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stats, y_last):
+    """Integrate from t_out[0] to t_out[-1]; y_out[k] = y(t_out[k]) by cubic Hermite.
+
+    Returns 0 on success, 1 if the step size fell below its floor, 2 if the matrix was singular,
+    3 if max_steps was reached. stats = [rhs calls, Jacobians, accepted, rejected, t reached].
+    """
+    n = y0.shape[0]
+    y = y0.copy()
+    f0, f1, ft, tmp = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    ys, fs, y1 = np.empty(n), np.empty(n), np.empty(n)
+    jac, mat = np.empty((n, n)), np.empty((n, n))
+    piv = np.empty(n, np.int64)
+    ks = np.empty((6, n))
+    rec = np.empty(N_REC)
+    t = t_out[0]
+    t_end = t_out[-1]
+    rhs(t, y, th, tab, f0, rec)
+    nfev, njac, nacc, nrej, status = 1, 0, 0, 0, 0
+    y_out[0, :] = y
+    k_out = 1
+    h = min(1e-5, h_max)
+    need_jac = True
+    fac_max = 6.0
+    while t < t_end:
+        if nacc + nrej >= max_steps:
+            status = 3
+            break
+        h = min(h, h_max)
+        if t + 1.01 * h > t_end:
+            h = t_end - t
+        if need_jac:
+            nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec)
+            njac += 1
+            need_jac = False
+        if not rodas_step(t, h, y, f0, jac, ft, th, tab, mat, piv, ks, ys, fs, y1, rec):
+            status = 2
+            break
+        nfev += 5
+        err = error_norm(ks[5], y, y1, rtol, atol)
+        if err <= 1.0:
+            t1 = t + h
+            rhs(t1, y1, th, tab, f1, rec)
+            nfev += 1
+            while k_out < t_out.shape[0] and t_out[k_out] <= t1:
+                hermite(t, y, f0, t1, y1, f1, t_out[k_out], y_out[k_out])
+                k_out += 1
+            t = t1
+            y[:] = y1
+            f0[:] = f1
+            nacc += 1
+            need_jac = True
+            h *= min(fac_max, max(0.2, 0.9 * err ** -0.25))
+            fac_max = 6.0
+        else:
+            nrej += 1
+            h *= max(0.1, 0.9 * err ** -0.25)
+            fac_max = 1.0
+        if h < 1e-13 * max(1.0, abs(t)):
+            status = 1
+            break
+    stats[0], stats[1], stats[2], stats[3], stats[4] = nfev, njac, nacc, nrej, t
+    y_last[:] = y
+    return status
+
+
+@jit_parallel
+def integrate_batch(y0s, ths, tab, t_out, rtol, atol, typ, h_max, max_steps, y_outs, stats, y_lasts, status):
+    for b in prange(ths.shape[0]):
+        status[b] = integrate(y0s[b], ths[b], tab, t_out, rtol, atol, typ, h_max, max_steps,
+                              y_outs[b], stats[b], y_lasts[b])
+
+
+@jit
+def observe(t_out, y_out, th, tab, rec_out):
+    """Every recorded quantity at the output times (one rhs call each)."""
+    dy = np.empty(y_out.shape[1])
+    for k in range(t_out.shape[0]):
+        rhs(t_out[k], y_out[k], th, tab, dy, rec_out[k])

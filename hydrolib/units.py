@@ -1,0 +1,123 @@
+"""Units at the edges: parse `"210 bar"` into SI, format SI for people. SI everywhere inside.
+
+pint does the parsing and dimensional checks; this module only names the quantities hydro uses.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+from .errors import HydroError
+
+# quantity -> (SI unit, display unit, example)
+QUANTITIES: dict[str, tuple[str, str, str]] = {
+    "dimensionless": ("", "", "3"),
+    "pressure": ("Pa", "bar", "210 bar"),
+    "flow": ("m^3/s", "l/min", "100 l/min"),
+    "flow_coefficient": ("m^3/s/Pa^0.5", "m^3/s/Pa^0.5", "2e-6 m^3/s/Pa^0.5"),
+    "leakage_coefficient": ("m^3/s/Pa", "l/min/bar", "0.01 l/min/bar"),
+    "length": ("m", "mm", "125 mm"),
+    "area": ("m^2", "cm^2", "122.7 cm^2"),
+    "volume": ("m^3", "l", "1.5 l"),
+    "mass": ("kg", "kg", "5000 kg"),
+    "inertia": ("kg*m^2", "kg*m^2", "80000 kg*m^2"),
+    "force": ("N", "kN", "580 N"),
+    "stiffness": ("N/m", "N/m", "1e8 N/m"),
+    "damping": ("N*s/m", "N*s/m", "3e6 N*s/m"),
+    "velocity": ("m/s", "m/s", "0.1 m/s"),
+    "acceleration": ("m/s^2", "m/s^2", "9.81 m/s^2"),
+    "time": ("s", "s", "10 s"),
+    "angular_frequency": ("rad/s", "rad/s", "30 rad/s"),
+    "frequency": ("Hz", "Hz", "0.5 Hz"),
+    "angle": ("rad", "deg", "10 deg"),
+    "angular_velocity": ("rad/s", "rad/s", "0.1 rad/s"),
+    "density": ("kg/m^3", "kg/m^3", "870 kg/m^3"),
+    "per_length": ("1/m", "1/m", "20 1/m"),
+    "flow_per_pressure": ("m^3/s/Pa", "l/min/bar", "1 l/min/bar"),
+    "rate": ("1/s", "1/s", "10 1/s"),
+    "inverse_velocity": ("s/m", "s/m", "7.4 s/m"),
+    "position_integral": ("m*s", "m*s", "0.01 m*s"),
+    "integral_gain": ("1/m/s", "1/m/s", "1 1/m/s"),
+}
+
+
+@lru_cache(maxsize=1)
+def registry():
+    import pint  # imported here: only loading a circuit or data pays for it
+
+    return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+
+
+@lru_cache(maxsize=None)
+def _dims(unit: str):
+    return registry().Quantity(1, unit).dimensionality
+
+
+def to_si(value, quantity: str, *, allow_bare: bool = False) -> float:
+    """Parse `value` ("210 bar", or a number where the quantity is dimensionless) to SI.
+
+    Raises ValueError with a message fit for the user. `allow_bare` takes a bare number as SI
+    (used by `--set NAME=VALUE`, documented there).
+    """
+    si, _, example = QUANTITIES[quantity]
+    if isinstance(value, bool):
+        raise ValueError(f"expected a {_name(quantity)} like '{example}', got {value!r}")
+    if isinstance(value, (int, float)):
+        if quantity in ("dimensionless",) or allow_bare:
+            return float(value)
+        raise ValueError(f"'{value}' has no unit; expected a {_name(quantity)} like '{example}'")
+    if not isinstance(value, str):
+        raise ValueError(f"expected a {_name(quantity)} like '{example}', got {type(value).__name__}")
+    text = value.strip()
+    try:
+        number = float(text)
+    except ValueError:
+        number = None
+    if number is not None:
+        return to_si(number, quantity, allow_bare=allow_bare)
+    try:
+        q = registry().Quantity(text)
+    except Exception:
+        raise ValueError(f"cannot read '{value}' as a quantity; expected something like '{example}'") from None
+    if q.dimensionality != _dims(si or "dimensionless"):
+        got = describe_dims(q)
+        raise ValueError(f"'{value}' is {got}; expected a {_name(quantity)} like '{example}'")
+    mag = float(q.to(si or "dimensionless").magnitude)
+    if not math.isfinite(mag):
+        raise ValueError(f"'{value}' is not a finite number")
+    return mag
+
+
+def describe_dims(q) -> str:
+    for name, (si, _, _) in QUANTITIES.items():
+        if si and q.dimensionality == _dims(si):
+            return f"a {_name(name)}"
+    return "dimensionless" if q.dimensionless else f"of dimension {q.dimensionality}"
+
+
+def _name(quantity: str) -> str:
+    return "dimensionless number" if quantity == "dimensionless" else quantity.replace("_", " ")
+
+
+# display conversions kept local (no pint) so that tables and plots stay cheap
+_DISPLAY = {
+    "pressure": ("bar", 1e-5), "flow": ("l/min", 6e4), "length": ("mm", 1e3), "volume": ("l", 1e3),
+    "force": ("kN", 1e-3), "angle": ("deg", 180 / math.pi), "area": ("cm^2", 1e4),
+    "leakage_coefficient": ("l/min/bar", 6e4 * 1e5), "flow_per_pressure": ("l/min/bar", 6e4 * 1e5),
+}
+
+
+def display_unit(quantity: str) -> tuple[str, float]:
+    """(unit, factor) so that value_display = factor * value_si."""
+    if quantity in _DISPLAY:
+        return _DISPLAY[quantity]
+    return QUANTITIES[quantity][0], 1.0
+
+
+def fmt(value: float, quantity: str, digits: int = 4) -> str:
+    unit, k = display_unit(quantity)
+    return f"{k * value:.{digits}g} {unit}".strip()
+
+
+def si_unit(quantity: str) -> str:
+    return QUANTITIES[quantity][0] or "-"
