@@ -16,8 +16,8 @@ STATUS = {1: "the step size fell below its floor", 2: "the iteration matrix beca
 
 @dataclass
 class SolverOptions:
-    rtol: float = 1e-6
-    h_max: float = 0.01          # [s] so that no input feature is stepped over
+    rtol: float = 1e-5           # accuracy measured in bench/: Δp2 < 0.05 bar, O within 0.01 %
+    h_max: float = 0.05          # [s] so that no input feature is stepped over
     max_steps: int = 2_000_000
     output_rate: float = 1000.0  # [Hz] uniform output grid
     compiled: bool = True
@@ -127,19 +127,43 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     y0 = initial_state(model, th, tab, mod)
     t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
     y_out = np.zeros((t_out.size, model.n_states))
-    stats, y_last = np.zeros(5), np.zeros(model.n_states)
+    totals, y_last = np.zeros(4), y0.copy()
     atol, typ = np.array(model.layout.atol), np.array(model.layout.typical)
-    t0 = time.perf_counter()
-    status = mod.integrate(y0, th, tab, t_out, opt.rtol, atol, typ, opt.h_max, opt.max_steps, y_out, stats, y_last)
-    wall = time.perf_counter() - t0
-    if status != 0:
-        raise SolverError(failure_message(model, status, stats[4], y_last, th, tab, mod))
+    # chunks only to report progress: each continues with the last step size (a new Jacobian only)
+    edges = np.linspace(0, t_out.size - 1, 26 if progress else 2).astype(int)
+    stats = np.zeros(6)
+    load_s = warm_up(mod, y0, th, tab, atol, typ, opt)
+    wall = 0.0
+    for a, b in zip(edges[:-1], edges[1:]):
+        y_out[a] = y_last
+        t0 = time.perf_counter()
+        status = mod.integrate(y_last.copy(), th, tab, t_out[a:b + 1], opt.rtol, atol, typ, opt.h_max,
+                               opt.max_steps, y_out[a:b + 1], stats, y_last)
+        wall += time.perf_counter() - t0
+        totals += stats[:4]
+        if status != 0:
+            raise SolverError(failure_message(model, status, stats[4], y_last, th, tab, mod))
+        if progress:
+            progress(t_out[b])
+    stats = totals
     rec = np.zeros((t_out.size, max(1, len(model.layout.records))))
     mod.observe(t_out, y_out, th, tab, rec)
     info = {"method": "RODAS4 (numba)" if opt.compiled and mod.__name__.endswith("nb") else "RODAS4 (python)",
             "rhs_evals": int(stats[0]), "jacobians": int(stats[1]), "steps": int(stats[2]),
-            "rejected": int(stats[3]), "wall_s": wall, "success": True, "rtol": opt.rtol}
+            "rejected": int(stats[3]), "wall_s": wall, "load_s": load_s,
+            "success": True, "rtol": opt.rtol}
     return Solution(model, t_out, y_out, rec, th, info)
+
+
+def warm_up(mod, y0, th, tab, atol, typ, opt) -> float:
+    """Compile (or load from the disk cache) before timing, and say how long that took [s]."""
+    if not hasattr(mod.integrate, "signatures") or mod.integrate.signatures:
+        return 0.0
+    t0 = time.perf_counter()
+    mod.integrate(y0.copy(), th, tab, np.array([0.0, 1e-6]), opt.rtol, atol, typ, opt.h_max, 10,
+                  np.zeros((2, y0.size)), np.zeros(6), np.zeros(y0.size))
+    mod.observe(np.array([0.0]), y0[None, :].copy(), th, tab, np.zeros((1, max(1, mod.N_REC))))
+    return time.perf_counter() - t0
 
 
 def failure_message(model, status, t, y, th, tab, mod) -> str:

@@ -157,7 +157,8 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
     """Integrate from t_out[0] to t_out[-1]; y_out[k] = y(t_out[k]) by cubic Hermite.
 
     Returns 0 on success, 1 if the step size fell below its floor, 2 if the matrix was singular,
-    3 if max_steps was reached. stats = [rhs calls, Jacobians, accepted, rejected, t reached].
+    3 if max_steps was reached. stats = [rhs calls, Jacobians, accepted, rejected, t reached,
+    step size]: a non-zero stats[5] on entry is the first step to try (continuing a run).
     """
     n = y0.shape[0]
     y = y0.copy()
@@ -173,7 +174,7 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
     nfev, njac, nacc, nrej, status = 1, 0, 0, 0, 0
     y_out[0, :] = y
     k_out = 1
-    h = min(1e-5, h_max)
+    h = min(stats[5] if stats[5] > 0.0 else 1e-5, h_max)
     need_jac = True
     fac_max = 6.0
     while t < t_end:
@@ -213,7 +214,7 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
         if h < 1e-13 * max(1.0, abs(t)):
             status = 1
             break
-    stats[0], stats[1], stats[2], stats[3], stats[4] = nfev, njac, nacc, nrej, t
+    stats[0], stats[1], stats[2], stats[3], stats[4], stats[5] = nfev, njac, nacc, nrej, t, h
     y_last[:] = y
     return status
 

@@ -1,0 +1,20 @@
+"""`hydro`: the command line. Each command is one thin file over one library call."""
+from __future__ import annotations
+
+import typer
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="hydro: declare, size, simulate and optimise electro-hydraulic circuits (Bak & Hansen 2013).")
+
+from . import components_cmd, simulate_cmd  # noqa: E402,F401
+
+for optional in ("size_cmd", "optimize_cmd", "calibrate_cmd", "report_cmd"):
+    try:
+        __import__(f"cli.{optional}")
+    except ModuleNotFoundError as exc:  # a command not written yet
+        if exc.name != f"cli.{optional}":
+            raise
+
+
+def main() -> None:
+    app()

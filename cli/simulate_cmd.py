@@ -1,0 +1,41 @@
+"""hydro simulate CIRCUIT: the dynamic model of section 3 over the lift/lower cycle."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from .common import console, out, out_dir, parse_sets, user_errors, write_json
+from .main import app
+
+
+@app.command()
+@user_errors
+def simulate(
+    circuit: Path = typer.Argument(..., help="circuit YAML file"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter (unit optional; bare = SI)"),
+    t_end: Optional[float] = typer.Option(None, "--t-end", help="simulated time [s] (default: the circuit's)"),
+    out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/)"),
+    json_: Optional[Path] = typer.Option(None, "--json", help="write the summary as JSON here"),
+    plain: bool = typer.Option(False, "--plain-python", help="run the plain-Python right-hand side (debugging)"),
+):
+    """Simulate; write results.csv, Fig. 10-13 style PNGs and a summary."""
+    from hydrolib.api import run_simulation
+
+    with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.fields[t]:.1f} s"),
+                  TimeElapsedColumn(), console=console, transient=True) as bar:
+        task = bar.add_task("sim", total=1.0, t=0.0)
+        result = run_simulation(circuit, parse_sets(set_), t_end, lambda d: out_dir(out_, d),
+                                compiled=not plain,
+                                progress=lambda t, te: bar.update(task, completed=t / te, t=t))
+    table = Table(title=f"{result['circuit']}: simulation summary")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    for k, (v, unit) in result["table"].items():
+        table.add_row(k, f"{v:.4g} {unit}")
+    out.print(table)
+    out.print(f"results in {result['out']}/ (results.csv, {', '.join(Path(f).name for f in result['figures'])})")
+    write_json(json_, result["summary"])

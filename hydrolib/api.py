@@ -1,0 +1,48 @@
+"""The library calls behind each command: load, compile, run, write. The CLI only formats."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .circuit import load_circuit
+from .compiler import compile_circuit
+from .simulate import SolverOptions, default_t_end, simulate
+
+
+def load_model(path, sets: dict[str, str] | None = None):
+    """Load and compile a circuit; `sets` are `--set` overrides (text, unit optional)."""
+    spec = load_circuit(path, sets)
+    model = compile_circuit(spec)
+    values = {n: p.value for n, p in spec.parameters.items()}
+    return model, values
+
+
+def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None) -> dict:
+    from .metrics import solution_metrics
+    from .plots import simulation_figures
+    from .results import write_results
+
+    model, values = load_model(path, sets)
+    t_end = default_t_end(model) if t_end is None else t_end
+    sol = simulate(model, t_end, values, options=SolverOptions(compiled=compiled),
+                   progress=(lambda t: progress(t, t_end)) if progress else None)
+    out = out_dir(model.spec.name)
+    write_results(sol, out / "results.csv")
+    summary = {"circuit": model.spec.name, "t_end": t_end,
+               "parameters": {n: v for n, v in values.items()}, "solver": sol.stats}
+    table = {}
+    outputs = model.spec.outputs
+    if {"p2", "p3"} <= set(outputs) and model.spec.component_of_type("counterbalance_valve") and t_end >= 23:
+        m = solution_metrics(sol)
+        summary.update(m)
+        table = {"oscillation O (eq. 31)": (m["oscillation"], "bar²·s"),
+                 "max steady p2 (lowering)": (m["p2_ss_max"], "bar"),
+                 "max steady p3 (lowering)": (m["p3_ss_max"], "bar"),
+                 "mean CBV opening ξ̄_cbv (eq. 33)": (m["xi_cbv_mean"], "")}
+    table["solver wall time"] = (sol.stats["wall_s"], "s")
+    table["compile or cache load (first call)"] = (sol.stats["load_s"], "s")
+    table["rhs evaluations"] = (sol.stats["rhs_evals"], "")
+    summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)]
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return {"circuit": model.spec.name, "summary": summary, "table": table, "out": str(out),
+            "figures": summary["figures"], "solution": sol}

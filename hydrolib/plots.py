@@ -1,0 +1,67 @@
+"""Figures a person would rather look at than read: the paper's Fig. 10-13 for any crane-like run."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _has(sol, name) -> bool:
+    try:
+        sol[name]
+        return True
+    except KeyError:
+        return False
+
+
+def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
+    """Fig. 10-11 (references vs position), Fig. 12-13 (p1, p2, p3), spool and CBV opening."""
+    spec, files = sol.model.spec, []
+    ref = next((c.name for c in spec.components.values() if c.type == "velocity_reference"), None)
+    t = sol.t
+    if ref and _has(sol, "s"):
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+        a1.plot(t, sol[f"{ref}.velocity"], label="v_ref")
+        a1.set_ylabel("velocity [m/s]")
+        a1.legend(loc="upper right")
+        a1.set_title(f"{title} velocity reference (Fig. 10) and position (Fig. 11)".strip())
+        a2.plot(t, sol[f"{ref}.position"], "--", label="s_ref")
+        a2.plot(t, sol["s"], label="s")
+        a2.set_xlabel("time [s]")
+        a2.set_ylabel("position [m]")
+        a2.legend(loc="upper right")
+        files.append(_save(fig, out / "position.png"))
+    pressures = [n for n in ("p1", "p2", "p3") if n in spec.outputs]
+    if pressures:
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        for n in pressures:
+            ax.plot(t, sol[n] / 1e5, label=n, lw=0.9)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("pressure [bar]")
+        ax.set_title(f"{title} system pressures (Fig. 12-13)".strip())
+        ax.legend(loc="upper right")
+        ax.grid(alpha=0.3)
+        files.append(_save(fig, out / "pressures.png"))
+    openings = [(f"{c.name}.opening", f"ξ_cbv ({c.name})") for c in spec.component_of_type("counterbalance_valve")]
+    openings += [(f"{c.name}.spool", f"spool y ({c.name})") for c in spec.component_of_type("directional_valve")]
+    if openings:
+        fig, ax = plt.subplots(figsize=(8, 3.8))
+        for name, label in openings:
+            ax.plot(t, sol[name], label=label, lw=0.9)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("opening, spool position [-]")
+        ax.set_title(f"{title} spool position and CBV opening".strip())
+        ax.legend(loc="upper right")
+        ax.grid(alpha=0.3)
+        files.append(_save(fig, out / "openings.png"))
+    return files
