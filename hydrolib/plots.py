@@ -16,7 +16,7 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def _has(sol, name) -> bool:
+def _has(sol, name) -> bool:  # noqa: D103
     try:
         sol[name]
         return True
@@ -24,10 +24,21 @@ def _has(sol, name) -> bool:
         return False
 
 
+class _Every:
+    """Every k-th sample of a solution: 200 Hz still draws a 10 Hz oscillation, and draws fast."""
+
+    def __init__(self, sol, k):
+        self.sol, self.k, self.t = sol, k, sol.t[::k]
+
+    def __getitem__(self, name):
+        return self.sol[name][::self.k]
+
+
 def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
     """Fig. 10-11 (references vs position), Fig. 12-13 (p1, p2, p3), spool and CBV opening."""
     spec, files = sol.model.spec, []
     ref = next((c.name for c in spec.components.values() if c.type == "velocity_reference"), None)
+    sol = _Every(sol, max(1, int(round(1.0 / (200.0 * (sol.t[1] - sol.t[0]))))))
     t = sol.t
     if ref and _has(sol, "s"):
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)

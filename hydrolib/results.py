@@ -8,18 +8,17 @@ from pathlib import Path
 import numpy as np
 
 from .errors import HydroError
-from .units import display_unit, to_si
+from .units import display_unit
 
 CSV_UNIT = {"pressure": "bar", "flow": "l/min", "length": "m", "angle": "rad", "force": "N"}
 
 
 def _unit(quantity: str, override: str = "") -> tuple[str, float]:
-    if override:
-        return override, 1.0 / to_si(f"1 {override}", quantity) if override not in ("-", "") else 1.0
-    if quantity in CSV_UNIT:
-        u = CSV_UNIT[quantity]
-        return u, 1.0 / to_si(f"1 {u}", quantity)
-    return display_unit(quantity) if quantity != "any" else ("-", 1.0)
+    """(unit, factor): value_in_unit = factor * value_SI."""
+    unit = override or CSV_UNIT.get(quantity) or (display_unit(quantity)[0] if quantity != "any" else "")
+    if unit in ("", "-"):
+        return "-", 1.0
+    return unit, 1.0 / _si_factor(unit)
 
 
 def signal_quantity(model, ref: str) -> str:

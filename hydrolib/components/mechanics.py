@@ -1,8 +1,6 @@
 """Mechanisms that own a coordinate: the crane boom (1-DOF, Fig. 1) and a lifted mass."""
 import math
 
-from scipy.optimize import brentq
-
 from ..component import MECHANICAL, Component, Param, Port, register, state
 
 G = 9.81
@@ -65,11 +63,16 @@ class Boom(Component):
 
 
 def boom_angle(s, value) -> float:
-    """θ where the stroke is s (l(θ) rises monotonically between the two dead points)."""
-    args = (value("base_x"), value("base_y"), value("rod_eye_distance"), value("min_length"))
-    lo = math.atan2(args[1], args[0])  # rod eye nearest the base: l is shortest here, longest at +π
-    hi = lo + math.pi
-    return brentq(lambda th: boom_kinematics(th, *args)[0] - s, lo, hi, xtol=1e-14)
+    """θ where the stroke is s, in closed form: l² = a² + |B|² - 2a|B| cos(θ - φ), φ = angle of B.
+
+    The branch θ ∈ (φ, φ + π) is the one on which l grows with θ (the working range).
+    """
+    bx, by, a, l_min = (value(k) for k in ("base_x", "base_y", "rod_eye_distance", "min_length"))
+    l, rb = l_min + s, math.hypot(bx, by)
+    c = (a * a + rb * rb - l * l) / (2.0 * a * rb)
+    if not -1.0 <= c <= 1.0:
+        raise ValueError(f"stroke {s:g} m is out of the boom's reach")
+    return math.atan2(by, bx) + math.acos(c)
 
 
 def static_force(s, value) -> float:
