@@ -1,0 +1,45 @@
+"""The real commands: files written, JSON keys, exit codes."""
+import json
+
+from typer.testing import CliRunner
+
+from cli.main import app
+
+from .conftest import CIRCUITS
+
+
+def test_simulate_crane_writes_results_figures_and_summary(tmp_path):
+    js = tmp_path / "s.json"
+    r = CliRunner().invoke(app, ["simulate", str(CIRCUITS / "crane.yaml"), "--set", "psi=1",
+                                 "--out", str(tmp_path), "--json", str(js)])
+    assert r.exit_code == 0, r.output
+    summary = json.loads(js.read_text())
+    for key in ("oscillation", "p2_ss_max", "p3_ss_max", "xi_cbv_mean"):
+        assert isinstance(summary[key], float)
+    assert summary["parameters"]["psi"] == 1.0
+    assert {"method", "rhs_evals", "wall_s", "success"} <= set(summary["solver"])
+    header = (tmp_path / "results.csv").read_text().splitlines()[0]
+    assert header.startswith("time [s],u_ref [-],p1 [bar],p2 [bar],p3 [bar],s [m],line.p [bar]")
+    for png in ("position.png", "pressures.png", "openings.png"):
+        assert (tmp_path / png).stat().st_size > 10_000
+
+
+def test_results_read_back_like_measured_data(tmp_path):
+    from hydrolib.results import read_data
+    r = CliRunner().invoke(app, ["simulate", str(CIRCUITS / "cbv_bench.yaml"), "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    data = read_data(tmp_path / "results.csv")
+    assert data["Q"][0] == "l/min"
+    assert abs(data["Q"][1][-1] - 100 / 60000) < 1e-12  # back in SI
+    assert data["p2"][1].max() > 100e5
+
+
+def test_components_lists_library_and_one_type():
+    r = CliRunner().invoke(app, ["components"])
+    assert r.exit_code == 0 and "counterbalance_valve" in r.output
+    r = CliRunner().invoke(app, ["components", "counterbalance_valve"])
+    assert r.exit_code == 0
+    for word in ("pilot_ratio", "flow_force", "hysteresis", "bar"):
+        assert word in r.output
+    r = CliRunner().invoke(app, ["components", "cylindr"])
+    assert r.exit_code == 2 and "did you mean 'cylinder'" in r.output

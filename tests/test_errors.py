@@ -1,0 +1,94 @@
+"""Bad input: one line naming file:line:col and the key path, exit code 2, never a traceback."""
+import re
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from cli.main import app
+from hydrolib.api import load_model
+from hydrolib.errors import HydroError
+
+from .conftest import CIRCUITS
+
+CRANE = (CIRCUITS / "crane.yaml").read_text()
+
+BROKEN = {
+    "unknown_type": (("type: counterbalance_valve", "type: counterbalanse_valve"), r":\d+:\d+: components.cbv.type: .*did you mean"),
+    "misspelt_param": (("    crack_pressure: 235 bar", "    crack_presure: 235 bar"),
+                       r":\d+:\d+: components.cbv.crack_presure: .*did you mean 'crack_pressure'"),
+    "no_unit": (("    piston_dead_volume: 0.5 l", "    piston_dead_volume: 0.5"), r"piston_dead_volume: .0.5. has no unit"),
+    "wrong_quantity": (("pilot_ratio: $psi", "pilot_ratio: 4 bar"), r"pilot_ratio: '4 bar' is a pressure; expected a dimensionless"),
+    "unknown_port": (("[cbv.load, cylinder.piston]", "[cbv.lode, cylinder.piston]"), r"has no port 'lode'.*did you mean 'load'"),
+    "port_in_two_nets": (("[tank.t, dcv.T]", "[tank.t, dcv.T, dcv.P]"), r"port 'dcv.P' is already in net"),
+    "port_in_none": (("  rod: [cylinder.mech, boom.mech]\n", "  rod: [boom.mech]\n"), r"port 'cylinder.mech' .* is in no net"),
+    "net_without_volume": (("[dcv.B, line_volume.a, cbv.valve]", "[dcv.B, cbv.valve]\n  spare: [line_volume.a]"),
+                           r"net 'line' has no volume"),
+    "duplicate_key": (("  tank: {type: tank, pressure: 0 bar}", "  tank: {type: tank, pressure: 0 bar}\n  tank: {type: tank}"),
+                      r":\d+:\d+: components.tank: duplicate key"),
+    "yaml_syntax": (("  supply: {type: supply, pressure: 210 bar}", "  supply: {type: supply, pressure: 210 bar"),
+                    r":\d+:\d+: YAML syntax error"),
+}
+
+
+@pytest.fixture(scope="module")
+def broken(tmp_path_factory):
+    d = tmp_path_factory.mktemp("broken")
+    files = {}
+    for name, ((old, new), _) in BROKEN.items():
+        assert old in CRANE, name
+        (d / f"{name}.yaml").write_text(CRANE.replace(old, new, 1))
+        files[name] = d / f"{name}.yaml"
+    return files
+
+
+@pytest.mark.parametrize("name", list(BROKEN))
+def test_broken_circuit_gives_one_line_error(broken, name):
+    result = CliRunner().invoke(app, ["simulate", str(broken[name]), "--t-end", "0.1", "--out", str(broken[name].parent / "o")])
+    assert result.exit_code == 2, result.output
+    err = result.stderr if hasattr(result, "stderr") else result.output
+    assert "Traceback" not in result.output
+    lines = [ln for ln in err.splitlines() if ln.startswith("error:")]
+    assert lines and re.search(BROKEN[name][1], lines[0]), err
+    assert str(broken[name]) in lines[0]
+
+
+def test_set_of_unknown_name():
+    result = CliRunner().invoke(app, ["simulate", str(CIRCUITS / "crane.yaml"), "--set", "pis=2"])
+    assert result.exit_code == 2
+    assert re.search(r"--set pis: no circuit parameter 'pis' \(did you mean 'psi'\?\)", result.output)
+
+
+def test_yaml_builds_no_objects(tmp_path):
+    bad = tmp_path / "evil.yaml"
+    bad.write_text("name: !!python/object/apply:os.system ['echo hi']\n")
+    with pytest.raises(HydroError):
+        load_model(bad)
+
+
+LINES = CRANE.splitlines()
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, len(LINES) - 1), st.sampled_from(["delete", "garble", "number", "indent", "unit"]),
+       st.text(alphabet="abc:{}[]$-. 0123456789", max_size=8))
+def test_mutated_circuits_load_or_raise_user_error(i, how, junk):
+    lines = list(LINES)
+    if how == "delete":
+        del lines[i]
+    elif how == "garble":
+        lines[i] = lines[i][: len(lines[i]) // 2] + junk
+    elif how == "number":
+        lines[i] = re.sub(r"\d+(\.\d+)?", junk or "0", lines[i], count=1)
+    elif how == "indent":
+        lines[i] = "  " + lines[i]
+    else:
+        lines[i] = lines[i].replace(" bar", " " + (junk or "m"))
+    from hydrolib.circuit import loads_circuit
+    from hydrolib.compiler import compile_circuit
+    try:
+        compile_circuit(loads_circuit("\n".join(lines), "mutant.yaml"))
+    except HydroError as exc:
+        assert str(exc).strip()
