@@ -97,6 +97,20 @@ outputs:
   p3: {signal: rod_side.p, unit: bar}
   s: {signal: rod.s, unit: m}
 
+sizing:                            # design inputs of section 4 (Table 1, text)
+  max_force: 195 kN                # F_max, load plus environmental loads (Table 1)
+  efficiency: 0.9                  # η_hmc (Table 1)
+  inlet_pressure: 180 bar          # p2 of eq. 1: 30 bar below supply
+  return_pressure: 0 bar           # p3 of eq. 1: neglected
+  buckling_safety: 4               # f_s (Table 1)
+  youngs_modulus: 2.1e11 Pa        # E: Table 1 prints 2.1e9 Pa, a misprint for steel
+  rod_side_margin: 20 bar          # p3 of eq. 25: anti-cavitation margin (10...20 bar)
+  crack_factor: 1.3                # eq. 22
+  valve_sizes: [25 l/min, 40 l/min, 60 l/min, 80 l/min, 100 l/min, 130 l/min, 160 l/min]  # catalogue (chosen)
+  pilot_ratios: [1, 1.5, 2, 2.5, 3, 4, 5]                  # available CBVs (section 5.2)
+  cbv_datasheet: {flow: 120 l/min, pressure_drop: 16 bar}  # section 3.4
+  load_cases: [5000 kg, 3000 kg, 1500 kg]                  # Fig. 9
+
 metrics:                           # section 5.3 as the reference page defines it
   t_end: 25 s
   lowering: [13 s, 23 s]

@@ -46,3 +46,26 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None) -> 
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return {"circuit": model.spec.name, "summary": summary, "table": table, "out": str(out),
             "figures": summary["figures"], "solution": sol}
+
+
+def run_sizing(path, out_dir) -> dict:
+    from .plots import natural_frequency_figure
+    from .sizing import size_circuit
+    from .units import fmt, si_unit
+
+    spec = load_circuit(path)
+    results, notes, fig9 = size_circuit(spec)
+    out = out_dir(spec.name)
+    table, warnings = {}, []
+    for name, r in results.items():
+        row = r.as_json(si_unit(r.quantity))
+        row["declared_display"] = fmt(r.declared, r.quantity) if r.declared is not None else "-"
+        row["margin"] = f"{(r.declared / r.value - 1) * 100:+.1f} %" if r.declared is not None and r.value else ""
+        table[name] = row
+        if r.ok is False:
+            warnings.append(f"{name}: required {row['display']}, declared {row['declared_display']} ({r.equation})")
+    figure = natural_frequency_figure(fig9, out)
+    payload = {"results": {k: {x: v[x] for x in ("value", "unit", "display", "equation", "declared", "ok")}
+                           for k, v in table.items()}, "notes": notes, "warnings": warnings}
+    (out / "sizing.json").write_text(json.dumps(payload, indent=2) + "\n")
+    return {"circuit": spec.name, "results": table, "notes": notes, "warnings": warnings, "figure": str(figure)}

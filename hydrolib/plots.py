@@ -76,3 +76,17 @@ def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
         ax.grid(alpha=0.3)
         files.append(_save(fig, out / "openings.png"))
     return files
+
+
+def natural_frequency_figure(fig9: dict, out: Path) -> Path:
+    """Fig. 9: ω_sys over the stroke for each load case, with the valve bandwidth drawn in."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for m, w in sorted(fig9["curves"].items(), reverse=True):
+        ax.plot(fig9["stroke"], w, label=f"{m:g} kg")
+    ax.axhline(fig9["bandwidth"], color="k", ls="--", label=f"DCV bandwidth ω_v = {fig9['bandwidth']:g} rad/s")
+    ax.set_xlabel("piston position s [m]")
+    ax.set_ylabel("natural frequency ω_sys [rad/s]")
+    ax.set_title("hydraulic-mechanical natural frequency (Fig. 9)")
+    ax.legend(loc="upper right")
+    ax.grid(alpha=0.3)
+    return _save(fig, out / "natural_frequency.png")

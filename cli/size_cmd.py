@@ -1,0 +1,38 @@
+"""hydro size CIRCUIT: the steady-state design procedure of section 4."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.table import Table
+
+from .common import out, out_dir, user_errors, write_json
+from .main import app
+
+
+@app.command()
+@user_errors
+def size(
+    circuit: Path = typer.Argument(..., help="circuit YAML file with a sizing: section"),
+    json_: Optional[Path] = typer.Option(None, "--json", help="write the results as JSON here"),
+    out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/sizing/)"),
+):
+    """Required vs declared for every component, with pass/fail and the paper's equation."""
+    from hydrolib.api import run_sizing
+
+    res = run_sizing(circuit, lambda name: out_dir(out_, name, "sizing"))
+    table = Table(title=f"{res['circuit']}: steady-state design (section 4)")
+    for col in ("quantity", "required", "declared", "margin", "", "equation"):
+        table.add_column(col)
+    for name, r in res["results"].items():
+        mark = {True: "[green]pass[/green]", False: "[red]FAIL[/red]", None: ""}[r["ok"]]
+        table.add_row(f"{name}\n[dim]{r['what']}[/dim]", r["display"], r["declared_display"], r["margin"], mark, r["equation"])
+    out.print(table)
+    for w in res["warnings"]:
+        out.print(f"[yellow]warning:[/yellow] {w}")
+    for n in res["notes"]:
+        out.print(f"[dim]note:[/dim] {n}")
+    out.print(f"figure: {res['figure']}")
+    write_json(json_, {"results": {k: {x: v[x] for x in ("value", "unit", "display", "equation", "declared", "ok")}
+                                   for k, v in res["results"].items()}, "notes": res["notes"], "warnings": res["warnings"]})

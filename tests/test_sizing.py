@@ -1,0 +1,66 @@
+"""hydro size on the reference crane: the checkpoint table of the reference page within 0.5 %."""
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+from hydrolib.circuit import load_circuit
+from hydrolib.sizing import piston_diameter_min, pilot_ratio_max, rod_diameter_min, size_circuit
+
+from .conftest import CIRCUITS
+
+CHECKPOINTS = {  # reference page, SI
+    "v_max": 0.1176, "q_max": 86.6 / 60000, "valve_rated_flow": 100 / 60000, "dcv_cv": 1.99e-6,
+    "kv_lift": 7.36, "kv_lower": 4.35, "piston_diameter_min": 0.1238, "rod_diameter_min": 0.0838,
+    "natural_frequency_min": 18.9, "natural_frequency_max": 69.8, "static_force_max": 163.3e3,
+    "cbv_cv": 1.58e-6, "pilot_ratio_max": 4.0,
+}
+
+
+@pytest.fixture(scope="module")
+def sized():
+    return size_circuit(load_circuit(CIRCUITS / "crane.yaml"))
+
+
+@pytest.mark.parametrize("name", list(CHECKPOINTS))
+def test_reference_checkpoints(sized, name):
+    assert sized[0][name].value == pytest.approx(CHECKPOINTS[name], rel=0.005)
+
+
+def test_verdicts(sized):
+    r = sized[0]
+    assert r["rod_diameter_min"].ok is False        # 80 mm < 83.8 mm (f_s = 4)
+    assert r["piston_diameter_min"].ok is True
+    assert r["pilot_ratio_max"].ok is True          # ψ = 3 ≤ 4.0
+    assert r["crack_pressure_min"].ok is True       # 235 bar ≥ 1.3 F_max/A_p
+
+
+def test_equations_directly():
+    assert piston_diameter_min(195e3, 0.9, 180e5, 0.0, 0.59) == pytest.approx(0.1238, rel=1e-3)
+    assert rod_diameter_min(4, 2.536 ** 2 * 195e3, 2.1e11) == pytest.approx(0.0838, rel=1e-3)
+    a_p = 3.14159265 / 4 * 0.125 ** 2
+    p_load = 195e3 / (0.9 * a_p)   # the second reading of eq. 25 on the reference page
+    assert (235e5 - p_load) / 15e5 - 0.5904 == pytest.approx(3.3, abs=0.05)
+    assert pilot_ratio_max(235e5, 195e3, 0.9, a_p, 20e5, 0.5904) == pytest.approx(4.0, abs=0.02)
+
+
+def test_size_cli_json_and_figure(tmp_path):
+    js = tmp_path / "size.json"
+    r = CliRunner().invoke(app, ["size", str(CIRCUITS / "crane.yaml"), "--json", str(js), "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    data = json.loads(js.read_text())["results"]
+    for key in ("v_max", "q_max", "valve_rated_flow", "dcv_cv", "cbv_cv", "piston_diameter_min", "rod_diameter_min",
+                "crack_pressure_min", "pilot_ratio_max", "kv_lift", "kv_lower", "natural_frequency_min",
+                "natural_frequency_max"):
+        assert set(data[key]) >= {"value", "unit", "display", "equation", "declared", "ok"}
+    assert "FAIL" in r.output and "misprint" in r.output
+    assert (tmp_path / "natural_frequency.png").stat().st_size > 10_000
+
+
+def test_missing_sizing_input_names_equation(tmp_path):
+    bad = tmp_path / "c.yaml"
+    bad.write_text((CIRCUITS / "crane.yaml").read_text().replace("  buckling_safety: 4", "  # removed"))
+    r = CliRunner().invoke(app, ["size", str(bad)])
+    assert r.exit_code == 2
+    assert "missing sizing input 'buckling_safety'" in r.output and "eq. 2" in r.output and "c.yaml:" in r.output
