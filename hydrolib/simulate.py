@@ -174,3 +174,37 @@ def failure_message(model, status, t, y, th, tab, mod) -> str:
     worst = [lay.states[i] for i in np.argsort(-score)[:3]]
     state = ", ".join(f"{n} = {y[lay.state_index[n]]:.4g}" for n in worst)
     return f"solver failed at t = {t:.6g} s: {STATUS.get(status, 'unknown failure')}; fastest-changing states: {state}"
+
+
+def simulate_batch(model: CompiledModel, values_list: list[dict], t_end: float | None = None,
+                   options: SolverOptions | None = None) -> list[Solution]:
+    """Many parameter sets at once, in parallel on all cores (numba prange, one compiled call).
+
+    A set whose integration fails gives None in its place (the caller decides what that costs).
+    """
+    opt = options or SolverOptions()
+    mod = model.module(True)
+    t_end = default_t_end(model) if t_end is None else t_end
+    thetas = np.array([model.theta(v) for v in values_list])
+    tab = input_table(model, thetas[0].copy(), None)
+    y0s = np.array([initial_state(model, th, tab, mod) for th in thetas])
+    t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
+    n, b = model.n_states, len(values_list)
+    y_outs, stats, y_lasts = np.zeros((b, t_out.size, n)), np.zeros((b, 6)), np.zeros((b, n))
+    status = np.zeros(b, np.int64)
+    atol, typ = np.array(model.layout.atol), np.array(model.layout.typical)
+    t0 = time.perf_counter()
+    mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, opt.max_steps,
+                        y_outs, stats, y_lasts, status)
+    recs = np.zeros((b, t_out.size, max(1, len(model.layout.records))))
+    mod.observe_batch(t_out, y_outs, thetas, tab, recs)
+    wall = time.perf_counter() - t0
+    sols = []
+    for i in range(b):
+        if status[i] != 0:
+            sols.append(None)
+            continue
+        info = {"method": "RODAS4 (numba, batch)", "rhs_evals": int(stats[i, 0]), "steps": int(stats[i, 2]),
+                "rejected": int(stats[i, 3]), "wall_s": wall / b, "batch_wall_s": wall, "success": True}
+        sols.append(Solution(model, t_out, y_outs[i], recs[i], thetas[i], info))
+    return sols

@@ -232,3 +232,9 @@ def observe(t_out, y_out, th, tab, rec_out):
     dy = np.empty(y_out.shape[1])
     for k in range(t_out.shape[0]):
         rhs(t_out[k], y_out[k], th, tab, dy, rec_out[k])
+
+
+@jit_parallel
+def observe_batch(t_out, y_outs, ths, tab, rec_outs):
+    for b in prange(ths.shape[0]):
+        observe(t_out, y_outs[b], ths[b], tab, rec_outs[b])
