@@ -124,3 +124,17 @@ def test_solver_failure_names_time_and_states(crane):
     from hydrolib.errors import SolverError
     with pytest.raises(SolverError, match=r"solver failed at t = .* s: .*states: .*="):
         simulate(crane, t_end=3.0, options=SolverOptions(max_steps=50))
+
+
+def test_prescribed_motion_force_is_eq8_9():
+    sol = simulate(model_of("friction_bench"))
+    f_h = 10e5 * math.pi / 4 * 0.05 ** 2
+    assert sol["F"][-1] == pytest.approx(f_h - (100 + 0.02 * f_h), rel=1e-9)
+
+
+def test_data_driven_command_reproduces_the_controller(crane, crane_runs):
+    """u_ref from a data column drives the DCV exactly as the controller did."""
+    run = crane_runs["psi1.5"]
+    replay = simulate(crane, values={"psi": 1.5, "cv_bt": 0.85e-6}, data={"u_ref": (run.t, run["u_ref"])})
+    assert np.abs(replay["p2"] - run["p2"]).max() < 0.5e5
+    assert np.abs(replay["s"] - run["s"]).max() < 1e-3

@@ -1,7 +1,7 @@
 """Mechanisms that own a coordinate: the crane boom (1-DOF, Fig. 1) and a lifted mass."""
 import math
 
-from ..component import MECHANICAL, Component, Param, Port, register, state
+from ..component import MECHANICAL, SIGNAL, Component, Param, Port, register, state
 
 G = 9.81
 
@@ -109,3 +109,18 @@ class Mass(Component):
 
     def initial(self, value):
         return {"position": value("initial_position"), "velocity": 0.0}
+
+
+@register
+class MotionSource(Component):
+    """Prescribed motion (test benches): the rod moves as told, whatever force that takes."""
+    type = "motion_source"
+    doc = "Prescribed rod motion s, v: constants, or signals (a profile, or a measured column)."
+    ports = (Port("mech", MECHANICAL, "gives s and v; the force is recorded, not resisted", role="motion"),
+             Port("position", SIGNAL, "s [m] (optional)", role="in", optional=True),
+             Port("velocity", SIGNAL, "v [m/s] (optional)", role="in", optional=True))
+    params = (Param("position", "length", 0.0, "s when no signal drives it", -100, 100),
+              Param("velocity", "velocity", 0.0, "v when no signal drives it", -100, 100))
+
+    def emit(self, e):
+        e.set_motion("mech", e.sig_in("position") or e.th("position"), e.sig_in("velocity") or e.th("velocity"))

@@ -161,6 +161,9 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
     step size]: a non-zero stats[5] on entry is the first step to try (continuing a run).
     """
     n = y0.shape[0]
+    if n == 0:  # a circuit of boundaries only (a prescribed-motion bench): nothing to integrate
+        stats[4] = t_out[-1]
+        return 0
     y = y0.copy()
     f0, f1, ft, tmp = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     ys, fs, y1 = np.empty(n), np.empty(n), np.empty(n)
