@@ -34,6 +34,18 @@ class _Every:
         return self.sol[name][::self.k]
 
 
+def _time_plot(t, series, ylabel, title, path, height) -> Path:
+    fig, ax = plt.subplots(figsize=(8, height))
+    for y, label in series:
+        ax.plot(t, y, label=label, lw=0.9)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title.strip())
+    ax.legend(loc="upper right")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
 def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
     """Fig. 10-11 (references vs position), Fig. 12-13 (p1, p2, p3), spool and CBV opening."""
     spec, files = sol.model.spec, []
@@ -54,27 +66,13 @@ def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
         files.append(_save(fig, out / "position.png"))
     pressures = [n for n in ("p1", "p2", "p3") if n in spec.outputs]
     if pressures:
-        fig, ax = plt.subplots(figsize=(8, 4.5))
-        for n in pressures:
-            ax.plot(t, sol[n] / 1e5, label=n, lw=0.9)
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("pressure [bar]")
-        ax.set_title(f"{title} system pressures (Fig. 12-13)".strip())
-        ax.legend(loc="upper right")
-        ax.grid(alpha=0.3)
-        files.append(_save(fig, out / "pressures.png"))
+        files.append(_time_plot(t, [(sol[n] / 1e5, n) for n in pressures], "pressure [bar]",
+                                f"{title} system pressures (Fig. 12-13)", out / "pressures.png", 4.5))
     openings = [(f"{c.name}.opening", f"ξ_cbv ({c.name})") for c in spec.component_of_type("counterbalance_valve")]
     openings += [(f"{c.name}.spool", f"spool y ({c.name})") for c in spec.component_of_type("directional_valve")]
     if openings:
-        fig, ax = plt.subplots(figsize=(8, 3.8))
-        for name, label in openings:
-            ax.plot(t, sol[name], label=label, lw=0.9)
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("opening, spool position [-]")
-        ax.set_title(f"{title} spool position and CBV opening".strip())
-        ax.legend(loc="upper right")
-        ax.grid(alpha=0.3)
-        files.append(_save(fig, out / "openings.png"))
+        files.append(_time_plot(t, [(sol[n], label) for n, label in openings], "opening, spool position [-]",
+                                f"{title} spool position and CBV opening", out / "openings.png", 3.8))
     return files
 
 
