@@ -1,0 +1,95 @@
+"""Box's Complex method (Box 1965), as the paper's section 5.4 uses it, with Complex-RF.
+
+Configuration in the constructor, work in `minimize`, results with a trailing underscore.
+Explicit bounds are handled as the paper does: a point outside them costs e = 1 (the caller's
+objective is evaluated only inside). Discrete variables are evaluated at the nearest allowed value.
+Complex-RF (Krus & Andersson) adds a random term to the retraction toward the centroid and a
+forgetting factor that ages old function values, so a complex does not collapse on a plateau.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+
+@dataclass
+class ComplexResult:
+    x: np.ndarray
+    f: float
+    evaluations: int
+    converged: bool
+    history: list[tuple[np.ndarray, float]] = field(default_factory=list)
+
+
+@dataclass
+class Complex:
+    bounds: Sequence[tuple[float, float]]
+    discrete: Sequence[Sequence[float] | None] | None = None   # allowed values per variable, or None
+    alpha: float = 1.3            # reflection coefficient (Box)
+    tol: float = 1e-4             # stop when best and worst agree within this (absolute on f)
+    max_evaluations: int = 300
+    size: int | None = None       # points in the complex; 2n as in the paper
+    randomization: float = 0.0    # Complex-RF: random term in the retraction (0 = classic Box)
+    forgetting: float = 0.0       # Complex-RF: ageing of old function values (0 = none)
+    penalty: float = 1.0          # e outside the explicit bounds (the paper's e = 1)
+    seed: int = 0
+
+    def snap(self, x: np.ndarray) -> np.ndarray:
+        """The point that is evaluated: discrete variables at their nearest allowed value."""
+        x = np.array(x, float)
+        for i, allowed in enumerate(self.discrete or []):
+            if allowed is not None:
+                a = np.asarray(allowed, float)
+                x[i] = a[np.argmin(np.abs(a - x[i]))]
+        return x
+
+    def _inside(self, x) -> bool:
+        return all(lo <= xi <= hi for xi, (lo, hi) in zip(x, self.bounds))
+
+    def minimize(self, f: Callable[[np.ndarray], float], x0: Sequence[Sequence[float]] | None = None) -> ComplexResult:
+        rng = np.random.default_rng(self.seed)
+        lo, hi = (np.array(v, float) for v in zip(*self.bounds))
+        k = self.size or 2 * len(lo)
+        history: list[tuple[np.ndarray, float]] = []
+
+        def evaluate(x):
+            xs = self.snap(x)
+            val = float(f(xs)) if self._inside(xs) else self.penalty
+            history.append((xs, val))
+            return val
+
+        pts = np.array(x0, float) if x0 is not None else lo + rng.random((k, len(lo))) * (hi - lo)
+        vals = np.array([evaluate(p) for p in pts])
+        for i in range(k):  # Box: start from feasible points; redraw any that cost the penalty
+            for _ in range(50):
+                if vals[i] < self.penalty or len(history) >= self.max_evaluations:
+                    break
+                pts[i] = lo + rng.random(len(lo)) * (hi - lo)
+                vals[i] = evaluate(pts[i])
+        age = np.zeros(k)
+        converged = False
+        while len(history) < self.max_evaluations:
+            seen = vals + self.forgetting * age * (vals.max() - vals.min())  # RF: old values look worse
+            w = int(np.argmax(seen))
+            if abs(vals.max() - vals.min()) <= self.tol:
+                converged = True
+                break
+            c = (pts.sum(axis=0) - pts[w]) / (k - 1)
+            x_new = c + self.alpha * (c - pts[w])
+            f_new = evaluate(x_new)
+            others = np.delete(seen, w)
+            tries = 0
+            while f_new >= others.max() and len(history) < self.max_evaluations and tries < 30:
+                # retract halfway toward the centroid; RF also pulls toward the best and adds noise
+                best = pts[int(np.argmin(vals))]
+                eps = self.randomization * (hi - lo) * (rng.random(len(lo)) - 0.5)
+                x_new = 0.5 * (x_new + (1 - self.randomization) * c + self.randomization * best) + eps
+                f_new = evaluate(x_new)
+                tries += 1
+            pts[w], vals[w] = x_new, f_new
+            age += 1
+            age[w] = 0
+        b = int(np.argmin(vals))
+        return ComplexResult(self.snap(pts[b]), float(vals[b]), len(history), converged, history)

@@ -1,0 +1,48 @@
+"""The Complex method on functions with known optima (continuous, constrained, discrete)."""
+import numpy as np
+import pytest
+
+from hydrolib.optimize import Complex
+
+
+def test_quadratic_minimum_found():
+    f = lambda x: (x[0] - 0.3) ** 2 + 2 * (x[1] + 0.2) ** 2  # noqa: E731
+    res = Complex([(-1, 1), (-1, 1)], tol=1e-10, max_evaluations=400, seed=1).minimize(f)
+    np.testing.assert_allclose(res.x, [0.3, -0.2], atol=1e-3)
+    assert res.converged
+
+
+def test_constrained_optimum_on_the_boundary():
+    # minimum of x + y inside x² + y² ≤ 1 (implicit constraint penalised with e = 10) is at -1/√2;
+    # the classic method finds it from 13-14 of 20 random starts here: require half
+    f = lambda x: x[0] + x[1] if x @ x <= 1 else 10.0  # noqa: E731
+    hits = sum(np.allclose(Complex([(-2, 2), (-2, 2)], tol=1e-8, max_evaluations=600, seed=s, penalty=10.0)
+                           .minimize(f).x, [-2 ** -0.5] * 2, atol=0.03) for s in range(20))
+    assert hits >= 10
+
+
+def test_discrete_variable_evaluated_at_allowed_values():
+    allowed = [1, 1.5, 2, 2.5, 3, 4, 5]
+    f = lambda x: (x[0] - 2.4) ** 2 + (x[1] - 1.2e-6) ** 2 * 1e12  # noqa: E731
+    hits = 0
+    for seed in range(20):
+        res = Complex([(1, 5), (0.5e-6, 2e-6)], discrete=[allowed, None], tol=1e-8, seed=seed).minimize(f)
+        assert all(x[0] in allowed for x, _ in res.history)
+        hits += res.x[0] == 2.5 and abs(res.x[1] - 1.2e-6) < 0.05e-6
+    assert hits >= 10  # 13 of 20 measured
+
+
+def test_outside_bounds_costs_the_penalty():
+    calls = []
+    f = lambda x: calls.append(x) or 0.5  # noqa: E731
+    Complex([(0, 1)], max_evaluations=20, seed=0, tol=-1).minimize(f)
+    assert all(0 <= x[0] <= 1 for x in calls)   # f itself never sees a point outside
+
+
+def test_seed_reproducible_and_rf_option_runs():
+    f = lambda x: (x[0] - 0.7) ** 2 + abs(x[1])  # noqa: E731
+    a = Complex([(0, 1), (-1, 1)], seed=5).minimize(f)
+    b = Complex([(0, 1), (-1, 1)], seed=5).minimize(f)
+    assert a.f == b.f and len(a.history) == len(b.history)
+    rf = Complex([(0, 1), (-1, 1)], seed=5, randomization=0.3, forgetting=0.3, tol=1e-8, max_evaluations=500).minimize(f)
+    assert rf.f < 1e-2
