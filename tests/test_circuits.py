@@ -80,14 +80,25 @@ def test_crane_holds_at_rest_before_lifting(crane_runs):
     assert sol["p2"][0] == pytest.approx(162.65e3 / a_p, rel=1e-3)  # static load / A_p at s = 0
 
 
-def test_line_volume_balance(crane_runs):
-    """∫ (Q_in - Q_out) dt of the line equals its stored oil change V/β Δp1 (eq. 7)."""
-    sol = crane_runs["psi1.5"]
+@pytest.mark.parametrize("case", ["psi1.5", "psi3"])
+def test_line_volume_balance_over_the_whole_run(crane_runs, case):
+    """∫ (Q_in - Q_out) dt of the line over the whole cycle equals its stored oil change V/β Δp1 (eq. 7)."""
+    sol = crane_runs[case]
     net = sol["cbv.flow"] - sol["cbv.check_flow"] + sol["dcv.flow_pb"] - sol["dcv.flow_bt"]
-    k = slice(0, int(16 * 1000))
-    stored = 1.5e-3 / 1e9 * (sol["p1"][k][-1] - sol["p1"][k][0])
-    passed = np.trapezoid(np.abs(sol["dcv.flow_pb"][k]), sol.t[k])
-    assert np.trapezoid(net[k], sol.t[k]) == pytest.approx(stored, abs=2e-4 * passed)
+    stored = 1.5e-3 / 1e9 * (sol["p1"][-1] - sol["p1"][0])
+    through = np.trapezoid(np.abs(sol["dcv.flow_pb"]) + np.abs(sol["dcv.flow_bt"]), sol.t)
+    assert np.trapezoid(net, sol.t) == pytest.approx(stored, abs=1e-4 * through)
+
+
+def test_piston_side_volume_balance(crane_runs):
+    """Piston side, volume growing with s: ∫ΣQ dt = ∫ V1/β dp2 (flows in include -A_p v)."""
+    sol = crane_runs["psi1.5"]
+    a_p = math.pi / 4 * 0.125 ** 2
+    net = sol["cbv.check_flow"] - sol["cbv.flow"] - a_p * sol["rod.v"]
+    v1 = 0.5e-3 + a_p * sol["s"]
+    stored = np.trapezoid(v1 / 1e9 * np.gradient(sol["p2"], sol.t), sol.t)
+    through = np.trapezoid(np.abs(a_p * sol["rod.v"]), sol.t)
+    assert np.trapezoid(net, sol.t) == pytest.approx(stored, abs=1e-4 * through)
 
 
 def test_lifting_follows_and_lowering_lags(crane_runs):
