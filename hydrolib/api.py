@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 
 from .circuit import load_circuit
+from .errors import HydroError
 from .compiler import compile_circuit
 from .simulate import SolverOptions, default_t_end, simulate
 
@@ -24,6 +25,8 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None) -> 
 
     model, values = load_model(path, sets)
     t_end = default_t_end(model) if t_end is None else t_end
+    if not 0 < t_end <= 1e5:
+        raise HydroError(f"--t-end must be a positive time in seconds, got {t_end:g}")
     sol = simulate(model, t_end, values, options=SolverOptions(compiled=compiled),
                    progress=(lambda t: progress(t, t_end)) if progress else None)
     out = out_dir(model.spec.name)
