@@ -34,5 +34,4 @@ def size(
     for n in res["notes"]:
         out.print(f"[dim]note:[/dim] {n}")
     out.print(f"figure: {res['figure']}")
-    write_json(json_, {"results": {k: {x: v[x] for x in ("value", "unit", "display", "equation", "declared", "ok")}
-                                   for k, v in res["results"].items()}, "notes": res["notes"], "warnings": res["warnings"]})
+    write_json(json_, res["payload"])

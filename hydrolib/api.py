@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 from .circuit import load_circuit
 from .errors import HydroError
@@ -71,4 +70,5 @@ def run_sizing(path, out_dir) -> dict:
     payload = {"results": {k: {x: v[x] for x in ("value", "unit", "display", "equation", "declared", "ok")}
                            for k, v in table.items()}, "notes": notes, "warnings": warnings}
     (out / "sizing.json").write_text(json.dumps(payload, indent=2) + "\n")
-    return {"circuit": spec.name, "results": table, "notes": notes, "warnings": warnings, "figure": str(figure)}
+    return {"circuit": spec.name, "results": table, "notes": notes, "warnings": warnings, "figure": str(figure),
+            "payload": payload}

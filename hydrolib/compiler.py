@@ -260,7 +260,7 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
     for fn in [*SHARED_KERNELS, *declared, *e.kernels]:
         if fn.__name__ not in {k.__name__ for k in kernels}:
             kernels.append(fn)
-    parts = [f"N_REC = {max(1, len(e.layout.records))}", f"P_ATM = 1e5", ""]
+    parts = [f"N_REC = {max(1, len(e.layout.records))}", "P_ATM = 1e5", ""]
     for fn in kernels:
         parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
     body = "\n".join("    " + line for line in e.lines)

@@ -114,6 +114,12 @@ def _hold(model, y0, th, tab, module, hold):
     y0[hold] = p0 - np.linalg.solve(jac, r0)
 
 
+def _grid(model: CompiledModel, t_end: float, opt: SolverOptions):
+    """The uniform output times and the per-state tolerances of a run."""
+    t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
+    return t_out, np.array(model.layout.atol), np.array(model.layout.typical)
+
+
 def simulate(model: CompiledModel, t_end: float | None = None, values: dict | None = None,
              theta: np.ndarray | None = None, data: dict | None = None,
              options: SolverOptions | None = None, progress=None) -> Solution:
@@ -125,10 +131,9 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     t_end = default_t_end(model) if t_end is None else t_end
     mod = model.module(opt.compiled)
     y0 = initial_state(model, th, tab, mod)
-    t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
+    t_out, atol, typ = _grid(model, t_end, opt)
     y_out = np.zeros((t_out.size, model.n_states))
     totals, y_last = np.zeros(4), y0.copy()
-    atol, typ = np.array(model.layout.atol), np.array(model.layout.typical)
     # chunks only to report progress: each continues with the last step size (a new Jacobian only)
     edges = np.linspace(0, t_out.size - 1, 26 if progress else 2).astype(int)
     stats = np.zeros(6)
@@ -188,11 +193,10 @@ def simulate_batch(model: CompiledModel, values_list: list[dict], t_end: float |
     thetas = np.array([model.theta(v) for v in values_list])
     tab = input_table(model, thetas[0].copy(), None)
     y0s = np.array([initial_state(model, th, tab, mod) for th in thetas])
-    t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
+    t_out, atol, typ = _grid(model, t_end, opt)
     n, b = model.n_states, len(values_list)
     y_outs, stats, y_lasts = np.zeros((b, t_out.size, n)), np.zeros((b, 6)), np.zeros((b, n))
     status = np.zeros(b, np.int64)
-    atol, typ = np.array(model.layout.atol), np.array(model.layout.typical)
     t0 = time.perf_counter()
     mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, opt.max_steps,
                         y_outs, stats, y_lasts, status)

@@ -7,8 +7,6 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
-from .errors import HydroError
-
 # quantity -> (SI unit, display unit, example)
 QUANTITIES: dict[str, tuple[str, str, str]] = {
     "dimensionless": ("", "", "3"),

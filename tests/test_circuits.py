@@ -54,6 +54,7 @@ def test_stiffer_oil_raises_natural_frequency():
     (w1, w1_exact), (w2, w2_exact) = _natural_frequency(1e9), _natural_frequency(2e9)
     assert w2 / w1 == pytest.approx(math.sqrt(2), rel=0.05)
     assert w1 == pytest.approx(w1_exact, rel=0.05)
+    assert w2 == pytest.approx(w2_exact, rel=0.05)
 
 
 def test_plain_python_rhs_gives_identical_numbers(crane):

@@ -1,6 +1,5 @@
 """The Complex method on functions with known optima (continuous, constrained, discrete)."""
 import numpy as np
-import pytest
 
 from hydrolib.optimize import Complex
 

@@ -1,6 +1,5 @@
 """Bad input: one line naming file:line:col and the key path, exit code 2, never a traceback."""
 import re
-from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
