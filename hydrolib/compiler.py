@@ -15,6 +15,7 @@ from .components.fluid import effective_bulk_modulus
 from .errors import HydroError
 from .regularize import clip01, follow_band, pwl, sat, signed_sqrt
 from .model import CompiledModel, Layout
+from .sparsity import color_columns, jacobian_pattern
 
 SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, follow_band, effective_bulk_modulus)
 
@@ -260,7 +261,11 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
     for fn in [*SHARED_KERNELS, *declared, *e.kernels]:
         if fn.__name__ not in {k.__name__ for k in kernels}:
             kernels.append(fn)
-    parts = [f"N_REC = {max(1, len(e.layout.records))}", "P_ATM = 1e5", ""]
+    n = len(e.layout.states)
+    pattern = jacobian_pattern(e.lines, n)
+    parts = [f"N_REC = {max(1, len(e.layout.records))}", "P_ATM = 1e5",
+             f"JAC_PATTERN = np.array({pattern.astype(int).tolist()}, dtype=np.bool_).reshape({n}, {n + 1})",
+             f"JAC_COLOR = np.array({color_columns(pattern).tolist()}, dtype=np.int64)", ""]
     for fn in kernels:
         parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
     body = "\n".join("    " + line for line in e.lines)

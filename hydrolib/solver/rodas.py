@@ -5,7 +5,7 @@ module, after `rhs`, `jit`, `prange`, `np` and `N_REC` are defined there, so tha
 the right-hand side are compiled together (numba) or run together as plain Python (debugging).
 Why not a library: no maintained stiff integrator calls a numba right-hand side without a Python
 round trip per call, except numbalsoda, which has no wheels and needs a Fortran compiler.
-The Jacobian is a forward difference (n + 1 calls a step), reused after a rejected step.
+The Jacobian is a column-coloured forward difference (see sparsity.py), reused after a rejected step.
 """
 # ruff: noqa: F821
 # --- template begins ---
@@ -86,22 +86,41 @@ def error_norm(e, y, y1, rtol, atol):
 
 
 @jit
-def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec):
-    """Forward-difference Jacobian and ∂f/∂t at (t, y); returns the calls made."""
+def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys):
+    """Forward-difference Jacobian and ∂f/∂t at (t, y); returns the calls made.
+
+    Columns of one colour (JAC_COLOR, column n is t) touch disjoint rows of JAC_PATTERN, so they
+    are perturbed together: one rhs call per colour instead of one per column.
+    """
     n = y.shape[0]
+    y0 = dys[: n + 1]
+    delta = dys[n + 1:]
     for j in range(n):
-        d = 1.5e-8 * max(abs(y[j]), typ[j])
-        yj = y[j]
-        y[j] = yj + d
-        rhs(t, y, th, tab, tmp, rec)
-        y[j] = yj
-        for i in range(n):
-            jac[i, j] = (tmp[i] - f0[i]) / d
-    dt = 1.5e-8 * max(abs(t), 1.0)
-    rhs(t + dt, y, th, tab, tmp, rec)
-    for i in range(n):
-        ft[i] = (tmp[i] - f0[i]) / dt
-    return n + 1
+        y0[j] = y[j]
+        delta[j] = 1.5e-8 * max(abs(y[j]), typ[j])
+    delta[n] = 1.5e-8 * max(abs(t), 1.0)
+    n_color = JAC_COLOR.max() + 1
+    for c in range(n_color):
+        tc = t
+        for j in range(n + 1):
+            if JAC_COLOR[j] == c:
+                if j < n:
+                    y[j] = y0[j] + delta[j]
+                else:
+                    tc = t + delta[n]
+        rhs(tc, y, th, tab, tmp, rec)
+        for j in range(n + 1):
+            if JAC_COLOR[j] != c:
+                continue
+            if j < n:
+                y[j] = y0[j]
+            for i in range(n):
+                v = (tmp[i] - f0[i]) / delta[j] if JAC_PATTERN[i, j] else 0.0
+                if j < n:
+                    jac[i, j] = v
+                else:
+                    ft[i] = v
+    return n_color
 
 
 @jit
@@ -169,6 +188,7 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
     ys, fs, y1 = np.empty(n), np.empty(n), np.empty(n)
     jac, mat = np.empty((n, n)), np.empty((n, n))
     piv = np.empty(n, np.int64)
+    dys = np.empty(2 * n + 2)
     ks = np.empty((6, n))
     rec = np.empty(N_REC)
     t = t_out[0]
@@ -179,7 +199,8 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
     k_out = 1
     h = min(stats[5] if stats[5] > 0.0 else 1e-5, h_max)
     need_jac = True
-    fac_max = 6.0
+    rejected = False
+    h_acc, err_acc = 0.0, 1.0
     while t < t_end:
         if nacc + nrej >= max_steps:
             status = 3
@@ -188,7 +209,7 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
         if t + 1.01 * h > t_end:
             h = t_end - t
         if need_jac:
-            nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec)
+            nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys)
             njac += 1
             need_jac = False
         if not rodas_step(t, h, y, f0, jac, ft, th, tab, mat, piv, ks, ys, fs, y1, rec):
@@ -208,12 +229,20 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
             f0[:] = f1
             nacc += 1
             need_jac = True
-            h *= min(fac_max, max(0.2, 0.9 * err ** -0.25))
-            fac_max = 6.0
+            # Gustafsson's predictive controller (as in Hairer's rodas.f): it looks at the last
+            # two accepted errors, which keeps the step from overshooting into a rejection.
+            fac = min(5.0, max(1.0 / 6.0, err ** 0.25 / 0.9))
+            if h_acc > 0.0:
+                gus = (h_acc / h) * (err * err / err_acc) ** 0.25 / 0.9
+                fac = max(fac, min(5.0, max(1.0 / 6.0, gus)))
+            h_acc, err_acc = h, max(1e-2, err)
+            h_new = h / fac
+            h = min(h_new, h) if rejected else h_new
+            rejected = False
         else:
             nrej += 1
-            h *= max(0.1, 0.9 * err ** -0.25)
-            fac_max = 1.0
+            h /= min(5.0, max(1.0 / 6.0, err ** 0.25 / 0.9))
+            rejected = True
         if h < 1e-13 * max(1.0, abs(t)):
             status = 1
             break
