@@ -116,3 +116,18 @@ metrics:                           # section 5.3 as the reference page defines i
   lowering: [13 s, 23 s]
   steady: [14.5 s, 21.5 s]
   filter_cutoff: 0.5 Hz
+
+optimize:                          # section 5: the design problem (defaults; the CLI can override)
+  variables:
+    psi: {values: [1, 1.5, 2, 2.5, 3, 4, 5]}                 # available CBVs (section 5.2)
+    cv_bt: {min: 0.5e-6 m^3/s/Pa^0.5, max: 2.0e-6 m^3/s/Pa^0.5}  # machinable return edge (5.2)
+  load: mass                       # the circuit parameter that carries the load
+  max_load: 5000 kg                # section 5.3
+  min_load: 3000 kg                # a single run's minimum load (the load-range search lowers it)
+  load_step: 500 kg                # (chosen) step of the load-range search of section 5.4
+  p3_ss_limit: 180 bar             # implicit constraint: DCV functionality (section 5.3)
+  p2_ss_limit: 250 bar             # implicit constraint: cylinder rating (section 5.3)
+  forced_open: 0.95                # (chosen) concept dcv works only if the CBV stays ≥ 95 % open at steady lowering
+  tolerance: 1.0e-3                # (chosen) Complex stops when best and worst e agree within this
+  max_evaluations: 120             # (chosen) per optimisation
+  seed: 1

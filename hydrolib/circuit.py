@@ -33,6 +33,14 @@ class CircuitErrors(HydroError):
         return "\n".join(str(e) for e in self.errors)
 
 
+def si_at(src, path, value, quantity: str) -> float:
+    """A value of a circuit section in SI; a bad one is an error at its file:line."""
+    try:
+        return to_si(value, quantity)
+    except ValueError as exc:
+        raise src.error(path, str(exc)) from None
+
+
 @dataclass
 class CircuitParameter:
     name: str

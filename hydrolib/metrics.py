@@ -30,7 +30,8 @@ def low_pass(t: np.ndarray, x: np.ndarray, cutoff: float) -> np.ndarray:
 
 
 def design_metrics(t, p2, p3, xi_cbv, ms: MetricSpec = MetricSpec()) -> dict[str, float]:
-    """O [bar²·s] (eq. 30-31), steady p2/p3 maxima [bar], mean CBV opening ξ̄_cbv (eq. 33)."""
+    """O [bar²·s] (eq. 30-31), steady p2/p3 maxima [bar], mean CBV opening ξ̄_cbv (eq. 33), and the
+    least CBV opening at constant-speed lowering (1 when the CBV is held fully open throughout)."""
     p2_bar, p3_bar = p2 / 1e5, p3 / 1e5
     p2_ss, p3_ss = low_pass(t, p2_bar, ms.cutoff), low_pass(t, p3_bar, ms.cutoff)
     low = (t >= ms.lowering[0]) & (t <= ms.lowering[1])
@@ -41,6 +42,7 @@ def design_metrics(t, p2, p3, xi_cbv, ms: MetricSpec = MetricSpec()) -> dict[str
         "p2_ss_max": float(p2_ss[steady].max()),
         "p3_ss_max": float(p3_ss[steady].max()),
         "xi_cbv_mean": float(xi_cbv[low].mean()),
+        "xi_cbv_ss_min": float(xi_cbv[steady].min()),
     }
 
 

@@ -10,7 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import HydroError
-from .units import fmt, to_si
+from .circuit import si_at
+from .units import fmt
 
 
 def piston_diameter_min(f_max, eta, p_in, p_ret, phi) -> float:
@@ -102,12 +103,12 @@ def read_inputs(spec) -> dict:
         raw = sec.get(key)
         if not isinstance(raw, list) or not raw:
             raise src.error(("sizing",), f"missing sizing input '{key}' (a list of {q}s), needed by {eq}")
-        out[key] = [_si(src, ("sizing", key, i), v, q) for i, v in enumerate(raw)]
+        out[key] = [si_at(src, ("sizing", key, i), v, q) for i, v in enumerate(raw)]
     ds = sec.get("cbv_datasheet")
     if not isinstance(ds, dict) or set(ds) != {"flow", "pressure_drop"}:
         raise src.error(("sizing",), "missing sizing input 'cbv_datasheet' {flow, pressure_drop}, needed by eq. 6")
-    out["cbv_datasheet"] = (_si(src, ("sizing", "cbv_datasheet", "flow"), ds["flow"], "flow"),
-                            _si(src, ("sizing", "cbv_datasheet", "pressure_drop"), ds["pressure_drop"], "pressure"))
+    out["cbv_datasheet"] = (si_at(src, ("sizing", "cbv_datasheet", "flow"), ds["flow"], "flow"),
+                            si_at(src, ("sizing", "cbv_datasheet", "pressure_drop"), ds["pressure_drop"], "pressure"))
     unknown = set(sec) - set(NEEDS) - set(LISTS) - set(DATASHEET)
     if unknown:
         k = sorted(unknown)[0]
@@ -118,14 +119,7 @@ def read_inputs(spec) -> dict:
 def _get(src, sec, key, q, eq):
     if key not in sec:
         raise src.error(("sizing",), f"missing sizing input '{key}' ({q.replace('_', ' ')}), needed by {eq}")
-    return _si(src, ("sizing", key), sec[key], q)
-
-
-def _si(src, path, value, q):
-    try:
-        return to_si(value, q)
-    except ValueError as exc:
-        raise src.error(path, str(exc)) from None
+    return si_at(src, ("sizing", key), sec[key], q)
 
 
 def _one(spec, type_):

@@ -48,7 +48,9 @@ class Complex:
     def _inside(self, x) -> bool:
         return all(lo <= xi <= hi for xi, (lo, hi) in zip(x, self.bounds))
 
-    def minimize(self, f: Callable[[np.ndarray], float], x0: Sequence[Sequence[float]] | None = None) -> ComplexResult:
+    def minimize(self, f: Callable[[np.ndarray], float], x0: Sequence[Sequence[float]] | None = None,
+                 f_many: Callable[[list[np.ndarray]], list[float]] | None = None) -> ComplexResult:
+        """Minimise f; f_many, if given, evaluates the starting complex in one call (in parallel)."""
         rng = np.random.default_rng(self.seed)
         lo, hi = (np.array(v, float) for v in zip(*self.bounds))
         k = self.size or 2 * len(lo)
@@ -61,7 +63,14 @@ class Complex:
             return val
 
         pts = np.array(x0, float) if x0 is not None else lo + rng.random((k, len(lo))) * (hi - lo)
-        vals = np.array([evaluate(p) for p in pts])
+        if f_many is not None:
+            snapped = [self.snap(p) for p in pts]
+            inside = [s for s in snapped if self._inside(s)]
+            got = iter(f_many(inside) if inside else [])
+            vals = np.array([float(next(got)) if self._inside(s) else self.penalty for s in snapped])
+            history += list(zip(snapped, vals))
+        else:
+            vals = np.array([evaluate(p) for p in pts])
         for i in range(k):  # Box: start from feasible points; redraw any that cost the penalty
             for _ in range(50):
                 if vals[i] < self.penalty or len(history) >= self.max_evaluations:

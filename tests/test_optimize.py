@@ -1,0 +1,122 @@
+"""Section 5 on the crane: the objectives of eq. 32-34, the optimiser against the grid map, resume."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+from hydrolib.optimize.evaluate import Evaluator
+from hydrolib.optimize.problem import design_error, load_error, read_optimize_spec, works
+from hydrolib.optimize.study import grid_map, nominal_oscillation, optimize
+
+from .conftest import CIRCUITS, ROOT
+
+
+@pytest.fixture(scope="module")
+def problem(crane):
+    ospec = read_optimize_spec(crane.spec)
+    values = dict(ospec.initial)
+    ev = Evaluator(crane, values, tuple(v.name for v in ospec.variables), ospec.load, None)
+    return ospec, ev, nominal_oscillation(ev, ospec)
+
+
+def m(o, p2=150.0, p3=100.0, xi=0.5, xi_min=0.4):
+    return {"oscillation": o, "p2_ss_max": p2, "p3_ss_max": p3, "xi_cbv_mean": xi, "xi_cbv_ss_min": xi_min}
+
+
+def test_objectives_follow_eq_32_to_34(problem):
+    ospec, _, _ = problem
+    assert load_error("cbv+dcv", m(50.0), 200.0, ospec) == 0.25                       # eq. 32
+    assert load_error("dcv", m(50.0, xi=0.8), 200.0, ospec) == pytest.approx(0.5 * 0.25 + 0.5 * 0.2)  # eq. 33
+    assert load_error("cbv+dcv", m(1.0, p3=180.01), 200.0, ospec) == 1.0              # implicit constraint
+    assert load_error("cbv+dcv", m(1.0, p2=250.01), 200.0, ospec) == 1.0
+    assert load_error("cbv+dcv", None, 200.0, ospec) == 1.0                           # a failed simulation
+    assert design_error("cbv+dcv", m(50.0), m(1.0, p3=200), 200.0, ospec) == pytest.approx(0.625)  # eq. 34
+    assert works("dcv", m(1, xi_min=1.0), m(1, xi_min=0.99), ospec)
+    assert not works("dcv", m(1, xi_min=1.0), m(1, xi_min=0.5), ospec)
+    assert works("dcv", m(1, xi_min=1.0), m(1, xi_min=0.5), ospec, own_condition=False)
+
+
+def test_nominal_design_is_the_paper_initial_one(problem, crane_runs):
+    ospec, _, o_nom = problem
+    assert ospec.initial["psi"] == 3.0 and ospec.initial["cv_bt"] == 2e-6 and ospec.max_load == 5000.0
+    from hydrolib.metrics import solution_metrics
+    assert o_nom == pytest.approx(solution_metrics(crane_runs["psi3"])["oscillation"], rel=1e-9)
+
+
+def test_optimum_is_among_the_best_grid_cells_for_most_seeds(problem):
+    """The Complex result beats all but at most two of the 7 x 16 grid cells in >= 3 of 4 seeds."""
+    ospec, ev, o_nom = problem
+    gm = grid_map(ev, "cbv+dcv", ospec, 3000.0, o_nom)
+    assert gm.e.shape == (7, 16) and gm.feasible.any() and not gm.feasible.all()
+    hits = []
+    for seed in range(4):
+        opt = optimize(ev, "cbv+dcv", ospec, 3000.0, o_nom, seed=seed)
+        assert opt.design["psi"] in ospec.variables[0].values
+        hits.append(int((gm.e < opt.e).sum()) <= 2)
+    assert sum(hits) >= 3, hits
+    assert gm.e.min() < 0.05  # throttling with the return edge removes most of the oscillation
+
+
+def test_classical_concept_only_moves_psi(problem):
+    ospec, ev, o_nom = problem
+    opt = optimize(ev, "classical", ospec, 3000.0, o_nom)
+    assert {d["cv_bt"] for d, _ in opt.history} == {2e-6}
+    assert opt.design["psi"] == 1.0  # the lowest pilot ratio damps most (paper, section 5.1)
+
+
+def _cli(out, *extra):
+    return [sys.executable, "-m", "cli", "optimize", str(CIRCUITS / "crane.yaml"), "--concept", "cbv+dcv",
+            "--search-load-range", "--out", str(out), "--json", str(out / "r.json"), *extra]
+
+
+def test_resume_after_a_killed_run_gives_the_same_result(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    full, cut = tmp_path / "full", tmp_path / "cut"
+    subprocess.run(_cli(full), check=True, env=env, capture_output=True)
+    proc = subprocess.Popen(_cli(cut), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = cut / "evaluations.csv"
+    t0 = time.time()
+    while time.time() - t0 < 120 and not (log.exists() and len(log.read_text().splitlines()) > 150):
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = len(log.read_text().splitlines()) - 1
+    assert not (cut / "r.json").exists() and done > 100
+    r = subprocess.run(_cli(cut, "--resume"), env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    a, b = (json.loads((d / "r.json").read_text()) for d in (full, cut))
+    assert a["best"] == b["best"] and a["load_range"] == b["load_range"] and a["stages"] == b["stages"]
+    assert b["simulations"] < a["simulations"]    # the killed run's simulations were not repeated
+    assert b["simulations"] + done >= a["simulations"]
+
+
+def test_dask_local_cluster_gives_the_same_metrics(problem, crane):
+    distributed = pytest.importorskip("distributed", reason="Dask is the optional extra hydro[dask]")
+    from hydrolib.optimize.evaluate import DaskBackend
+    ospec, ev, _ = problem
+    designs = [({"psi": 1.5, "cv_bt": 0.85e-6}, 5000.0), ({"psi": 5.0, "cv_bt": 0.7e-6}, 3000.0)]
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        remote = Evaluator(crane, ospec.initial, ev.names, ospec.load, None,
+                           backend=DaskBackend(client, CIRCUITS / "crane.yaml", None))
+        got = remote.metrics(designs)
+    want = ev.metrics(designs)
+    for g, w in zip(got, want):
+        assert g == pytest.approx(w, rel=1e-12)
+
+
+def test_cli_errors_name_the_concept_and_the_yaml_line(tmp_path):
+    r = CliRunner().invoke(app, ["optimize", str(CIRCUITS / "crane.yaml"), "--concept", "cbv"])
+    assert r.exit_code == 2 and "unknown concept 'cbv'" in r.output
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((CIRCUITS / "crane.yaml").read_text().replace("    cv_bt: {min:", "    cv_tb: {min:"))
+    r = CliRunner().invoke(app, ["optimize", str(bad)])
+    line = next(i for i, s in enumerate(bad.read_text().splitlines(), 1) if "cv_tb: {min:" in s)
+    assert r.exit_code == 2 and f"bad.yaml:{line}:" in r.output and "'cv_tb' is not a circuit parameter" in r.output
