@@ -38,3 +38,8 @@ inputs:
 outputs:
   p2: {signal: load.p, unit: bar}
 metrics: {t_end: 25 s}
+
+calibration:                       # section 3.4: the spring stiffness is the unknown
+  fit:
+    spring_stiffness: {min: 50 bar, max: 1000 bar}
+  starts: 2

@@ -27,7 +27,7 @@ components:
       PA: {overlap: 0.1}
       AT: {points: [[-0.02, 0], [0.10, 0.03], [1.0, 1.0]]}     # (ref) underlapped return edge
       BT: {points: [[-1.0, 1.0], [-0.10, 0.03], [0.02, 0]]}    # (ref) ξ_BT(y) = ξ_AT(-y)
-  line_volume: {type: volume, volume: 1.5 l}   # (ref) 3 m, 25 mm hose DCV B → CBV
+  line_volume: {type: line, volume: 1.5 l}     # (ref) 3 m, 25 mm hose DCV B → CBV (one node as declared)
   cbv:
     type: counterbalance_valve
     pilot_ratio: $psi
@@ -76,7 +76,8 @@ components:
 connections:
   supply_line: [supply.p, dcv.P]
   return_line: [tank.t, dcv.T]
-  line: [dcv.B, line_volume.a, cbv.valve]             # p1
+  line: [dcv.B, line_volume.a]                        # p1
+  cbv_port: [line_volume.b, cbv.valve]                # the hose's CBV end (= p1 unless resistance is on)
   piston_side: [cbv.load, cylinder.piston]            # p2
   rod_side: [dcv.A, cylinder.rod, cbv.pilot]          # p3, also the CBV pilot
   rod: [cylinder.mech, boom.mech]
@@ -131,3 +132,10 @@ optimize:                          # section 5: the design problem (defaults; th
   tolerance: 1.0e-3                # (chosen) Complex stops when best and worst e agree within this
   max_evaluations: 120             # (chosen) per optimisation
   seed: 1
+  restarts: 1                      # (paper) one complex; 3 makes a local optimum unlikely (bench/)
+
+calibration:                       # hydro calibrate: what is uncertain for a system engineer
+  fit:
+    fluid.bulk_modulus: {min: 0.3e9 Pa, max: 2.0e9 Pa}       # effective β: hoses, air (section 3.1)
+    cylinder.static_friction: {min: 0 N, max: 20 kN}        # F_s of eq. 9: rarely on a datasheet
+  starts: 2                        # (chosen) the declared values, and one random start

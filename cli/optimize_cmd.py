@@ -23,6 +23,7 @@ def optimize(
     search: bool = typer.Option(False, "--search-load-range", help="lower the minimum load until no design works (section 5.4)"),
     grid: bool = typer.Option(False, "--grid", help="also map e over the whole design space (heat map)"),
     seed: Optional[int] = typer.Option(None, "--seed", help="random seed of the starting complex"),
+    restarts: Optional[int] = typer.Option(None, "--restarts", help="independent complexes per optimisation (best kept)"),
     method: str = typer.Option("complex", "--method", help="complex (Box) | complex-rf (Krus & Andersson)"),
     workers: Optional[int] = typer.Option(None, "--workers", help="threads for the simulations (default: all cores)"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs hydro[dask])"),
@@ -44,7 +45,7 @@ def optimize(
         task = bar.add_task("optimising", total=None)
         payload = run_optimization(
             circuit, parse_sets(set_), concepts, lambda name: out_dir(out_, name, "optimize"),
-            min_load=min_load, search=search, grid=grid, seed=seed, workers=workers, resume=resume,
+            min_load=min_load, search=search, grid=grid, seed=seed, restarts=restarts, workers=workers, resume=resume,
             method=method, scheduler=scheduler, progress=lambda k: bar.advance(task, k),
             stage=lambda text: bar.update(task, description=text))
     results = payload.get("concepts", [payload])

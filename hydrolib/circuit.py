@@ -55,6 +55,7 @@ class Signal:
     name: str
     ref: str
     unit: str
+    derivative_of: str = ""   # inputs only: computed as d/dt of this data column (a velocity from s)
 
 
 @dataclass
@@ -389,10 +390,11 @@ class _Builder:
             path = (key, name)
             if isinstance(body, str):
                 body = {ref_key: body}
-            if not isinstance(body, dict) or ref_key not in body or set(body) - {ref_key, "unit", "doc"}:
+            allowed = {ref_key, "unit", "doc"} | ({"derivative_of"} if key == "inputs" else set())
+            if not isinstance(body, dict) or ref_key not in body or set(body) - allowed:
                 self.err(path, f"expected {{{ref_key}: ..., unit: ...}}")
                 continue
-            out[name] = Signal(name, str(body[ref_key]), str(body.get("unit", "")))
+            out[name] = Signal(name, str(body[ref_key]), str(body.get("unit", "")), str(body.get("derivative_of", "")))
         return out
 
 

@@ -147,6 +147,9 @@ class Emitter:
     def _net(self, port) -> Net | None:
         return self.port_net.get((self.comp.name, port))
 
+    def net_of(self, port) -> str:
+        return self._net(port).name
+
     def th(self, param) -> str:
         return f"th[{self.layout.param_index[f'{self.comp.name}.{param}']}]"
 
@@ -226,11 +229,15 @@ class Emitter:
         k = self.layout.add_record(f"{self.comp.name}.{name}", quantity)
         self.lines.append(f"rec[{k}] = {expr}")
 
+    def beta(self, p) -> str:
+        """β_eff at pressure p (eq. 7 with the fluid's effects)."""
+        args = ", ".join(f"th[{self.layout.param_index[f'fluid.{n}']}]" for n in
+                         ("bulk_modulus", "entrained_air.on", "entrained_air.air_fraction",
+                          "entrained_air.polytropic_exponent"))
+        return f"effective_bulk_modulus({p}, {args})"
+
     def finish_nets(self) -> None:
-        lay, fluid = self.layout, "fluid"
-        beta_args = ", ".join(f"th[{lay.param_index[f'{fluid}.{n}']}]" for n in
-                              ("bulk_modulus", "entrained_air.on", "entrained_air.air_fraction",
-                               "entrained_air.polytropic_exponent"))
+        lay = self.layout
         for net in self.nets.values():
             i = self.ids[net.name]
             if net.domain == HYDRAULIC:
@@ -242,7 +249,7 @@ class Emitter:
                                          "cylinder chamber to it", self.spec.source.where(("connections", net.name)))
                     flows = " + ".join(self.flows.get(net.name, ["0.0"]))
                     k = lay.state_index[f"{net.name}.p"]
-                    self.lines.append(f"dy[{k}] = effective_bulk_modulus(p_{i}, {beta_args}) / "
+                    self.lines.append(f"dy[{k}] = {self.beta(f'p_{i}')} / "
                                       f"({' + '.join(vols)}) * ({flows})")
             elif net.domain == MECHANICAL:
                 for q, var, qty in (("s", f"s_{i}", "length"), ("v", f"v_{i}", "velocity")):

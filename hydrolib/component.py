@@ -30,6 +30,7 @@ class Param:
     lo: float = float("-inf")
     hi: float = float("inf")
     group: str = "dynamics"
+    fit: bool = True      # calibration may fit it (False: a chosen value that data cannot tell)
 
 
 @dataclass(frozen=True)
@@ -96,7 +97,7 @@ class Component:
         """Own parameters, then every effect's, named `effect.param`, then the effect switches."""
         out = list(cls.params)
         for eff in cls.effects:
-            out += [Param(f"{eff.name}.{p.name}", p.quantity, p.default, p.doc, p.lo, p.hi, "effect")
+            out += [Param(f"{eff.name}.{p.name}", p.quantity, p.default, p.doc, p.lo, p.hi, "effect", p.fit)
                     for p in eff.params]
         return out
 

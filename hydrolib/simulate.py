@@ -114,24 +114,29 @@ def _hold(model, y0, th, tab, module, hold):
     y0[hold] = p0 - np.linalg.solve(jac, r0)
 
 
-def _grid(model: CompiledModel, t_end: float, opt: SolverOptions):
-    """The uniform output times and the per-state tolerances of a run."""
-    t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
+def _grid(model: CompiledModel, t_end: float, opt: SolverOptions, t_out=None):
+    """The output times (uniform, or the given ones from t = 0) and the per-state tolerances."""
+    if t_out is None:
+        t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
+    else:
+        t_out = np.asarray(t_out, float)
+        t_out = t_out if t_out[0] == 0.0 else np.concatenate([[0.0], t_out])
     return t_out, np.array(model.layout.atol), np.array(model.layout.typical)
 
 
 def simulate(model: CompiledModel, t_end: float | None = None, values: dict | None = None,
              theta: np.ndarray | None = None, data: dict | None = None,
-             options: SolverOptions | None = None, progress=None) -> Solution:
+             options: SolverOptions | None = None, progress=None, t_out=None) -> Solution:
     """Integrate the circuit from rest. `values` sets circuit parameters (SI); `data` maps input
-    names to (t, value) arrays that drive them."""
+    names to (t, value) arrays that drive them; `t_out` (optional) are the output times, e.g. a
+    data file's sample times (exact, no interpolation between grids)."""
     opt = options or SolverOptions()
     th = model.theta(values, base=theta)
     tab = input_table(model, th, data)
     t_end = default_t_end(model) if t_end is None else t_end
     mod = model.module(opt.compiled)
     y0 = initial_state(model, th, tab, mod)
-    t_out, atol, typ = _grid(model, t_end, opt)
+    t_out, atol, typ = _grid(model, t_end, opt, t_out)
     y_out = np.zeros((t_out.size, model.n_states))
     totals, y_last = np.zeros(4), y0.copy()
     # chunks only to report progress: each continues with the last step size (a new Jacobian only)
@@ -181,20 +186,26 @@ def failure_message(model, status, t, y, th, tab, mod) -> str:
     return f"solver failed at t = {t:.6g} s: {STATUS.get(status, 'unknown failure')}; fastest-changing states: {state}"
 
 
-def simulate_batch(model: CompiledModel, values_list: list[dict], t_end: float | None = None,
-                   options: SolverOptions | None = None) -> list[Solution]:
-    """Many parameter sets at once, in parallel on all cores (numba prange, one compiled call).
+def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, t_end: float | None = None,
+                   options: SolverOptions | None = None, thetas: np.ndarray | None = None,
+                   data: dict | None = None, t_out=None) -> list[Solution]:
+    """Many parameter sets (values, or whole thetas) at once, in parallel on all cores (numba
+    prange, one compiled call), all driven by the same `data`.
 
     A set whose integration fails gives None in its place (the caller decides what that costs).
     """
     opt = options or SolverOptions()
     mod = model.module(True)
     t_end = default_t_end(model) if t_end is None else t_end
-    thetas = np.array([model.theta(v) for v in values_list])
-    tab = input_table(model, thetas[0].copy(), None)
+    thetas = np.array([model.theta(v) for v in values_list]) if thetas is None else np.array(thetas, float)
+    flags = thetas[0].copy()
+    tab = input_table(model, flags, data)
+    for name in data or {}:
+        if name in model.layout.inputs:
+            thetas[:, model.layout.inputs[name][1]] = 1.0
     y0s = np.array([initial_state(model, th, tab, mod) for th in thetas])
-    t_out, atol, typ = _grid(model, t_end, opt)
-    n, b = model.n_states, len(values_list)
+    t_out, atol, typ = _grid(model, t_end, opt, t_out)
+    n, b = model.n_states, len(thetas)
     y_outs, stats, y_lasts = np.zeros((b, t_out.size, n)), np.zeros((b, 6)), np.zeros((b, n))
     status = np.zeros(b, np.int64)
     t0 = time.perf_counter()

@@ -32,6 +32,7 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
     "density": ("kg/m^3", "kg/m^3", "870 kg/m^3"),
     "per_length": ("1/m", "1/m", "20 1/m"),
     "flow_per_pressure": ("m^3/s/Pa", "l/min/bar", "1 l/min/bar"),
+    "hydraulic_resistance": ("Pa*s/m^3", "bar/(l/min)", "0.1 bar/(l/min)"),
     "rate": ("1/s", "1/s", "10 1/s"),
     "inverse_velocity": ("s/m", "s/m", "7.4 s/m"),
     "position_integral": ("m*s", "m*s", "0.01 m*s"),

@@ -23,7 +23,7 @@ BROKEN = {
     "unknown_port": (("[cbv.load, cylinder.piston]", "[cbv.lode, cylinder.piston]"), r"has no port 'lode'.*did you mean 'load'"),
     "port_in_two_nets": (("[tank.t, dcv.T]", "[tank.t, dcv.T, dcv.P]"), r"port 'dcv.P' is already in net"),
     "port_in_none": (("  rod: [cylinder.mech, boom.mech]\n", "  rod: [boom.mech]\n"), r"port 'cylinder.mech' .* is in no net"),
-    "net_without_volume": (("[dcv.B, line_volume.a, cbv.valve]", "[dcv.B, cbv.valve]\n  spare: [line_volume.a]"),
+    "net_without_volume": (("[dcv.B, line_volume.a]", "[dcv.B]\n  spare: [line_volume.a]"),
                            r"net 'line' has no volume"),
     "duplicate_key": (("  tank: {type: tank, pressure: 0 bar}", "  tank: {type: tank, pressure: 0 bar}\n  tank: {type: tank}"),
                       r":\d+:\d+: components.tank: duplicate key"),

@@ -29,6 +29,7 @@ class Fluid(Component):
     )
     effects = (Effect("entrained_air", "free air that lowers the effective bulk modulus at low pressure", (
         Param("air_fraction", "dimensionless", 0.01, "air volume fraction at atmospheric pressure", 0.0, 0.3),
-        Param("polytropic_exponent", "dimensionless", 1.4, "κ of the air (1 isothermal, 1.4 adiabatic)", 1.0, 1.4),
+        Param("polytropic_exponent", "dimensionless", 1.4, "κ of the air (1 isothermal, 1.4 adiabatic)", 1.0, 1.4,
+              fit=False),
     )),)
     kernels = (effective_bulk_modulus,)

@@ -120,7 +120,13 @@ class MotionSource(Component):
              Port("position", SIGNAL, "s [m] (optional)", role="in", optional=True),
              Port("velocity", SIGNAL, "v [m/s] (optional)", role="in", optional=True))
     params = (Param("position", "length", 0.0, "s when no signal drives it", -100, 100),
-              Param("velocity", "velocity", 0.0, "v when no signal drives it", -100, 100))
+              Param("velocity", "velocity", 0.0, "v when no signal drives it", -100, 100),
+              Param("orientation", "dimensionless", 1.0, "+1 if the signal's s grows as the rod extends, "
+                    "-1 if it grows as the rod retracts", -1.0, 1.0, fit=False),
+              Param("offset", "length", 0.0, "rod stroke where the signal's s is zero", -100, 100))
 
     def emit(self, e):
-        e.set_motion("mech", e.sig_in("position") or e.th("position"), e.sig_in("velocity") or e.th("velocity"))
+        k = e.th("orientation")
+        s = e.sig_in("position") or e.th("position")
+        v = e.sig_in("velocity") or e.th("velocity")
+        e.set_motion("mech", f"{e.th('offset')} + {k} * {s}", f"{k} * {v}")

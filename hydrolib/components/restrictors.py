@@ -1,5 +1,5 @@
-"""Capacitance and resistance: the volume of eq. 7 and the orifice of eq. 4-6."""
-from ..component import HYDRAULIC, Component, Param, Port, register
+"""Capacitance and resistance: the volume of eq. 7, a line between two nets, the orifice of eq. 4-6."""
+from ..component import HYDRAULIC, Component, Effect, Param, Port, register, state
 from ..regularize import signed_sqrt
 
 
@@ -17,6 +17,43 @@ class Volume(Component):
 
     def emit(self, e):
         e.volume("a", e.th("volume"))
+
+
+@register
+class Line(Component):
+    """A hose or pipe between two nets: its volume, and (effect) the resistance along it.
+
+    Declared (effect off) it is exactly one node: net b takes net a's pressure, every flow into b
+    counts at a, and all of V sits at a (eq. 7). With `resistance` on it is a π-section: V/2 at
+    each end and a laminar Q = (p_a − p_b)/R between them, so the two ends differ by R·Q.
+    Net b must have no other volume (its pressure is this line's to set).
+    """
+    type = "line"
+    doc = "Hose or pipe between nets a and b: volume V; effect `resistance` splits it into a π-section."
+    ports = (Port("a", HYDRAULIC, "one end (the net that carries the line's pressure state)"),
+             Port("b", HYDRAULIC, "the other end; its pressure is set by the line", role="pressure"))
+    params = (Param("volume", "volume", None, "volume V of the line (eq. 7)", 1e-9, 10.0),)
+    states = (state("end_pressure", "pressure", "pressure at end b (used when the resistance is on)"),)
+    effects = (Effect("resistance", "a pressure drop along the line: laminar Q = (p_a − p_b)/R between "
+                      "two half volumes", (Param("coefficient", "hydraulic_resistance", 1e8,
+                                                 "line resistance R = Δp/Q (1e8: 1.4 bar at 87 l/min)",
+                                                 0.0, 1e12),)),)
+
+    def emit(self, e):
+        on = e.on("resistance")
+        e.volume("a", f"{e.th('volume')} * (1.0 - 0.5 * {on})")
+        e.set_pressure("b", f"{on} * {e.state('end_pressure')} + (1.0 - {on}) * {e.p('a')}")
+
+    def emit_dynamics(self, e):
+        on, net_b = e.on("resistance"), e.net_of("b")
+        if e.volumes.get(net_b):
+            from ..errors import HydroError
+            raise HydroError(f"net '{net_b}' is set by line '{self.name}': move its volume into the line")
+        into_b = " + ".join(e.flows.get(net_b, ["0.0"]))
+        q = e.local("q_line", f"{on} * ({e.p('a')} - {e.p('b')}) / max({e.th('resistance.coefficient')}, 1.0)")
+        e.flow("a", f"(1.0 - {on}) * ({into_b}) - {q}")
+        e.deriv("end_pressure", f"{on} * {e.beta(e.p('b'))} / (0.5 * {e.th('volume')}) * ({q} + {into_b})")
+        e.record("flow", q, "flow")
 
 
 @register

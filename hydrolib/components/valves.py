@@ -75,7 +75,8 @@ class CounterbalanceValve(Component):
         Effect("hysteresis", "spool friction: the opening follows the pressure balance only "
                "after it changes by more than a band",
                (Param("band", "pressure", 10e5, "friction band in pilot-balance pressure", 0.0, 1e8),
-                Param("time_constant", "time", 0.005, "lag of the freed spool (chosen: 5 ms)", 1e-4, 1.0))),
+                Param("time_constant", "time", 0.005, "lag of the freed spool (chosen: 5 ms)", 1e-4, 1.0,
+                      fit=False))),
     )
     kernels = (check_valve_flow, cbv_flow)
 

@@ -40,6 +40,7 @@ class OptimizeSpec:
     tolerance: float = 1e-3
     max_evaluations: int = 120
     seed: int = 1
+    restarts: int = 1               # independent complexes per optimisation; the paper runs one
     initial: dict = field(default_factory=dict)   # the initial design (circuit values): O_nom
 
     def with_(self, **kw) -> "OptimizeSpec":
@@ -82,7 +83,7 @@ def read_optimize_spec(spec) -> OptimizeSpec:
         raise src.error(("optimize", "load"), f"'{load}' is not a circuit parameter")
     get = lambda key, q, d: si_at(src, ("optimize", key), sec[key], q) if key in sec else d  # noqa: E731
     unknown = set(sec) - {"variables", "load", "max_load", "min_load", "load_step", "p3_ss_limit",
-                          "p2_ss_limit", "forced_open", "tolerance", "max_evaluations", "seed"}
+                          "p2_ss_limit", "forced_open", "tolerance", "max_evaluations", "seed", "restarts"}
     if unknown:
         k = sorted(unknown)[0]
         raise src.error(("optimize", k), f"unknown optimize setting '{k}'")
@@ -90,8 +91,16 @@ def read_optimize_spec(spec) -> OptimizeSpec:
         tuple(variables), load, get("max_load", "mass", 5000.0), get("min_load", "mass", 3000.0),
         get("load_step", "mass", 500.0), get("p3_ss_limit", "pressure", 180e5),
         get("p2_ss_limit", "pressure", 250e5), get("forced_open", "dimensionless", 0.95),
-        get("tolerance", "dimensionless", 1e-3), int(sec.get("max_evaluations", 120)), int(sec.get("seed", 1)),
+        get("tolerance", "dimensionless", 1e-3), _count(src, sec, "max_evaluations", 120),
+        _count(src, sec, "seed", 1, low=0), _count(src, sec, "restarts", 1),
         {n: p.value for n, p in spec.parameters.items()})
+
+
+def _count(src, sec, key, default, low=1) -> int:
+    v = sec.get(key, default)
+    if not isinstance(v, int) or isinstance(v, bool) or v < low:
+        raise src.error(("optimize", key), f"'{key}' must be a whole number ≥ {low}, got {v!r}")
+    return v
 
 
 def feasible(m: dict | None, ospec: OptimizeSpec) -> bool:

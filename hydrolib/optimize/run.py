@@ -10,7 +10,7 @@ from .problem import CONCEPTS, read_optimize_spec
 from .study import grid_map, load_range, load_range_search, nominal_oscillation, optimize, rank_in_grid
 
 
-def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=False, grid=False, seed=None,
+def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=False, grid=False, seed=None, restarts=None,
                      workers=None, resume=False, method="complex", scheduler=None, progress=None,
                      stage=None) -> dict:
     """Optimise each concept; returns the JSON payload (one concept: its own object)."""
@@ -21,7 +21,9 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
         if c not in CONCEPTS:
             raise HydroError(f"unknown concept '{c}' (choose from {', '.join(CONCEPTS)}, or all)")
     model, values = load_model(path, sets)
-    ospec = read_optimize_spec(model.spec).with_(min_load=min_load, seed=seed)
+    ospec = read_optimize_spec(model.spec).with_(min_load=min_load, seed=seed, restarts=restarts)
+    if ospec.restarts < 1:
+        raise HydroError("--restarts must be at least 1")
     if not 0 < ospec.min_load < ospec.max_load:
         raise HydroError(f"--min-load must lie between 0 and the maximum load {ospec.max_load:.0f} kg")
     out = out_dir(model.spec.name)

@@ -51,16 +51,20 @@ def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float, 
         return [design_error(concept, ms[2 * i], ms[2 * i + 1], o_nom, ospec) for i in range(len(ds))]
 
     rand, forget = METHODS[method]
-    cx = Complex(bounds=[(v.lo, v.hi) for v in free], discrete=[v.values for v in free],
-                 tol=ospec.tolerance, max_evaluations=ospec.max_evaluations, randomization=rand,
-                 forgetting=forget, seed=ospec.seed if seed is None else seed)
-    res = cx.minimize(lambda x: errors([x])[0], f_many=errors)
+    seed = ospec.seed if seed is None else seed
+    runs = []
+    for k in range(ospec.restarts):   # independent complexes (seed, seed+1, ...): the best one counts
+        cx = Complex(bounds=[(v.lo, v.hi) for v in free], discrete=[v.values for v in free],
+                     tol=ospec.tolerance, max_evaluations=ospec.max_evaluations, randomization=rand,
+                     forgetting=forget, seed=seed + k)
+        runs.append(cx.minimize(lambda x: errors([x])[0], f_many=errors))
+    res = min(runs, key=lambda r: r.f)
     best = designs([res.x])[0]
     m_max, m_min = ev.metrics([(best, ospec.max_load), (best, min_load)])
-    history = [(designs([x])[0], e) for x, e in res.history]
+    history = [(designs([x])[0], e) for r in runs for x, e in r.history]
     return Optimum(concept, min_load, best, res.f, m_max, m_min, works(concept, m_max, m_min, ospec),
-                   works(concept, m_max, m_min, ospec, own_condition=False), res.evaluations,
-                   res.converged, history)
+                   works(concept, m_max, m_min, ospec, own_condition=False), len(history),
+                   all(r.converged for r in runs), history)
 
 
 def load_range_search(ev, concept, ospec, o_nom, method="complex", seed=None, stage=None) -> list[Optimum]:

@@ -1,0 +1,62 @@
+"""Optimisation: run time of the load-range search, and how reliably Complex and Complex-RF find the
+optimum (against the 7 x 16 grid map), over many seeds.
+
+Run:  python bench/bench_optimize.py        (public tools only: time.perf_counter, subprocess)
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from hydrolib.api import load_model  # noqa: E402
+from hydrolib.optimize.evaluate import Evaluator  # noqa: E402
+from hydrolib.optimize.problem import read_optimize_spec  # noqa: E402
+from hydrolib.optimize.study import grid_map, nominal_oscillation, optimize  # noqa: E402
+
+
+def whole_command(*args) -> float:
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "cli", "optimize", str(ROOT / "circuits" / "crane.yaml"),
+                        *args, "--out", out], check=True, capture_output=True, cwd=ROOT)
+        return time.perf_counter() - t0
+
+
+def reliability(seeds=20, min_load=3000.0):
+    model, values = load_model(ROOT / "circuits" / "crane.yaml")
+    ospec = read_optimize_spec(model.spec)
+    ev = Evaluator(model, values, tuple(v.name for v in ospec.variables), ospec.load, None)
+    o_nom = nominal_oscillation(ev, ospec)
+    print(f"\nreliability over {seeds} seeds (min load {min_load:.0f} kg): a hit beats all but <= 2 of the grid cells")
+    print(f"  {'concept':9s} {'method':13s} {'hits':>6s} {'median evals':>13s} {'best e':>9s} {'worst e':>9s}")
+    for concept in ("cbv+dcv", "dcv"):
+        gm = grid_map(ev, concept, ospec, min_load, o_nom)
+        for method, restarts in (("complex", 1), ("complex-rf", 1), ("complex", 3)):
+            es, evals = [], []
+            for seed in range(seeds):
+                opt = optimize(ev, concept, ospec.with_(restarts=restarts), min_load, o_nom, method,
+                               seed=seed * restarts)  # disjoint seeds per run
+                es.append(opt.e)
+                evals.append(opt.evaluations)
+            hits = sum(int((gm.e < e).sum()) <= 2 for e in es)
+            label = method + (f" x{restarts}" if restarts > 1 else "")
+            print(f"  {concept:9s} {label:13s} {hits:3d}/{seeds} {sorted(evals)[seeds // 2]:13d} "
+                  f"{min(es):9.4g} {max(es):9.4g}")
+
+
+def main():
+    whole_command("--concept", "classical")  # compile / load the cache once
+    for args in (["--concept", "dcv", "--search-load-range"], ["--concept", "cbv+dcv", "--search-load-range"],
+                 ["--concept", "all", "--search-load-range", "--grid"]):
+        print(f"hydro optimize crane.yaml {' '.join(args)}: {whole_command(*args):.1f} s wall (whole process)")
+    reliability()
+
+
+if __name__ == "__main__":
+    main()

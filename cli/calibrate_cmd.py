@@ -1,0 +1,86 @@
+"""hydro compare / hydro calibrate: the model against measured data (CSV, data-format.md)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from .common import console, out, out_dir, parse_sets, user_errors, write_json
+from .main import app
+
+
+def _error_table(title, errors: dict[str, dict]) -> Table:
+    table = Table(title=title)
+    table.add_column("signal")
+    for label in errors:
+        table.add_column(f"RMS {label}", justify="right")
+        table.add_column(f"NRMSE {label}", justify="right")
+    first = next(iter(errors.values()))
+    for name in first["signals"]:
+        row = [name]
+        for e in errors.values():
+            s = e["signals"][name]
+            row += [f"{s['rms']:.4g} {s['unit']}", f"{s['nrmse']:.4f}"]
+        table.add_row(*row)
+    table.add_row("total", *sum(([ "", f"{e['total_nrmse']:.4f}"] for e in errors.values()), []))
+    return table
+
+
+@app.command()
+@user_errors
+def compare(
+    circuit: Path = typer.Argument(..., help="circuit YAML file"),
+    data: list[Path] = typer.Argument(..., help="measured CSV file(s)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter"),
+    out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/compare/)"),
+    json_: Optional[Path] = typer.Option(None, "--json", help="write E as JSON here"),
+):
+    """Simulate the circuit driven by the data; RMS and NRMSE per signal, overlay and residual plots."""
+    from hydrolib.calibrate.run import run_compare
+    payload = run_compare(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "compare"))
+    out.print(_error_table("model against data", {"": payload}))
+    for f, cols in payload["ignored_columns"].items():
+        console.print(f"{f}: columns matching nothing in the circuit, ignored: {', '.join(cols)}")
+    write_json(json_, payload)
+
+
+@app.command()
+@user_errors
+def calibrate(
+    circuit: Path = typer.Argument(..., help="circuit YAML file with a calibration: section"),
+    data: list[Path] = typer.Argument(..., help="measured CSV file(s), fitted jointly"),
+    fit: Optional[list[str]] = typer.Option(None, "--fit", help="NAME or NAME=LO:HI to fit (replaces the section's list)"),
+    effects: str = typer.Option("auto", "--effects", help="auto | none | comma-separated component.effect list"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter"),
+    out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/calibrate/)"),
+    json_: Optional[Path] = typer.Option(None, "--json", help="write the result as JSON here"),
+):
+    """Fit, analyse the residual, add the missing effects the data ask for; before and after."""
+    from hydrolib.calibrate.run import run_calibration
+    chosen = effects if effects in ("auto", "none") else [e.strip() for e in effects.split(",") if e.strip()]
+    with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
+                  console=console, transient=True) as bar:
+        task = bar.add_task("fitting the declared model")
+        payload = run_calibration(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "calibrate"),
+                                  fit_options=fit, effects=chosen,
+                                  progress=lambda text: bar.update(task, description=f"refitting with {text}"))
+    fits = Table(title="fitted parameters (after)")
+    for col in ("parameter", "value", "± stderr"):
+        fits.add_column(col, justify="left" if col == "parameter" else "right")
+    for name, p in payload["fit"].items():
+        fits.add_row(name, f"{p['value']:.5g} {p['unit']}", f"{p['stderr']:.2g}")
+    out.print(fits)
+    ranking = Table(title="candidate effects")
+    for col in ("round", "effect", "total NRMSE", "ΔBIC", "accepted"):
+        ranking.add_column(col, justify="left" if col == "effect" else "right")
+    for c in sorted(payload["candidates"], key=lambda c: (c["round"], c["delta_bic"])):
+        ranking.add_row(str(c["round"]), f"{c['component']}.{c['effect']}", f"{c['total_nrmse']:.4f}",
+                        f"{c['delta_bic']:.1f}", "yes" if c["accepted"] else "")
+    out.print(ranking)
+    out.print(_error_table("error before and after", {"before": payload["error_before"], "after": payload["error_after"]}))
+    out.print(payload["verdict"])
+    out.print(f"calibrated circuit: {payload['calibrated_circuit']}")
+    write_json(json_, payload)

@@ -1,0 +1,1 @@
+"""Calibration against measured data: compare, fit, analyse the residual, select missing effects."""

@@ -1,0 +1,84 @@
+"""Measured experiments bound to a circuit: data columns drive its inputs and meet its outputs."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.signal import savgol_filter
+
+from ..errors import HydroError
+from ..results import read_data, signal_quantity
+from ..units import QUANTITIES, _dims
+
+
+@dataclass
+class Experiment:
+    name: str
+    path: str
+    t: np.ndarray                                  # sample times [s]
+    inputs: dict[str, tuple[np.ndarray, np.ndarray]]  # drive the circuit (SI, finite samples)
+    outputs: dict[str, np.ndarray]                 # compared (SI at t; NaN = missing)
+    ignored: list[str] = field(default_factory=list)
+
+    @property
+    def t_end(self) -> float:
+        return float(self.t[-1])
+
+
+def derivative(t: np.ndarray, x: np.ndarray, window_s: float = 0.1) -> np.ndarray:
+    """dx/dt of a sampled signal: Savitzky-Golay (quadratic) on a uniform resampling, because a raw
+    difference of a position sensor's quantisation steps gives a velocity made of spikes."""
+    ok = np.isfinite(x)
+    t_ok, x_ok = t[ok], x[ok]
+    dt = float(np.median(np.diff(t_ok)))
+    grid = np.arange(t_ok[0], t_ok[-1] + 0.5 * dt, dt)
+    n = max(5, int(round(window_s / dt)) | 1)
+    if grid.size <= n:
+        return np.interp(t, t_ok, np.gradient(x_ok, t_ok))
+    d = savgol_filter(np.interp(grid, t_ok, x_ok), n, 2, deriv=1, delta=dt)
+    return np.interp(t, grid, d)
+
+
+def load_experiment(model, path) -> Experiment:
+    spec, raw = model.spec, read_data(path)
+    path = Path(path)
+    t = raw["time"][1]
+    used, inputs, outputs = {"time"}, {}, {}
+    for name, sig in spec.inputs.items():
+        if name in raw:
+            ok = np.isfinite(raw[name][1])
+            inputs[name] = (t[ok], raw[name][1][ok])
+            used.add(name)
+        elif sig.derivative_of and sig.derivative_of in raw:
+            inputs[name] = (t, derivative(t, raw[sig.derivative_of][1]))
+            used.add(sig.derivative_of)
+    for name, sig in spec.outputs.items():
+        if name in raw:
+            q = signal_quantity(model, sig.ref)
+            _check_unit(path, name, raw[name][0], q)
+            outputs[name] = raw[name][1]
+            used.add(name)
+    if not outputs:
+        raise HydroError(f"no column matches the circuit's outputs ({', '.join(spec.outputs) or 'none declared'})",
+                         f"{path}:1")
+    ignored = [n for n in raw if n not in used and n not in spec.inputs]
+    return Experiment(path.stem, str(path), t, inputs, outputs, ignored)
+
+
+def _check_unit(path, column, unit, quantity):
+    if not quantity or quantity == "any" or quantity not in QUANTITIES:
+        return
+    si = QUANTITIES[quantity][0] or "dimensionless"
+    try:
+        same = _dims(unit if unit not in ("", "-") else "dimensionless") == _dims(si)
+    except Exception:
+        same = False
+    if not same:
+        raise HydroError(f"column '{column}': unit '{unit}' is not a {quantity.replace('_', ' ')}", f"{path}:1")
+
+
+def load_experiments(model, paths) -> list[Experiment]:
+    if not paths:
+        raise HydroError("give at least one data file")
+    return [load_experiment(model, p) for p in paths]

@@ -1,0 +1,69 @@
+"""Write the calibrated circuit: the original file's data with effects switched on and fitted
+values written in, runnable as is (`hydro simulate DIR/<circuit>.calibrated.yaml`)."""
+from __future__ import annotations
+
+import datetime as _dt
+from pathlib import Path
+
+import yaml
+
+from ..units import QUANTITIES, display_unit, to_si
+
+
+def format_value(value: float, quantity: str) -> str | float:
+    """'295.3 bar' in the engineering unit when the loader reads that unit, else in SI."""
+    unit, k = display_unit(quantity)
+    if not unit:
+        return float(f"{value:.6g}")
+    text = f"{value * k:.6g} {unit}"
+    try:
+        to_si(text, quantity)
+        return text
+    except ValueError:
+        return f"{value:.6g} {QUANTITIES[quantity][0]}"
+
+
+def calibrated_circuit(source_path, fitted: dict[str, tuple[float, str, float]], effects: list[tuple[str, str]],
+                       data_files: list[str], out_path: Path) -> Path:
+    """fitted: name -> (value SI, quantity, stderr SI); effects: (component, effect) to switch on."""
+    data = yaml.safe_load(Path(source_path).read_text())
+    for comp, effect in effects:
+        _effects_of(data, comp).setdefault(effect, {})
+    notes = []
+    for name, (value, quantity, stderr) in fitted.items():
+        text = format_value(value, quantity)
+        notes.append(f"#   {name} = {text} (± {format_value(stderr, quantity) if stderr == stderr else 'n/a'})")
+        parts = name.split(".")
+        if len(parts) == 1:
+            body = data.setdefault("parameters", {}).get(name)
+            if isinstance(body, dict):
+                body["value"] = text
+            else:
+                data["parameters"][name] = text
+        elif len(parts) == 2:
+            _body(data, parts[0])[parts[1]] = text
+        else:
+            comp, effect, param = parts
+            effs = _effects_of(data, comp)
+            if not isinstance(effs.get(effect), dict):
+                effs[effect] = {}
+            effs[effect][param] = text
+    header = [f"# Calibrated by hydro calibrate on {_dt.date.today().isoformat()} from {Path(source_path).name}",
+              f"# against {', '.join(Path(f).name for f in data_files)}.",
+              f"# Effects switched on: {', '.join(f'{c}.{e}' for c, e in effects) or 'none'}. Fitted values:",
+              *notes, ""]
+    out_path.write_text("\n".join(header) + yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    return out_path
+
+
+def _body(data, comp) -> dict:
+    if comp == "fluid":
+        return data.setdefault("fluid", {})
+    return data["components"][comp]
+
+
+def _effects_of(data, comp) -> dict:
+    body = _body(data, comp)
+    if not isinstance(body.get("effects"), dict):
+        body["effects"] = {}
+    return body["effects"]
