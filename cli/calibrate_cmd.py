@@ -73,6 +73,10 @@ def calibrate(
     for name, p in payload["fit"].items():
         fits.add_row(name, f"{p['value']:.5g} {p['unit']}", f"{p['stderr']:.2g}")
     out.print(fits)
+    if payload.get("paper_estimate"):
+        est = payload["paper_estimate"]["spring_stiffness_eq14_16"]
+        out.print(f"the paper's own eq. 14-16 estimate of k_s: {est['value']:.5g} {est['unit']} "
+                  f"({est['samples']} samples where the CBV is partly open)")
     ranking = Table(title="candidate effects")
     for col in ("round", "effect", "total NRMSE", "ΔBIC", "accepted"):
         ranking.add_column(col, justify="left" if col == "effect" else "right")

@@ -96,8 +96,10 @@ def read_data(path: str | Path) -> dict[str, tuple[str, np.ndarray]]:
 
 def _si_factor(unit: str) -> float:
     from .units import registry
-    q = registry().Quantity(1.0, unit)
-    k = float(q.to_base_units().magnitude)
+    try:
+        k = float(registry().Quantity(1.0, unit).to_base_units().magnitude)
+    except Exception as exc:  # pint raises its own errors for unknown or malformed units
+        raise ValueError(unit) from exc
     if not math.isfinite(k):
         raise ValueError(unit)
     return k

@@ -47,12 +47,17 @@ def load_experiment(model, path) -> Experiment:
     used, inputs, outputs = {"time"}, {}, {}
     for name, sig in spec.inputs.items():
         if name in raw:
+            _same_dimension(path, name, raw[name][0], sig.unit)
             ok = np.isfinite(raw[name][1])
             inputs[name] = (t[ok], raw[name][1][ok])
             used.add(name)
         elif sig.derivative_of and sig.derivative_of in raw:
             inputs[name] = (t, derivative(t, raw[sig.derivative_of][1]))
             used.add(sig.derivative_of)
+        elif _driven_by_data_only(model, sig):
+            col = sig.derivative_of or name
+            raise HydroError(f"missing column '{col}': it drives the input '{name}', which nothing else drives",
+                             f"{path}:1")
     for name, sig in spec.outputs.items():
         if name in raw:
             q = signal_quantity(model, sig.ref)
@@ -66,16 +71,23 @@ def load_experiment(model, path) -> Experiment:
     return Experiment(path.stem, str(path), t, inputs, outputs, ignored)
 
 
+def _driven_by_data_only(model, sig) -> bool:
+    """An input net with no component driving it (the controller drives u_ref without data)."""
+    return not any(model.spec.components[c].port(p).role == "out" for c, p in model.spec.nets.get(sig.ref, []))
+
+
 def _check_unit(path, column, unit, quantity):
-    if not quantity or quantity == "any" or quantity not in QUANTITIES:
+    if quantity in QUANTITIES:
+        _same_dimension(path, column, unit, QUANTITIES[quantity][0], quantity.replace("_", " "))
+
+
+def _same_dimension(path, column, unit, declared, what=None):
+    """The column's unit measures what the circuit declares (bar vs mm is an error, bar vs Pa is not)."""
+    if declared in ("", "-", None):
         return
-    si = QUANTITIES[quantity][0] or "dimensionless"
-    try:
-        same = _dims(unit if unit not in ("", "-") else "dimensionless") == _dims(si)
-    except Exception:
-        same = False
-    if not same:
-        raise HydroError(f"column '{column}': unit '{unit}' is not a {quantity.replace('_', ' ')}", f"{path}:1")
+    bare = lambda u: u if u not in ("", "-") else "dimensionless"  # noqa: E731
+    if _dims(bare(unit)) != _dims(bare(declared)):
+        raise HydroError(f"column '{column}': unit '{unit}' is not a {what or 'quantity in ' + declared}", f"{path}:1")
 
 
 def load_experiments(model, paths) -> list[Experiment]:

@@ -111,8 +111,10 @@ class FitResult:
         return self
 
 
-def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = None) -> FitResult:
-    """Best of `starts` robust fits: the declared values first, then random points in the bounds."""
+def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = None,
+        also_from: list | None = None) -> FitResult:
+    """Best of `starts` robust fits: the declared values first, then random points in the bounds,
+    then any parameter sets in `also_from` (SI)."""
     if not res.params:
         preds = res.predictions([])
         r = res.vector(preds)
@@ -124,6 +126,7 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
     for _ in range(starts - 1):
         a, b = np.where(np.isfinite(lo), lo, x0s[0] - 1), np.where(np.isfinite(hi), hi, x0s[0] + 1)
         x0s.append(a + rng.random(len(a)) * (b - a))
+    x0s += [np.clip(np.asarray(v, float) / scale, lo, hi) for v in also_from or []]
     memo: dict[bytes, np.ndarray] = {}
 
     def fun(x):

@@ -24,7 +24,8 @@ def run_compare(path, data_files, sets, out_dir) -> dict:
     exps = load_experiments(model, data_files)
     th = model.theta()
     preds = []
-    out = out_dir(model.spec.name)
+    out = Path(out_dir(model.spec.name))
+    out.mkdir(parents=True, exist_ok=True)
     figures = []
     for exp in exps:
         pred, _ = predict(model, exp, th)
@@ -63,7 +64,8 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     th0 = model.theta()
     sel = forward_selection(model, exps, cal.params, th0, sigma, effects=effects, starts=cal.starts,
                             seed=cal.seed, threshold=cal.threshold, progress=progress)
-    out = out_dir(model.spec.name)
+    out = Path(out_dir(model.spec.name))
+    out.mkdir(parents=True, exist_ok=True)
     before, after = sel.before, sel.after
     e_before = error_summary(model, exps, before.preds)
     e_after = error_summary(model, exps, after.preds)
@@ -90,6 +92,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
         "residual_after": analyse(model, after, exps, sols_a),
         "bic_before": sel.bic_before, "n_samples": before.n, "n_effective": sel.n_eff_before,
         "calibrated_circuit": str(out_yaml),
+        "paper_estimate": _paper_estimate(model, exps),
         "figures": figures,
         "verdict": verdict(sel, e_before, e_after),
     }
@@ -120,6 +123,15 @@ def _trial_json(model, t, exps) -> dict:
             "params": {p.name: _param_json(t.result, p.name) for p in c.params},
             "total_nrmse": error_summary(model, exps, t.result.preds)["total_nrmse"],
             "bic": t.bic, "delta_bic": t.delta_bic, "accepted": t.accepted}
+
+
+def _paper_estimate(model, exps) -> dict | None:
+    """For a CBV bench: the spring stiffness by the paper's eq. 14-16, beside the model-based fit."""
+    from .cbv_estimate import spring_stiffness_eq14_16
+    est = spring_stiffness_eq14_16(model, exps)
+    if est is None:
+        return None
+    return {"spring_stiffness_eq14_16": {"value": est["value"] / 1e5, "unit": "bar", "samples": est["samples"]}}
 
 
 def verdict(sel, e_before, e_after) -> str:

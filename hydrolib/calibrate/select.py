@@ -92,6 +92,7 @@ def forward_selection(model, experiments, params, theta0, sigma, *, effects="aut
     sel = Selection(base, base, res.theta(base.values), res.theta(base.values),
                     bic_before=bic(base.rss, base.n, n_eff, len(params)), n_eff_before=n_eff)
     current, current_bic, current_res = base, sel.bic_before, res
+    first = {p.name: p.start for p in params}     # the declared (or small-effect) starting values
     for rnd in range(1, 20):
         pool = [c for c in candidates(model, sel.theta_after) if _wanted(c, effects)]
         if not pool:
@@ -108,10 +109,21 @@ def forward_selection(model, experiments, params, theta0, sigma, *, effects="aut
             if progress:
                 progress(f"round {rnd}: {c.component}.{c.effect}")
         best, best_res = min(trials, key=lambda tr: tr[0].bic)
+        # polish the leader: also start from the declared values, since the current fit may have
+        # bent a parameter to mimic the missing effect (a static friction absorbing air, say)
+        k = len(best.candidate.params)
+        declared = [first.get(p.name, p.start) for p in best_res.params]
+        mixed = declared[:len(declared) - k] + list(best.result.values[len(declared) - k:])
+        polished = fit(best_res, starts=1, seed=seed, n_eff=n_eff, also_from=[declared, mixed])
+        if polished.rss < best.result.rss:
+            best.result = polished
+            best.bic = bic(polished.rss, polished.n, n_eff, len(best_res.params))
+            best.delta_bic = best.bic - current_bic
         sel.trials += [t for t, _ in trials]
         if best.delta_bic >= -threshold:
             break
         best.accepted = True
+        first.update({p.name: p.start for p in best.candidate.params})
         sel.selected.append(best.candidate)
         current, current_res = best.result, best_res
         sel.after, sel.theta_after = current, current_res.theta(current.values)

@@ -1,0 +1,165 @@
+"""Calibration: data with an undeclared effect in it gets that effect back, data without gets none."""
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+from hydrolib.api import load_model
+from hydrolib.calibrate.run import run_calibration
+from hydrolib.errors import HydroError
+from hydrolib.simulate import simulate
+
+from .conftest import CIRCUITS, ROOT
+from .synthetic import STABLE, cbv_bench_data, crane_data, seal_data
+
+SEAL = ROOT.parent / "shared" / "data" / "seal_friction"
+NOISE = {"p1": 0.5, "p2": 0.5, "p3": 0.5, "s": 0.5, "F": 0.2}   # bar, mm, N: what the generators add
+
+CASES = [  # (circuit, component, effect, {parameter: true value}) ; None = no effect in the data
+    ("crane", "cylinder", "leakage", {"cylinder.leakage.coefficient": 5e-12}),
+    ("crane", "fluid", "entrained_air", {"fluid.entrained_air.air_fraction": 0.01}),
+    ("crane", "dcv", "deadband", {"dcv.deadband.extra_overlap": 0.05}),
+    ("crane", "line_volume", "resistance", {"line_volume.resistance.coefficient": 5e8}),
+    ("crane", None, None, {}),
+    ("cbv_bench", "cbv", "flow_force", {"cbv.flow_force.gain": 0.2}),
+    ("cbv_bench", "cbv", "hysteresis", {"cbv.hysteresis.band": 10e5}),
+    ("cbv_bench", None, None, {}),
+    ("seal_friction", "cylinder", "pressure_friction", {"cylinder.pressure_friction.coefficient": 0.015}),
+    ("seal_friction", "cylinder", "viscous_friction", {"cylinder.viscous_friction.coefficient": 300.0}),
+    ("seal_friction", None, None, {}),
+]
+
+
+def _data(circuit, tmp_path, values):
+    if circuit == "crane":
+        return [crane_data(tmp_path / "crane.csv", values)], STABLE
+    if circuit == "cbv_bench":
+        return [cbv_bench_data(tmp_path / "bench.csv", {"spring_stiffness": 260e5, **values})], {}
+    return seal_data(tmp_path, values), {}
+
+
+@pytest.mark.parametrize("circuit, component, effect, truth", CASES,
+                         ids=[f"{c[0]}-{c[2] or 'no_effect'}" for c in CASES])
+def test_the_missing_effect_is_found_and_the_error_falls_to_the_noise(tmp_path, circuit, component, effect, truth):
+    values = {**truth, **({f"{component}.{effect}.on": 1.0} if effect else {})}
+    files, sets = _data(circuit, tmp_path, values)
+    r = run_calibration(CIRCUITS / f"{circuit}.yaml", files, sets, lambda name: tmp_path / "out")
+    got = [(s["component"], s["effect"]) for s in r["selected"]]
+    assert got == ([(component, effect)] if effect else []), r["verdict"]
+    for name, value in truth.items():
+        p = r["fit"][name]
+        unit_value = p["value"] / value
+        assert unit_value == pytest.approx(_in(p["unit"], 1.0), rel=0.1), (name, p)
+    for name, e in r["error_after"]["signals"].items():
+        assert e["rms"] < 1.1 * NOISE[name], (name, e)      # at the noise floor
+    if effect:
+        assert r["error_before"]["total_nrmse"] > 1.2 * r["error_after"]["total_nrmse"]
+        assert not r["residual_before"][next(iter(r["residual_before"]))]["white"]
+    else:
+        assert r["error_after"] == r["error_before"]
+        assert "none is added" in r["verdict"]
+
+
+def _in(unit, si):
+    """Display units used in the JSON (for the ratio value/truth)."""
+    from hydrolib.units import registry
+    return si / float(registry().Quantity(1.0, unit).to_base_units().magnitude) if unit not in ("-", "") else si
+
+
+def test_cbv_bench_recovers_the_spring_stiffness_and_eq_14_16_agrees(tmp_path):
+    path = cbv_bench_data(tmp_path / "bench.csv", {"spring_stiffness": 260e5}, noise=False)
+    r = run_calibration(CIRCUITS / "cbv_bench.yaml", [path], {}, lambda name: tmp_path, effects="none")
+    assert r["fit"]["spring_stiffness"]["value"] == pytest.approx(260.0, rel=0.02)
+    assert r["paper_estimate"]["spring_stiffness_eq14_16"]["value"] == pytest.approx(260.0, rel=0.02)
+
+
+@pytest.fixture(scope="module")
+def seal_calibration(tmp_path_factory):
+    if not SEAL.exists():
+        pytest.skip(f"the measured data are not at {SEAL}")
+    out = tmp_path_factory.mktemp("seal")
+    files = [SEAL / "oring_1bar.csv", SEAL / "oring_5bar.csv"]
+    return run_calibration(CIRCUITS / "seal_friction.yaml", files, {}, lambda name: out), files, out
+
+
+def test_real_seal_data_trace_the_residual_to_pressure_friction(seal_calibration):
+    r, _, _ = seal_calibration
+    before = r["residual_before"]["F"]
+    top = next(iter(before["correlations"]))
+    assert top == "sign(v)·piston_side.p" and before["correlations"][top] > 0.5   # grows with pressure
+    first = [c for c in r["candidates"] if c["round"] == 1 and c["accepted"]]
+    assert [(c["component"], c["effect"]) for c in first] == [("cylinder", "pressure_friction")]
+    assert 0.005 < r["fit"]["cylinder.pressure_friction.coefficient"]["value"] < 0.05
+    assert r["error_after"]["signals"]["F"]["rms"] < 0.5 * r["error_before"]["signals"]["F"]["rms"]
+
+
+def test_calibrated_seal_circuit_matches_each_file_better_with_hydro_compare(seal_calibration, tmp_path):
+    r, files, _ = seal_calibration
+    for f in files:
+        errs = []
+        for circuit in (CIRCUITS / "seal_friction.yaml", r["calibrated_circuit"]):
+            js = tmp_path / "e.json"
+            res = CliRunner().invoke(app, ["compare", str(circuit), str(f), "--out", str(tmp_path), "--json", str(js)])
+            assert res.exit_code == 0, res.output
+            errs.append(json.loads(js.read_text())["signals"]["F"]["rms"])
+        assert errs[1] < 0.6 * errs[0], (f.name, errs)
+
+
+def test_calibrated_circuit_runs_as_is(seal_calibration):
+    r, _, _ = seal_calibration
+    model, _ = load_model(r["calibrated_circuit"])
+    th = model.theta()
+    assert th[model.layout.param_index["cylinder.pressure_friction.on"]] == 1.0
+    assert simulate(model, 1.0).stats["success"]
+
+
+def test_bad_data_names_file_column_and_row(tmp_path):
+    good = "time [s],s [mm],p [bar],F [N]\n0,0,1,50\n0.01,0.1,1,50.2\n0.02,0.2,1,50.1\n"
+    cases = {
+        "no_output.csv": (good.replace("F [N]", "G [N]"), r"no_output.csv:1: .*no column matches the circuit's outputs"),
+        "no_input.csv": (good.replace("p [bar]", "q [bar]"), r"no_input.csv:1: .*missing column 'p'"),
+        "time.csv": (good.replace("0.02,", "0.01,"), r"time.csv:4: .*time does not increase"),
+        "unit.csv": (good.replace("[bar]", "[blorp]"), r"unit.csv:1: .*column 'p': cannot read the unit"),
+        "quantity.csv": (good.replace("F [N]", "F [bar]"), r"quantity.csv:1: .*column 'F': unit 'bar' is not a force"),
+        "input_unit.csv": (good.replace("p [bar]", "p [mm]"), r"input_unit.csv:1: .*column 'p': unit 'mm' is not a quantity in bar"),
+        "number.csv": (good.replace("50.2", "5O.2"), r"number.csv:3: .*column 'F': '5O.2' is not a number"),
+    }
+    for name, (text, pattern) in cases.items():
+        (tmp_path / name).write_text(text)
+        res = CliRunner().invoke(app, ["compare", str(CIRCUITS / "seal_friction.yaml"), str(tmp_path / name)])
+        assert res.exit_code == 2, (name, res.output)
+        assert len(res.output.strip().splitlines()) == 1, res.output
+        import re
+        assert re.search(pattern, res.output), (name, res.output)
+
+
+def test_fit_bounds_outside_the_parameter_range_are_refused(tmp_path):
+    text = (CIRCUITS / "seal_friction.yaml").read_text().replace(
+        "cylinder.piston_diameter: {min: 24 mm, max: 26 mm}", "cylinder.piston_diameter: {min: 0.1 mm, max: 26 mm}")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    data = tmp_path / "d.csv"
+    data.write_text("time [s],s [mm],p [bar],F [N]\n0,0,1,50\n0.01,0.1,1,50.2\n")
+    res = CliRunner().invoke(app, ["calibrate", str(bad), str(data)])
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if "cylinder.piston_diameter: {min" in s)
+    assert res.exit_code == 2 and f"bad.yaml:{line}:" in res.output and "must lie inside its range" in res.output
+    res = CliRunner().invoke(app, ["calibrate", str(CIRCUITS / "seal_friction.yaml"), str(data),
+                                   "--fit", "cylinder.static_friction=-5:10"])
+    assert res.exit_code == 2 and "--fit cylinder.static_friction=-5:10" in res.output
+
+
+def test_noise_level_estimate_on_a_smooth_signal():
+    from hydrolib.calibrate.fit import noise_level
+    t = np.linspace(0, 10, 5001)
+    x = 100 * np.sin(t) + np.random.default_rng(0).normal(0, 0.5, t.size)
+    assert noise_level(x) == pytest.approx(0.5, rel=0.05)
+
+
+def test_selection_raises_no_error_on_unknown_effect_list(tmp_path):
+    path = cbv_bench_data(tmp_path / "b.csv", {"spring_stiffness": 260e5})
+    r = run_calibration(CIRCUITS / "cbv_bench.yaml", [path], {}, lambda n: tmp_path, effects=["cbv.flow_force"])
+    assert {c["effect"] for c in r["candidates"]} == {"flow_force"}
+    with pytest.raises(HydroError):
+        run_calibration(CIRCUITS / "cbv_bench.yaml", [], {}, lambda n: tmp_path)
