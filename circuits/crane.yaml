@@ -13,13 +13,13 @@ parameters:
   mass: {value: 5000 kg, doc: mass of boom and load (section 2)}
 
 components:
-  supply: {type: supply, pressure: 210 bar}
-  tank: {type: tank, pressure: 0 bar}
+  supply: {type: supply, pressure: 210 bar}    # section 2, ring line
+  tank: {type: tank, pressure: 0 bar}          # section 2
   dcv:
     type: directional_valve
     bandwidth: 30 rad/s            # Table 2
     damping: 0.8                   # Table 2
-    flow_coefficient: 2.0e-6 m^3/s/Pa^0.5
+    flow_coefficient: 2.0e-6 m^3/s/Pa^0.5   # eq. 6, 100 l/min at p_0 (section 4)
     flow_coefficient_bt: $cv_bt
     compensator_pressure: 7 bar    # Table 2, p_0
     edges:
@@ -31,17 +31,17 @@ components:
   cbv:
     type: counterbalance_valve
     pilot_ratio: $psi
-    crack_pressure: 235 bar
-    spring_stiffness: 300 bar
-    flow_coefficient: 1.58e-6 m^3/s/Pa^0.5
-    check_crack_pressure: 2 bar
-    check_spring_stiffness: 1 bar
+    crack_pressure: 235 bar        # Table 2
+    spring_stiffness: 300 bar      # Table 2
+    flow_coefficient: 1.58e-6 m^3/s/Pa^0.5  # section 3.4: 16 bar at 120 l/min
+    check_crack_pressure: 2 bar    # (ref)
+    check_spring_stiffness: 1 bar  # (ref)
     check_flow_coefficient: 1.58e-6 m^3/s/Pa^0.5   # (ref) Table 2 gives none
   cylinder:
     type: cylinder
-    piston_diameter: 125 mm
-    rod_diameter: 80 mm
-    stroke: 1 m
+    piston_diameter: 125 mm        # Table 2, D_p
+    rod_diameter: 80 mm            # Table 2, D_r
+    stroke: 1 m                    # Table 1, h
     piston_dead_volume: 0.5 l      # (ref) end dead volume plus the flange-mounted CBV block
     rod_dead_volume: 1.8 l         # (ref) includes a 3 m, 25 mm hose
     static_friction: 580 N         # eq. 9, Ottestad (2012)
@@ -52,7 +52,7 @@ components:
   boom:
     type: boom
     base_x: 0.70 m                 # (ref) joint B
-    base_y: -0.98 m
+    base_y: -0.98 m                # (ref) joint B
     rod_eye_distance: 2.0 m        # (ref) joint C on the boom axis
     min_length: 1.536 m            # Table 1, l_min
     cog_distance: 4 m              # section 2

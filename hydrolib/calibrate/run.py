@@ -80,6 +80,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     if sel.trials:
         figures.append(str(ranking_figure(sel.trials, out / "candidates.png", cal.threshold)))
     payload = {
+        "circuit": model.spec.name,
         "fit": _fit_json(after),
         "fit_before": _fit_json(before),
         "noise": {n: _in_unit(model, n, s) for n, s in sigma.items()},

@@ -59,6 +59,7 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
         results.append(entry)
         _write(out, results, o_nom, ev)   # after each concept: nothing lost if interrupted
     payload = results[0] if len(results) == 1 else {"concepts": results, "O_nom": o_nom}
+    payload["circuit"] = model.spec.name
     payload["table3"] = table3(results)
     payload["simulations"] = ev.simulated
     payload["evaluations_csv"] = str(out / "evaluations.csv")

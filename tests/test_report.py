@@ -1,0 +1,84 @@
+"""The report of the crane, opened in headless Chromium: every image loads, the tables are there."""
+import json
+import re
+import shutil
+import subprocess
+from html.parser import HTMLParser
+
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+
+from .conftest import CIRCUITS
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+CHECK = """<!DOCTYPE html><html><body><pre id="out">waiting</pre>
+<iframe id="f" src="rep/index.html" style="width:1200px;height:800px"></iframe>
+<script>
+document.getElementById('f').addEventListener('load', () => {
+  const d = document.getElementById('f').contentDocument;
+  const imgs = Array.from(d.images);
+  document.getElementById('out').textContent = JSON.stringify({
+    images: imgs.length,
+    broken: imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.getAttribute('src')),
+    sizing_rows: d.querySelectorAll('#sizing-table tbody tr').length,
+    simulation_rows: d.querySelectorAll('#simulation-table tbody tr').length,
+    parameter_rows: d.querySelectorAll('#parameters tbody tr').length,
+    title: d.title});
+});
+</script></body></html>"""
+
+VOID = {"meta", "link", "img", "br", "hr", "input", "col", "source"}
+
+
+class Balance(HTMLParser):
+    """Every element closed in order (a cheap validity check beside the browser's)."""
+
+    def __init__(self):
+        super().__init__()
+        self.stack, self.errors = [], []
+
+    def handle_starttag(self, tag, attrs):
+        if tag not in VOID:
+            self.stack.append(tag)
+
+    def handle_endtag(self, tag):
+        if not self.stack or self.stack.pop() != tag:
+            self.errors.append(f"unbalanced </{tag}> at {self.getpos()}")
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("report")
+    r = CliRunner().invoke(app, ["report", str(CIRCUITS / "crane.yaml"), "--out", str(tmp / "rep")])
+    assert r.exit_code == 0, r.output
+    return tmp
+
+
+def test_report_is_balanced_html_with_a_print_stylesheet(report):
+    html = (report / "rep" / "index.html").read_text()
+    parser = Balance()
+    parser.feed(html)
+    assert not parser.errors and not parser.stack
+    assert html.startswith("<!DOCTYPE html>") and 'lang="en"' in html
+    assert "@media print" in (report / "rep" / "report.css").read_text()
+    for needle in ("crane.yaml", "SHA-256", "Reading notes", "O (eq. 31)", "reference page", "paper"):
+        assert needle in html, needle
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="needs Debian's chromium package (.ci/run installs it)")
+def test_report_in_headless_chromium_loads_every_image(report):
+    (report / "check.html").write_text(CHECK)
+    flags = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files",
+             "--virtual-time-budget=15000"]
+    dom = subprocess.run(flags + ["--dump-dom", (report / "check.html").as_uri()], capture_output=True,
+                         text=True, timeout=120).stdout
+    found = json.loads(re.search(r'<pre id="out">(.*?)</pre>', dom, re.S).group(1).replace("&quot;", '"'))
+    assert found["images"] >= 5 and found["broken"] == [], found
+    assert found["sizing_rows"] >= 10 and found["simulation_rows"] >= 4 and found["parameter_rows"] > 40
+    shot = report / "report_screenshot.png"
+    subprocess.run(flags + [f"--screenshot={shot}", "--window-size=1200,2400", (report / "rep" / "index.html").as_uri()],
+                   capture_output=True, timeout=120)
+    assert shot.stat().st_size > 50_000
