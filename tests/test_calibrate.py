@@ -95,16 +95,29 @@ def test_real_seal_data_trace_the_residual_to_pressure_friction(seal_calibration
     assert r["error_after"]["signals"]["F"]["rms"] < 0.5 * r["error_before"]["signals"]["F"]["rms"]
 
 
+def _compare_rms(circuit, data, tmp_path) -> float:
+    """RMS of the rod force by `hydro compare`, as a user would measure it."""
+    js = tmp_path / "e.json"
+    res = CliRunner().invoke(app, ["compare", str(circuit), str(data), "--out", str(tmp_path), "--json", str(js)])
+    assert res.exit_code == 0, res.output
+    return json.loads(js.read_text())["signals"]["F"]["rms"]
+
+
 def test_calibrated_seal_circuit_matches_each_file_better_with_hydro_compare(seal_calibration, tmp_path):
     r, files, _ = seal_calibration
     for f in files:
-        errs = []
-        for circuit in (CIRCUITS / "seal_friction.yaml", r["calibrated_circuit"]):
-            js = tmp_path / "e.json"
-            res = CliRunner().invoke(app, ["compare", str(circuit), str(f), "--out", str(tmp_path), "--json", str(js)])
-            assert res.exit_code == 0, res.output
-            errs.append(json.loads(js.read_text())["signals"]["F"]["rms"])
-        assert errs[1] < 0.6 * errs[0], (f.name, errs)
+        declared, calibrated = (_compare_rms(c, f, tmp_path) for c in (CIRCUITS / "seal_friction.yaml",
+                                                                        r["calibrated_circuit"]))
+        assert calibrated < 0.6 * declared, (f.name, declared, calibrated)
+
+
+def test_calibrated_seal_circuit_predicts_a_pressure_it_never_saw(seal_calibration, tmp_path):
+    """Held out: one stroke of the same test at 3 bar (tests/data, CC0)."""
+    r, _, _ = seal_calibration
+    held_out = ROOT / "tests" / "data" / "oring_3bar_part.csv"
+    declared, calibrated = (_compare_rms(c, held_out, tmp_path) for c in (CIRCUITS / "seal_friction.yaml",
+                                                                           r["calibrated_circuit"]))
+    assert calibrated < 0.6 * declared, (declared, calibrated)
 
 
 def test_calibrated_circuit_runs_as_is(seal_calibration):
