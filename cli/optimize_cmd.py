@@ -22,6 +22,7 @@ def optimize(
     min_load: Optional[float] = typer.Option(None, "--min-load", help="minimum load [kg] (default: the circuit's)"),
     search: bool = typer.Option(False, "--search-load-range", help="lower the minimum load until no design works (section 5.4)"),
     grid: bool = typer.Option(False, "--grid", help="also map e over the whole design space (heat map)"),
+    variable: Optional[list[str]] = typer.Option(None, "--variable", help="NAME=LO:HI or NAME=V1,V2,... (overrides the circuit's)"),
     seed: Optional[int] = typer.Option(None, "--seed", help="random seed of the starting complex"),
     restarts: Optional[int] = typer.Option(None, "--restarts", help="independent complexes per optimisation (best kept)"),
     method: str = typer.Option("complex", "--method", help="complex (Box) | complex-rf (Krus & Andersson)"),
@@ -45,7 +46,7 @@ def optimize(
         task = bar.add_task("optimising", total=None)
         payload = run_optimization(
             circuit, parse_sets(set_), concepts, lambda name: out_dir(out_, name, "optimize"),
-            min_load=min_load, search=search, grid=grid, seed=seed, restarts=restarts, workers=workers, resume=resume,
+            min_load=min_load, search=search, grid=grid, seed=seed, restarts=restarts, variables=variable, workers=workers, resume=resume,
             method=method, scheduler=scheduler, progress=lambda k: bar.advance(task, k),
             stage=lambda text: bar.update(task, description=text))
     results = payload.get("concepts", [payload])

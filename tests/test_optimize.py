@@ -120,3 +120,15 @@ def test_cli_errors_name_the_concept_and_the_yaml_line(tmp_path):
     r = CliRunner().invoke(app, ["optimize", str(bad)])
     line = next(i for i, s in enumerate(bad.read_text().splitlines(), 1) if "cv_tb: {min:" in s)
     assert r.exit_code == 2 and f"bad.yaml:{line}:" in r.output and "'cv_tb' is not a circuit parameter" in r.output
+
+
+def test_command_line_overrides_the_design_variables(problem, crane):
+    from hydrolib.optimize.problem import override_variables
+    ospec, _, _ = problem
+    new = override_variables(crane.spec, ospec, ["psi=1,2", "cv_bt=0.6e-6:1e-6"])
+    assert [v.values for v in new.variables] == [(1.0, 2.0), None]
+    assert (new.variables[1].lo, new.variables[1].hi) == (0.6e-6, 1e-6)
+    r = CliRunner().invoke(app, ["optimize", str(CIRCUITS / "crane.yaml"), "--variable", "cv_bt=2e-6:1e-6"])
+    assert r.exit_code == 2 and "LO must be below HI" in r.output
+    r = CliRunner().invoke(app, ["optimize", str(CIRCUITS / "crane.yaml"), "--variable", "beta=1:2"])
+    assert r.exit_code == 2 and "NAME a circuit parameter" in r.output

@@ -103,6 +103,32 @@ def _count(src, sec, key, default, low=1) -> int:
     return v
 
 
+def override_variables(spec, ospec: OptimizeSpec, options: list[str] | None) -> OptimizeSpec:
+    """--variable NAME=LO:HI (continuous) or NAME=V1,V2,... (a discrete set), units optional."""
+    from ..units import to_si
+    if not options:
+        return ospec
+    variables = {v.name: v for v in ospec.variables}
+    for text in options:
+        name, _, rng = (x.strip() for x in text.partition("="))
+        if name not in spec.parameters or not rng:
+            raise HydroError(f"--variable {text}: expected NAME=LO:HI or NAME=V1,V2,... with NAME a circuit "
+                             f"parameter ({', '.join(spec.parameters)})")
+        q = spec.parameters[name].quantity
+        try:
+            if ":" in rng:
+                lo, hi = (to_si(x.strip(), q, allow_bare=True) for x in rng.split(":"))
+                if not lo < hi:
+                    raise ValueError("LO must be below HI")
+                variables[name] = Variable(name, lo, hi)
+            else:
+                vals = tuple(sorted(to_si(x.strip(), q, allow_bare=True) for x in rng.split(",")))
+                variables[name] = Variable(name, vals[0], vals[-1], vals)
+        except ValueError as exc:
+            raise HydroError(f"--variable {text}: {exc}") from None
+    return replace(ospec, variables=tuple(variables.values()))
+
+
 def feasible(m: dict | None, ospec: OptimizeSpec) -> bool:
     """The implicit constraints of section 5.3 at one load (a failed simulation is infeasible)."""
     return m is not None and m["p3_ss_max"] * 1e5 <= ospec.p3_limit and m["p2_ss_max"] * 1e5 <= ospec.p2_limit

@@ -6,13 +6,13 @@ from pathlib import Path
 
 from ..errors import HydroError
 from .evaluate import DaskBackend, Evaluator, LocalBackend
-from .problem import CONCEPTS, read_optimize_spec
+from .problem import CONCEPTS, override_variables, read_optimize_spec
 from .study import grid_map, load_range, load_range_search, nominal_oscillation, optimize, rank_in_grid
 
 
 def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=False, grid=False, seed=None, restarts=None,
                      workers=None, resume=False, method="complex", scheduler=None, progress=None,
-                     stage=None) -> dict:
+                     stage=None, variables=None) -> dict:
     """Optimise each concept; returns the JSON payload (one concept: its own object)."""
     from ..api import load_model
     from .figures import convergence_figure, grid_figure
@@ -22,6 +22,7 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
             raise HydroError(f"unknown concept '{c}' (choose from {', '.join(CONCEPTS)}, or all)")
     model, values = load_model(path, sets)
     ospec = read_optimize_spec(model.spec).with_(min_load=min_load, seed=seed, restarts=restarts)
+    ospec = override_variables(model.spec, ospec, variables)
     if ospec.restarts < 1:
         raise HydroError("--restarts must be at least 1")
     if not 0 < ospec.min_load < ospec.max_load:
