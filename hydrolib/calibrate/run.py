@@ -13,7 +13,7 @@ from .data import load_experiments
 from .figures import overlay_figure, ranking_figure
 from .fit import noise_level
 from .residual import analyse
-from .select import forward_selection
+from .select import EffectSelection
 from .spec import read_calibration_spec
 from .writer import calibrated_circuit
 
@@ -56,49 +56,54 @@ def sigmas(model, exps, declared: dict) -> dict[str, float]:
 
 
 def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="auto", progress=None) -> dict:
+    """Fit, select effects, write the calibrated circuit, figures and calibration.json."""
     from ..api import load_model
     model, _ = load_model(path, sets)
     cal = read_calibration_spec(model, fit_options)
     exps = load_experiments(model, data_files)
     sigma = sigmas(model, exps, cal.noise)
-    th0 = model.theta()
-    sel = forward_selection(model, exps, cal.params, th0, sigma, effects=effects, starts=cal.starts,
-                            seed=cal.seed, threshold=cal.threshold, progress=progress)
+    sel = EffectSelection(model, cal.params, model.theta(), sigma, effects=effects, starts=cal.starts,
+                          seed=cal.seed, threshold=cal.threshold, progress=progress).fit(exps)
     out = Path(out_dir(model.spec.name))
     out.mkdir(parents=True, exist_ok=True)
-    before, after = sel.before, sel.after
-    e_before = error_summary(model, exps, before.preds)
-    e_after = error_summary(model, exps, after.preds)
-    sols_b = [predict(model, x, sel.theta_before)[1] for x in exps]
-    sols_a = [predict(model, x, sel.theta_after)[1] for x in exps]
+    after = sel.after_
     fitted = {p.name: (float(v), p.quantity, float(s)) for p, v, s in zip(after.params, after.values, after.stderr)}
-    out_yaml = calibrated_circuit(path, fitted, [(c.component, c.effect) for c in sel.selected], data_files,
+    out_yaml = calibrated_circuit(path, fitted, [(c.component, c.effect) for c in sel.selected_], data_files,
                                   out / f"{model.spec.name}.calibrated.yaml")
-    figures = [str(overlay_figure(model, x, {"before": pb, "after": pa}, out / f"calibration_{x.name}.png",
-                                  f"{x.name}: declared model fitted (before) and with the selected effects (after)"))
-               for x, pb, pa in zip(exps, before.preds, after.preds)]
-    if sel.trials:
-        figures.append(str(ranking_figure(sel.trials, out / "candidates.png", cal.threshold)))
-    payload = {
-        "circuit": model.spec.name,
-        "fit": _fit_json(after),
-        "fit_before": _fit_json(before),
-        "noise": {n: _in_unit(model, n, s) for n, s in sigma.items()},
-        "error_before": e_before,
-        "residual_before": analyse(model, before, exps, sols_b),
-        "candidates": [_trial_json(model, t, exps) for t in sel.trials],
-        "selected": [{"component": c.component, "type": c.type, "effect": c.effect,
-                      "params": {p.name: _param_json(after, p.name) for p in c.params}} for c in sel.selected],
-        "error_after": e_after,
-        "residual_after": analyse(model, after, exps, sols_a),
-        "bic_before": sel.bic_before, "n_samples": before.n, "n_effective": sel.n_eff_before,
-        "calibrated_circuit": str(out_yaml),
-        "paper_estimate": _paper_estimate(model, exps),
-        "figures": figures,
-        "verdict": verdict(sel, e_before, e_after),
-    }
+    payload = {"circuit": model.spec.name, **_results(model, sel, exps, sigma),
+               "calibrated_circuit": str(out_yaml), "paper_estimate": _paper_estimate(model, exps),
+               "figures": _figures(model, sel, exps, out, cal.threshold)}
+    payload["verdict"] = verdict(sel, payload["error_before"], payload["error_after"])
     (out / "calibration.json").write_text(json.dumps(payload, indent=2) + "\n")
     return payload
+
+
+def _results(model, sel, exps, sigma) -> dict:
+    """The JSON of issue 6: fits, errors E before/after, residual evidence, candidates, selection."""
+    before, after = sel.before_, sel.after_
+    sols_b = [predict(model, x, sel.theta_before_)[1] for x in exps]
+    sols_a = [predict(model, x, sel.theta_after_)[1] for x in exps]
+    return {
+        "fit": _fit_json(after), "fit_before": _fit_json(before),
+        "noise": {n: _in_unit(model, n, s) for n, s in sigma.items()},
+        "error_before": error_summary(model, exps, before.preds),
+        "residual_before": analyse(model, before, exps, sols_b),
+        "candidates": [_trial_json(model, t, exps) for t in sel.trials_],
+        "selected": [{"component": c.component, "type": c.type, "effect": c.effect,
+                      "params": {p.name: _param_json(after, p.name) for p in c.params}} for c in sel.selected_],
+        "error_after": error_summary(model, exps, after.preds),
+        "residual_after": analyse(model, after, exps, sols_a),
+        "bic_before": sel.bic_before_, "n_samples": before.n, "n_effective": sel.n_eff_before_,
+    }
+
+
+def _figures(model, sel, exps, out: Path, threshold) -> list[str]:
+    figures = [str(overlay_figure(model, x, {"before": pb, "after": pa}, out / f"calibration_{x.name}.png",
+                                  f"{x.name}: declared model fitted (before) and with the selected effects (after)"))
+               for x, pb, pa in zip(exps, sel.before_.preds, sel.after_.preds)]
+    if sel.trials_:
+        figures.append(str(ranking_figure(sel.trials_, out / "candidates.png", threshold)))
+    return figures
 
 
 def _in_unit(model, name, sigma):
@@ -137,9 +142,9 @@ def _paper_estimate(model, exps) -> dict | None:
 
 def verdict(sel, e_before, e_after) -> str:
     b, a = e_before["total_nrmse"], e_after["total_nrmse"]
-    if not sel.selected:
+    if not sel.selected_:
         return (f"The declared model explains the data (total NRMSE {b:.3g}): no catalogue effect lowers "
                 f"the BIC by more than the threshold, so none is added.")
-    names = ", ".join(f"{c.component}.{c.effect}" for c in sel.selected)
+    names = ", ".join(f"{c.component}.{c.effect}" for c in sel.selected_)
     return (f"The declared model leaves a structured residual (total NRMSE {b:.3g}); adding {names} "
             f"lowers it to {a:.3g}.")

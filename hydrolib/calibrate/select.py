@@ -11,7 +11,7 @@ already explains leave a white residual, where no extra parameter can pay its ln
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from .fit import FitParam, Residuals, fit
 from .residual import n_effective
@@ -62,74 +62,79 @@ class Trial:
     accepted: bool = False
 
 
-@dataclass
-class Selection:
-    before: object                          # FitResult of the declared model
-    after: object                           # FitResult with the selected effects
-    theta_after: object
-    theta_before: object = None
-    selected: list[Candidate] = field(default_factory=list)
-    trials: list[Trial] = field(default_factory=list)
-    bic_before: float = 0.0
-    n_eff_before: float = 0.0
-
-
 def with_values(res: Residuals, values) -> list[FitParam]:
     """The same fit parameters, starting from fitted values."""
     return [FitParam(p.name, p.quantity, p.lo, p.hi, float(v)) for p, v in zip(res.params, values)]
 
 
-def forward_selection(model, experiments, params, theta0, sigma, *, effects="auto", starts=3, seed=0,
-                      threshold=THRESHOLD, progress=None) -> Selection:
-    """Fit the declared model, then add effects while the BIC says they are worth it.
+class EffectSelection:
+    """Fit the declared model, then add catalogue effects while the BIC says they are worth it.
 
+    Configuration in the constructor, work in `fit(experiments)`, results with a trailing
+    underscore: before_/after_ (FitResult), theta_before_/theta_after_, selected_ (Candidates),
+    trials_ (every refit, all rounds), bic_before_, n_eff_before_.
     effects: "auto" (the whole catalogue), "none", or a list of "component.effect" to try.
     """
-    res = Residuals(model, experiments, list(params), theta0.copy(), sigma)
-    base = fit(res, starts=starts, seed=seed)
-    n_eff = n_effective(base.segments)
-    base.with_n_eff(n_eff)
-    sel = Selection(base, base, res.theta(base.values), res.theta(base.values),
-                    bic_before=bic(base.rss, base.n, n_eff, len(params)), n_eff_before=n_eff)
-    current, current_bic, current_res = base, sel.bic_before, res
-    first = {p.name: p.start for p in params}     # the declared (or small-effect) starting values
-    for rnd in range(1, 20):
-        pool = [c for c in candidates(model, sel.theta_after) if _wanted(c, effects)]
-        if not pool:
-            break
-        trials = []
-        for c in pool:
-            th = sel.theta_after.copy()
-            th[model.layout.param_index[c.switch]] = 1.0
-            trial_res = Residuals(model, experiments, with_values(current_res, current.values) + list(c.params),
-                                  th, sigma)
-            r = fit(trial_res, starts=1, seed=seed, n_eff=n_eff)
-            b = bic(r.rss, r.n, n_eff, len(trial_res.params))
-            trials.append((Trial(c, r, b, b - current_bic, rnd), trial_res))
-            if progress:
-                progress(f"round {rnd}: {c.component}.{c.effect}")
-        best, best_res = min(trials, key=lambda tr: tr[0].bic)
-        # polish the leader: also start from the declared values, since the current fit may have
-        # bent a parameter to mimic the missing effect (a static friction absorbing air, say)
+
+    def __init__(self, model, params, theta0, sigma, *, effects="auto", starts=3, seed=0,
+                 threshold=THRESHOLD, progress=None):
+        self.model, self.params, self.theta0, self.sigma = model, list(params), theta0.copy(), sigma
+        self.effects, self.starts, self.seed, self.threshold, self.progress = effects, starts, seed, threshold, progress
+
+    def fit(self, experiments) -> "EffectSelection":
+        self.experiments = experiments
+        res = Residuals(self.model, experiments, self.params, self.theta0.copy(), self.sigma)
+        base = fit(res, starts=self.starts, seed=self.seed)
+        n_eff = n_effective(base.segments)
+        base.with_n_eff(n_eff)
+        self.before_ = self.after_ = base
+        self.theta_before_ = self.theta_after_ = res.theta(base.values)
+        self.bic_before_, self.n_eff_before_ = bic(base.rss, base.n, n_eff, len(self.params)), n_eff
+        self.selected_, self.trials_ = [], []
+        self._first = {p.name: p.start for p in self.params}   # declared (or small-effect) starts
+        current_res, current_bic = res, self.bic_before_
+        for rnd in range(1, 20):
+            pool = [c for c in candidates(self.model, self.theta_after_) if _wanted(c, self.effects)]
+            if not pool:
+                break
+            trials = [self._try(c, current_res, n_eff, current_bic, rnd) for c in pool]
+            best, best_res = min(trials, key=lambda tr: tr[0].bic)
+            self._polish(best, best_res, n_eff, current_bic)
+            self.trials_ += [t for t, _ in trials]
+            if best.delta_bic >= -self.threshold:
+                break
+            best.accepted = True
+            self._first.update({p.name: p.start for p in best.candidate.params})
+            self.selected_.append(best.candidate)
+            current_res, self.after_ = best_res, best.result
+            self.theta_after_ = best_res.theta(best.result.values)
+            n_eff = n_effective(best.result.segments)     # the next round is judged on the new residual
+            current_bic = bic(best.result.rss, best.result.n, n_eff, len(best_res.params))
+        return self
+
+    def _try(self, c: Candidate, current_res, n_eff, current_bic, rnd):
+        """Refit with candidate c switched on, from the current fit and c's small start."""
+        th = self.theta_after_.copy()
+        th[self.model.layout.param_index[c.switch]] = 1.0
+        res = Residuals(self.model, self.experiments, with_values(current_res, self.after_.values) + list(c.params),
+                        th, self.sigma)
+        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff)
+        b = bic(r.rss, r.n, n_eff, len(res.params))
+        if self.progress:
+            self.progress(f"round {rnd}: {c.component}.{c.effect}")
+        return Trial(c, r, b, b - current_bic, rnd), res
+
+    def _polish(self, best: Trial, res, n_eff, current_bic) -> None:
+        """Refit the leader also from the declared values: the current fit may have bent a
+        parameter to mimic the missing effect (a static friction absorbing entrained air, say)."""
         k = len(best.candidate.params)
-        declared = [first.get(p.name, p.start) for p in best_res.params]
+        declared = [self._first.get(p.name, p.start) for p in res.params]
         mixed = declared[:len(declared) - k] + list(best.result.values[len(declared) - k:])
-        polished = fit(best_res, starts=1, seed=seed, n_eff=n_eff, also_from=[declared, mixed])
+        polished = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=[declared, mixed])
         if polished.rss < best.result.rss:
             best.result = polished
-            best.bic = bic(polished.rss, polished.n, n_eff, len(best_res.params))
+            best.bic = bic(polished.rss, polished.n, n_eff, len(res.params))
             best.delta_bic = best.bic - current_bic
-        sel.trials += [t for t, _ in trials]
-        if best.delta_bic >= -threshold:
-            break
-        best.accepted = True
-        first.update({p.name: p.start for p in best.candidate.params})
-        sel.selected.append(best.candidate)
-        current, current_res = best.result, best_res
-        sel.after, sel.theta_after = current, current_res.theta(current.values)
-        n_eff = n_effective(current.segments)          # the next round is judged on the new residual
-        current_bic = bic(current.rss, current.n, n_eff, len(current_res.params))
-    return sel
 
 
 def _wanted(c: Candidate, effects) -> bool:

@@ -110,7 +110,8 @@ def _optimum_pressures(model, values, ospec, best, out: Path) -> Path:
     for load in (ospec.max_load, best.min_load):
         sols.append(simulate(model, values={**values, **best.design, ospec.load: load}))
         labels.append(f"{load:.0f} kg ({load / ospec.max_load:.0%} load)")
-    d = ", ".join(f"{k} = {v:.4g}" for k, v in best.design.items())
+    names = {"psi": "ψ", "cv_bt": "Cv_BT"}
+    d = ", ".join(f"{names.get(k, k)} = {v:.4g}" for k, v in best.design.items())
     return optimum_figure(sols, labels, f"concept {best.concept}: optimum {d}",
                           out / f"optimum_{_slug(best.concept)}.png")
 
