@@ -186,6 +186,15 @@ def failure_message(model, status, t, y, th, tab, mod) -> str:
     return f"solver failed at t = {t:.6g} s: {STATUS.get(status, 'unknown failure')}; fastest-changing states: {state}"
 
 
+def _lanes(b: int) -> int:
+    """Parallel lanes for a batch of b runs: the numba threads in use (1 without numba)."""
+    try:
+        import numba
+        return max(1, min(b, numba.get_num_threads()))
+    except ImportError:  # pragma: no cover
+        return 1
+
+
 def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, t_end: float | None = None,
                    options: SolverOptions | None = None, thetas: np.ndarray | None = None,
                    data: dict | None = None, t_out=None) -> list[Solution]:
@@ -209,10 +218,11 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
     y_outs, stats, y_lasts = np.zeros((b, t_out.size, n)), np.zeros((b, 6)), np.zeros((b, n))
     status = np.zeros(b, np.int64)
     t0 = time.perf_counter()
+    lanes = _lanes(b)
     mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, opt.max_steps,
-                        y_outs, stats, y_lasts, status)
+                        y_outs, stats, y_lasts, status, lanes)
     recs = np.zeros((b, t_out.size, max(1, len(model.layout.records))))
-    mod.observe_batch(t_out, y_outs, thetas, tab, recs)
+    mod.observe_batch(t_out, y_outs, thetas, tab, recs, lanes)
     wall = time.perf_counter() - t0
     sols = []
     for i in range(b):

@@ -150,3 +150,11 @@ def test_data_driven_command_reproduces_the_controller(crane, crane_runs):
     replay = simulate(crane, values={"psi": 1.5, "cv_bt": 0.85e-6}, data={"u_ref": (run.t, run["u_ref"])})
     assert np.abs(replay["p2"] - run["p2"]).max() < 0.5e5
     assert np.abs(replay["s"] - run["s"]).max() < 1e-3
+
+
+def test_batch_on_all_cores_gives_the_single_runs_numbers(crane):
+    """simulate_batch (numba prange, strided lanes) is the same integrator: identical results."""
+    from hydrolib.simulate import simulate, simulate_batch
+    designs = [{"psi": 1.0}, {"psi": 3.0}, {"psi": 5.0, "cv_bt": 0.7e-6}]
+    for one, many in zip((simulate(crane, values=d) for d in designs), simulate_batch(crane, designs)):
+        assert np.array_equal(one["p2"], many["p2"]) and np.array_equal(one.rec, many.rec)

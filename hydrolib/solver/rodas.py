@@ -252,10 +252,14 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
 
 
 @jit_parallel
-def integrate_batch(y0s, ths, tab, t_out, rtol, atol, typ, h_max, max_steps, y_outs, stats, y_lasts, status):
-    for b in prange(ths.shape[0]):
-        status[b] = integrate(y0s[b], ths[b], tab, t_out, rtol, atol, typ, h_max, max_steps,
-                              y_outs[b], stats[b], y_lasts[b])
+def integrate_batch(y0s, ths, tab, t_out, rtol, atol, typ, h_max, max_steps, y_outs, stats, y_lasts, status, lanes):
+    """Every theta in parallel; lane k takes runs k, k + lanes, ... so that costly neighbours
+    (a grid sorted by ψ) are spread over the cores instead of landing on one."""
+    n = ths.shape[0]
+    for lane in prange(lanes):
+        for b in range(lane, n, lanes):
+            status[b] = integrate(y0s[b], ths[b], tab, t_out, rtol, atol, typ, h_max, max_steps,
+                                  y_outs[b], stats[b], y_lasts[b])
 
 
 @jit
@@ -267,6 +271,8 @@ def observe(t_out, y_out, th, tab, rec_out):
 
 
 @jit_parallel
-def observe_batch(t_out, y_outs, ths, tab, rec_outs):
-    for b in prange(ths.shape[0]):
-        observe(t_out, y_outs[b], ths[b], tab, rec_outs[b])
+def observe_batch(t_out, y_outs, ths, tab, rec_outs, lanes):
+    n = ths.shape[0]
+    for lane in prange(lanes):
+        for b in range(lane, n, lanes):
+            observe(t_out, y_outs[b], ths[b], tab, rec_outs[b])
