@@ -14,7 +14,7 @@ from hydrolib.simulate import simulate
 from .conftest import CIRCUITS, ROOT
 from .synthetic import STABLE, cbv_bench_data, crane_data, seal_data
 
-SEAL = ROOT.parent / "shared" / "data" / "seal_friction"
+SEAL = ROOT / "tests" / "data" / "seal_friction"   # a copy of ../shared/data/seal_friction (CC0)
 NOISE = {"p1": 0.5, "p2": 0.5, "p3": 0.5, "s": 0.5, "F": 0.2}   # bar, mm, N: what the generators add
 
 CASES = [  # (circuit, component, effect, {parameter: true value}) ; None = no effect in the data
