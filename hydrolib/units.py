@@ -44,7 +44,10 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
 def registry():
     import pint  # imported here: only loading a circuit or data pays for it
 
-    return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    try:   # pint's own disk cache of the parsed definitions: a third of a second on every start
+        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    except Exception:  # noqa: BLE001 - a cache that cannot be written must not stop a run
+        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 
 @lru_cache(maxsize=None)
