@@ -67,12 +67,22 @@ def _dense(n: int) -> np.ndarray:
     return np.ones((n, n + 1), dtype=bool)
 
 
-def color_columns(pattern: np.ndarray) -> np.ndarray:
-    """Greedy colouring: columns of one colour share no row. Densest columns first."""
-    n_cols = pattern.shape[1]
-    color = -np.ones(n_cols, dtype=np.int64)
+def color_columns(pattern: np.ndarray, tries: int = 200) -> np.ndarray:
+    """Greedy colouring (columns of one colour share no row), densest first, then the best of
+    `tries` seeded random orders: one colour less is one rhs call less on every step."""
+    best = _greedy(pattern, sorted(range(pattern.shape[1]), key=lambda j: -pattern[:, j].sum()))
+    rng = np.random.default_rng(0)
+    for _ in range(tries):
+        c = _greedy(pattern, list(rng.permutation(pattern.shape[1])))
+        if c.max() < best.max():
+            best = c
+    return best
+
+
+def _greedy(pattern: np.ndarray, order) -> np.ndarray:
+    color = -np.ones(pattern.shape[1], dtype=np.int64)
     used_rows: list[np.ndarray] = []
-    for j in sorted(range(n_cols), key=lambda j: -pattern[:, j].sum()):
+    for j in order:
         for c, rows in enumerate(used_rows):
             if not (rows & pattern[:, j]).any():
                 color[j] = c
