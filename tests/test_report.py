@@ -82,3 +82,24 @@ def test_report_in_headless_chromium_loads_every_image(report):
     subprocess.run(flags + [f"--screenshot={shot}", "--window-size=1200,2400", (report / "rep" / "index.html").as_uri()],
                    capture_output=True, timeout=120)
     assert shot.stat().st_size > 50_000
+
+
+def test_report_lays_out_optimisation_and_calibration_results(tmp_path):
+    from .synthetic import cbv_bench_data
+    opt, cal = tmp_path / "opt", tmp_path / "cal"
+    r = CliRunner().invoke(app, ["optimize", str(CIRCUITS / "crane.yaml"), "--concept", "classical", "--out", str(opt)])
+    assert r.exit_code == 0, r.output
+    data = cbv_bench_data(tmp_path / "bench.csv", {"spring_stiffness": 260e5, "cbv.flow_force.on": 1.0,
+                                                   "cbv.flow_force.gain": 0.2})
+    r = CliRunner().invoke(app, ["calibrate", str(CIRCUITS / "cbv_bench.yaml"), str(data), "--out", str(cal)])
+    assert r.exit_code == 0, r.output
+    r = CliRunner().invoke(app, ["report", str(CIRCUITS / "crane.yaml"), "--with", str(opt), "--out", str(tmp_path / "r1")])
+    html = (tmp_path / "r1" / "index.html").read_text()
+    assert r.exit_code == 0 and 'class="table3"' in html and "classical" in html
+    assert all((tmp_path / "r1" / src).exists() for src in re.findall(r'src="([^"]+\.png)"', html))
+    r = CliRunner().invoke(app, ["report", str(CIRCUITS / "cbv_bench.yaml"), "--with", str(cal), "--out", str(tmp_path / "r2")])
+    html = (tmp_path / "r2" / "index.html").read_text()
+    assert r.exit_code == 0 and "cbv.flow_force" in html and "Selected effects" in html
+    assert ">fitted<" in html                      # the fitted spring stiffness is marked as such
+    r = CliRunner().invoke(app, ["report", str(CIRCUITS / "crane.yaml"), "--with", str(cal)])
+    assert r.exit_code == 2 and "results of circuit 'cbv_bench', not 'crane'" in r.output
