@@ -49,6 +49,14 @@ def optimize(
             min_load=min_load, search=search, grid=grid, seed=seed, restarts=restarts, variables=variable, workers=workers, resume=resume,
             method=method, scheduler=scheduler, progress=lambda k: bar.advance(task, k),
             stage=lambda text: bar.update(task, description=text))
+    out.print(_table3(payload))
+    folder = Path(payload["evaluations_csv"]).parent
+    out.print(f"{payload['simulations']} new simulations; results in {folder}/ (evaluations.csv, optimize.json, PNGs)")
+    write_json(json_, payload)
+
+
+def _table3(payload) -> Table:
+    """The paper's Table 3 with the numbers of this run."""
     results = payload.get("concepts", [payload])
     table = Table(title=f"hydro optimize: O_nom = {results[0]['O_nom']:.4g} bar²·s (initial design, max load)")
     for col in ("concept", "ψ", "Cv_BT [m³/s/√Pa]", "e (eq. 34)", "O/O_nom at max load", "CBV forced open",
@@ -60,7 +68,4 @@ def optimize(
                       f"{row['O_over_O_nom']:.4f}" if row["O_over_O_nom"] is not None else "failed",
                       "yes" if row["cbv_forced_open"] else "no",
                       f"{lo:.0f} – {hi:.0f}" if lo is not None else "none", str(r["evaluations"]))
-    out.print(table)
-    folder = Path(payload["evaluations_csv"]).parent
-    out.print(f"{payload['simulations']} new simulations; results in {folder}/ (evaluations.csv, optimize.json, PNGs)")
-    write_json(json_, payload)
+    return table

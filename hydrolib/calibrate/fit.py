@@ -121,12 +121,7 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
         return FitResult([], np.array([]), np.array([]), float(r @ r), res.n, 1, True, preds, res.segments(preds))
     scale = np.array([p.scale for p in res.params])
     lo, hi = np.array([p.lo for p in res.params]) / scale, np.array([p.hi for p in res.params]) / scale
-    rng = np.random.default_rng(seed)
-    x0s = [np.clip(np.array([p.start for p in res.params]) / scale, lo, hi)]
-    for _ in range(starts - 1):
-        a, b = np.where(np.isfinite(lo), lo, x0s[0] - 1), np.where(np.isfinite(hi), hi, x0s[0] + 1)
-        x0s.append(a + rng.random(len(a)) * (b - a))
-    x0s += [np.clip(np.asarray(v, float) / scale, lo, hi) for v in also_from or []]
+    x0s = _starts(res.params, scale, lo, hi, starts, seed, also_from)
     memo: dict[bytes, np.ndarray] = {}
 
     def fun(x):
@@ -158,6 +153,16 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
     j = jac(r.x)
     return FitResult(res.params, values, _stderr(j, rss, res.n, n_eff) * scale, rss, res.n, nfev,
                      bool(r.success), preds, res.segments(preds), j, scale)
+
+
+def _starts(params, scale, lo, hi, starts, seed, also_from) -> list[np.ndarray]:
+    """Scaled starting points: the declared values, random points in the bounds, then also_from."""
+    rng = np.random.default_rng(seed)
+    x0s = [np.clip(np.array([p.start for p in params]) / scale, lo, hi)]
+    for _ in range(starts - 1):
+        a, b = np.where(np.isfinite(lo), lo, x0s[0] - 1), np.where(np.isfinite(hi), hi, x0s[0] + 1)
+        x0s.append(a + rng.random(len(a)) * (b - a))
+    return x0s + [np.clip(np.asarray(v, float) / scale, lo, hi) for v in also_from or []]
 
 
 def _stderr(j: np.ndarray, rss: float, n: int, n_eff: float | None) -> np.ndarray:

@@ -15,49 +15,17 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
                      stage=None, variables=None) -> dict:
     """Optimise each concept; returns the JSON payload (one concept: its own object)."""
     from ..api import load_model
-    from .figures import convergence_figure, grid_figure
-
-    for c in concepts:
-        if c not in CONCEPTS:
-            raise HydroError(f"unknown concept '{c}' (choose from {', '.join(CONCEPTS)}, or all)")
     model, values = load_model(path, sets)
-    ospec = read_optimize_spec(model.spec).with_(min_load=min_load, seed=seed, restarts=restarts)
-    ospec = override_variables(model.spec, ospec, variables)
-    if ospec.restarts < 1:
-        raise HydroError("--restarts must be at least 1")
-    if not 0 < ospec.min_load < ospec.max_load:
-        raise HydroError(f"--min-load must lie between 0 and the maximum load {ospec.max_load:.0f} kg")
+    ospec = _problem(model, concepts, min_load, seed, restarts, variables)
     out = out_dir(model.spec.name)
     backend = DaskBackend(scheduler, path, sets) if scheduler else LocalBackend(model, workers)
     ev = Evaluator(model, values, tuple(v.name for v in ospec.variables), ospec.load, out / "evaluations.csv",
                    resume=resume, backend=backend, progress=progress)
     o_nom = nominal_oscillation(ev, ospec)
-    results, figures = [], []
+    results = []
     for concept in concepts:
-        say = (lambda text: stage(f"{concept}: {text}")) if stage else None
-        if search:
-            stages = load_range_search(ev, concept, ospec, o_nom, method,
-                                       stage=(lambda ld: say(f"min load {ld:.0f} kg")) if say else None)
-        else:
-            if say:
-                say(f"min load {ospec.min_load:.0f} kg")
-            stages = [optimize(ev, concept, ospec, ospec.min_load, o_nom, method)]
-        (lo, hi), chosen = load_range(stages, ospec)
-        (lo_c, _), _ = load_range(stages, ospec, own_condition=False)
-        best = chosen or stages[0]
-        entry = _entry(concept, best, stages, ospec, o_nom, ev, (lo, hi), lo_c)
-        figures.append(convergence_figure(stages, out / f"convergence_{_slug(concept)}.png"))
-        if grid:
-            if say:
-                say("grid map")
-            gm = grid_map(ev, concept, ospec, best.min_load, o_nom)
-            entry["grid"] = {"cells": int(gm.e.size), "best_cell_e": float(gm.e.min()),
-                             "cells_better_than_optimum": int((gm.e < best.e).sum()),
-                             "rank_of_nearest_cell": rank_in_grid(gm, best.design)}
-            figures.append(grid_figure(gm, best.design, concept, ospec.max_load, out / f"grid_{_slug(concept)}.png"))
-        figures.append(_optimum_pressures(model, values, ospec, best, out))
-        entry["figures"] = [str(f) for f in figures[-(3 if grid else 2):]]
-        results.append(entry)
+        say = (lambda text, c=concept: stage(f"{c}: {text}")) if stage else (lambda text: None)
+        results.append(_concept(model, values, ev, concept, ospec, o_nom, out, search, grid, method, say))
         _write(out, results, o_nom, ev)   # after each concept: nothing lost if interrupted
     payload = results[0] if len(results) == 1 else {"concepts": results, "O_nom": o_nom}
     payload["circuit"] = model.spec.name
@@ -66,6 +34,45 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     payload["evaluations_csv"] = str(out / "evaluations.csv")
     (out / "optimize.json").write_text(json.dumps(payload, indent=2) + "\n")
     return payload
+
+
+def _problem(model, concepts, min_load, seed, restarts, variables):
+    """The circuit's optimize: section with the command line's overrides, checked."""
+    for c in concepts:
+        if c not in CONCEPTS:
+            raise HydroError(f"unknown concept '{c}' (choose from {', '.join(CONCEPTS)}, or all)")
+    ospec = read_optimize_spec(model.spec).with_(min_load=min_load, seed=seed, restarts=restarts)
+    ospec = override_variables(model.spec, ospec, variables)
+    if ospec.restarts < 1:
+        raise HydroError("--restarts must be at least 1")
+    if not 0 < ospec.min_load < ospec.max_load:
+        raise HydroError(f"--min-load must lie between 0 and the maximum load {ospec.max_load:.0f} kg")
+    return ospec
+
+
+def _concept(model, values, ev, concept, ospec, o_nom, out, search, grid, method, say) -> dict:
+    """One concept: optimise (or search the load range), then its figures and JSON entry."""
+    from .figures import convergence_figure, grid_figure
+    if search:
+        stages = load_range_search(ev, concept, ospec, o_nom, method, stage=lambda ld: say(f"min load {ld:.0f} kg"))
+    else:
+        say(f"min load {ospec.min_load:.0f} kg")
+        stages = [optimize(ev, concept, ospec, ospec.min_load, o_nom, method)]
+    (lo, hi), chosen = load_range(stages, ospec)
+    (lo_c, _), _ = load_range(stages, ospec, own_condition=False)
+    best = chosen or stages[0]
+    entry = _entry(concept, best, stages, ospec, o_nom, ev, (lo, hi), lo_c)
+    figures = [convergence_figure(stages, out / f"convergence_{_slug(concept)}.png")]
+    if grid:
+        say("grid map")
+        gm = grid_map(ev, concept, ospec, best.min_load, o_nom)
+        entry["grid"] = {"cells": int(gm.e.size), "best_cell_e": float(gm.e.min()),
+                         "cells_better_than_optimum": int((gm.e < best.e).sum()),
+                         "rank_of_nearest_cell": rank_in_grid(gm, best.design)}
+        figures.append(grid_figure(gm, best.design, concept, ospec.max_load, out / f"grid_{_slug(concept)}.png"))
+    figures.append(_optimum_pressures(model, values, ospec, best, out))
+    entry["figures"] = [str(f) for f in figures]
+    return entry
 
 
 def _entry(concept, best, stages, ospec, o_nom, ev, rng, lo_constraints) -> dict:
