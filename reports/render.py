@@ -39,7 +39,8 @@ def version() -> str:
 
 
 def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, sets=None) -> Path:
-    from hydrolib.api import load_model, run_simulation, run_sizing
+    """Run sizing and simulation, read the result folders, render DIR/index.html."""
+    from hydrolib.api import load_model
     from hydrolib.inventory import parameter_rows
     from hydrolib.schematic import schematic_figure
 
@@ -49,30 +50,10 @@ def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, 
     ctx = {"circuit": model.spec.name, "description": (model.spec.source.data or {}).get("description", ""),
            "file": circuit.name, "sha256": hashlib.sha256(circuit.read_bytes()).hexdigest(),
            "date": _dt.datetime.now().strftime("%Y-%m-%d %H:%M"), "version": version(),
-           "assumptions": ASSUMPTIONS}
-    ctx["schematic"] = _rel(schematic_figure(model.spec, out / "schematic.png"), out)
-    sections = model.spec.sections
-    if "sizing" in sections:
-        sz = run_sizing(circuit, lambda name: _sub(out, "sizing"))
-        ctx["sizing"] = {"rows": sz["results"], "notes": sz["notes"], "warnings": sz["warnings"],
-                         "figure": _rel(sz["figure"], out)}
-    sim = run_simulation(circuit, sets, None, lambda name: _sub(out, "simulation"))
-    ctx["simulation"] = {"table": [(k, v, u) for k, (v, u) in sim["table"].items()],
-                         "figures": [_rel(f, out) for f in sim["figures"]]}
-    fitted = set()
-    ctx["optimisations"], ctx["calibrations"] = [], []
-    for k, folder in enumerate(with_dirs or []):
-        folder = Path(folder)
-        _same_circuit(folder, model.spec.name)
-        if (folder / "optimize.json").exists():
-            ctx["optimisations"].append(_optimisation(folder, out / f"with{k}"))
-        elif (folder / "calibration.json").exists():
-            cal = _calibration(folder, out / f"with{k}")
-            fitted |= set(cal["fit"])
-            ctx["calibrations"].append(cal)
-        else:
-            raise HydroError(f"--with {folder}: no optimize.json or calibration.json in it")
-    ctx["parameters"] = parameter_rows(model, fitted)
+           "assumptions": ASSUMPTIONS, "schematic": _rel(schematic_figure(model.spec, out / "schematic.png"), out)}
+    ctx.update(_sizing_and_simulation(model, circuit, sets, out))
+    ctx.update(_results(model, with_dirs or [], out))
+    ctx["parameters"] = parameter_rows(model, {n for c in ctx["calibrations"] for n in c["fit"]})
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(HERE / "templates"),
                              autoescape=jinja2.select_autoescape(["html", "j2"]), undefined=jinja2.StrictUndefined)
     env.filters["num"] = lambda v, d=4: "–" if v is None else (f"{v:.{d}g}" if isinstance(v, float) else v)
@@ -80,6 +61,33 @@ def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, 
     page = out / "index.html"
     page.write_text(env.get_template("report.html.j2").render(**ctx))
     return page
+
+
+def _sizing_and_simulation(model, circuit, sets, out: Path) -> dict:
+    from hydrolib.api import run_simulation, run_sizing
+    ctx = {}
+    if "sizing" in model.spec.sections:
+        sz = run_sizing(circuit, lambda name: _sub(out, "sizing"))
+        ctx["sizing"] = {"rows": sz["results"], "notes": sz["notes"], "warnings": sz["warnings"],
+                         "figure": _rel(sz["figure"], out)}
+    sim = run_simulation(circuit, sets, None, lambda name: _sub(out, "simulation"))
+    ctx["simulation"] = {"table": [(k, v, u) for k, (v, u) in sim["table"].items()],
+                         "figures": [_rel(f, out) for f in sim["figures"]]}
+    return ctx
+
+
+def _results(model, with_dirs, out: Path) -> dict:
+    """Optimisation and calibration result folders, their figures copied beside the report."""
+    ctx = {"optimisations": [], "calibrations": []}
+    for k, folder in enumerate(map(Path, with_dirs)):
+        _same_circuit(folder, model.spec.name)
+        if (folder / "optimize.json").exists():
+            ctx["optimisations"].append(_optimisation(folder, out / f"with{k}"))
+        elif (folder / "calibration.json").exists():
+            ctx["calibrations"].append(_calibration(folder, out / f"with{k}"))
+        else:
+            raise HydroError(f"--with {folder}: no optimize.json or calibration.json in it")
+    return ctx
 
 
 def _same_circuit(folder: Path, name: str) -> None:
