@@ -103,3 +103,24 @@ def test_report_lays_out_optimisation_and_calibration_results(tmp_path):
     assert ">fitted<" in html                      # the fitted spring stiffness is marked as such
     r = CliRunner().invoke(app, ["report", str(CIRCUITS / "crane.yaml"), "--with", str(cal)])
     assert r.exit_code == 2 and "results of circuit 'cbv_bench', not 'crane'" in r.output
+
+
+def test_parameter_sources_are_read_from_the_circuit_file(crane):
+    from hydrolib.inventory import classify, parameter_rows
+    rows = {(r["component"], r["parameter"]): r for r in parameter_rows(crane, fitted={"fluid.bulk_modulus"})}
+    assert rows[("dcv", "bandwidth")]["source"] == "paper"                 # "# Table 2"
+    assert rows[("boom", "gyration_radius")]["source"] == "reference page"  # "# (ref) k_G"
+    assert rows[("boom", "gravity")]["source"] == "library default"        # not in the file
+    assert rows[("fluid", "bulk_modulus")]["source"] == "fitted"
+    assert rows[("cbv", "pilot_ratio")]["note"].startswith("$psi")
+    assert rows[("dcv", "bandwidth")]["value"] == "30 rad/s"
+    assert classify("(chosen) a choice") == "chosen" and classify("datasheet point") == "datasheet"
+    assert ("cylinder", "viscous_friction.coefficient") not in rows      # an effect that is off
+
+
+def test_schematic_draws_every_component(crane, tmp_path):
+    from hydrolib.schematic import layout, schematic_figure
+    pos = layout(crane.spec)
+    assert set(pos) == set(crane.spec.components)
+    assert len(set(pos.values())) == len(pos)                             # no two symbols on one spot
+    assert schematic_figure(crane.spec, tmp_path / "s.png").stat().st_size > 20_000
