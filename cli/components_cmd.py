@@ -4,6 +4,7 @@ from __future__ import annotations
 from typing import Optional
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from .common import out, user_errors
@@ -27,7 +28,7 @@ def components(type_: Optional[str] = typer.Argument(None, metavar="TYPE", help=
     info = describe(type_)
     out.print(f"[bold]{info['type']}[/bold]: {info['doc']}")
     for title, cols, rows in info["sections"]:
-        table = Table(title=title)
+        table = Table(title=escape(title))
         for c in cols:
             table.add_column(c)
         for r in rows:
