@@ -6,6 +6,7 @@ from typing import Optional
 
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.markup import escape
 from rich.table import Table
 
 from .common import console, out, out_dir, parse_sets, user_errors, write_json
@@ -61,7 +62,7 @@ def _table3(payload) -> Table:
     table = Table(title=f"hydro optimize: O_nom = {results[0]['O_nom']:.4g} bar²·s (initial design, max load)")
     for col in ("concept", "ψ", "Cv_BT [m³/s/√Pa]", "e (eq. 34)", "O/O_nom at max load", "CBV forced open",
                 "load range [kg]", "evaluations"):
-        table.add_column(col, justify="left" if col == "concept" else "right")
+        table.add_column(escape(col), justify="left" if col == "concept" else "right")
     for r, row in zip(results, payload["table3"]):
         lo, hi = row["load_range_kg"]
         table.add_row(row["concept"], f"{row['psi']:g}", f"{row['cv_bt']:.3g}", f"{row['objective']:.4f}",
