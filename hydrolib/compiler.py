@@ -9,13 +9,15 @@ import inspect
 import textwrap
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from .circuit import CircuitSpec
 from .component import HYDRAULIC, MECHANICAL, SIGNAL, Component
 from .components.fluid import effective_bulk_modulus
 from .errors import HydroError
 from .regularize import clip01, follow_band, pwl, sat, signed_sqrt
 from .model import CompiledModel, Layout
-from .sparsity import color_columns, jacobian_pattern
+from .sparsity import jacobian_pattern
 
 SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, follow_band, effective_bulk_modulus)
 
@@ -269,10 +271,16 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
         if fn.__name__ not in {k.__name__ for k in kernels}:
             kernels.append(fn)
     n = len(e.layout.states)
-    pattern = jacobian_pattern(e.lines, n)
+    switches = frozenset(i for name, i in e.layout.param_index.items() if name.endswith(".on"))
+    base, gates = jacobian_pattern(e.lines, n, switches)
+    m = len(gates)
+    extra = np.array([g[2] for g in gates], dtype=int).reshape(m, n, n + 1)
     parts = [f"N_REC = {max(1, len(e.layout.records))}", "P_ATM = 1e5",
-             f"JAC_PATTERN = np.array({pattern.astype(int).tolist()}, dtype=np.bool_).reshape({n}, {n + 1})",
-             f"JAC_COLOR = np.array({color_columns(pattern).tolist()}, dtype=np.int64)", ""]
+             "# the Jacobian's structure (sparsity.py): always, and per effect switch (index, on?)",
+             f"JAC_BASE = np.array({base.astype(int).tolist()}, dtype=np.bool_).reshape({n}, {n + 1})",
+             f"JAC_GATE_INDEX = np.array({[g[0] for g in gates]}, dtype=np.int64)",
+             f"JAC_GATE_ON = np.array({[bool(g[1]) for g in gates]}, dtype=np.bool_)",
+             f"JAC_GATE_EXTRA = np.array({extra.tolist()}, dtype=np.bool_).reshape({m}, {n}, {n + 1})", ""]
     for fn in kernels:
         parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
     body = "\n".join("    " + line for line in e.lines)

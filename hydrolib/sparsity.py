@@ -3,7 +3,8 @@
 Why: a forward-difference Jacobian costs one rhs call per column. Columns that touch disjoint rows
 can be perturbed in one call (Curtis, Powell & Reid 1974), so the crane's 9 states + t need fewer
 calls. The pattern is structural (which names each line reads), never sampled, so it is never too
-sparse: a kernel call is taken to depend on all of its arguments.
+sparse: a kernel call is taken to depend on all of its arguments. Dependencies that exist only
+while an effect is switched on (or off) are kept apart, so a dormant effect costs no colour.
 """
 from __future__ import annotations
 
@@ -12,51 +13,93 @@ import ast
 import numpy as np
 
 
-def jacobian_pattern(body_lines: list[str], n: int) -> np.ndarray:
-    """pattern[i, j]: dy[i] may depend on y[j] (j < n) or on t (j == n)."""
-    deps: dict[str, set[int]] = {"t": {n}}
-    pattern = np.zeros((n, n + 1), dtype=bool)
-    tree = ast.parse("\n".join(line.strip() for line in body_lines))
-    for stmt in tree.body:
-        if not isinstance(stmt, ast.Assign) or len(stmt.targets) != 1:
-            return _dense(n)
-        used = _reads(stmt.value, deps, n)
-        if used is None:
-            return _dense(n)
-        target = stmt.targets[0]
-        if isinstance(target, ast.Name):
-            deps[target.id] = used
-        elif isinstance(target, ast.Tuple) and all(isinstance(x, ast.Name) for x in target.elts):
-            for x in target.elts:
-                deps[x.id] = used
-        elif isinstance(target, ast.Subscript) and isinstance(target.value, ast.Name):
-            if target.value.id == "dy":
-                pattern[_const_index(target), list(used)] = True
-            elif target.value.id != "rec":
-                return _dense(n)
-        else:
-            return _dense(n)
-    return pattern
+class Unknown(Exception):
+    """An expression whose dependencies cannot be told: the pattern falls back to dense."""
 
 
-def _reads(node, deps, n) -> set[int] | None:
-    """State columns (and n for t) that an expression reads; None if it cannot be told."""
-    out: set[int] = set()
-    for sub in ast.walk(node):
-        if isinstance(sub, ast.Subscript) and isinstance(sub.value, ast.Name) and sub.value.id == "y":
-            i = _const_index(sub)
-            if i is None:
-                return None
-            out.add(i)
-        elif isinstance(sub, ast.Name) and sub.id in deps:
-            out |= deps[sub.id]
-    if any(isinstance(s, ast.Name) and s.id == "y" and not _is_subscripted(s, node) for s in ast.walk(node)):
-        return None
+def jacobian_pattern(body_lines: list[str], n: int, switches: frozenset[int] = frozenset()):
+    """(base, gates): base[i, j] says dy[i] may depend on y[j] (j < n) or on t (j == n) whatever the
+    effect switches; each gate (k, on, extra) adds the entries that exist only when switch th[k]
+    is on (on=True) or off. A product with th[k] or (1.0 - th[k]) is what gates a dependency, as
+    the line's end pressure is gated by its resistance switch."""
+    deps: dict[str, set] = {"t": {(n, frozenset())}}
+    rows: list[tuple[int, set]] = []
+    try:
+        for stmt in ast.parse("\n".join(line.strip() for line in body_lines)).body:
+            _assign(stmt, deps, rows, n, switches)
+    except Unknown:
+        return _dense(n), []
+    base, gates = np.zeros((n, n + 1), dtype=bool), {}
+    for i, used in rows:
+        for col, cond in used:
+            if not cond:
+                base[i, col] = True
+            elif len(cond) == 1:
+                k, on = next(iter(cond))
+                gates.setdefault((k, on), np.zeros((n, n + 1), dtype=bool))[i, col] = True
+            else:
+                base[i, col] = True    # two switches at once: kept unconditional (never too sparse)
+    return base, [(k, on, pat & ~base) for (k, on), pat in sorted(gates.items())]
+
+
+def runtime_pattern(base, gates, theta) -> np.ndarray:
+    """The pattern for the switches as theta sets them."""
+    out = base.copy()
+    for k, on, extra in gates:
+        if (theta[k] > 0.5) == on:
+            out |= extra
     return out
 
 
-def _is_subscripted(name, root) -> bool:
-    return any(isinstance(s, ast.Subscript) and s.value is name for s in ast.walk(root))
+def _assign(stmt, deps, rows, n, switches):
+    if not isinstance(stmt, ast.Assign) or len(stmt.targets) != 1:
+        raise Unknown
+    used, target = _reads(stmt.value, deps, n, switches), stmt.targets[0]
+    if isinstance(target, ast.Name):
+        deps[target.id] = used
+    elif isinstance(target, ast.Tuple) and all(isinstance(x, ast.Name) for x in target.elts):
+        for x in target.elts:
+            deps[x.id] = used
+    elif isinstance(target, ast.Subscript) and isinstance(target.value, ast.Name) and target.value.id == "dy":
+        rows.append((_const_index(target), used))
+    elif not (isinstance(target, ast.Subscript) and isinstance(target.value, ast.Name) and target.value.id == "rec"):
+        raise Unknown
+
+
+def _reads(node, deps, n, switches) -> set:
+    """{(column, condition)}: what an expression reads, each under the switches that gate it."""
+    if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) and node.value.id == "y":
+        i = _const_index(node)
+        if i is None:
+            raise Unknown
+        return {(i, frozenset())}
+    if isinstance(node, ast.Name):
+        if node.id == "y":
+            raise Unknown
+        return deps.get(node.id, set())
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult):
+        for gate, other in ((node.left, node.right), (node.right, node.left)):
+            lit = _gate(gate, switches)
+            if lit is not None:
+                return {(c, cond | {lit}) for c, cond in _reads(other, deps, n, switches)
+                        if (lit[0], not lit[1]) not in cond}
+    out: set = set()
+    for child in ast.iter_child_nodes(node):
+        if not (isinstance(node, ast.Call) and child is node.func):
+            out |= _reads(child, deps, n, switches)
+    return out
+
+
+def _gate(node, switches):
+    """(k, True) for th[k], (k, False) for (1.0 - th[k]), with k an effect switch; else None."""
+    if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) and node.value.id == "th":
+        k = _const_index(node)
+        return (k, True) if k in switches else None
+    if (isinstance(node, ast.BinOp) and isinstance(node.op, ast.Sub) and isinstance(node.left, ast.Constant)
+            and node.left.value == 1.0):
+        lit = _gate(node.right, switches)
+        return (lit[0], False) if lit and lit[1] else None
+    return None
 
 
 def _const_index(sub: ast.Subscript) -> int | None:
@@ -65,30 +108,3 @@ def _const_index(sub: ast.Subscript) -> int | None:
 
 def _dense(n: int) -> np.ndarray:
     return np.ones((n, n + 1), dtype=bool)
-
-
-def color_columns(pattern: np.ndarray, tries: int = 200) -> np.ndarray:
-    """Greedy colouring (columns of one colour share no row), densest first, then the best of
-    `tries` seeded random orders: one colour less is one rhs call less on every step."""
-    best = _greedy(pattern, sorted(range(pattern.shape[1]), key=lambda j: -pattern[:, j].sum()))
-    rng = np.random.default_rng(0)
-    for _ in range(tries):
-        c = _greedy(pattern, list(rng.permutation(pattern.shape[1])))
-        if c.max() < best.max():
-            best = c
-    return best
-
-
-def _greedy(pattern: np.ndarray, order) -> np.ndarray:
-    color = -np.ones(pattern.shape[1], dtype=np.int64)
-    used_rows: list[np.ndarray] = []
-    for j in order:
-        for c, rows in enumerate(used_rows):
-            if not (rows & pattern[:, j]).any():
-                color[j] = c
-                rows |= pattern[:, j]
-                break
-        else:
-            color[j] = len(used_rows)
-            used_rows.append(pattern[:, j].copy())
-    return color

@@ -1,8 +1,14 @@
 """The coloured Jacobian: its structural pattern is never too sparse, and it equals the dense one."""
 import numpy as np
+import pytest
 
-from hydrolib.simulate import input_table
-from hydrolib.sparsity import color_columns, jacobian_pattern
+from hydrolib.simulate import input_table, simulate
+from hydrolib.sparsity import jacobian_pattern, runtime_pattern
+
+
+def structure(mod, th, n):
+    pattern, color = np.empty((n, n + 1), dtype=np.bool_), np.empty(n + 1, dtype=np.int64)
+    return pattern, color, mod.jacobian_structure(th, pattern, color)
 
 
 def dense_fd(mod, t, y, th, tab, n_rec):
@@ -22,16 +28,31 @@ def dense_fd(mod, t, y, th, tab, n_rec):
     return jac
 
 
-def test_pattern_covers_every_dependency_along_the_cycle(crane, crane_runs):
+@pytest.mark.parametrize("effect", [None, "line_volume.resistance", "cbv.hysteresis"])
+def test_pattern_covers_every_dependency_along_the_cycle(crane, crane_runs, effect):
+    """With an effect off and with it on: the runtime pattern holds every nonzero of a dense FD."""
     mod = crane.module(False)
-    sol = crane_runs["psi3"]
-    pattern = mod.JAC_PATTERN
-    assert pattern.shape == (crane.n_states, crane.n_states + 1)
-    assert not pattern.all(), "the crane's Jacobian is sparse; a dense pattern means the analysis gave up"
+    sol = crane_runs["psi3"] if effect is None else simulate(crane, values={"psi": 3.0, f"{effect}.on": 1.0})
+    n = crane.n_states
+    pattern, color, n_color = structure(mod, sol.theta, n)
+    assert not pattern.all() and n_color < n + 1
+    for c in range(n_color):   # columns of one colour share no row
+        assert pattern[:, color == c].sum(axis=1).max() <= 1
     tab = input_table(crane, sol.theta.copy(), None)
     for k in range(0, sol.t.size, 997):
         jac = dense_fd(mod, sol.t[k], sol.y[k].copy(), sol.theta, tab, mod.N_REC)
         assert not (np.abs(jac) > 0)[~pattern].any(), f"a dependency outside the pattern at t={sol.t[k]}"
+
+
+def test_a_dormant_effect_costs_no_colour(crane):
+    """The line's end pressure feeds the CBV only while its resistance is on."""
+    mod = crane.module(True)
+    n, lay = crane.n_states, crane.layout
+    end = lay.state_index["line_volume.end_pressure"]
+    off, _, _ = structure(mod, crane.theta(), n)
+    on, _, _ = structure(mod, crane.theta({"line_volume.resistance.on": 1.0}), n)
+    cbv_row = lay.state_index["piston_side.p"]
+    assert not off[cbv_row, end] and on[cbv_row, end]
 
 
 def test_colored_jacobian_equals_dense(crane, crane_runs):
@@ -45,7 +66,8 @@ def test_colored_jacobian_equals_dense(crane, crane_runs):
     mod.rhs(t, y, sol.theta, tab, f0, rec)
     jac, ft = np.empty((n, n)), np.empty(n)
     typ = np.array(crane.layout.typical)
-    calls = mod.jacobian(t, y, f0, sol.theta, tab, typ, jac, ft, tmp, rec, np.empty(2 * n + 2))
+    pattern, color, n_color = structure(mod, sol.theta, n)
+    calls = mod.jacobian(t, y, f0, sol.theta, tab, typ, jac, ft, tmp, rec, np.empty(2 * n + 2), pattern, color, n_color)
     assert calls < n + 1
     assert np.allclose(y, sol.y[k])  # state restored
     ref = np.zeros((n, n + 1))
@@ -60,19 +82,17 @@ def test_colored_jacobian_equals_dense(crane, crane_runs):
     assert np.allclose(np.c_[jac, ft], ref, rtol=1e-12, atol=0)
 
 
-def test_greedy_coloring_keeps_rows_disjoint():
-    rng = np.random.default_rng(1)
-    for _ in range(50):
-        pattern = rng.random((8, 9)) < 0.3
-        color = color_columns(pattern)
-        for c in set(color):
-            rows = pattern[:, color == c].sum(axis=1)
-            assert rows.max() <= 1
-
-
 def test_pattern_of_a_small_body():
     body = ["a = y[0] * 2.0", "b, c = f(a, th[3])", "dy[0] = b", "dy[1] = y[1] + t", "rec[0] = y[2]",
             "dy[2] = 0.0"]
-    p = jacobian_pattern(body, 3)
-    assert p.tolist() == [[True, False, False, False], [False, True, False, True], [False] * 4]
-    assert jacobian_pattern(["dy[0] = y[k]"], 1).all()  # an index it cannot read: dense, never wrong
+    base, gates = jacobian_pattern(body, 3)
+    assert base.tolist() == [[True, False, False, False], [False, True, False, True], [False] * 4] and gates == []
+    base, _ = jacobian_pattern(["dy[0] = y[k]"], 1)
+    assert base.all()  # an index it cannot read: dense, never wrong
+    gated = ["p = th[5] * y[1] + (1.0 - th[5]) * y[0]", "dy[0] = p", "dy[1] = th[5] * (y[0] - p)"]
+    base, gates = jacobian_pattern(gated, 2, frozenset({5}))
+    assert base.tolist() == [[False] * 3, [False] * 3]       # every dependency is gated by switch 5
+    extra = {on: pat for _, on, pat in gates}
+    assert extra[True].tolist() == [[False, True, False], [True, True, False]]
+    assert extra[False].tolist() == [[True, False, False], [False, False, False]]  # dy[1] is 0 when off
+    assert runtime_pattern(base, gates, np.array([0, 0, 0, 0, 0, 1.0]))[1].tolist() == [True, True, False]

@@ -86,11 +86,43 @@ def error_norm(e, y, y1, rtol, atol):
 
 
 @jit
-def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys):
+def jacobian_structure(th, pattern, color):
+    """The pattern for this theta's effect switches, and a greedy colouring of its columns
+    (densest first): columns of one colour share no row, so they are perturbed together."""
+    n = pattern.shape[0]
+    pattern[:, :] = JAC_BASE
+    for g in range(JAC_GATE_INDEX.shape[0]):
+        if (th[JAC_GATE_INDEX[g]] > 0.5) == JAC_GATE_ON[g]:
+            pattern |= JAC_GATE_EXTRA[g]
+    order = np.argsort(-pattern.sum(axis=0), kind="mergesort")
+    used = np.zeros((n + 1, n), dtype=np.bool_)
+    n_color = 0
+    for j in order:
+        c = 0
+        while c < n_color:
+            clash = False
+            for i in range(n):
+                if pattern[i, j] and used[c, i]:
+                    clash = True
+                    break
+            if not clash:
+                break
+            c += 1
+        if c == n_color:
+            n_color += 1
+        color[j] = c
+        for i in range(n):
+            if pattern[i, j]:
+                used[c, i] = True
+    return n_color
+
+
+@jit
+def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys, pattern, color, n_color):
     """Forward-difference Jacobian and ∂f/∂t at (t, y); returns the calls made.
 
-    Columns of one colour (JAC_COLOR, column n is t) touch disjoint rows of JAC_PATTERN, so they
-    are perturbed together: one rhs call per colour instead of one per column.
+    Columns of one colour (column n is t) touch disjoint rows of the pattern, so they are
+    perturbed together: one rhs call per colour instead of one per column.
     """
     n = y.shape[0]
     y0 = dys[: n + 1]
@@ -99,23 +131,22 @@ def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys):
         y0[j] = y[j]
         delta[j] = 1.5e-8 * max(abs(y[j]), typ[j])
     delta[n] = 1.5e-8 * max(abs(t), 1.0)
-    n_color = JAC_COLOR.max() + 1
     for c in range(n_color):
         tc = t
         for j in range(n + 1):
-            if JAC_COLOR[j] == c:
+            if color[j] == c:
                 if j < n:
                     y[j] = y0[j] + delta[j]
                 else:
                     tc = t + delta[n]
         rhs(tc, y, th, tab, tmp, rec)
         for j in range(n + 1):
-            if JAC_COLOR[j] != c:
+            if color[j] != c:
                 continue
             if j < n:
                 y[j] = y0[j]
             for i in range(n):
-                v = (tmp[i] - f0[i]) / delta[j] if JAC_PATTERN[i, j] else 0.0
+                v = (tmp[i] - f0[i]) / delta[j] if pattern[i, j] else 0.0
                 if j < n:
                     jac[i, j] = v
                 else:
@@ -189,6 +220,9 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
     jac, mat = np.empty((n, n)), np.empty((n, n))
     piv = np.empty(n, np.int64)
     dys = np.empty(2 * n + 2)
+    pattern = np.empty((n, n + 1), dtype=np.bool_)
+    color = np.empty(n + 1, dtype=np.int64)
+    n_color = jacobian_structure(th, pattern, color)
     ks = np.empty((6, n))
     rec = np.empty(N_REC)
     t = t_out[0]
@@ -209,7 +243,7 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
         if t + 1.01 * h > t_end:
             h = t_end - t
         if need_jac:
-            nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys)
+            nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys, pattern, color, n_color)
             njac += 1
             need_jac = False
         if not rodas_step(t, h, y, f0, jac, ft, th, tab, mat, piv, ks, ys, fs, y1, rec):
