@@ -53,42 +53,40 @@ def regressors(model, sol, t: np.ndarray) -> dict[str, np.ndarray]:
 
 def analyse(model, fit_result, experiments, solutions) -> dict:
     """Whiteness, phase and regressor evidence per signal (residuals in units of σ)."""
-    by_signal: dict[str, dict] = {}
-    for (k, name, r), exp, sol in zip(fit_result.segments, _expand(experiments, fit_result.segments),
-                                      _expand(solutions, fit_result.segments)):
-        entry = by_signal.setdefault(name, {"r": [], "phase": {}, "reg": {}})
+    pooled: dict[str, dict] = {}
+    for k, name, r in fit_result.segments:
+        entry = pooled.setdefault(name, {"r": [], "phase": {}, "reg": {}})
         entry["r"].append(r)
-        if sol is None:
-            continue
-        ok = np.isfinite(exp.outputs[name])
-        regs = {n: x[ok] for n, x in regressors(model, sol, exp.t).items()}
-        for ph, mask in phases(regs.get("v", np.zeros(ok.sum()))).items():
-            entry["phase"].setdefault(ph, []).append(r[mask])
-        for n, x in regs.items():
-            entry["reg"].setdefault(n, ([], []))
-            entry["reg"][n][0].append(r)
-            entry["reg"][n][1].append(x)
-    report = {}
-    for name, e in by_signal.items():
-        r = np.concatenate(e["r"])
-        corr = {}
-        for n, (rs, xs) in e["reg"].items():
-            a, b = np.concatenate(rs), np.concatenate(xs)
-            if np.std(b) > 0 and np.std(a) > 0:
-                corr[n] = float(np.corrcoef(a, b)[0, 1])
-        top = sorted(corr.items(), key=lambda kv: -abs(kv[1]))[:5]
-        rho = lag1(r)
-        report[name] = {
-            "rms_sigma": float(np.sqrt(np.mean(r ** 2))),
-            "lag1_autocorrelation": rho,
-            "white": bool(abs(rho) < 3.0 / np.sqrt(max(r.size, 1))),
-            "rms_sigma_by_phase": {ph: float(np.sqrt(np.mean(np.concatenate(v) ** 2)))
-                                   for ph, v in e["phase"].items() if sum(x.size for x in v)},
-            "correlations": dict(top),
-        }
-    return report
+        if solutions[k] is not None:
+            _collect(entry, model, experiments[k], solutions[k], name, r)
+    return {name: _summary(e) for name, e in pooled.items()}
 
 
-def _expand(items, segments):
-    """The experiment (or its solution) of each residual segment."""
-    return [items[k] for k, _, _ in segments]
+def _collect(entry, model, exp, sol, name, r):
+    """This segment's residual by phase, and beside every regressor, for pooling."""
+    ok = np.isfinite(exp.outputs[name])
+    regs = {n: x[ok] for n, x in regressors(model, sol, exp.t).items()}
+    for ph, mask in phases(regs.get("v", np.zeros(ok.sum()))).items():
+        entry["phase"].setdefault(ph, []).append(r[mask])
+    for n, x in regs.items():
+        rs, xs = entry["reg"].setdefault(n, ([], []))
+        rs.append(r)
+        xs.append(x)
+
+
+def _summary(e) -> dict:
+    r = np.concatenate(e["r"])
+    corr = {}
+    for n, (rs, xs) in e["reg"].items():
+        a, b = np.concatenate(rs), np.concatenate(xs)
+        if np.std(b) > 0 and np.std(a) > 0:
+            corr[n] = float(np.corrcoef(a, b)[0, 1])
+    rho = lag1(r)
+    return {
+        "rms_sigma": float(np.sqrt(np.mean(r ** 2))),
+        "lag1_autocorrelation": rho,
+        "white": bool(abs(rho) < 3.0 / np.sqrt(max(r.size, 1))),   # within 3σ of a white series' ρ₁
+        "rms_sigma_by_phase": {ph: float(np.sqrt(np.mean(np.concatenate(v) ** 2)))
+                               for ph, v in e["phase"].items() if sum(x.size for x in v)},
+        "correlations": dict(sorted(corr.items(), key=lambda kv: -abs(kv[1]))[:5]),
+    }
