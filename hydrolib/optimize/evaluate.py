@@ -13,8 +13,6 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
-import numpy as np
-
 from ..errors import HydroError
 
 METRICS = (("oscillation", "O [bar^2*s]"), ("p2_ss_max", "p2_ss_max [bar]"),
@@ -37,7 +35,6 @@ class LocalBackend:
         if workers:
             numba.set_num_threads(max(1, min(workers, numba.config.NUMBA_NUM_THREADS)))
         self.model, self.chunk = model, chunk
-        self.workers = numba.get_num_threads()
 
     def run(self, values_list, done: Callable[[int, dict | None], None]) -> None:
         for a in range(0, len(values_list), self.chunk):
@@ -66,7 +63,6 @@ class DaskBackend:
             raise HydroError("--scheduler needs Dask: pip install 'hydro[dask]'") from None
         self.client = address if hasattr(address, "submit") else Client(address)
         self.path, self.sets = str(Path(circuit_path).resolve()), tuple(sorted((sets or {}).items()))
-        self.workers = sum(self.client.nthreads().values())
 
     def run(self, values_list, done) -> None:
         from distributed import as_completed
@@ -85,7 +81,7 @@ class Evaluator:
         self.backend = backend or LocalBackend(model)
         self.cache: dict[tuple, dict | None] = {}
         self.progress, self.simulated, self.log = progress, 0, log
-        self.header = [*(f"{n}" for n in names), f"{load} [kg]", *(h for _, h in METRICS), "status"]
+        self.header = [*names, f"{load} [kg]", *(h for _, h in METRICS), "status"]
         if log is not None:
             log.parent.mkdir(parents=True, exist_ok=True)
             if resume and log.exists():
@@ -140,7 +136,3 @@ class Evaluator:
             self.cache[key] = {f: v for (f, _), v in zip(METRICS, vals)} if ok else None
         with log.open("w", newline="") as fh:  # without the cut row, so appends start on a new line
             csv.writer(fh).writerows(good)
-
-
-def as_array(ms: list[dict | None], field: str) -> np.ndarray:
-    return np.array([np.nan if m is None else m[field] for m in ms])
