@@ -207,11 +207,10 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
     mod = model.module(True)
     t_end = default_t_end(model) if t_end is None else t_end
     thetas = np.array([model.theta(v) for v in values_list]) if thetas is None else np.array(thetas, float)
-    flags = thetas[0].copy()
-    tab = input_table(model, flags, data)
-    for name in data or {}:
-        if name in model.layout.inputs:
-            thetas[:, model.layout.inputs[name][1]] = 1.0
+    th0 = thetas[0].copy()
+    tab = input_table(model, th0, data)                 # sets the input flags of the data given
+    flags = [f for _, f in model.layout.inputs.values()]
+    thetas[:, flags] = th0[flags]
     y0s = np.array([initial_state(model, th, tab, mod) for th in thetas])
     t_out, atol, typ = _grid(model, t_end, opt, t_out)
     n, b = model.n_states, len(thetas)
