@@ -101,9 +101,6 @@ class FitResult:
     jac: np.ndarray | None = None       # at the solution, in scaled parameters
     scale: np.ndarray | None = None
 
-    def as_dict(self) -> dict[str, float]:
-        return {p.name: float(v) for p, v in zip(self.params, self.values)}
-
     def with_n_eff(self, n_eff: float) -> "FitResult":
         """Standard errors recomputed for n_eff independent samples (autocorrelated residuals)."""
         if self.jac is not None:

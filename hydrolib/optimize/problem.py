@@ -157,5 +157,10 @@ def works(concept, m_max, m_min, ospec, own_condition: bool = True) -> bool:
     if not (feasible(m_max, ospec) and feasible(m_min, ospec)):
         return False
     if concept == "dcv" and own_condition:
-        return min(m_max["xi_cbv_ss_min"], m_min["xi_cbv_ss_min"]) >= ospec.forced_open
+        return forced_open(m_max, m_min, ospec.forced_open)
     return True
+
+
+def forced_open(m_max: dict | None, m_min: dict | None, threshold: float) -> bool:
+    """The CBV stays at least `threshold` open through the steady lowering at both loads."""
+    return bool(m_max and m_min) and min(m_max["xi_cbv_ss_min"], m_min["xi_cbv_ss_min"]) >= threshold

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..errors import HydroError
 from .evaluate import DaskBackend, Evaluator, LocalBackend
-from .problem import CONCEPTS, override_variables, read_optimize_spec
+from .problem import CONCEPTS, forced_open, override_variables, read_optimize_spec
 from .study import grid_map, load_range, load_range_search, nominal_oscillation, optimize, rank_in_grid
 
 
@@ -100,7 +100,7 @@ def table3(results: list[dict]) -> list[dict]:
     rows = []
     for r in results:
         mx, mn = r["at_max_load"], r["at_min_load"]
-        forced = bool(mx and mn) and min(mx["xi_cbv_ss_min"], mn["xi_cbv_ss_min"]) >= r["forced_open"]
+        forced = forced_open(mx, mn, r["forced_open"])
         rows.append({"concept": r["concept"], "psi": r["best"].get("psi"), "cv_bt": r["best"].get("cv_bt"),
                      "objective": r["best"]["objective"],
                      "O_max_load": mx["oscillation"] if mx else None,
