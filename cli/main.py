@@ -4,7 +4,7 @@ from __future__ import annotations
 import typer
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="hydro: declare, size and simulate electro-hydraulic circuits (Bak & Hansen 2013).")
+                  help="hydro: declare, size, simulate, optimise, calibrate and report electro-hydraulic circuits (Bak & Hansen 2013).")
 
 from . import components_cmd, simulate_cmd  # noqa: E402,F401
 
