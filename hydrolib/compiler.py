@@ -158,9 +158,10 @@ class Emitter:
     def on(self, effect) -> str:
         return f"th[{self.layout.param_index[f'{self.comp.name}.{effect}.on']}]"
 
-    def table(self, name) -> tuple[str, str]:
+    def table(self, name) -> tuple[str, str, str]:
+        """A table as the kernel arguments (vector, offset, size): see regularize.pwl."""
         a, n = self.layout.tables[f"{self.comp.name}.{name}"]
-        return f"th[{a}:{a + n}]", f"th[{a + n}:{a + 2 * n}]"
+        return "th", str(a), str(n)
 
     def dp_t(self) -> str:
         return f"th[{self.layout.param_index['fluid.laminar_pressure_drop']}]"

@@ -21,16 +21,19 @@ def sat(x, x0):
     return min(1.0, max(-1.0, x / x0))
 
 
-def pwl(x, xs, ys):
-    """Piecewise-linear opening table, clamped at both ends (a spool edge of Fig. 6)."""
-    n = xs.shape[0]
-    if x <= xs[0]:
-        return ys[0]
+def pwl(x, v, a, n):
+    """Piecewise-linear opening table, clamped at both ends (a spool edge of Fig. 6).
+
+    The n breakpoints are v[a:a+n] and their values v[a+n:a+2n]. Offsets, not slices: a slice is
+    a new array object with a reference count, and eight of them cost half of a crane rhs call.
+    """
+    if x <= v[a]:
+        return v[a + n]
     for i in range(1, n):
-        if x <= xs[i]:
-            w = (x - xs[i - 1]) / (xs[i] - xs[i - 1])
-            return ys[i - 1] + w * (ys[i] - ys[i - 1])
-    return ys[n - 1]
+        if x <= v[a + i]:
+            w = (x - v[a + i - 1]) / (v[a + i] - v[a + i - 1])
+            return v[a + n + i - 1] + w * (v[a + n + i] - v[a + n + i - 1])
+    return v[a + 2 * n - 1]
 
 
 def follow_band(target, current, band):

@@ -66,14 +66,19 @@ def test_hysteresis_band():
     assert follow_band(0.8, 0.45, 0.2) == pytest.approx(0.7)
 
 
+def table(xs, ys, a=2):
+    """(vector, offset, size) as the compiler passes a table: here behind a few other parameters."""
+    return np.concatenate([np.full(a, np.nan), xs, ys, [np.nan]]), a, len(xs)
+
+
 def test_reference_edges_and_pwl():
-    xs, ys = np.array([-0.02, 0.10, 1.0]), np.array([0.0, 0.03, 1.0])
-    assert pwl(0.0, xs, ys) == pytest.approx(0.005)   # 0.5 % open at neutral (reference page)
-    assert pwl(-0.5, xs, ys) == 0.0 and pwl(2.0, xs, ys) == 1.0
-    x, y = overlap_table("PB", 0.1)
-    assert pwl(0.1, np.array(x), np.array(y)) == 0.0 and pwl(0.55, np.array(x), np.array(y)) == pytest.approx(0.5)
-    x, y = overlap_table("PA", 0.1)
-    assert pwl(-0.55, np.array(x), np.array(y)) == pytest.approx(0.5) and pwl(0.3, np.array(x), np.array(y)) == 0.0
+    tab = table([-0.02, 0.10, 1.0], [0.0, 0.03, 1.0])
+    assert pwl(0.0, *tab) == pytest.approx(0.005)   # 0.5 % open at neutral (reference page)
+    assert pwl(-0.5, *tab) == 0.0 and pwl(2.0, *tab) == 1.0
+    tab = table(*overlap_table("PB", 0.1))
+    assert pwl(0.1, *tab) == 0.0 and pwl(0.55, *tab) == pytest.approx(0.5)
+    tab = table(*overlap_table("PA", 0.1))
+    assert pwl(-0.55, *tab) == pytest.approx(0.5) and pwl(0.3, *tab) == 0.0
 
 
 def test_compensator_cases_eq18_19():
@@ -86,10 +91,13 @@ def test_compensator_cases_eq18_19():
 
 
 def test_compensated_flow_is_load_independent():
-    tabs = [np.array(a, float) for e in ("PA", "PB") for a in overlap_table(e, 0.1)]
-    closed = [np.array([-1.0, 1.0]), np.array([0.0, 0.0])] * 2
-    q1 = dcv_flows(0.55, 210e5, 0.0, 0.0, 50e5, 7e5, CV, CV, DPT, *tabs, *closed, 0.0, 0.0)[1]
-    q2 = dcv_flows(0.55, 210e5, 0.0, 0.0, 150e5, 7e5, CV, CV, DPT, *tabs, *closed, 0.0, 0.0)[1]
+    edges = [overlap_table(e, 0.1) for e in ("PA", "PB")]
+    n = len(edges[0][0])
+    closed = (np.linspace(-1.0, 1.0, n), np.zeros(n))
+    v = np.concatenate([np.concatenate(t) for t in (*edges, closed, closed)])
+    offsets = (0, 2 * n, 4 * n, 6 * n)
+    q1 = dcv_flows(0.55, 210e5, 0.0, 0.0, 50e5, 7e5, CV, CV, DPT, v, *offsets, n, 0.0, 0.0)[1]
+    q2 = dcv_flows(0.55, 210e5, 0.0, 0.0, 150e5, 7e5, CV, CV, DPT, v, *offsets, n, 0.0, 0.0)[1]
     assert q1 == pytest.approx(q2) == pytest.approx(0.5 * CV * signed_sqrt(7e5, DPT))
 
 

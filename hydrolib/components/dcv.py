@@ -20,17 +20,19 @@ def compensated_pressure(y, p_s, p_a, p_b, p0):
     return p_ls + min(p0, max(p_s - p_ls, 0.0)), p_ls
 
 
-def dcv_flows(y, p_s, p_t, p_a, p_b, p0, cv, cv_bt, dp_t, xs_pa, ys_pa, xs_pb, ys_pb,
-              xs_at, ys_at, xs_bt, ys_bt, db_on, db_extra):
-    """Edge flows (Q_PA, Q_PB, Q_AT, Q_BT) [m^3/s] and p_comp; deadband widens both metering overlaps."""
+def dcv_flows(y, p_s, p_t, p_a, p_b, p0, cv, cv_bt, dp_t, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra):
+    """Edge flows (Q_PA, Q_PB, Q_AT, Q_BT) [m^3/s] and p_comp; deadband widens both metering overlaps.
+
+    The four opening tables of n points each start at offsets a_pa ... a_bt of v (regularize.pwl).
+    """
     p_comp, p_ls = compensated_pressure(y, p_s, p_a, p_b, p0)
     shift = db_on * db_extra
-    xi_pa = pwl(y + shift, xs_pa, ys_pa)
-    xi_pb = pwl(y - shift, xs_pb, ys_pb)
+    xi_pa = pwl(y + shift, v, a_pa, n)
+    xi_pb = pwl(y - shift, v, a_pb, n)
     q_pa = xi_pa * cv * signed_sqrt(p_comp - p_a, dp_t)
     q_pb = xi_pb * cv * signed_sqrt(p_comp - p_b, dp_t)
-    q_at = pwl(y, xs_at, ys_at) * cv * signed_sqrt(p_a - p_t, dp_t)
-    q_bt = pwl(y, xs_bt, ys_bt) * cv_bt * signed_sqrt(p_b - p_t, dp_t)
+    q_at = pwl(y, v, a_at, n) * cv * signed_sqrt(p_a - p_t, dp_t)
+    q_bt = pwl(y, v, a_bt, n) * cv_bt * signed_sqrt(p_b - p_t, dp_t)
     return q_pa, q_pb, q_at, q_bt, p_comp
 
 
@@ -65,10 +67,10 @@ class DirectionalValve(Component):
         u = e.sig_in("command")
         e.deriv("spool", y_dot)
         e.deriv("spool_velocity", e.call(spool_acceleration, u, y, y_dot, e.th("bandwidth"), e.th("damping")))
-        tabs = [t for edge in ("PA", "PB", "AT", "BT") for t in e.table(edge)]
+        tabs = [e.table(edge) for edge in ("PA", "PB", "AT", "BT")]
         q_pa, q_pb, q_at, q_bt, p_comp = e.call(
             dcv_flows, y, e.p("P"), e.p("T"), e.p("A"), e.p("B"), e.th("compensator_pressure"),
-            e.th("flow_coefficient"), e.th("flow_coefficient_bt"), e.dp_t(), *tabs,
+            e.th("flow_coefficient"), e.th("flow_coefficient_bt"), e.dp_t(), "th", *(t[1] for t in tabs), tabs[0][2],
             e.on("deadband"), e.th("deadband.extra_overlap"), n=5)
         e.flow("P", f"-({q_pa} + {q_pb})")
         e.flow("A", f"{q_pa} - {q_at}")

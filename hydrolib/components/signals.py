@@ -95,5 +95,4 @@ class Profile(Component):
     kernels = (pwl,)
 
     def emit(self, e):
-        xs, ys = e.table("points")
-        e.sig_out("out", e.call(pwl, "t", xs, ys))
+        e.sig_out("out", e.call(pwl, "t", *e.table("points")))
