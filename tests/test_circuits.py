@@ -71,6 +71,9 @@ def test_plain_python_rhs_gives_identical_numbers(crane):
         fast.rhs(t, y, th, tab, d1, r1)
         slow.rhs(t, y, th, tab, d2, r2)
         np.testing.assert_allclose(d1, d2, rtol=1e-12, atol=1e-300)
+        d3 = np.zeros(n)
+        fast.deriv(t, y, th, tab, d3)  # the integrator's copy without the records
+        assert np.array_equal(d1, d3)
 
 
 def test_crane_holds_at_rest_before_lifting(crane_runs):

@@ -67,7 +67,7 @@ def test_colored_jacobian_equals_dense(crane, crane_runs):
     jac, ft = np.empty((n, n)), np.empty(n)
     typ = np.array(crane.layout.typical)
     pattern, color, n_color = structure(mod, sol.theta, n)
-    calls = mod.jacobian(t, y, f0, sol.theta, tab, typ, jac, ft, tmp, rec, np.empty(2 * n + 2), pattern, color, n_color)
+    calls = mod.jacobian(t, y, f0, sol.theta, tab, typ, jac, ft, tmp, np.empty((2, n + 1)), pattern, color, n_color)
     assert calls < n + 1
     assert np.allclose(y, sol.y[k])  # state restored
     ref = np.zeros((n, n + 1))
@@ -96,3 +96,16 @@ def test_pattern_of_a_small_body():
     assert extra[True].tolist() == [[False, True, False], [True, True, False]]
     assert extra[False].tolist() == [[True, False, False], [False, False, False]]  # dy[1] is 0 when off
     assert runtime_pattern(base, gates, np.array([0, 0, 0, 0, 0, 1.0]))[1].tolist() == [True, True, False]
+
+
+def test_integrator_inverse_matches_numpy(crane):
+    """The step's explicit inverse (Gauss-Jordan, sparse rows skipped) against numpy, and a
+    singular matrix is reported, not divided by."""
+    mod, n = crane.module(True), crane.n_states
+    rng = np.random.default_rng(3)
+    m = np.diag(rng.uniform(1, 1e6, n)) + rng.normal(size=(n, n)) * (rng.random((n, n)) < 0.3) * 1e3
+    inv = np.empty((n, n))
+    assert mod.invert(m.copy(), inv)
+    np.testing.assert_allclose(inv @ m, np.eye(n), atol=1e-10)
+    m[:, 2] = 0.0
+    assert not mod.invert(m, inv)

@@ -1,10 +1,12 @@
 """RODAS4 (Hairer & Wanner, Solving ODEs II, §IV.7): L-stable, stiffly accurate Rosenbrock 4(3).
 
 This file is a template, not an importable module: the compiler appends its text to the generated
-module, after `rhs`, `jit`, `prange`, `np` and `N_REC` are defined there, so that the integrator and
-the right-hand side are compiled together (numba) or run together as plain Python (debugging).
+module, after `rhs`, `deriv`, `jit`, `prange`, `np`, `N_REC` and `N_STATES` are defined there, so
+that the integrator and the right-hand side are compiled together (numba) or run together as plain
+Python (debugging).
 Why not a library: no maintained stiff integrator calls a numba right-hand side without a Python
 round trip per call, except numbalsoda, which has no wheels and needs a Fortran compiler.
+Why hand-written linear algebra: n is about 10, where a LAPACK call costs more than the work.
 The Jacobian is a column-coloured forward difference (see sparsity.py), reused after a rejected step.
 """
 # ruff: noqa: F821
@@ -29,9 +31,17 @@ RO_M = np.array([1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687
 
 
 @jit
-def lu_factor(m, piv):
-    """In-place LU with partial pivoting; False if singular (n is small: no LAPACK call overhead)."""
-    n = m.shape[0]
+def invert(m, inv):
+    """inv = m^-1 by Gauss-Jordan with partial pivoting (m is overwritten); False if singular.
+
+    An explicit inverse turns each of a step's six solves into one matrix-vector product, and
+    rows with a zero multiplier (the Jacobian is sparse) are skipped.
+    """
+    n = N_STATES
+    for i in range(n):
+        for j in range(n):
+            inv[i, j] = 0.0
+        inv[i, i] = 1.0
     for k in range(n):
         p = k
         big = abs(m[k, k])
@@ -39,45 +49,29 @@ def lu_factor(m, piv):
             if abs(m[i, k]) > big:
                 big = abs(m[i, k])
                 p = i
-        piv[k] = p
         if big == 0.0 or not math.isfinite(big):
             return False
         if p != k:
             for j in range(n):
                 m[k, j], m[p, j] = m[p, j], m[k, j]
-        inv = 1.0 / m[k, k]
-        for i in range(k + 1, n):
-            f = m[i, k] * inv
-            m[i, k] = f
-            if f != 0.0:
-                for j in range(k + 1, n):
+                inv[k, j], inv[p, j] = inv[p, j], inv[k, j]
+        d = 1.0 / m[k, k]
+        for j in range(n):
+            m[k, j] *= d
+            inv[k, j] *= d
+        for i in range(n):
+            f = m[i, k]
+            if i != k and f != 0.0:
+                for j in range(n):
                     m[i, j] -= f * m[k, j]
+                    inv[i, j] -= f * inv[k, j]
     return True
-
-
-@jit
-def lu_solve(m, piv, b):
-    n = b.shape[0]
-    for k in range(n):
-        p = piv[k]
-        if p != k:
-            b[k], b[p] = b[p], b[k]
-    for i in range(n):
-        acc = b[i]
-        for j in range(i):
-            acc -= m[i, j] * b[j]
-        b[i] = acc
-    for i in range(n - 1, -1, -1):
-        acc = b[i]
-        for j in range(i + 1, n):
-            acc -= m[i, j] * b[j]
-        b[i] = acc / m[i, i]
 
 
 @jit
 def error_norm(e, y, y1, rtol, atol):
     acc = 0.0
-    n = e.shape[0]
+    n = N_STATES
     for i in range(n):
         sc = atol[i] + rtol * max(abs(y[i]), abs(y1[i]))
         acc += (e[i] / sc) ** 2
@@ -118,35 +112,33 @@ def jacobian_structure(th, pattern, color):
 
 
 @jit
-def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys, pattern, color, n_color):
+def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, dys, pattern, color, n_color):
     """Forward-difference Jacobian and ∂f/∂t at (t, y); returns the calls made.
 
     Columns of one colour (column n is t) touch disjoint rows of the pattern, so they are
     perturbed together: one rhs call per colour instead of one per column.
     """
-    n = y.shape[0]
-    y0 = dys[: n + 1]
-    delta = dys[n + 1:]
-    for j in range(n):
-        y0[j] = y[j]
-        delta[j] = 1.5e-8 * max(abs(y[j]), typ[j])
-    delta[n] = 1.5e-8 * max(abs(t), 1.0)
+    n = N_STATES
+    for j in range(n):  # dys[0] keeps y, dys[1] the increments (indexed: no slices)
+        dys[0, j] = y[j]
+        dys[1, j] = 1.5e-8 * max(abs(y[j]), typ[j])
+    dys[1, n] = 1.5e-8 * max(abs(t), 1.0)
     for c in range(n_color):
         tc = t
         for j in range(n + 1):
             if color[j] == c:
                 if j < n:
-                    y[j] = y0[j] + delta[j]
+                    y[j] = dys[0, j] + dys[1, j]
                 else:
-                    tc = t + delta[n]
-        rhs(tc, y, th, tab, tmp, rec)
+                    tc = t + dys[1, n]
+        deriv(tc, y, th, tab, tmp)
         for j in range(n + 1):
             if color[j] != c:
                 continue
             if j < n:
-                y[j] = y0[j]
+                y[j] = dys[0, j]
             for i in range(n):
-                v = (tmp[i] - f0[i]) / delta[j] if pattern[i, j] else 0.0
+                v = (tmp[i] - f0[i]) / dys[1, j] if pattern[i, j] else 0.0
                 if j < n:
                     jac[i, j] = v
                 else:
@@ -155,51 +147,61 @@ def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys, pattern, color, n_c
 
 
 @jit
-def rodas_step(t, h, y, f0, jac, ft, th, tab, mat, piv, ks, ys, fs, y1, rec):
+def rodas_step(t, h, y, f0, jac, ft, th, tab, mat, jinv, ks, ys, fs, y1):
     """One RODAS4 step from (t, y) of size h into y1; returns False if the matrix is singular."""
-    n = y.shape[0]
+    n = N_STATES
     g = 1.0 / (h * RO_GAMMA)
     for i in range(n):
         for j in range(n):
             mat[i, j] = -jac[i, j]
         mat[i, i] += g
-    if not lu_factor(mat, piv):
+    if not invert(mat, jinv):
         return False
+    h_inv = 1.0 / h  # multiplied, not divided: 150 divisions a step
     for s in range(6):
+        # sums over earlier stages as axpy's along the state vector, which the compiler vectorises
         if s == 0:
             for i in range(n):
                 fs[i] = f0[i]
         else:
             for i in range(n):
-                acc = y[i]
-                for j in range(s):
-                    acc += RO_A[s, j] * ks[j, i]
-                ys[i] = acc
-            rhs(t + RO_ALPHA[s] * h, ys, th, tab, fs, rec)
-        for i in range(n):
-            acc = fs[i] + h * RO_GAMMA_I[s] * ft[i]
+                ys[i] = y[i]
             for j in range(s):
-                acc += RO_C[s, j] / h * ks[j, i]
+                a = RO_A[s, j]
+                for i in range(n):
+                    ys[i] += a * ks[j, i]
+            deriv(t + RO_ALPHA[s] * h, ys, th, tab, fs)
+        hg = h * RO_GAMMA_I[s]
+        for i in range(n):
+            ys[i] = fs[i] + hg * ft[i]
+        for j in range(s):
+            c = RO_C[s, j] * h_inv
+            for i in range(n):
+                ys[i] += c * ks[j, i]
+        for i in range(n):
+            acc = 0.0
+            for j in range(n):
+                acc += jinv[i, j] * ys[j]
             ks[s, i] = acc
-        lu_solve(mat, piv, ks[s])
     for i in range(n):
-        acc = y[i]
-        for j in range(6):
-            acc += RO_M[j] * ks[j, i]
-        y1[i] = acc
+        y1[i] = y[i]
+    for j in range(6):
+        for i in range(n):
+            y1[i] += RO_M[j] * ks[j, i]
     return True
 
 
 @jit
-def hermite(t0, y0, f0, t1, y1, f1, t, out):
+def hermite(t0, y0, f0, t1, y1, f1, t, out, k):
+    """out[k] = the cubic Hermite interpolant at t in [t0, t1]."""
     h = t1 - t0
     s = (t - t0) / h
     h00 = (1.0 + 2.0 * s) * (1.0 - s) ** 2
     h10 = s * (1.0 - s) ** 2
     h01 = s * s * (3.0 - 2.0 * s)
     h11 = s * s * (s - 1.0)
-    for i in range(y0.shape[0]):
-        out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
+    for i in range(N_STATES):
+        out[k, i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
 
 
 @jit
@@ -218,16 +220,15 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
     f0, f1, ft, tmp = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     ys, fs, y1 = np.empty(n), np.empty(n), np.empty(n)
     jac, mat = np.empty((n, n)), np.empty((n, n))
-    piv = np.empty(n, np.int64)
-    dys = np.empty(2 * n + 2)
+    jinv = np.empty((n, n))
+    dys = np.empty((2, n + 1))
     pattern = np.empty((n, n + 1), dtype=np.bool_)
     color = np.empty(n + 1, dtype=np.int64)
     n_color = jacobian_structure(th, pattern, color)
     ks = np.empty((6, n))
-    rec = np.empty(N_REC)
     t = t_out[0]
     t_end = t_out[-1]
-    rhs(t, y, th, tab, f0, rec)
+    deriv(t, y, th, tab, f0)
     nfev, njac, nacc, nrej, status = 1, 0, 0, 0, 0
     y_out[0, :] = y
     k_out = 1
@@ -243,20 +244,20 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
         if t + 1.01 * h > t_end:
             h = t_end - t
         if need_jac:
-            nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, rec, dys, pattern, color, n_color)
+            nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, dys, pattern, color, n_color)
             njac += 1
             need_jac = False
-        if not rodas_step(t, h, y, f0, jac, ft, th, tab, mat, piv, ks, ys, fs, y1, rec):
+        if not rodas_step(t, h, y, f0, jac, ft, th, tab, mat, jinv, ks, ys, fs, y1):
             status = 2
             break
         nfev += 5
         err = error_norm(ks[5], y, y1, rtol, atol)
         if err <= 1.0:
             t1 = t + h
-            rhs(t1, y1, th, tab, f1, rec)
+            deriv(t1, y1, th, tab, f1)
             nfev += 1
             while k_out < t_out.shape[0] and t_out[k_out] <= t1:
-                hermite(t, y, f0, t1, y1, f1, t_out[k_out], y_out[k_out])
+                hermite(t, y, f0, t1, y1, f1, t_out[k_out], y_out, k_out)
                 k_out += 1
             t = t1
             y[:] = y1
