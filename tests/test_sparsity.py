@@ -55,6 +55,17 @@ def test_a_dormant_effect_costs_no_colour(crane):
     assert not off[cbv_row, end] and on[cbv_row, end]
 
 
+def test_dormant_cbv_hysteresis_costs_no_colour(crane):
+    """The CBV's memory state feeds the flows only while hysteresis is on: off, it shares a colour."""
+    mod = crane.module(True)
+    n, lay = crane.n_states, crane.layout
+    mem, load = lay.state_index["cbv.opening_memory"], lay.state_index["piston_side.p"]
+    off, _, c_off = structure(mod, crane.theta(), n)
+    on, _, c_on = structure(mod, crane.theta({"cbv.hysteresis.on": 1.0}), n)
+    assert not off[load, mem] and on[load, mem]
+    assert c_off < c_on
+
+
 def test_colored_jacobian_equals_dense(crane, crane_runs):
     mod = crane.module(False)
     sol = crane_runs["psi1.5"]

@@ -81,11 +81,13 @@ class CounterbalanceValve(Component):
     kernels = (check_valve_flow, cbv_flow)
 
     def emit(self, e):
+        # the memory is passed times its switch (1.0 * y when on), which the kernel ignores when
+        # off anyway: so the Jacobian's pattern (sparsity.py) knows that it matters only when on
         q, xi, d_mem = e.call(
             cbv_flow, e.p("load"), e.p("valve"), e.p("pilot"), e.th("pilot_ratio"),
             e.th("crack_pressure"), e.th("spring_stiffness"), e.th("flow_coefficient"), e.dp_t(),
             e.on("flow_force"), e.th("flow_force.gain"), e.on("hysteresis"), e.th("hysteresis.band"),
-            e.th("hysteresis.time_constant"), e.state("opening_memory"), n=3)
+            e.th("hysteresis.time_constant"), f"{e.on('hysteresis')} * {e.state('opening_memory')}", n=3)
         q_cv = e.call(check_valve_flow, e.p("valve"), e.p("load"), e.th("check_crack_pressure"),
                       e.th("check_spring_stiffness"), e.th("check_flow_coefficient"), e.dp_t())
         e.flow("load", f"{q_cv} - {q}")
