@@ -93,6 +93,12 @@ def main():
         w_nb, s_nb = median_wall(lambda: simulate(model, values=vals))
         row("hydro RODAS4, numba (median of 7)", w_nb, s_nb.stats["rhs_evals"], s_nb["p2"], ref["p2"],
             solution_metrics(s_nb), mref, w_sp)
+        sweep = [simulate(model, values=vals, options=SolverOptions(rtol=SolverOptions().rtol * f))
+                 for f in (0.9, 0.95, 1.05, 1.1)]
+        worst_p2 = max(np.abs(s["p2"] - ref["p2"]).max() for s in [s_nb, *sweep]) / 1e5
+        worst_o = max(abs(solution_metrics(s)["oscillation"] / mref["oscillation"] - 1) for s in [s_nb, *sweep])
+        print(f"  {'  same, rtol within ±10 % (5 runs)':34s} {'':9s} {'':9s} {worst_p2:9.3f} {100 * worst_o:8.3f}"
+              "   (worst: the error is sensitive to the step sequence)")
         s_py = simulate(model, values=vals, options=SolverOptions(compiled=False))
         row("hydro RODAS4, plain Python", s_py.stats["wall_s"], s_py.stats["rhs_evals"], s_py["p2"], ref["p2"],
             solution_metrics(s_py), mref, w_sp)
