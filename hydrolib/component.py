@@ -2,6 +2,11 @@
 
 A component is declarations plus `emit`, which writes its kernel calls into the one generated
 right-hand side through the compiler's `Emitter` (it never sees an index).
+
+Kernels are plain float functions that run as Python and under numba from the same text. Two rules
+keep both fast and bit-identical: take tables as (vector, offset, size), never as slices (a slice
+is a new reference-counted array per call); write x * x, never x ** 2 (CPython computes ** with
+libm's pow, which can be one ulp off the product that numba computes).
 """
 from __future__ import annotations
 

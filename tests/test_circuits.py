@@ -70,10 +70,19 @@ def test_plain_python_rhs_gives_identical_numbers(crane):
         d1, d2, r1, r2 = np.zeros(n), np.zeros(n), np.zeros(nr), np.zeros(nr)
         fast.rhs(t, y, th, tab, d1, r1)
         slow.rhs(t, y, th, tab, d2, r2)
-        np.testing.assert_allclose(d1, d2, rtol=1e-12, atol=1e-300)
+        assert np.array_equal(d1, d2) and np.array_equal(r1, r2)
         d3 = np.zeros(n)
         fast.deriv(t, y, th, tab, d3)  # the integrator's copy without the records
         assert np.array_equal(d1, d3)
+
+
+def test_plain_python_integration_is_bit_identical(crane):
+    """The debugging path is the compiled one, step for step: same calls, same numbers."""
+    vals = {"psi": 1.5, "cv_bt": 0.85e-6}
+    fast = simulate(crane, values=vals)
+    slow = simulate(crane, values=vals, options=SolverOptions(compiled=False))
+    assert fast.stats["rhs_evals"] == slow.stats["rhs_evals"]
+    assert np.array_equal(fast.y, slow.y) and np.array_equal(fast.rec, slow.rec)
 
 
 def test_crane_holds_at_rest_before_lifting(crane_runs):

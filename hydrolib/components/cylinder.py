@@ -12,7 +12,7 @@ def cylinder_chambers(s, d_p, d_r, h, v_dead_a, v_dead_b):
     drives it to zero (a modelling choice of the reference page).
     """
     a_p = 0.25 * math.pi * d_p * d_p
-    phi = 1.0 - (d_r / d_p) ** 2
+    phi = 1.0 - (d_r / d_p) * (d_r / d_p)
     v1 = max(v_dead_a + a_p * s, 0.2 * v_dead_a)
     v2 = max(v_dead_b + phi * a_p * (h - s), 0.2 * v_dead_b)
     return a_p, phi, v1, v2

@@ -12,7 +12,7 @@ def boom_kinematics(theta, bx, by, a, l_min):
     Pivot at (0, 0); base joint B = (bx, by); rod eye on the boom axis at distance a.
     """
     cx, cy = a * math.cos(theta), a * math.sin(theta)
-    l = math.sqrt((cx - bx) ** 2 + (cy - by) ** 2)
+    l = math.sqrt((cx - bx) * (cx - bx) + (cy - by) * (cy - by))
     return l - l_min, a * (bx * math.sin(theta) - by * math.cos(theta)) / l
 
 

@@ -74,7 +74,7 @@ def error_norm(e, y, y1, rtol, atol):
     n = N_STATES
     for i in range(n):
         sc = atol[i] + rtol * max(abs(y[i]), abs(y1[i]))
-        acc += (e[i] / sc) ** 2
+        acc += (e[i] / sc) * (e[i] / sc)
     r = math.sqrt(acc / n)
     return r if math.isfinite(r) else 1e300
 
@@ -196,8 +196,8 @@ def hermite(t0, y0, f0, t1, y1, f1, t, out, k):
     """out[k] = the cubic Hermite interpolant at t in [t0, t1]."""
     h = t1 - t0
     s = (t - t0) / h
-    h00 = (1.0 + 2.0 * s) * (1.0 - s) ** 2
-    h10 = s * (1.0 - s) ** 2
+    h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s)
+    h10 = s * (1.0 - s) * (1.0 - s)
     h01 = s * s * (3.0 - 2.0 * s)
     h11 = s * s * (s - 1.0)
     for i in range(N_STATES):
