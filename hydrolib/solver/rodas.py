@@ -299,10 +299,15 @@ def integrate_batch(y0s, ths, tab, t_out, rtol, atol, typ, h_max, max_steps, y_o
 
 @jit
 def observe(t_out, y_out, th, tab, rec_out):
-    """Every recorded quantity at the output times (one rhs call each)."""
-    dy = np.empty(y_out.shape[1])
+    """Every recorded quantity at the output times (one rhs call each; rows copied by index,
+    since a row slice per point would cost a third of the rhs call)."""
+    y, dy, rec = np.empty(N_STATES), np.empty(N_STATES), np.empty(N_REC)
     for k in range(t_out.shape[0]):
-        rhs(t_out[k], y_out[k], th, tab, dy, rec_out[k])
+        for i in range(N_STATES):
+            y[i] = y_out[k, i]
+        rhs(t_out[k], y, th, tab, dy, rec)
+        for i in range(N_REC):
+            rec_out[k, i] = rec[i]
 
 
 @jit_parallel
