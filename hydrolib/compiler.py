@@ -15,11 +15,11 @@ from .circuit import CircuitSpec
 from .component import HYDRAULIC, MECHANICAL, SIGNAL, Component
 from .components.fluid import effective_bulk_modulus
 from .errors import HydroError
-from .regularize import clip01, follow_band, pwl, sat, signed_sqrt
+from .regularize import clip01, follow_band, pwl, sat, signed_sqrt, table_at
 from .model import CompiledModel, Layout
 from .sparsity import jacobian_pattern
 
-SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, follow_band, effective_bulk_modulus)
+SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, table_at, follow_band, effective_bulk_modulus)
 
 
 def compile_circuit(spec: CircuitSpec) -> CompiledModel:
@@ -212,7 +212,7 @@ class Emitter:
         if net.input is None:
             return str(expr)
         row, flag = self.layout.inputs[net.input]
-        return f"np.interp(t, tab[0], tab[{row}]) if th[{flag}] > 0.5 else {expr}"
+        return f"table_at(t, tab, {row}) if th[{flag}] > 0.5 else {expr}"
 
     def motion(self, port) -> tuple[str, str]:
         i = self.ids[self._net(port).name]

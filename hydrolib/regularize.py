@@ -36,6 +36,26 @@ def pwl(x, v, a, n):
     return v[a + 2 * n - 1]
 
 
+def table_at(t, tab, row):
+    """Row `row` of a data table at time t: linear between the samples tab[0] (increasing) and
+    held outside them, as np.interp; by index, since two row slices per call cost more than the
+    binary search."""
+    n = tab.shape[1]
+    if t <= tab[0, 0]:
+        return tab[row, 0]
+    if t >= tab[0, n - 1]:
+        return tab[row, n - 1]
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if tab[0, mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    w = (t - tab[0, lo]) / (tab[0, hi] - tab[0, lo])
+    return tab[row, lo] + w * (tab[row, hi] - tab[row, lo])
+
+
 def follow_band(target, current, band):
     """Hysteresis: the output moves only when the target leaves a band of ±band/2 around it."""
     half = 0.5 * band

@@ -10,7 +10,7 @@ from hydrolib.components.mechanics import boom_angle, boom_kinematics, static_fo
 from hydrolib.components.restrictors import orifice_flow
 from hydrolib.components.signals import lift_pause_lower
 from hydrolib.components.valves import cbv_flow, check_valve_flow
-from hydrolib.regularize import follow_band, pwl, signed_sqrt
+from hydrolib.regularize import follow_band, pwl, signed_sqrt, table_at
 
 CV, DPT = 2e-6, 0.2e5
 
@@ -79,6 +79,14 @@ def test_reference_edges_and_pwl():
     assert pwl(0.1, *tab) == 0.0 and pwl(0.55, *tab) == pytest.approx(0.5)
     tab = table(*overlap_table("PA", 0.1))
     assert pwl(-0.55, *tab) == pytest.approx(0.5) and pwl(0.3, *tab) == 0.0
+
+
+def test_table_at_is_np_interp():
+    rng = np.random.default_rng(2)
+    t = np.cumsum(rng.uniform(0.001, 0.1, 50))
+    tab = np.vstack([t, rng.normal(size=50), rng.normal(size=50)])
+    for x in np.concatenate([rng.uniform(t[0] - 1, t[-1] + 1, 200), t]):
+        assert table_at(x, tab, 2) == pytest.approx(np.interp(x, t, tab[2]), rel=1e-12, abs=1e-12)
 
 
 def test_compensator_cases_eq18_19():
