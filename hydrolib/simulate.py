@@ -16,7 +16,7 @@ STATUS = {1: "the step size fell below its floor", 2: "the iteration matrix beca
 
 @dataclass
 class SolverOptions:
-    # bench/: max |Δp2| 0.036 bar at ψ = 1.5 over rtol ±10 % (1e-5 gave up to 0.115), O within 0.01 %
+    # bench/: max |Δp2| ≤ 0.061 bar at ψ = 1.5 over rtol ±10 % (1e-5 gave up to 0.115), O within 0.01 %
     rtol: float = 5e-6
     h_max: float = 0.05          # [s] so that no input feature is stepped over
     max_steps: int = 2_000_000

@@ -67,10 +67,11 @@ class DirectionalValve(Component):
         u = e.sig_in("command")
         e.deriv("spool", y_dot)
         e.deriv("spool_velocity", e.call(spool_acceleration, u, y, y_dot, e.th("bandwidth"), e.th("damping")))
-        tabs = [e.table(edge) for edge in ("PA", "PB", "AT", "BT")]
+        tabs = [e.table(edge) for edge in ("PA", "PB", "AT", "BT")]  # one vector, one size, four offsets
+        vector, size = tabs[0][0], tabs[0][2]
         q_pa, q_pb, q_at, q_bt, p_comp = e.call(
             dcv_flows, y, e.p("P"), e.p("T"), e.p("A"), e.p("B"), e.th("compensator_pressure"),
-            e.th("flow_coefficient"), e.th("flow_coefficient_bt"), e.dp_t(), "th", *(t[1] for t in tabs), tabs[0][2],
+            e.th("flow_coefficient"), e.th("flow_coefficient_bt"), e.dp_t(), vector, *(t[1] for t in tabs), size,
             e.on("deadband"), e.th("deadband.extra_overlap"), n=5)
         e.flow("P", f"-({q_pa} + {q_pb})")
         e.flow("A", f"{q_pa} - {q_at}")
