@@ -20,19 +20,51 @@ def compensated_pressure(y, p_s, p_a, p_b, p0):
     return p_ls + min(p0, max(p_s - p_ls, 0.0)), p_ls
 
 
+def edge_start(v, a, n, positive):
+    """Spool position y0 where an edge table starts to open: the last zero before its rise (an edge
+    opening for y > 0) or the first zero after its fall (y < 0); ±1 if it is never shut."""
+    y0 = -1.0 if positive > 0.5 else 1.0
+    for i in range(n):
+        if v[a + n + i] <= 0.0:
+            if positive > 0.5:
+                y0 = max(y0, v[a + i])
+            else:
+                y0 = min(y0, v[a + i])
+    return y0
+
+
+def delayed_edge(y, v, a, n, positive, extra):
+    """Opening of an edge whose overlap is `extra` larger than its table's (a deadband).
+
+    The spool travels `extra` further before the edge opens, and still opens it fully at full
+    stroke: y is mapped affinely so that y0 + extra -> y0 and ±1 -> ±1 (extra = 0: unchanged).
+    """
+    s = 1.0 if positive > 0.5 else -1.0
+    z, z0 = s * y, s * edge_start(v, a, n, positive)
+    z_eff = z0 + (z - z0 - extra) * (1.0 - z0) / max(1.0 - z0 - extra, 1e-6)
+    return pwl(s * z_eff, v, a, n)
+
+
 def dcv_flows(y, p_s, p_t, p_a, p_b, p0, cv, cv_bt, dp_t, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra):
-    """Edge flows (Q_PA, Q_PB, Q_AT, Q_BT) [m^3/s] and p_comp; deadband widens both metering overlaps.
+    """Edge flows (Q_PA, Q_PB, Q_AT, Q_BT) [m^3/s] and p_comp; a deadband delays all four edges.
 
     The four opening tables of n points each start at offsets a_pa ... a_bt of v (regularize.pwl).
+    PB and AT open for y > 0, PA and BT for y < 0. A larger overlap is a property of the spool, so
+    it delays the return edges as well as the metering edges.
     """
     p_comp, p_ls = compensated_pressure(y, p_s, p_a, p_b, p0)
-    shift = db_on * db_extra
-    xi_pa = pwl(y + shift, v, a_pa, n)
-    xi_pb = pwl(y - shift, v, a_pb, n)
+    if db_on > 0.5:
+        xi_pa = delayed_edge(y, v, a_pa, n, 0.0, db_extra)
+        xi_pb = delayed_edge(y, v, a_pb, n, 1.0, db_extra)
+        xi_at = delayed_edge(y, v, a_at, n, 1.0, db_extra)
+        xi_bt = delayed_edge(y, v, a_bt, n, 0.0, db_extra)
+    else:
+        xi_pa, xi_pb = pwl(y, v, a_pa, n), pwl(y, v, a_pb, n)
+        xi_at, xi_bt = pwl(y, v, a_at, n), pwl(y, v, a_bt, n)
     q_pa = xi_pa * cv * signed_sqrt(p_comp - p_a, dp_t)
     q_pb = xi_pb * cv * signed_sqrt(p_comp - p_b, dp_t)
-    q_at = pwl(y, v, a_at, n) * cv * signed_sqrt(p_a - p_t, dp_t)
-    q_bt = pwl(y, v, a_bt, n) * cv_bt * signed_sqrt(p_b - p_t, dp_t)
+    q_at = xi_at * cv * signed_sqrt(p_a - p_t, dp_t)
+    q_bt = xi_bt * cv_bt * signed_sqrt(p_b - p_t, dp_t)
     return q_pa, q_pb, q_at, q_bt, p_comp
 
 
@@ -59,8 +91,9 @@ class DirectionalValve(Component):
     states = (state("spool", "dimensionless", "spool position y (eq. 17)"),
               state("spool_velocity", "rate", "spool velocity dy/dt"))
     effects = (Effect("deadband", "metering-edge overlap larger than declared", (
-        Param("extra_overlap", "dimensionless", 0.05, "added overlap of PA and PB, in spool travel", 0.0, 0.5),)),)
-    kernels = (spool_acceleration, compensated_pressure, dcv_flows)
+        Param("extra_overlap", "dimensionless", 0.05, "added overlap of every edge (PA, PB, AT, BT), "
+              "in spool travel; full stroke still opens fully", 0.0, 0.5),)),)
+    kernels = (spool_acceleration, compensated_pressure, edge_start, delayed_edge, dcv_flows)
 
     def emit(self, e):
         y, y_dot = e.state("spool"), e.state("spool_velocity")

@@ -13,17 +13,21 @@ def cbv_flow(p_load, p_valve, p_pilot, psi, p_cr, k_s, cv, dp_t, ff_on, ff_gain,
     """CBV flow load→valve [m^3/s], opening ξ and d(ξ_mem)/dt (eq. 13, with optional effects).
 
     flow_force: the balance p_load + ψ·p_pilot - p_cr = ξ·(k_s + K_f·Δp), solved for ξ, so a
-    steady flow force proportional to ξ·Δp closes the valve. hysteresis: ξ is a memory state that
-    follows the balance only once it leaves a band (spool friction), with a short lag hy_tau.
+    steady flow force proportional to ξ·Δp closes the valve.
+    hysteresis: spool friction as a play (backlash) operator on the *unclipped* balance b: the
+    spool moves only when b leaves ±band/2 around it, and the seat and the stop bound it to [0, 1].
+    Played on the clipped opening instead, a closed valve would stay open by band/2 (the leak of
+    issue 12); on the unclipped balance a valve whose balance is below -band/2 is shut and one
+    above 1 + band/2 is fully open, whatever the band. hy_tau: a short lag of the freed spool.
     """
     dp = p_load - p_valve
     stiffness = k_s + ff_on * ff_gain * max(dp, 0.0)
-    target = clip01((p_load + psi * p_pilot - p_cr) / stiffness)
-    xi = target
+    balance = (p_load + psi * p_pilot - p_cr) / stiffness
+    xi = clip01(balance)
     d_mem = 0.0
     if hy_on > 0.5:
         xi = clip01(xi_mem)
-        d_mem = (follow_band(target, xi_mem, hy_band / k_s) - xi_mem) / hy_tau
+        d_mem = (clip01(follow_band(balance, xi_mem, hy_band / stiffness)) - xi_mem) / hy_tau
     return xi * cv * signed_sqrt(dp, dp_t), xi, d_mem
 
 

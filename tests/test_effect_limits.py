@@ -1,0 +1,221 @@
+"""Every catalogue effect in the limit where it must vanish or conserve (issue 12, point 1).
+
+The answers are physical statements, not replays: a closed valve with spool friction stays shut,
+a load held by it does not drift, an overlap is a delay that full stroke still overcomes, a leak
+needs a pressure difference, air dissolves into stiffness at high pressure, a line without flow
+has no pressure drop.
+"""
+import numpy as np
+import pytest
+
+from hydrolib.circuit import loads_circuit
+from hydrolib.compiler import compile_circuit
+from hydrolib.components.dcv import delayed_edge, overlap_table
+from hydrolib.components.fluid import effective_bulk_modulus
+from hydrolib.components.valves import cbv_flow
+from hydrolib.simulate import simulate
+
+K_S, P_CR, PSI, BAND = 300e5, 235e5, 3.0, 20e5
+
+
+def _settle(balance_pressure, mem, steps=4000, dt=1e-4):
+    """The CBV memory under a constant pressure balance, by explicit Euler written here."""
+    p_load = balance_pressure + P_CR          # pilot at 0: balance = (p_load - p_cr) / k_s
+    for _ in range(steps):
+        _, xi, d = cbv_flow(p_load, 0.0, 0.0, PSI, P_CR, K_S, 1e-6, 2e4, 0.0, 0.0, 1.0, BAND, 0.005, mem)
+        mem += dt * d
+    return xi, mem
+
+
+@pytest.mark.parametrize("start", [0.0, 0.05, 0.5, 1.0])
+def test_hysteresis_shuts_a_valve_whose_balance_is_below_the_band(start):
+    xi, _ = _settle(-0.2 * K_S, start)           # balance -0.2, band/2 = 1/30 in opening
+    assert xi < 1e-15                            # the freed spool's lag decays to the seat
+
+
+@pytest.mark.parametrize("start", [0.0, 0.5, 0.95])
+def test_hysteresis_opens_fully_above_the_band(start):
+    xi, _ = _settle(1.2 * K_S, start)
+    assert xi == pytest.approx(1.0, abs=1e-12)
+
+
+def test_hysteresis_holds_inside_the_band_and_plays_outside():
+    xi, mem = _settle(0.5 * K_S, 0.5)             # inside ±band/2: held where it was
+    assert xi == pytest.approx(0.5, abs=1e-9)
+    xi, _ = _settle(0.7 * K_S, mem)              # pushed beyond: trails the balance by band/2
+    assert xi == pytest.approx(0.7 - 0.5 * BAND / K_S, abs=1e-6)
+
+
+BENCH = """
+name: hold_bench
+fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  pump: {type: flow_source}
+  hose: {type: volume, volume: 1 l}
+  cbv:
+    type: counterbalance_valve
+    pilot_ratio: 5
+    crack_pressure: 180 bar
+    spring_stiffness: 295 bar
+    flow_coefficient: 1.58e-6 m^3/s/Pa^0.5
+    check_flow_coefficient: 1.58e-6 m^3/s/Pa^0.5
+    effects: {hysteresis: {band: BAND bar}}
+  pilot: {type: pressure_source, pressure: 25 bar}
+  outlet: {type: pressure_source, pressure: 1 bar}
+  flow_ramp:
+    type: profile
+    points: [[0 s, 0 l/min], [1 s, 0 l/min], [6 s, 60 l/min], [8 s, 60 l/min], [13 s, 0 l/min]]
+connections:
+  load: [pump.out, hose.a, cbv.load]
+  valve_port: [cbv.valve, outlet.out]
+  pilot_port: [cbv.pilot, pilot.out]
+  Q: [flow_ramp.out, pump.value]
+outputs:
+  p2: {signal: load.p, unit: bar}
+metrics: {t_end: 20 s}
+"""
+
+
+@pytest.mark.parametrize("band", [0, 10, 40])
+def test_cbv_bench_holds_its_hose_pressure_once_closed(band):
+    """Ramp up, hold, ramp down to zero flow: the valve closes and the hose keeps its pressure
+    (it cannot fall to the outlet, as it did when the band was played on the clipped opening).
+    It closes where the balance is band/2 below cracking: p2 = p_cr - ψ·p_pilot - band/2."""
+    text = BENCH.replace("BAND", str(band))
+    if band == 0:
+        text = text.replace("effects: {hysteresis: {band: 0 bar}}", "")
+    sol = simulate(compile_circuit(loads_circuit(text)))
+    p2 = sol["p2"] / 1e5
+    late = sol.t > 15.0
+    closing = 180 - 5 * 25 - band / 2
+    assert p2[late].min() > closing - 1.5
+    assert np.ptp(p2[late]) < 0.05                # held: no leak once shut
+    assert sol["cbv.opening"][late].max() < 1e-9
+
+
+HOLD = """
+name: load_hold
+fluid: {bulk_modulus: 1.0e9 Pa}
+components:
+  tank: {type: tank}
+  tank2: {type: tank}
+  cbv:
+    type: counterbalance_valve
+    pilot_ratio: 3
+    crack_pressure: 235 bar
+    spring_stiffness: 300 bar
+    flow_coefficient: 1.58e-6 m^3/s/Pa^0.5
+    check_flow_coefficient: 1.58e-6 m^3/s/Pa^0.5
+    effects: {hysteresis: {band: 30 bar}}
+  cylinder:
+    type: cylinder
+    piston_diameter: 125 mm
+    rod_diameter: 80 mm
+    stroke: 1 m
+    piston_dead_volume: 0.5 l
+    rod_dead_volume: 0.5 l
+  load: {type: mass, mass: 15000 kg, initial_position: 0.5 m}
+  pilot: {type: pressure_source}
+  pulse:                      # a pilot pulse opens the valve and lets the load down a little
+    type: profile
+    points: [[0 s, 0 bar], [1 s, 0 bar], [1.2 s, 60 bar], [1.4 s, 60 bar], [1.6 s, 0 bar]]
+connections:
+  piston_side: [cbv.load, cylinder.piston]
+  rod_side: [tank.t, cylinder.rod]
+  pilot_port: [cbv.pilot, pilot.out]
+  pilot_signal: [pulse.out, pilot.value]
+  valve_port: [cbv.valve, tank2.t]
+  rod: [cylinder.mech, load.mech]
+initial: {piston_side: hold}
+outputs:
+  s: {signal: rod.s, unit: m}
+  p2: {signal: piston_side.p, unit: bar}
+metrics: {t_end: 5 s}
+"""
+
+
+def test_a_load_held_by_a_cbv_with_hysteresis_does_not_drift():
+    """Once the pilot pulse is over, the valve shuts and the load stays where it stopped."""
+    sol = simulate(compile_circuit(loads_circuit(HOLD)))
+    a_p = np.pi / 4 * 0.125 ** 2
+    assert sol["p2"][0] == pytest.approx(15000 * 9.81 / a_p, rel=0.05)    # below cracking: shut
+    s = sol["s"]
+    assert s[sol.t > 2.0][0] < 0.5 - 1e-3                                 # the pulse lowered it
+    # then it is held: it rings on the oil column, but its mean stays put (the old leak: 56 mm)
+    early, late = s[(sol.t > 2.5) & (sol.t < 3.5)].mean(), s[sol.t > 4.0].mean()
+    assert abs(late - early) < 1e-4
+
+
+def test_deadband_delays_every_edge_and_vanishes_at_full_stroke():
+    n = 2
+    for edge, positive in (("PB", 1.0), ("AT", 1.0), ("PA", 0.0), ("BT", 0.0)):
+        xs, ys = overlap_table(edge, 0.1)
+        v = np.array(xs + ys)
+        full = 1.0 if positive else -1.0
+        assert delayed_edge(full, v, 0, n, positive, 0.2) == pytest.approx(1.0)   # full stroke: fully open
+        assert delayed_edge(full * 0.3, v, 0, n, positive, 0.2) == 0.0            # within the new overlap
+        assert delayed_edge(full * 0.5, v, 0, n, positive, 0.0) == pytest.approx(4 / 9)  # extra 0: the table
+
+
+def test_extra_overlap_equals_a_wider_declared_overlap():
+    """10 % declared + 4 % extra is exactly the 14 % spool (the independent model of issue 12)."""
+    v10 = np.array(sum(overlap_table("PB", 0.10), []))
+    v14 = np.array(sum(overlap_table("PB", 0.14), []))
+    for y in np.linspace(-1, 1, 41):
+        assert delayed_edge(y, v10, 0, 2, 1.0, 0.04) == pytest.approx(delayed_edge(y, v14, 0, 2, 1.0, 0.0), abs=1e-12)
+
+
+def test_deadband_closes_an_underlapped_return_edge_at_neutral():
+    xs, ys = [-0.02, 0.10, 1.0], [0.0, 0.03, 1.0]     # the crane's A→T edge: open at y = 0
+    v = np.array(xs + ys)
+    assert delayed_edge(0.0, v, 0, 3, 1.0, 0.0) > 0
+    assert delayed_edge(0.0, v, 0, 3, 1.0, 0.04) == 0.0
+    assert delayed_edge(1.0, v, 0, 3, 1.0, 0.04) == pytest.approx(1.0)
+
+
+def test_entrained_air_vanishes_at_high_pressure_and_zero_fraction():
+    beta = 1e9
+    assert effective_bulk_modulus(50e5, beta, 1.0, 0.0, 1.4) == pytest.approx(beta)
+    low, mid, high = (effective_bulk_modulus(p, beta, 1.0, 0.015, 1.4) for p in (5e5, 200e5, 2000e5))
+    assert low < 0.2 * beta < mid            # air dominates near atmospheric pressure
+    assert mid == pytest.approx(beta, rel=0.03) and high == pytest.approx(beta, rel=2e-3)
+
+
+LEAK = """
+name: leak_check
+fluid: {bulk_modulus: 1.0e9 Pa}
+components:
+  src: {type: pressure_source, pressure: 100 bar}
+  line: {type: line, volume: 0.1 l, effects: {resistance: {coefficient: 1e10 Pa*s/m^3}}}
+  port: {type: orifice, flow_coefficient: 1e-7 m^3/s/Pa^0.5}
+  cylinder:
+    type: cylinder
+    piston_diameter: 63 mm
+    rod_diameter: 36 mm
+    stroke: 1 m
+    piston_dead_volume: 0.2 l
+    rod_dead_volume: 0.2 l
+    effects: {leakage: {coefficient: 1e-11 m^3/s/Pa}}
+  clamp: {type: motion_source, position: 0.5 m}
+connections:
+  feed: [src.out, line.a]
+  line_end: [line.b, port.a]
+  piston_side: [port.b, cylinder.piston]
+  rod_side: [cylinder.rod]
+  rod: [cylinder.mech, clamp.mech]
+outputs:
+  pa: {signal: piston_side.p, unit: bar}
+  pb: {signal: rod_side.p, unit: bar}
+metrics: {t_end: 20 s}
+"""
+
+
+def test_leakage_and_line_resistance_vanish_without_a_pressure_difference():
+    """A clamped piston leaking into a closed rod side, fed through a resistive line: the leak
+    carries flow only while the chambers differ (time constant V/C_l ~ 30 ms + the line's RC),
+    and then the line carries no flow and drops no pressure."""
+    sol = simulate(compile_circuit(loads_circuit(LEAK)))
+    assert sol["pb"][10] < 90e5                                   # early: the chambers differ
+    assert sol["pa"][-1] == pytest.approx(100e5, abs=1.0)        # late: no drop along the line
+    assert sol["pb"][-1] == pytest.approx(100e5, abs=1.0)        # no difference across the piston
+    assert abs(sol["line.flow"][-1]) < 1e-12
