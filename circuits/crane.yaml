@@ -114,9 +114,16 @@ sizing:                            # design inputs of section 4 (Table 1, text)
 
 metrics:                           # section 5.3 as the reference page defines it
   t_end: 25 s
-  lowering: [13 s, 23 s]
-  steady: [14.5 s, 21.5 s]
-  filter_cutoff: 0.5 Hz
+  oscillation:                     # O of eq. 30-31: p2 about its 0.5 Hz low-pass, over the lowering
+    {kind: oscillation, signal: p2, window: [13 s, 23 s], filter_cutoff: 0.5 Hz, doc: "oscillation O (eq. 31)"}
+  p2_ss_max:                       # steady p2 at constant-speed lowering (eq. 30)
+    {kind: steady_max, signal: p2, window: [14.5 s, 21.5 s], filter_cutoff: 0.5 Hz, doc: max steady p2 (lowering)}
+  p3_ss_max:
+    {kind: steady_max, signal: p3, window: [14.5 s, 21.5 s], filter_cutoff: 0.5 Hz, doc: max steady p3 (lowering)}
+  xi_cbv_mean:                     # ξ̄_cbv of eq. 33
+    {kind: mean, signal: cbv.opening, window: [13 s, 23 s], doc: "mean CBV opening ξ̄_cbv (eq. 33)"}
+  xi_cbv_ss_min:                   # least CBV opening at constant-speed lowering (1: held fully open)
+    {kind: min, signal: cbv.opening, window: [14.5 s, 21.5 s], doc: least CBV opening (steady lowering)}
 
 optimize:                          # section 5: the design problem (defaults; the CLI can override)
   variables:
@@ -126,9 +133,25 @@ optimize:                          # section 5: the design problem (defaults; th
   max_load: 5000 kg                # section 5.3
   min_load: 3000 kg                # a single run's minimum load (the load-range search lowers it)
   load_step: 500 kg                # (chosen) step of the load-range search of section 5.4
-  p3_ss_limit: 180 bar             # implicit constraint: DCV functionality (section 5.3)
-  p2_ss_limit: 250 bar             # implicit constraint: cylinder rating (section 5.3)
-  forced_open: 0.95                # (chosen) concept dcv works only if the CBV stays ≥ 95 % open at steady lowering
+  objective:                       # eq. 32: O relative to the initial design's at the maximum load
+    - {metric: oscillation, normalise: nominal}
+  constraints:                     # implicit constraints (section 5.3)
+    p3_ss_max: {max: 180 bar}      # DCV functionality
+    p2_ss_max: {max: 250 bar}      # cylinder rating
+  concepts:                        # Table 3, in its order; --concept all runs them all
+    dcv:
+      doc: CBV forced fully open, throttling with the DCV return edge (eq. 33)
+      objective:                   # eq. 33: half O/O_nom, half the CBV's mean closing
+        - {metric: oscillation, normalise: nominal, weight: 0.5}
+        - {metric: xi_cbv_mean, target: 1, weight: 0.5}
+      works:                       # (chosen) really the concept only if the CBV stays ≥ 95 % open
+        cbv_forced_open: {metric: xi_cbv_ss_min, min: 0.95, doc: the CBV ≥ 95 % open at steady lowering}
+    cbv+dcv:
+      doc: throttling with the CBV and the DCV return edge (eq. 32)
+      default: true                # what --concept means when not given
+    classical:
+      doc: "throttling with the CBV only: ψ varies, the return edge stays as declared (eq. 32)"
+      fixed: [cv_bt]
   tolerance: 1.0e-3                # (chosen) Complex stops when best and worst e agree within this
   max_evaluations: 120             # (chosen) per optimisation
   seed: 1

@@ -4,6 +4,7 @@ from __future__ import annotations
 import functools
 import json
 import sys
+import warnings
 from pathlib import Path
 
 import typer
@@ -12,13 +13,27 @@ from rich.console import Console
 from hydrolib.errors import HydroError
 
 console = Console(stderr=True)
-out = Console()
+# piped or redirected output keeps whole table headers instead of rich's 80-column default
+out = Console(width=None if sys.stdout.isatty() else 200)
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """hydro's warnings as one line 'warning: FILE:LINE:COL: message'; others as Python prints them."""
+    from hydrolib.errors import HydroWarning
+    if issubclass(category, HydroWarning):
+        print(f"warning: {message}", file=sys.stderr)
+    else:
+        _python_show(message, category, filename, lineno, file, line)
+
+
+_python_show = warnings.showwarning
 
 
 def user_errors(fn):
     """A HydroError becomes its one-line message (several lines if several errors) and exit 2."""
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
+        warnings.showwarning = _show_warning
         try:
             return fn(*args, **kwargs)
         except HydroError as exc:

@@ -12,15 +12,13 @@ from rich.table import Table
 from .common import console, out, out_dir, parse_sets, user_errors, write_json
 from .main import app
 
-ALL = ("dcv", "cbv+dcv", "classical")
-
 
 @app.command()
 @user_errors
 def optimize(
     circuit: Path = typer.Argument(..., help="circuit YAML file with an optimize: section"),
-    concept: Optional[list[str]] = typer.Option(None, "--concept", help="cbv+dcv | dcv | classical | all (repeatable; default cbv+dcv)"),
-    min_load: Optional[float] = typer.Option(None, "--min-load", help="minimum load [kg] (default: the circuit's)"),
+    concept: Optional[list[str]] = typer.Option(None, "--concept", help="a concept the circuit declares, or all (repeatable; default: the circuit's default)"),
+    min_load: Optional[float] = typer.Option(None, "--min-load", help="minimum load, in the load parameter's SI unit (kg for a mass; default: the circuit's)"),
     search: bool = typer.Option(False, "--search-load-range", help="lower the minimum load until no design works (section 5.4)"),
     grid: bool = typer.Option(False, "--grid", help="also map e over the whole design space (heat map)"),
     variable: Optional[list[str]] = typer.Option(None, "--variable", help="NAME=LO:HI or NAME=V1,V2,... (overrides the circuit's)"),
@@ -39,34 +37,54 @@ def optimize(
     from hydrolib.optimize.run import run_optimization
     from hydrolib.optimize.study import METHODS
 
-    concepts = [c for item in (concept or ["cbv+dcv"]) for c in (ALL if item == "all" else [item])]
     if method not in METHODS:
         raise HydroError(f"--method must be one of {', '.join(METHODS)}, got '{method}'")
     with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed} simulations"),
                   TimeElapsedColumn(), console=console, transient=True) as bar:
         task = bar.add_task("optimising", total=None)
         payload = run_optimization(
-            circuit, parse_sets(set_), concepts, lambda name: out_dir(out_, name, "optimize"),
+            circuit, parse_sets(set_), concept, lambda name: out_dir(out_, name, "optimize"),
             min_load=min_load, search=search, grid=grid, seed=seed, restarts=restarts, variables=variable, workers=workers, resume=resume,
             method=method, scheduler=scheduler, progress=lambda k: bar.advance(task, k),
             stage=lambda text: bar.update(task, description=text))
     out.print(_table3(payload))
+    results = payload.get("concepts", [payload])
+    for r in results:
+        if not r["converged"]:
+            out.print(f"[yellow]warning:[/yellow] {escape(r['concept'])}: the Complex stopped at its evaluation limit "
+                      "before best and worst agreed within the tolerance (raise max_evaluations or --restarts)")
     folder = Path(payload["evaluations_csv"]).parent
     out.print(f"{payload['simulations']} new simulations; results in {folder}/ (evaluations.csv, optimize.json, PNGs)")
     write_json(json_, payload)
 
 
 def _table3(payload) -> Table:
-    """The paper's Table 3 with the numbers of this run."""
+    """The paper's Table 3 with the numbers of this run, columns from the circuit's declarations."""
     results = payload.get("concepts", [payload])
-    table = Table(title=f"hydro optimize: O_nom = {results[0]['O_nom']:.4g} bar²·s (initial design, max load)")
-    for col in ("concept", "ψ", "Cv_BT [m³/s/√Pa]", "e (eq. 34)", "O/O_nom at max load", "CBV forced open",
-                "load range [kg]", "evaluations"):
+    rows = payload["table3"]
+    nominal = results[0]["nominal"]
+    units = results[0]["metric_units"]
+    head = ", ".join(f"{n}_nom = {v:.4g} {units.get(n, '')}" for n, v in nominal.items())
+    table = Table(title=f"hydro optimize{': ' + head if head else ''} (initial design, max load)")
+    variables = [k for k in rows[0] if k not in ("concept", "objective", "at_max_load", "over_nominal", "load_range_kg")
+                 and k not in results[0]["conditions"]]
+    conds = list(dict.fromkeys(k for r in results for k in r["conditions"]))
+    cols = ["concept", *variables, "e (eq. 34)", *(f"{n}/{n}_nom at max load" for n in nominal), *conds,
+            f"load range [{results[0]['load_unit'] or '-'}]", "evaluations", "converged"]
+    for col in cols:
         table.add_column(escape(col), justify="left" if col == "concept" else "right")
-    for r, row in zip(results, payload["table3"]):
+    for r, row in zip(results, rows):
         lo, hi = row["load_range_kg"]
-        table.add_row(row["concept"], f"{row['psi']:g}", f"{row['cv_bt']:.3g}", f"{row['objective']:.4f}",
-                      f"{row['O_over_O_nom']:.4f}" if row["O_over_O_nom"] is not None else "failed",
-                      "yes" if row["cbv_forced_open"] else "no",
-                      f"{lo:.0f} – {hi:.0f}" if lo is not None else "none", str(r["evaluations"]))
+        ratios = [f"{v:.4f}" if v is not None else "failed" for v in row["over_nominal"].values()]
+        table.add_row(escape(row["concept"]), *(f"{row[v]:.4g}" for v in variables), f"{row['objective']:.4f}",
+                      *ratios, *("yes" if r["conditions"].get(c) else "no" for c in conds),
+                      _range(lo, hi, results[0]["load"]), str(r["evaluations"]), "yes" if r["converged"] else "no")
     return table
+
+
+def _range(lo, hi, load) -> str:
+    if load is None:
+        return "one case"
+    if lo is None:
+        return "none (no design works at both loads)"
+    return f"{lo:.0f} – {hi:.0f}"

@@ -6,6 +6,7 @@ from typing import Optional
 
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.markup import escape
 from rich.table import Table
 
 from .common import console, out, out_dir, parse_sets, user_errors, write_json
@@ -35,7 +36,9 @@ def simulate(
     table.add_column("quantity")
     table.add_column("value", justify="right")
     for k, (v, unit) in result["table"].items():
-        table.add_row(k, f"{v:.4g} {unit}")
+        table.add_row(escape(k), escape(f"{v:.4g} {unit if unit != '-' else ''}".strip()))
     out.print(table)
+    for w in result["warnings"]:
+        out.print(f"[yellow]warning:[/yellow] {escape(w)}")
     out.print(f"results in {result['out']}/ (results.csv, {', '.join(Path(f).name for f in result['figures'])})")
     write_json(json_, result["summary"])

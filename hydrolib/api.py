@@ -18,36 +18,40 @@ def load_model(path, sets: dict[str, str] | None = None):
 
 
 def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None) -> dict:
-    from .metrics import solution_metrics
+    from .metrics import check_windows, evaluate, read_metrics
     from .plots import simulation_figures
     from .results import write_results
+    from .validity import validity_warnings
 
     model, values = load_model(path, sets)
+    metrics = read_metrics(model)
     t_end = default_t_end(model) if t_end is None else t_end
     if not 0 < t_end <= 1e5:
-        raise HydroError(f"--t-end must be a positive time in seconds, got {t_end:g}")
+        raise HydroError(f"--t-end must be a positive time in seconds up to 1e5, got {t_end:g}")
+    check_windows(metrics, t_end)
     sol = simulate(model, t_end, values, options=SolverOptions(compiled=compiled),
                    progress=(lambda t: progress(t, t_end)) if progress else None)
     out = out_dir(model.spec.name)
     write_results(sol, out / "results.csv")
     summary = {"circuit": model.spec.name, "t_end": t_end,
                "parameters": {n: v for n, v in values.items()}, "solver": sol.stats}
-    table = {}
-    outputs = model.spec.outputs
-    if {"p2", "p3"} <= set(outputs) and model.spec.component_of_type("counterbalance_valve") and t_end >= 23:
-        m = solution_metrics(sol)
-        summary.update(m)
-        table = {"oscillation O (eq. 31)": (m["oscillation"], "bar²·s"),
-                 "max steady p2 (lowering)": (m["p2_ss_max"], "bar"),
-                 "max steady p3 (lowering)": (m["p3_ss_max"], "bar"),
-                 "mean CBV opening ξ̄_cbv (eq. 33)": (m["xi_cbv_mean"], "")}
+    found = evaluate(sol, metrics)
+    summary.update(found)
+    summary["metrics"] = {n: {"value": v, "unit": metrics[n].reported_unit, "kind": metrics[n].kind,
+                              "signal": metrics[n].signal, "doc": metrics[n].doc} for n, v in found.items()}
+    table = {(metrics[n].doc or n): (v, metrics[n].reported_unit) for n, v in found.items()}
     table["solver wall time"] = (sol.stats["wall_s"], "s")
     table["compile or cache load (first call)"] = (sol.stats["load_s"], "s")
     table["rhs evaluations"] = (sol.stats["rhs_evals"], "")
+    summary["warnings"] = validity_warnings(sol)
     summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)]
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return {"circuit": model.spec.name, "summary": summary, "table": table, "out": str(out),
-            "figures": summary["figures"], "solution": sol}
+            "figures": summary["figures"], "warnings": summary["warnings"], "solution": sol}
+
+
+MARGIN = ("margin = declared / required − 1: a minimum (D_p, D_r, crack pressure, bandwidth) passes at ≥ 0, "
+          "a maximum (ψ) at ≤ 0, a value (Cv, K_v) within ±2 %")
 
 
 def run_sizing(path, out_dir) -> dict:
@@ -56,7 +60,7 @@ def run_sizing(path, out_dir) -> dict:
     from .units import fmt, si_unit
 
     spec = load_circuit(path)
-    results, notes, fig9 = size_circuit(spec)
+    results, notes, figures, missing = size_circuit(spec)
     out = out_dir(spec.name)
     table, warnings = {}, []
     for name, r in results.items():
@@ -64,11 +68,12 @@ def run_sizing(path, out_dir) -> dict:
         row["declared_display"] = fmt(r.declared, r.quantity) if r.declared is not None else "-"
         row["margin"] = f"{(r.declared / r.value - 1) * 100:+.1f} %" if r.declared is not None and r.value else ""
         table[name] = row
-        if r.ok is False:
+        if row["ok"] is False:   # as_json made it a bool (a numpy bool is never `is False`)
             warnings.append(f"{name}: required {row['display']}, declared {row['declared_display']} ({r.equation})")
-    figure = natural_frequency_figure(fig9, out)
-    payload = {"results": {k: {x: v[x] for x in ("value", "unit", "display", "equation", "declared", "ok")}
-                           for k, v in table.items()}, "notes": notes, "warnings": warnings}
+    drawn = [natural_frequency_figure(figures["natural_frequency"], out)] if "curves" in figures.get("natural_frequency", {}) else []
+    payload = {"results": {k: {x: v[x] for x in ("value", "unit", "display", "equation", "declared", "ok", "kind")}
+                           for k, v in table.items()}, "notes": notes, "warnings": warnings,
+               "not_applied": missing, "margin": MARGIN, "failed": [k for k, v in table.items() if v["ok"] is False]}
     (out / "sizing.json").write_text(json.dumps(payload, indent=2) + "\n")
-    return {"circuit": spec.name, "results": table, "notes": notes, "warnings": warnings, "figure": str(figure),
-            "payload": payload}
+    return {"circuit": spec.name, "results": table, "notes": notes, "warnings": warnings, "missing": missing,
+            "figures": [str(f) for f in drawn], "figure": str(drawn[0]) if drawn else None, "payload": payload}

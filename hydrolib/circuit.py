@@ -5,15 +5,16 @@ Every error names file:line:col and the key path; all errors are collected befor
 from __future__ import annotations
 
 import difflib
+import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from . import components  # noqa: F401  (fills the registry)
 from .component import REGISTRY, Component, Param
 from .components.dcv import EDGE_POINTS, overlap_table
-from .errors import HydroError
+from .errors import HydroError, HydroWarning
 from .units import QUANTITIES, _dims, describe_dims, registry, to_si
 from .yamlsrc import Source, load, loads
 
@@ -124,7 +125,7 @@ class _Builder:
         for key in data:
             if key not in SECTIONS:
                 self.err((key,), f"unknown section '{key}'{did_you_mean(key, SECTIONS)}")
-        params = self.parameters(overrides)
+        params = self.parameters({k: v for k, v in overrides.items() if "." not in k})
         self.bindings: dict[tuple[str, str], str] = {}
         fluid = self.component("fluid", {"type": "fluid", **self.section("fluid")}, params, ("fluid",))
         comps = {}
@@ -138,6 +139,8 @@ class _Builder:
             comp = self.component(name, body, params, ("components", name))
             if comp is not None:
                 comps[name] = comp
+        self.component_sets({k: v for k, v in overrides.items() if "." in k}, {"fluid": fluid, **comps})
+        self.unused(params)
         nets = self.connections(comps)
         inputs = self.signals("inputs", "net")
         outputs = self.signals("outputs", "signal")
@@ -164,11 +167,37 @@ class _Builder:
             if name not in out:
                 raise HydroError(f"--set {name}: no circuit parameter '{name}'{did_you_mean(name, out)}; "
                                  f"declared: {', '.join(out) or 'none'}", self.src.filename)
-            try:
-                out[name].value = to_si(_number_or_text(text), out[name].quantity, allow_bare=True)
-            except ValueError as exc:
-                raise HydroError(f"--set {name}={text}: {exc}", self.src.filename) from None
+            out[name].value = _set_value(name, text, out[name].quantity, self.src.filename)
         return out
+
+    def component_sets(self, overrides, comps) -> None:
+        """--set component.param=VALUE (or component.effect.param): the value replaces the file's,
+        and a binding to a circuit parameter, for this run."""
+        for name, text in overrides.items():
+            comp_name, _, param = name.partition(".")
+            comp = comps.get(comp_name)
+            if comp is None:
+                raise HydroError(f"--set {name}: no component '{comp_name}'{did_you_mean(comp_name, comps)}",
+                                 self.src.filename)
+            declared = {p.name: p for p in comp.all_params()}
+            if param not in declared:
+                raise HydroError(f"--set {name}: '{comp.type}' has no parameter '{param}'"
+                                 f"{did_you_mean(param, declared)}", self.src.filename)
+            p = declared[param]
+            x = _set_value(name, text, p.quantity, self.src.filename)
+            if not p.lo <= x <= p.hi:
+                raise HydroError(f"--set {name}={text}: {x:g} is outside [{p.lo:g}, {p.hi:g}] (SI)", self.src.filename)
+            comp.values[param] = x
+            self.bindings.pop((comp_name, param), None)
+
+    def unused(self, params) -> None:
+        """A declared parameter no component uses changes nothing: say so (a typo in a $name?)."""
+        import warnings
+        used = set(self.bindings.values())
+        for name in params:
+            if name not in used:
+                warnings.warn(HydroWarning(f"circuit parameter '{name}' is declared but no component uses it",
+                                           self.src.where(("parameters", name))))
 
     def quantity_of(self, value, path) -> str | None:
         if isinstance(value, (int, float)) and not isinstance(value, bool):
@@ -284,7 +313,8 @@ class _Builder:
                          f"; effects: {', '.join(known) or 'none'}")
                 continue
             comp.effects_on.add(name)
-            eff_params = {p.name: p for p in known[name].params}
+            # qualified as the layout knows them (effect.param), so a $binding lands on the right slot
+            eff_params = {p.name: replace(p, name=f"{name}.{p.name}") for p in known[name].params}
             for key, v in (values or {}).items():
                 if key not in eff_params:
                     self.err(path + (name, key), f"effect '{name}' has no parameter '{key}'{did_you_mean(key, eff_params)}")
@@ -400,6 +430,17 @@ class _Builder:
 
 def same_dimension(a: str, b: str) -> bool:
     return a == b or _dims(QUANTITIES[a][0] or "dimensionless") == _dims(QUANTITIES[b][0] or "dimensionless")
+
+
+def _set_value(name, text, quantity, filename) -> float:
+    """A --set value: with a unit, or a bare number in SI; finite, or an error."""
+    try:
+        x = to_si(_number_or_text(text), quantity, allow_bare=True)
+    except ValueError as exc:
+        raise HydroError(f"--set {name}={text}: {exc}", filename) from None
+    if not math.isfinite(x):
+        raise HydroError(f"--set {name}={text}: not a finite number", filename)
+    return x
 
 
 def _number_or_text(text: str):

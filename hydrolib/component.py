@@ -77,6 +77,10 @@ class Component:
     states: ClassVar[tuple[State, ...]] = ()
     effects: ClassVar[tuple[Effect, ...]] = ()
     kernels: ClassVar[tuple[Callable, ...]] = ()  # functions whose source goes into the rhs
+    # (recorded signal, legend label, figure group) offered to `hydro simulate`'s figures
+    figure_signals: ClassVar[tuple[tuple[str, str, str], ...]] = ()
+    # what the model of this component leaves out, in a sentence each, for the report
+    assumptions: ClassVar[tuple[str, ...]] = ()
 
     name: str = ""
     values: dict[str, float] = field(default_factory=dict)
@@ -88,6 +92,14 @@ class Component:
 
     def emit_dynamics(self, e) -> None:
         """Derivatives that need every force on a mechanical net (mechanisms only)."""
+
+    def sizing_rules(self) -> list:
+        """This component's design rules of section 4: callables rule(ctx) on a sizing.Sizing."""
+        return []
+
+    def check(self, sol) -> list[str]:
+        """Warnings where this component's results leave its validity (sentences)."""
+        return []
 
     def initial(self, value) -> dict[str, float]:
         """Initial values of the internal states, given `value(name)` of this component's params."""

@@ -16,3 +16,11 @@ class HydroError(Exception):
 
 class SolverError(HydroError):
     """The integrator failed: says when, and which states blew up."""
+
+
+class HydroWarning(UserWarning):
+    """A result or an input that is legal but probably not what was meant: one line, with where."""
+
+    def __init__(self, message: str, where: str = ""):
+        self.message, self.where = message, where
+        super().__init__(f"{where}: {message}" if where else message)

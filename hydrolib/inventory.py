@@ -34,10 +34,13 @@ def _comment(lines: list[str], line: int | None) -> str:
     return text.split("#", 1)[1].strip() if "#" in text else ""
 
 
-def parameter_rows(model, fitted: set[str] | None = None) -> list[dict]:
-    """One row per parameter in use: component, type, parameter, value (display unit), source, note."""
+def parameter_rows(model, fitted: dict[str, str] | None = None) -> list[dict]:
+    """One row per parameter in use: component, type, parameter, value (display unit), source, note.
+
+    `fitted` maps fitted names (component.param or circuit parameters) to their fitted value as
+    text: those rows show the fitted value, and the declared one in the note."""
     spec, lay = model.spec, model.layout
-    fitted = fitted or set()
+    fitted = fitted or {}
     src = spec.source
     lines = Path(src.filename).read_text().splitlines() if Path(src.filename).exists() else []
     rows = []
@@ -61,17 +64,30 @@ def parameter_rows(model, fitted: set[str] | None = None) -> list[dict]:
             if bound:
                 cpos = src.positions.get(("parameters", bound))
                 comment = comment or _comment(lines, cpos[0] if cpos else None) or spec.parameters[bound].doc
-            if q in fitted or (bound and bound in fitted):
-                source = "fitted"
+            value = fmt(lay.theta0[lay.param_index[q]], p.quantity)
+            datasheet = _datasheet(comp, p.name, src, base)
+            key = q if q in fitted else bound if bound in fitted else None
+            if key:
+                source, comment, value = "fitted", f"declared {value}; " + (comment or p.doc), fitted[key]
+            elif pos is None and datasheet:
+                line_comment = _comment(lines, src.positions[base + (datasheet.split()[1],)][0])
+                source, comment = "datasheet", "; ".join(x for x in (datasheet, line_comment) if x)
             elif pos is None:
                 source = "library default"
             else:
                 source = classify(comment)
-            rows.append({"component": comp.name, "type": comp.type, "parameter": p.name,
-                         "value": fmt(lay.theta0[lay.param_index[q]], p.quantity),
+            rows.append({"component": comp.name, "type": comp.type, "parameter": p.name, "value": value,
                          "source": source, "note": (f"${bound}; " if isinstance(raw, str) and raw.startswith("$") else "")
                          + (comment or p.doc)})
     return rows
+
+
+def _datasheet(comp, name, src, base) -> str:
+    """'from nominal_flow at nominal_pressure_drop (eq. 6)' if the file gave this Cv as a datasheet point."""
+    pair = getattr(comp, "datasheet", {}).get(name)
+    if pair and base + (pair[0],) in src.positions:
+        return f"from {pair[0]} at {pair[1]} (eq. 6)"
+    return ""
 
 
 def _raw(data, path):

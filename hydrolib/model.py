@@ -93,7 +93,8 @@ class CompiledModel:
         for name, v in (values or {}).items():
             for q in self.layout.bindings.get(name, [name] if name in self.layout.param_index else []):
                 th[self.layout.param_index[q]] = v
-            if name not in self.layout.bindings and name not in self.layout.param_index:
+            if name not in self.layout.bindings and name not in self.layout.param_index \
+                    and name not in self.spec.parameters:   # a declared parameter no component uses: no-op
                 raise KeyError(f"no parameter '{name}'")
         return th
 

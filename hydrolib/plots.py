@@ -1,4 +1,4 @@
-"""Figures a person would rather look at than read: the paper's Fig. 10-13 for any crane-like run."""
+"""Figures a person would rather look at than read: the declared outputs by quantity, any circuit."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -16,14 +16,6 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def _has(sol, name) -> bool:  # noqa: D103
-    try:
-        sol[name]
-        return True
-    except KeyError:
-        return False
-
-
 class _Every:
     """Every k-th sample of a solution: 200 Hz still draws a 10 Hz oscillation, and draws fast."""
 
@@ -34,45 +26,76 @@ class _Every:
         return self.sol[name][::self.k]
 
 
-def _time_plot(t, series, ylabel, title, path, height) -> Path:
-    fig, ax = plt.subplots(figsize=(8, height))
+# figure file per quantity of the declared outputs (position.png keeps the paper's Fig. 10-11 name)
+GROUPS = {"pressure": ("pressures.png", "pressure [bar]", 1e-5, "system pressures (Fig. 12-13)"),
+          "length": ("position.png", "position [m]", 1.0, "positions (Fig. 11)"),
+          "velocity": ("velocity.png", "velocity [m/s]", 1.0, "velocities (Fig. 10)"),
+          "flow": ("flows.png", "flow [l/min]", 6e4, "flows"),
+          "force": ("forces.png", "force [kN]", 1e-3, "forces"),
+          "angle": ("angles.png", "angle [deg]", 57.29577951308232, "angles"),
+          "openings": ("openings.png", "opening, spool position [-]", 1.0, "openings and spool positions")}
+
+
+def outputs_of(model, quantity: str | None = None) -> dict[str, list[str]]:
+    """The declared outputs grouped by quantity (one group asked for, or all)."""
+    from .results import signal_quantity
+    groups: dict[str, list[str]] = {}
+    for name, sig in model.spec.outputs.items():
+        q = signal_quantity(model, sig.ref)
+        q = q if q in GROUPS else "openings" if q == "dimensionless" else "other"
+        if quantity is None or q == quantity:
+            groups.setdefault(q, []).append(name)
+    return groups
+
+
+def output_label(model, name: str) -> str:
+    """'p2 — piston_side': the output's name and what it measures (its net, or component.quantity)."""
+    sig = model.spec.outputs.get(name)
+    if sig is None:
+        return name
+    where = sig.ref[:-2] if sig.ref.endswith(".p") else sig.ref
+    return f"{name} — {where}" if where != name else name
+
+
+def _component_series(model) -> dict[str, list[tuple[str, str]]]:
+    """Signals the components offer for the figures (a CBV's opening, a reference's position)."""
+    groups: dict[str, list[tuple[str, str]]] = {}
+    for comp in model.spec.components.values():
+        for signal, label, group in comp.figure_signals:
+            groups.setdefault(group, []).append((f"{comp.name}.{signal}", f"{label} — {comp.name}"))
+    return groups
+
+
+def _group_plot(t, series, ylabel, title, path) -> Path:
+    fig, ax = plt.subplots(figsize=(9, 4.2))
     for y, label in series:
         ax.plot(t, y, label=label, lw=0.9)
     ax.set_xlabel("time [s]")
     ax.set_ylabel(ylabel)
     ax.set_title(title.strip())
-    ax.legend(loc="upper right")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)  # off the data
     ax.grid(alpha=0.3)
     return _save(fig, path)
 
 
 def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
-    """Fig. 10-11 (references vs position), Fig. 12-13 (p1, p2, p3), spool and CBV opening."""
-    spec, files = sol.model.spec, []
-    ref = next((c.name for c in spec.components.values() if c.type == "velocity_reference"), None)
+    """One figure per quantity of the declared outputs, with the signals components offer."""
+    from .results import _si_factor
+    model, files = sol.model, []
+    offered = _component_series(model)
     sol = _Every(sol, max(1, int(round(1.0 / (200.0 * (sol.t[1] - sol.t[0]))))))
-    t = sol.t
-    if ref and _has(sol, "s"):
-        fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-        a1.plot(t, sol[f"{ref}.velocity"], label="v_ref")
-        a1.set_ylabel("velocity [m/s]")
-        a1.legend(loc="upper right")
-        a1.set_title(f"{title} velocity reference (Fig. 10) and position (Fig. 11)".strip())
-        a2.plot(t, sol[f"{ref}.position"], "--", label="s_ref")
-        a2.plot(t, sol["s"], label="s")
-        a2.set_xlabel("time [s]")
-        a2.set_ylabel("position [m]")
-        a2.legend(loc="upper right")
-        files.append(_save(fig, out / "position.png"))
-    pressures = [n for n in ("p1", "p2", "p3") if n in spec.outputs]
-    if pressures:
-        files.append(_time_plot(t, [(sol[n] / 1e5, n) for n in pressures], "pressure [bar]",
-                                f"{title} system pressures (Fig. 12-13)", out / "pressures.png", 4.5))
-    openings = [(f"{c.name}.opening", f"ξ_cbv ({c.name})") for c in spec.component_of_type("counterbalance_valve")]
-    openings += [(f"{c.name}.spool", f"spool y ({c.name})") for c in spec.component_of_type("directional_valve")]
-    if openings:
-        files.append(_time_plot(t, [(sol[n], label) for n, label in openings], "opening, spool position [-]",
-                                f"{title} spool position and CBV opening", out / "openings.png", 3.8))
+    for group, names in {**{g: [] for g in offered}, **outputs_of(model)}.items():
+        filename, ylabel, k, what = GROUPS.get(group, ("signals.png", "value", 1.0, "other outputs"))
+        series = []
+        for n in names:
+            unit = model.spec.outputs[n].unit
+            scale = 1.0 / _si_factor(unit) if unit not in ("", "-") else 1.0
+            series.append((sol[n] * scale, output_label(model, n)))
+            if group in GROUPS and unit not in ("", "-"):
+                ylabel = f"{ylabel.split(' [')[0]} [{unit}]"
+        series += [(sol[n] * k, label) for n, label in offered.get(group, [])]
+        if series:
+            files.append(_group_plot(sol.t, series, ylabel, f"{title} {what}", out / filename))
     return files
 
 
@@ -81,10 +104,11 @@ def natural_frequency_figure(fig9: dict, out: Path) -> Path:
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for m, w in sorted(fig9["curves"].items(), reverse=True):
         ax.plot(fig9["stroke"], w, label=f"{m:g} kg")
-    ax.axhline(fig9["bandwidth"], color="k", ls="--", label=f"DCV bandwidth ω_v = {fig9['bandwidth']:g} rad/s")
+    if "bandwidth" in fig9:
+        ax.axhline(fig9["bandwidth"], color="k", ls="--", label=f"DCV bandwidth ω_v = {fig9['bandwidth']:g} rad/s")
     ax.set_xlabel("piston position s [m]")
     ax.set_ylabel("natural frequency ω_sys [rad/s]")
     ax.set_title("hydraulic-mechanical natural frequency (Fig. 9)")
-    ax.legend(loc="upper right")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     ax.grid(alpha=0.3)
     return _save(fig, out / "natural_frequency.png")

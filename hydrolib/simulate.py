@@ -52,7 +52,19 @@ class Solution:
 
 
 def default_t_end(model: CompiledModel) -> float:
-    return to_si(model.spec.sections.get("metrics", {}).get("t_end", "25 s"), "time")
+    """The circuit's `metrics: {t_end: ...}`; without one, an error naming the file (no silent 25 s)."""
+    spec = model.spec
+    sec = spec.sections.get("metrics") or {}
+    if not isinstance(sec, dict) or "t_end" not in sec:
+        raise HydroError("no simulated time: declare 'metrics: {t_end: 10 s}' in the circuit or give --t-end",
+                         spec.source.filename)
+    try:
+        t_end = to_si(sec["t_end"], "time")
+    except ValueError as exc:
+        raise spec.source.error(("metrics", "t_end"), str(exc)) from None
+    if not 0 < t_end <= 1e5:
+        raise spec.source.error(("metrics", "t_end"), f"t_end must be a positive time up to 1e5 s, got {t_end:g} s")
+    return t_end
 
 
 def input_table(model: CompiledModel, th: np.ndarray, data: dict | None) -> np.ndarray:

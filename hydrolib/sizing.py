@@ -1,68 +1,33 @@
-"""Steady-state design rules of the paper's section 4 (eq. 1-3, 6, 20-29), as pure functions.
+"""`hydro size`: the components' own design rules (section 4) applied to a circuit's `sizing:` section.
 
-SI in, SI out. `size_circuit` applies them to a circuit's `sizing:` section and its components.
+Each component contributes its rules (`Component.size(ctx)`): the cylinder its area, force and
+buckling rules, a valve its rated flow and Cv, the CBV its crack pressure and pilot ratio, and so
+on. Rules share facts (the piston area, the required flow) through the context: a rule that needs
+a fact nobody has provided yet waits for the next pass; one whose sizing input is missing, or whose
+fact never comes, is reported as not applied, with what it lacks. No code here knows a type name.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-import numpy as np
-
+from .circuit import did_you_mean, si_at
+from .design_rules import (crack_pressure_min, feedforward_gain, flow_coefficient, max_flow,  # noqa: F401
+                           max_velocity, natural_frequency, next_rated, pilot_ratio_max,
+                           piston_diameter_min, rod_diameter_min)
 from .errors import HydroError
-from .circuit import si_at
 from .units import fmt
 
-
-def piston_diameter_min(f_max, eta, p_in, p_ret, phi) -> float:
-    """D_p [m] ≥ sqrt(4/π · F_max / (η (p2 - φ p3))) (eq. 1, the root of the whole right side)."""
-    return math.sqrt(4.0 / math.pi * f_max / (eta * (p_in - phi * p_ret)))
-
-
-def rod_diameter_min(f_s, l2f_max, e) -> float:
-    """D_r [m] ≥ (64 f_s (l² F)_max / (π³ E))^(1/4): Euler buckling of the rod (eq. 2)."""
-    return (64.0 * f_s * l2f_max / (math.pi ** 3 * e)) ** 0.25
-
-
-def max_velocity(stroke, dt, t_ramp) -> float:
-    """v_max [m/s] = Δs / (Δt - t_ramp) of a trapezoidal profile (eq. 3)."""
-    return stroke / (dt - t_ramp)
-
-
-def max_flow(v_max, a_p) -> float:
-    """Q_max [m³/s] = v_max A_p (eq. 20)."""
-    return v_max * a_p
-
-
-def next_rated(q, sizes) -> float | None:
-    """The smallest rated flow ≥ q in a catalogue (section 4.1), None if none is large enough."""
-    bigger = [s for s in sorted(sizes) if s >= q * (1 - 1e-9)]
-    return bigger[0] if bigger else None
-
-
-def flow_coefficient(q_nom, dp_nom) -> float:
-    """Cv [m³/s/Pa^0.5] = Q_nom / sqrt(Δp_nom) from a datasheet point (eq. 6)."""
-    return q_nom / math.sqrt(dp_nom)
-
-
-def crack_pressure_min(p_load_max, factor=1.3) -> float:
-    """p_cr,cbv [Pa] ≥ 1.3 p_load,max (eq. 22, Sun Hydraulics)."""
-    return factor * p_load_max
-
-
-def pilot_ratio_max(p_cr, f, eta, a_p, p3, phi) -> float:
-    """ψ ≤ (p_cr - F η / A_p) / p3 - φ: no cavitation on the rod side when lowering (eq. 23-25)."""
-    return (p_cr - f * eta / a_p) / p3 - phi
-
-
-def feedforward_gain(a_q, q_max) -> float:
-    """K_v [s/m] = A_Q / Q_max (eq. 26-29): A_p lifting, φ A_p lowering."""
-    return a_q / q_max
-
-
-def natural_frequency(beta, a_p, phi, v1, v2, m_eq) -> float:
-    """ω_sys [rad/s] = sqrt(β A_p²/(V1 m_eq) + β (φA_p)²/(V2 m_eq)) (Fig. 9; closed CBV, DCV as flow source)."""
-    return math.sqrt(beta * a_p ** 2 / (v1 * m_eq) + beta * (phi * a_p) ** 2 / (v2 * m_eq))
+INPUTS = {  # sizing input -> (quantity, what needs it); a list-valued input is marked by its type
+    "max_force": ("force", "eq. 1-2, 22, 25"), "efficiency": ("dimensionless", "eq. 1, 25"),
+    "inlet_pressure": ("pressure", "eq. 1"), "return_pressure": ("pressure", "eq. 1"),
+    "buckling_safety": ("dimensionless", "eq. 2"), "youngs_modulus": ("pressure", "eq. 2"),
+    "buckling_length": ("length", "eq. 2, without a mechanism that gives it"),
+    "rod_side_margin": ("pressure", "eq. 25"), "crack_factor": ("dimensionless", "eq. 22"),
+    "valve_sizes": (list, "flow", "eq. 20"), "pilot_ratios": (list, "dimensionless", "eq. 25"),
+    "load_cases": (list, "mass", "eq. 21, Fig. 9"),
+    "cbv_datasheet": (dict, ("flow", "pressure_drop"), "eq. 6"),
+}
 
 
 @dataclass
@@ -73,162 +38,121 @@ class Result:
     declared: float | None = None
     ok: bool | None = None
     what: str = ""
+    kind: str = "value"       # "min": declared ≥ value passes, "max": declared ≤ value, "value": ≈ 2 %
 
     def as_json(self, unit) -> dict:
         return {"value": float(self.value), "unit": unit, "display": fmt(self.value, self.quantity),
                 "equation": self.equation, "declared": None if self.declared is None else float(self.declared),
-                "ok": None if self.ok is None else bool(self.ok), "what": self.what}
+                "ok": None if self.ok is None else bool(self.ok), "what": self.what, "kind": self.kind}
 
 
-NEEDS = {  # sizing input -> (quantity, equation that needs it)
-    "max_force": ("force", "eq. 1-2, 25"), "efficiency": ("dimensionless", "eq. 1, 25"),
-    "inlet_pressure": ("pressure", "eq. 1"), "return_pressure": ("pressure", "eq. 1"),
-    "buckling_safety": ("dimensionless", "eq. 2"), "youngs_modulus": ("pressure", "eq. 2"),
-    "rod_side_margin": ("pressure", "eq. 25"), "crack_factor": ("dimensionless", "eq. 22"),
-}
-LISTS = {"valve_sizes": ("flow", "eq. 20"), "pilot_ratios": ("dimensionless", "eq. 25"),
-         "load_cases": ("mass", "eq. 21, Fig. 9")}
-DATASHEET = {"cbv_datasheet": "eq. 6"}
+class Missing(Exception):
+    """A rule cannot run: an input is not in the sizing section, or a fact is not (yet) provided."""
 
 
-def read_inputs(spec) -> dict:
-    """The `sizing:` section in SI; a missing input names the equation that needs it."""
+@dataclass
+class Sizing:
+    """What the rules read (inputs in SI, shared facts) and write (results, notes, figures)."""
+    spec: object
+    raw: dict
+    results: dict = field(default_factory=dict)
+    order: dict = field(default_factory=dict)
+    owner: dict = field(default_factory=dict)
+    facts: dict = field(default_factory=dict)     # name -> {component: value}
+    notes: list = field(default_factory=list)
+    figures: dict = field(default_factory=dict)   # figure name -> data for plots
+
+    def input(self, key):
+        """A sizing input in SI; Missing (with the equation that needs it) if the section lacks it."""
+        spec = INPUTS[key]
+        if key not in self.raw:
+            raise Missing(f"sizing input '{key}' ({_what(spec)}), needed by {spec[-1]}")
+        src, value = self.spec.source, self.raw[key]
+        if spec[0] is list:
+            if not isinstance(value, list) or not value:
+                raise src.error(("sizing", key), f"'{key}' is a list of {spec[1]}s")
+            return [si_at(src, ("sizing", key, i), v, spec[1]) for i, v in enumerate(value)]
+        if spec[0] is dict:
+            if not isinstance(value, dict) or set(value) != set(spec[1]):
+                raise src.error(("sizing", key), f"'{key}' is {{{', '.join(spec[1])}}}")
+            return (si_at(src, ("sizing", key, "flow"), value["flow"], "flow"),
+                    si_at(src, ("sizing", key, "pressure_drop"), value["pressure_drop"], "pressure"))
+        x = si_at(src, ("sizing", key), value, spec[0])
+        if not (math.isfinite(x) and x > 0) and key not in ("return_pressure",):
+            raise src.error(("sizing", key), f"'{key}' must be positive, got {value!r}")
+        return x
+
+    def provide(self, comp, name, value) -> None:
+        self.facts.setdefault(name, {})[comp.name] = value
+
+    def fact(self, name):
+        """A fact one component provided; Missing if none (yet) or several did (say which)."""
+        have = self.facts.get(name, {})
+        if len(have) == 1:
+            return next(iter(have.values()))
+        if not have:
+            raise Missing(f"'{name}', which no component in the circuit provides")
+        raise Missing(f"one '{name}', but {', '.join(have)} each provide one (size one machine at a time)")
+
+    def add(self, comp, name, result: Result, order: float) -> None:
+        """A result by its rule's name; qualified by component where two components give one."""
+        if name in self.owner and self.owner[name] != comp.name:
+            first = self.owner.pop(name)
+            self.results[f"{first}.{name}"] = self.results.pop(name)
+            self.order[f"{first}.{name}"] = self.order.pop(name)
+            self.owner[f"{first}.{name}"] = first
+        if any(k.endswith(f".{name}") for k in self.owner):
+            name = f"{comp.name}.{name}"
+        self.results[name], self.order[name], self.owner[name] = result, order, comp.name
+
+
+def _what(spec) -> str:
+    if spec[0] is list:
+        return f"a list of {spec[1]}s"
+    if spec[0] is dict:
+        return "{" + ", ".join(spec[1]) + "}"
+    return spec[0].replace("_", " ")
+
+
+def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
+    """Every component's rules. Returns results by name (in equation order), reading notes,
+    figure data, and what did not apply (with the reason)."""
     src, sec = spec.source, spec.sections.get("sizing")
     if not isinstance(sec, dict):
-        raise HydroError("no 'sizing:' section; hydro size needs the design inputs of section 4", spec.source.filename)
-    out = {}
-    for key, (q, eq) in NEEDS.items():
-        out[key] = _get(src, sec, key, q, eq)
-    for key, (q, eq) in LISTS.items():
-        raw = sec.get(key)
-        if not isinstance(raw, list) or not raw:
-            raise src.error(("sizing",), f"missing sizing input '{key}' (a list of {q}s), needed by {eq}")
-        out[key] = [si_at(src, ("sizing", key, i), v, q) for i, v in enumerate(raw)]
-    ds = sec.get("cbv_datasheet")
-    if not isinstance(ds, dict) or set(ds) != {"flow", "pressure_drop"}:
-        raise src.error(("sizing",), "missing sizing input 'cbv_datasheet' {flow, pressure_drop}, needed by eq. 6")
-    out["cbv_datasheet"] = (si_at(src, ("sizing", "cbv_datasheet", "flow"), ds["flow"], "flow"),
-                            si_at(src, ("sizing", "cbv_datasheet", "pressure_drop"), ds["pressure_drop"], "pressure"))
-    unknown = set(sec) - set(NEEDS) - set(LISTS) - set(DATASHEET)
-    if unknown:
-        k = sorted(unknown)[0]
-        raise src.error(("sizing", k), f"unknown sizing input '{k}'")
-    return out
-
-
-def _get(src, sec, key, q, eq):
-    if key not in sec:
-        raise src.error(("sizing",), f"missing sizing input '{key}' ({q.replace('_', ' ')}), needed by {eq}")
-    return si_at(src, ("sizing", key), sec[key], q)
-
-
-def _one(spec, type_):
-    comps = spec.component_of_type(type_)
-    if len(comps) != 1:
-        raise HydroError(f"hydro size needs exactly one {type_} in the circuit (found {len(comps)})", spec.source.filename)
-    return comps[0]
-
-
-def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict]:
-    """Apply section 4 to the circuit. Returns results by name, reading notes, and Fig. 9 data."""
-    from .components.mechanics import boom_angle, boom_kinematics, static_force
-
-    x = read_inputs(spec)
-    cyl, cbv, dcv = (_one(spec, t).values for t in ("cylinder", "counterbalance_valve", "directional_valve"))
-    boom, ref = _one(spec, "boom").values, _one(spec, "velocity_reference").values
-    beta = spec.fluid.values["bulk_modulus"]
-    d_p, d_r, h = cyl["piston_diameter"], cyl["rod_diameter"], cyl["stroke"]
-    a_p, phi = math.pi / 4 * d_p ** 2, 1 - (d_r / d_p) ** 2
-    r: dict[str, Result] = {}
-    r["piston_diameter_min"] = Result(piston_diameter_min(x["max_force"], x["efficiency"], x["inlet_pressure"],
-                                      x["return_pressure"], phi), "length", "eq. 1", d_p, None, "piston diameter D_p")
-    l_max = boom["min_length"] + h
-    r["rod_diameter_min"] = Result(rod_diameter_min(x["buckling_safety"], l_max ** 2 * x["max_force"],
-                                   x["youngs_modulus"]), "length", "eq. 2", d_r, None, "rod diameter D_r (F_max at l_max)")
-    v_max = max_velocity(ref["stroke"], ref["duration"], ref["ramp_time"])
-    r["v_max"] = Result(v_max, "velocity", "eq. 3", None, None, "maximum velocity")
-    q_max = max_flow(v_max, a_p)
-    r["q_max"] = Result(q_max, "flow", "eq. 20", None, None, "required flow")
-    rated = next_rated(q_max, x["valve_sizes"])
-    r["valve_rated_flow"] = Result(rated or float("nan"), "flow", "eq. 20, next rated size", None, rated is not None,
-                                   "DCV rated flow from the catalogue")
-    rated = rated or q_max
-    r["dcv_cv"] = Result(flow_coefficient(rated, dcv["compensator_pressure"]), "flow_coefficient", "eq. 6",
-                         dcv["flow_coefficient"], None, "DCV Cv at the rated flow and p_0")
-    r["cbv_cv"] = Result(flow_coefficient(*x["cbv_datasheet"]), "flow_coefficient", "eq. 6",
-                         cbv["flow_coefficient"], None, "CBV Cv from its datasheet point")
-    p_load = x["max_force"] / a_p
-    r["crack_pressure_min"] = Result(crack_pressure_min(p_load, x["crack_factor"]), "pressure", "eq. 22",
-                                     cbv["crack_pressure"], None, "CBV cracking pressure, 1.3·F_max/A_p")
-    psi_max = pilot_ratio_max(cbv["crack_pressure"], x["max_force"], x["efficiency"], a_p, x["rod_side_margin"], phi)
-    r["pilot_ratio_max"] = Result(psi_max, "dimensionless", "eq. 25", cbv["pilot_ratio"], None, "CBV pilot ratio bound")
-    allowed = [p for p in x["pilot_ratios"] if p <= psi_max]
-    r["pilot_ratio_choice"] = Result(max(allowed) if allowed else float("nan"), "dimensionless",
-                                     "eq. 25, largest available", cbv["pilot_ratio"], bool(allowed),
-                                     "largest available ψ within the bound")
-    r["kv_lift"] = Result(feedforward_gain(a_p, rated), "inverse_velocity", "eq. 29", None, None, "K_v1")
-    r["kv_lower"] = Result(feedforward_gain(phi * a_p, rated), "inverse_velocity", "eq. 29", None, None, "K_v2")
-    ctrl = spec.component_of_type("controller")
-    if ctrl:
-        r["kv_lift"].declared, r["kv_lower"].declared = ctrl[0].values["kv_lift"], ctrl[0].values["kv_lower"]
-    # Fig. 9: natural frequency over the stroke for each load case; eq. 21 against the valve bandwidth
-    strokes = np.linspace(0, h, 101)
-    curves = {}
-    for m in x["load_cases"]:
-        val = {**boom, "mass": m}.get
-        w = []
-        for s in strokes:
-            th = boom_angle(s, val)
-            arm = boom_kinematics(th, boom["base_x"], boom["base_y"], boom["rod_eye_distance"], boom["min_length"])[1]
-            m_eq = m * (boom["cog_distance"] ** 2 + boom["gyration_radius"] ** 2) / arm ** 2
-            v1 = max(cyl["piston_dead_volume"] + a_p * s, 0.2 * cyl["piston_dead_volume"])
-            v2 = max(cyl["rod_dead_volume"] + phi * a_p * (h - s), 0.2 * cyl["rod_dead_volume"])
-            w.append(natural_frequency(beta, a_p, phi, v1, v2, m_eq))
-        curves[m] = np.array(w)
-    m_big = max(x["load_cases"])
-    omega_v = dcv["bandwidth"]
-    r["natural_frequency_min"] = Result(float(curves[m_big].min()), "angular_frequency", "Fig. 9", None, None,
-                                        f"lowest ω_sys over the stroke at {m_big:g} kg")
-    r["natural_frequency_max"] = Result(float(curves[m_big].max()), "angular_frequency", "Fig. 9", None, None,
-                                        f"highest ω_sys over the stroke at {m_big:g} kg")
-    w_all = max(c.max() for c in curves.values())
-    r["valve_bandwidth"] = Result(3 * w_all, "angular_frequency", "eq. 21: ω_v ≥ 3 ω_sys", omega_v, None,
-                                  "DCV bandwidth required by the servo rule")
-    forces = [static_force(s, {**boom}.get) for s in strokes]
-    r["static_force_max"] = Result(max(forces), "force", "statics", None, None, "largest static cylinder force")
-    _judge(r)
-    notes = reading_notes(x, a_p, phi, cbv, psi_max, forces, strokes)
-    return r, notes, {"stroke": strokes, "curves": curves, "bandwidth": omega_v}
+        raise HydroError("no 'sizing:' section; hydro size needs design inputs (see circuits/crane.yaml)",
+                         src.filename)
+    for key in sec:
+        if key not in INPUTS:
+            raise src.error(("sizing", key), f"unknown sizing input '{key}'{did_you_mean(key, INPUTS)}")
+    ctx = Sizing(spec, sec)
+    pending = [(c, rule) for c in [spec.fluid, *spec.components.values()] for rule in c.sizing_rules()]
+    missing: dict = {}
+    while pending:
+        left = []
+        for comp, rule in pending:
+            try:
+                rule(ctx)
+            except Missing as why:
+                left.append((comp, rule))
+                missing[(comp.name, rule.__name__)] = str(why)
+        if len(left) == len(pending):
+            break
+        pending = left
+    _judge(ctx.results)
+    results = dict(sorted(ctx.results.items(), key=lambda kv: ctx.order[kv[0]]))
+    why = [f"{c.name} ({c.type}): {rule.__name__.strip('_').replace('_', ' ')} needs {missing[(c.name, rule.__name__)]}"
+           for c, rule in pending]
+    return results, ctx.notes, ctx.figures, why
 
 
 def _judge(r):
-    """ok: declared meets required (≥ for minima, ≤ for maxima, ≈ for values)."""
-    for name, res in r.items():
+    """ok: declared meets required (≥ for minima, ≤ for maxima, ≈ 2 % for values)."""
+    for res in r.values():
         if res.declared is None or res.ok is not None:
             continue
-        if name.endswith("_min") or name == "valve_bandwidth":
+        if res.kind == "min":
             res.ok = res.declared >= res.value * (1 - 1e-9)
-        elif name.endswith("_max"):
+        elif res.kind == "max":
             res.ok = res.declared <= res.value * (1 + 1e-9)
         else:
             res.ok = abs(res.declared - res.value) <= 0.02 * abs(res.value)
-
-
-def reading_notes(x, a_p, phi, cbv, psi_max, forces, strokes) -> list[str]:
-    p_load = x["max_force"] / (x["efficiency"] * a_p)
-    psi_alt = (cbv["crack_pressure"] - p_load) / 15e5 - phi  # eq. 25 with the load pressure in place of Fη/A_p
-    i = int(np.argmax(forces))
-    return [
-        "eq. 1 is read as the square root of the whole right side (only that gives D_p ≈ 124 mm).",
-        f"Table 1's E = 2.1e9 Pa is a misprint for steel's 2.1e11 Pa; the circuit uses {x['youngs_modulus']:.3g} Pa.",
-        f"eq. 25 with F = F_max and p3 = {x['rod_side_margin'] / 1e5:g} bar gives ψ ≤ {psi_max:.2f}; with the load pressure "
-        f"F_max/(η A_p) = {p_load / 1e5:.1f} bar and p3 = 15 bar it gives ψ ≤ {psi_alt:.2f}: the paper's ψ = 3 is a "
-        "rounded-down choice.",
-        f"The largest static cylinder force is {forces[i] / 1e3:.1f} kN at s = {strokes[i]:.2f} m "
-        f"(the reference page quotes it as 'at s = 0'; at s = 0 it is {forces[0] / 1e3:.1f} kN).",
-        "eq. 21 (ω_v ≥ 3 ω_sys) is the servo-valve rule; as the paper says (section 4.1), for cranes with "
-        "compensated DCVs the valve is slower than the mechanics, so it fails by design here.",
-        "Table 1-2: D_p = 125 mm and D_r = 80 mm are the catalogue sizes chosen near eq. 1-2's 123.8 mm and "
-        "83.8 mm: the rod is below the buckling requirement with f_s = 4 (f_s ≈ 3.3 with 80 mm).",
-        "Table 2's K_v1 = 7.4, K_v2 = 4.3 are eq. 29's 7.36 and 4.35 rounded.",
-    ]

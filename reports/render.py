@@ -19,16 +19,15 @@ from hydrolib.errors import HydroError
 
 HERE = Path(__file__).parent
 
-ASSUMPTIONS = [
-    "Lumped parameters: one pressure per net (eq. 7), no line dynamics beyond the declared volumes.",
-    "Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
-    "CBV opening follows the static pressure balance of eq. 13 (no spool dynamics), as in the paper.",
-    "DCV spool as a 2nd-order system (eq. 17); the compensator holds p_0 across the metering edge (eq. 18-19).",
-    "Friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck effect.",
-    "Constant effective bulk modulus unless the fluid's entrained_air effect is on; no cavitation model "
-    "(pressures may go below zero, as in the paper's Fig. 12).",
-    "Feedforward control only (K_p = K_i = 0) unless the circuit says otherwise, as in Fig. 11-13.",
-]
+GENERAL = "Lumped parameters: one pressure per net (eq. 7), no line dynamics beyond the declared volumes."
+
+
+def assumptions(spec) -> list[str]:
+    """The general one, then each component type's own, once per type present (the component says)."""
+    out = [GENERAL]
+    for comp in [spec.fluid, *spec.components.values()]:
+        out += [a for a in comp.assumptions if a not in out]
+    return out
 
 
 def version() -> str:
@@ -50,10 +49,13 @@ def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, 
     ctx = {"circuit": model.spec.name, "description": (model.spec.source.data or {}).get("description", ""),
            "file": circuit.name, "sha256": hashlib.sha256(circuit.read_bytes()).hexdigest(),
            "date": _dt.datetime.now().strftime("%Y-%m-%d %H:%M"), "version": version(),
-           "assumptions": ASSUMPTIONS, "schematic": _rel(schematic_figure(model.spec, out / "schematic.png"), out)}
+           "assumptions": assumptions(model.spec),
+           "schematic": _rel(schematic_figure(model.spec, out / "schematic.png"), out)}
     ctx.update(_sizing_and_simulation(model, circuit, sets, out))
     ctx.update(_results(model, with_dirs or [], out))
-    ctx["parameters"] = parameter_rows(model, {n for c in ctx["calibrations"] for n in c["fit"]})
+    ctx["parameters"] = parameter_rows(model, {n: f"{p['value']:.5g} {p['unit']}" for c in ctx["calibrations"]
+                                               for n, p in c["fit"].items()})
+    ctx["sections"] = _numbered(ctx)
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(HERE / "templates"),
                              autoescape=jinja2.select_autoescape(["html", "j2"]), undefined=jinja2.StrictUndefined)
     env.filters["num"] = lambda v, d=4: "–" if v is None else (f"{v:.{d}g}" if isinstance(v, float) else v)
@@ -63,16 +65,26 @@ def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, 
     return page
 
 
+def _numbered(ctx) -> dict[str, str]:
+    """Section numbers for the sections that have content, in order (1, 2, 3 ... without gaps)."""
+    present = ["circuit", *(k for k in ("sizing", "simulation") if ctx.get(k)),
+               *(k for k in ("optimisations", "calibrations") if ctx.get(k)), "assumptions"]
+    return {k: str(i) for i, k in enumerate(present, 1)}
+
+
 def _sizing_and_simulation(model, circuit, sets, out: Path) -> dict:
     from hydrolib.api import run_simulation, run_sizing
     ctx = {}
     if "sizing" in model.spec.sections:
         sz = run_sizing(circuit, lambda name: _sub(out, "sizing"))
         ctx["sizing"] = {"rows": sz["results"], "notes": sz["notes"], "warnings": sz["warnings"],
-                         "figure": _rel(sz["figure"], out)}
+                         "missing": sz["missing"], "figures": [_rel(f, out) for f in sz["figures"]]}
     sim = run_simulation(circuit, sets, None, lambda name: _sub(out, "simulation"))
-    ctx["simulation"] = {"table": [(k, v, u) for k, (v, u) in sim["table"].items()],
-                         "figures": [_rel(f, out) for f in sim["figures"]]}
+    metrics = sim["summary"]["metrics"]
+    if metrics or sim["figures"]:
+        ctx["simulation"] = {"table": [(k, v, u) for k, (v, u) in sim["table"].items()],
+                             "figures": [_rel(f, out) for f in sim["figures"]], "warnings": sim["warnings"],
+                             "t_end": sim["summary"]["t_end"]}
     return ctx
 
 
@@ -117,8 +129,13 @@ def _copy_figures(folder: Path, dest: Path) -> list[str]:
 def _optimisation(folder: Path, dest: Path) -> dict:
     payload = json.loads((folder / "optimize.json").read_text())
     concepts = payload.get("concepts", [payload])
-    return {"folder": str(folder), "table3": payload["table3"], "concepts": concepts,
-            "O_nom": concepts[0]["O_nom"], "figures": _copy_figures(folder, dest)}
+    c0 = concepts[0]
+    variables = [k for k in payload["table3"][0] if k not in ("concept", "objective", "at_max_load",
+                                                               "over_nominal", "load_range_kg") and k not in c0["conditions"]]
+    conditions = list(dict.fromkeys(k for c in concepts for k in c["conditions"]))
+    return {"folder": str(folder), "table3": payload["table3"], "concepts": concepts, "variables": variables,
+            "conditions": conditions, "nominal": c0["nominal"], "units": c0["metric_units"],
+            "load_unit": c0.get("load_unit"), "figures": _copy_figures(folder, dest)}
 
 
 def _calibration(folder: Path, dest: Path) -> dict:

@@ -11,18 +11,19 @@ from typer.testing import CliRunner
 
 from cli.main import app
 from hydrolib.optimize.evaluate import Evaluator
+from hydrolib.metrics import read_metrics
 from hydrolib.optimize.problem import design_error, load_error, read_optimize_spec, works
-from hydrolib.optimize.study import grid_map, nominal_oscillation, optimize
+from hydrolib.optimize.study import grid_map, nominal_metrics, optimize
 
 from .conftest import CIRCUITS, ROOT
 
 
 @pytest.fixture(scope="module")
 def problem(crane):
-    ospec = read_optimize_spec(crane.spec)
+    ospec = read_optimize_spec(crane.spec, read_metrics(crane))
     values = dict(ospec.initial)
     ev = Evaluator(crane, values, tuple(v.name for v in ospec.variables), ospec.load, None)
-    return ospec, ev, nominal_oscillation(ev, ospec)
+    return ospec, ev, nominal_metrics(ev, ospec)
 
 
 def m(o, p2=150.0, p3=100.0, xi=0.5, xi_min=0.4):
@@ -31,22 +32,24 @@ def m(o, p2=150.0, p3=100.0, xi=0.5, xi_min=0.4):
 
 def test_objectives_follow_eq_32_to_34(problem):
     ospec, _, _ = problem
-    assert load_error("cbv+dcv", m(50.0), 200.0, ospec) == 0.25                       # eq. 32
-    assert load_error("dcv", m(50.0, xi=0.8), 200.0, ospec) == pytest.approx(0.5 * 0.25 + 0.5 * 0.2)  # eq. 33
-    assert load_error("cbv+dcv", m(1.0, p3=180.01), 200.0, ospec) == 1.0              # implicit constraint
-    assert load_error("cbv+dcv", m(1.0, p2=250.01), 200.0, ospec) == 1.0
-    assert load_error("cbv+dcv", None, 200.0, ospec) == 1.0                           # a failed simulation
-    assert design_error("cbv+dcv", m(50.0), m(1.0, p3=200), 200.0, ospec) == pytest.approx(0.625)  # eq. 34
-    assert works("dcv", m(1, xi_min=1.0), m(1, xi_min=0.99), ospec)
-    assert not works("dcv", m(1, xi_min=1.0), m(1, xi_min=0.5), ospec)
-    assert works("dcv", m(1, xi_min=1.0), m(1, xi_min=0.5), ospec, own_condition=False)
+    nom = {"oscillation": 200.0}
+    assert load_error("cbv+dcv", m(50.0), nom, ospec) == 0.25                       # eq. 32
+    assert load_error("dcv", m(50.0, xi=0.8), nom, ospec) == pytest.approx(0.5 * 0.25 + 0.5 * 0.2)  # eq. 33
+    assert load_error("cbv+dcv", m(1.0, p3=180.01), nom, ospec) == 1.0              # implicit constraint
+    assert load_error("cbv+dcv", m(1.0, p3=180.0), nom, ospec) == 0.005             # on the limit: holds
+    assert load_error("cbv+dcv", m(1.0, p2=250.01), nom, ospec) == 1.0
+    assert load_error("cbv+dcv", None, nom, ospec) == 1.0                           # a failed simulation
+    assert design_error("cbv+dcv", [m(50.0), m(1.0, p3=200)], nom, ospec) == pytest.approx(0.625)  # eq. 34
+    assert works("dcv", [m(1, xi_min=1.0), m(1, xi_min=0.99)], ospec)
+    assert not works("dcv", [m(1, xi_min=1.0), m(1, xi_min=0.5)], ospec)
+    assert works("dcv", [m(1, xi_min=1.0), m(1, xi_min=0.5)], ospec, own_condition=False)
 
 
 def test_nominal_design_is_the_paper_initial_one(problem, crane_runs):
-    ospec, _, o_nom = problem
+    ospec, _, nominal = problem
     assert ospec.initial["psi"] == 3.0 and ospec.initial["cv_bt"] == 2e-6 and ospec.max_load == 5000.0
     from hydrolib.metrics import solution_metrics
-    assert o_nom == pytest.approx(solution_metrics(crane_runs["psi3"])["oscillation"], rel=1e-9)
+    assert nominal["oscillation"] == pytest.approx(solution_metrics(crane_runs["psi3"])["oscillation"], rel=1e-9)
 
 
 def test_optimum_is_among_the_best_grid_cells_for_most_seeds(problem):
@@ -113,7 +116,7 @@ def test_dask_local_cluster_gives_the_same_metrics(problem, crane):
 
 def test_cli_errors_name_the_concept_and_the_yaml_line(tmp_path):
     r = CliRunner().invoke(app, ["optimize", str(CIRCUITS / "crane.yaml"), "--concept", "cbv"])
-    assert r.exit_code == 2 and "unknown concept 'cbv'" in r.output
+    assert r.exit_code == 2 and "unknown concept 'cbv'" in r.output and "cbv+dcv" in r.output
     bad = tmp_path / "bad.yaml"
     bad.write_text((CIRCUITS / "crane.yaml").read_text().replace("    cv_bt: {min:", "    cv_tb: {min:"))
     r = CliRunner().invoke(app, ["optimize", str(bad)])

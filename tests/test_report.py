@@ -107,15 +107,26 @@ def test_report_lays_out_optimisation_and_calibration_results(tmp_path):
 
 def test_parameter_sources_are_read_from_the_circuit_file(crane):
     from hydrolib.inventory import classify, parameter_rows
-    rows = {(r["component"], r["parameter"]): r for r in parameter_rows(crane, fitted={"fluid.bulk_modulus"})}
+    rows = {(r["component"], r["parameter"]): r for r in parameter_rows(crane, fitted={"fluid.bulk_modulus": "1.2 GPa"})}
     assert rows[("dcv", "bandwidth")]["source"] == "paper"                 # "# Table 2"
     assert rows[("boom", "gyration_radius")]["source"] == "reference page"  # "# (ref) k_G"
     assert rows[("boom", "gravity")]["source"] == "library default"        # not in the file
     assert rows[("fluid", "bulk_modulus")]["source"] == "fitted"
+    assert rows[("fluid", "bulk_modulus")]["value"] == "1.2 GPa"                  # the fitted value, not the start
+    assert rows[("fluid", "bulk_modulus")]["note"].startswith("declared 1e+04 bar")
     assert rows[("cbv", "pilot_ratio")]["note"].startswith("$psi")
     assert rows[("dcv", "bandwidth")]["value"] == "30 rad/s"
     assert classify("(chosen) a choice") == "chosen" and classify("datasheet point") == "datasheet"
     assert ("cylinder", "viscous_friction.coefficient") not in rows      # an effect that is off
+
+
+def test_a_datasheet_cv_is_labelled_datasheet(tmp_path):
+    from hydrolib.api import load_model
+    from hydrolib.inventory import parameter_rows
+    bench = load_model(CIRCUITS / "cbv_bench.yaml")[0]
+    rows = {(r["component"], r["parameter"]): r for r in parameter_rows(bench)}
+    row = rows[("cbv", "flow_coefficient")]
+    assert row["source"] == "datasheet" and "from nominal_flow at nominal_pressure_drop" in row["note"]
 
 
 def test_schematic_draws_every_component(crane, tmp_path):

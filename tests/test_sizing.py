@@ -58,9 +58,30 @@ def test_size_cli_json_and_figure(tmp_path):
     assert (tmp_path / "natural_frequency.png").stat().st_size > 10_000
 
 
-def test_missing_sizing_input_names_equation(tmp_path):
+def test_missing_sizing_input_names_the_rule_and_equation(tmp_path):
+    """A rule whose input is missing does not apply, and says what it needs; the others still run."""
     bad = tmp_path / "c.yaml"
     bad.write_text((CIRCUITS / "crane.yaml").read_text().replace("  buckling_safety: 4", "  # removed"))
+    js = tmp_path / "s.json"
+    r = CliRunner().invoke(app, ["size", str(bad), "--json", str(js), "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    data = json.loads(js.read_text())
+    assert "rod_diameter_min" not in data["results"] and "piston_diameter_min" in data["results"]
+    assert any("rod diameter" in m and "'buckling_safety'" in m and "eq. 2" in m for m in data["not_applied"])
+
+
+def test_size_check_exits_1_on_a_failed_rule(tmp_path):
+    r = CliRunner().invoke(app, ["size", str(CIRCUITS / "crane.yaml"), "--check", "--out", str(tmp_path)])
+    assert r.exit_code == 1 and "FAIL" in r.output and "margin = declared / required" in r.output
+    ok = tmp_path / "ok.yaml"   # the rod of eq. 2, a valve fast enough for eq. 21, K_v2 of eq. 29: all pass
+    ok.write_text((CIRCUITS / "crane.yaml").read_text().replace("rod_diameter: 80 mm", "rod_diameter: 90 mm")
+                  .replace("bandwidth: 30 rad/s ", "bandwidth: 400 rad/s ").replace("kv_lower: 4.3 s/m", "kv_lower: 3.55 s/m"))
+    r = CliRunner().invoke(app, ["size", str(ok), "--check", "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+
+
+def test_unknown_sizing_input_is_an_error_at_its_line(tmp_path):
+    bad = tmp_path / "c.yaml"
+    bad.write_text((CIRCUITS / "crane.yaml").read_text().replace("  buckling_safety: 4", "  bucling_safety: 4"))
     r = CliRunner().invoke(app, ["size", str(bad)])
-    assert r.exit_code == 2
-    assert "missing sizing input 'buckling_safety'" in r.output and "eq. 2" in r.output and "c.yaml:" in r.output
+    assert r.exit_code == 2 and "c.yaml:" in r.output and "did you mean 'buckling_safety'" in r.output

@@ -63,6 +63,8 @@ class Cylinder(Component):
                (Param("coefficient", "flow_per_pressure", 1e-12, "leakage coefficient C_l", 0.0, 1e-8),)),
     )
     kernels = (cylinder_chambers, cylinder_force)
+    assumptions = ("Cylinder friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck "
+                   "effect. End stops are a stiff spring-damper (reference page).",)
 
     def emit(self, e):
         s, v = e.motion("mech")
@@ -84,3 +86,85 @@ class Cylinder(Component):
         e.record("force", f, "force")
         e.record("position", s, "length")
         e.record("velocity", v, "velocity")
+
+    def check(self, sol) -> list[str]:
+        """Past the stroke: the end stops hold the rod, but the result then depends on their
+        stiffness (a reference-page choice), not on the hydraulics."""
+        from ..validity import spans
+        s, h = sol[f"{self.name}.position"], self.values["stroke"]
+        tol = 1e-3 * h + 1e-4    # 0.1 % of the stroke: the end stops' own compression
+        bad = (s < -tol) | (s > h + tol)
+        if not bad.any():
+            return []
+        t0, t1 = spans(sol.t, bad)
+        over = max(-s.min(), s.max() - h)
+        return [f"{self.name} driven past its stroke of {h * 1e3:.0f} mm from {t0:.1f} s to {t1:.1f} s, by up "
+                f"to {over * 1e3:.1f} mm: the end stops hold it there; pressures in that time are end-stop forces"]
+
+    # --- sizing (section 4): area and force (eq. 1), buckling (eq. 2), flow (eq. 20), Fig. 9 --------
+    def sizing_rules(self):
+        return [self._geometry, self._piston_diameter, self._rod_diameter, self._required_flow,
+                self._natural_frequency]
+
+    def _areas(self):
+        d_p, d_r = self.values["piston_diameter"], self.values["rod_diameter"]
+        return math.pi / 4 * d_p ** 2, 1 - (d_r / d_p) ** 2
+
+    def _geometry(self, ctx):
+        a_p, phi = self._areas()
+        for name, value in (("piston_area", a_p), ("area_ratio", phi), ("stroke", self.values["stroke"])):
+            ctx.provide(self, name, value)
+
+    def _piston_diameter(self, ctx):
+        from ..sizing import Result, piston_diameter_min
+        d = piston_diameter_min(ctx.input("max_force"), ctx.input("efficiency"), ctx.input("inlet_pressure"),
+                                ctx.input("return_pressure"), self._areas()[1])
+        ctx.add(self, "piston_diameter_min", Result(d, "length", "eq. 1", self.values["piston_diameter"], None,
+                                                    "piston diameter D_p", "min"), 1)
+        ctx.notes.append("eq. 1 is read as the square root of the whole right side (only that gives D_p ≈ 124 mm "
+                         "for the paper's crane).")
+
+    def _rod_diameter(self, ctx):
+        from ..sizing import Missing, Result, rod_diameter_min
+        f, f_s, e = ctx.input("max_force"), ctx.input("buckling_safety"), ctx.input("youngs_modulus")
+        try:
+            length = ctx.fact("buckling_length")
+        except Missing:
+            length = ctx.input("buckling_length")
+        d = rod_diameter_min(f_s, length ** 2 * f, e)
+        d_r = self.values["rod_diameter"]
+        ctx.add(self, "rod_diameter_min", Result(d, "length", "eq. 2", d_r, None,
+                                                 "rod diameter D_r (F_max at l_max)", "min"), 2)
+        f_s_declared = d_r ** 4 * math.pi ** 3 * e / (64 * length ** 2 * f)
+        ctx.notes.append(f"Young's modulus E = {e:.3g} Pa (the paper's Table 1 prints 2.1e9 Pa, a misprint for "
+                         "steel's 2.1e11 Pa).")
+        ctx.notes.append(f"{self.name}: declared D_r = {d_r * 1e3:.0f} mm against eq. 2's {d * 1e3:.1f} mm: it "
+                         f"gives a buckling safety f_s ≈ {f_s_declared:.1f} (required {f_s:g}).")
+
+    def _required_flow(self, ctx):
+        from ..sizing import Result, max_flow
+        q = max_flow(ctx.fact("max_velocity"), self._areas()[0])
+        ctx.add(self, "q_max", Result(q, "flow", "eq. 20", None, None, "required flow"), 4)
+        ctx.provide(self, "required_flow", q)
+
+    def _natural_frequency(self, ctx):
+        """Fig. 9: ω_sys over the stroke for each load case, the CBV closed and the DCV a flow source."""
+        import numpy as np
+        from ..sizing import Result, natural_frequency
+        m_eq, loads = ctx.fact("equivalent_mass")
+        a_p, phi = self._areas()
+        v, h = self.values, self.values["stroke"]
+        beta = ctx.spec.fluid.values["bulk_modulus"]
+        strokes = np.linspace(0, h, 101)
+        curves = {}
+        for m in loads:
+            v1 = [max(v["piston_dead_volume"] + a_p * s, 0.2 * v["piston_dead_volume"]) for s in strokes]
+            v2 = [max(v["rod_dead_volume"] + phi * a_p * (h - s), 0.2 * v["rod_dead_volume"]) for s in strokes]
+            curves[m] = np.array([natural_frequency(beta, a_p, phi, a, b, m_eq(s, m)) for s, a, b in zip(strokes, v1, v2)])
+        big = max(loads)
+        for name, fn, word, order in (("natural_frequency_min", np.min, "lowest", 13),
+                                      ("natural_frequency_max", np.max, "highest", 14)):
+            ctx.add(self, name, Result(float(fn(curves[big])), "angular_frequency", "Fig. 9", None, None,
+                                       f"{word} ω_sys over the stroke at {big:g} kg"), order)
+        ctx.provide(self, "natural_frequency_peak", max(c.max() for c in curves.values()))
+        ctx.figures.setdefault("natural_frequency", {}).update({"stroke": strokes, "curves": curves})

@@ -94,6 +94,10 @@ class DirectionalValve(Component):
         Param("extra_overlap", "dimensionless", 0.05, "added overlap of every edge (PA, PB, AT, BT), "
               "in spool travel; full stroke still opens fully", 0.0, 0.5),)),)
     kernels = (spool_acceleration, compensated_pressure, edge_start, delayed_edge, dcv_flows)
+    figure_signals = (("spool", "spool y", "openings"),)
+    assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
+                   "DCV spool as a 2nd-order system (eq. 17); the compensator holds p_0 across the metering "
+                   "edge (eq. 18-19).")
 
     def emit(self, e):
         y, y_dot = e.state("spool"), e.state("spool_velocity")
@@ -114,6 +118,34 @@ class DirectionalValve(Component):
                              ("flow_bt", q_bt, "flow"), ("compensated_pressure", p_comp, "pressure"),
                              ("command", u, "dimensionless")):
             e.record(name, v, qty)
+
+
+    # --- sizing (section 4): rated flow (eq. 20), Cv (eq. 6), bandwidth (eq. 21) -------------------
+    def sizing_rules(self):
+        return [self._rated_flow, self._flow_coefficient, self._bandwidth]
+
+    def _rated_flow(self, ctx):
+        from ..sizing import Result, next_rated
+        q = ctx.fact("required_flow")
+        rated = next_rated(q, ctx.input("valve_sizes"))
+        ctx.add(self, "valve_rated_flow", Result(rated or float("nan"), "flow", "eq. 20, next rated size", None,
+                                                 rated is not None, "DCV rated flow from the catalogue"), 5)
+        ctx.provide(self, "rated_flow", rated or q)
+
+    def _flow_coefficient(self, ctx):
+        from ..sizing import Result, flow_coefficient
+        cv = flow_coefficient(ctx.fact("rated_flow"), self.values["compensator_pressure"])
+        ctx.add(self, "dcv_cv", Result(cv, "flow_coefficient", "eq. 6", self.values["flow_coefficient"], None,
+                                       "DCV Cv at the rated flow and p_0"), 6)
+
+    def _bandwidth(self, ctx):
+        from ..sizing import Result
+        w = 3 * ctx.fact("natural_frequency_peak")
+        ctx.add(self, "valve_bandwidth", Result(w, "angular_frequency", "eq. 21: ω_v ≥ 3 ω_sys", self.values["bandwidth"],
+                                                None, "DCV bandwidth required by the servo rule", "min"), 15)
+        ctx.figures.setdefault("natural_frequency", {})["bandwidth"] = self.values["bandwidth"]
+        ctx.notes.append("eq. 21 (ω_v ≥ 3 ω_sys) is the servo-valve rule; as the paper says (section 4.1), for "
+                         "cranes with compensated DCVs the valve is slower than the mechanics, so it fails by design.")
 
 
 def overlap_table(edge: str, overlap: float) -> tuple[list[float], list[float]]:

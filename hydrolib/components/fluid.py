@@ -33,3 +33,5 @@ class Fluid(Component):
               fit=False),
     )),)
     kernels = (effective_bulk_modulus,)
+    assumptions = ("Constant effective bulk modulus unless the fluid's entrained_air effect is on; no cavitation "
+                   "model (pressures may go below zero, as in the paper's Fig. 12).",)

@@ -62,6 +62,34 @@ class Boom(Component):
         return {"angle": boom_angle(value("initial_stroke"), value), "angular_velocity": 0.0}
 
 
+    # --- sizing: the buckling length (eq. 2), the equivalent mass (Fig. 9), statics ------------------
+    def sizing_rules(self):
+        return [self._buckling_length, self._equivalent_mass, self._static_force]
+
+    def _buckling_length(self, ctx):
+        ctx.provide(self, "buckling_length", self.values["min_length"] + ctx.fact("stroke"))
+
+    def _equivalent_mass(self, ctx):
+        v = self.values
+
+        def m_eq(s, m):
+            arm = boom_kinematics(boom_angle(s, v.get), v["base_x"], v["base_y"], v["rod_eye_distance"],
+                                  v["min_length"])[1]
+            return m * (v["cog_distance"] ** 2 + v["gyration_radius"] ** 2) / arm ** 2
+        ctx.provide(self, "equivalent_mass", (m_eq, ctx.input("load_cases")))
+
+    def _static_force(self, ctx):
+        import numpy as np
+        from ..sizing import Result
+        strokes = np.linspace(0, ctx.fact("stroke"), 101)
+        forces = [static_force(s, self.values.get) for s in strokes]
+        i = int(np.argmax(forces))
+        ctx.add(self, "static_force_max", Result(max(forces), "force", "statics", None, None,
+                                                 "largest static cylinder force"), 16)
+        ctx.notes.append(f"The largest static cylinder force is {forces[i] / 1e3:.1f} kN at s = {strokes[i]:.2f} m "
+                         f"(at s = 0 it is {forces[0] / 1e3:.1f} kN).")
+
+
 def boom_angle(s, value) -> float:
     """θ where the stroke is s, in closed form: l² = a² + |B|² - 2a|B| cos(θ - φ), φ = angle of B.
 
@@ -109,6 +137,14 @@ class Mass(Component):
 
     def initial(self, value):
         return {"position": value("initial_position"), "velocity": 0.0}
+
+    def sizing_rules(self):
+        return [self._equivalent_mass]
+
+    def _equivalent_mass(self, ctx):
+        """A lifted mass is its own equivalent mass; the load cases, if declared, replace it."""
+        loads = ctx.input("load_cases") if "load_cases" in ctx.raw else [self.values["mass"]]
+        ctx.provide(self, "equivalent_mass", (lambda s, m: m, loads))
 
 
 @register

@@ -64,6 +64,7 @@ class Orifice(Component):
     params = (Param("flow_coefficient", "flow_coefficient", None, "flow coefficient Cv (eq. 5-6)", 0, 1e-2),)
     datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
     kernels = (orifice_flow,)
+    assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",)
 
     def emit(self, e):
         q = e.call(orifice_flow, e.p("a"), e.p("b"), e.th("flow_coefficient"), e.dp_t())

@@ -30,6 +30,7 @@ def lift_pause_lower(t, t_start, dt, t_r, pause, stroke, s0):
 @register
 class VelocityReference(Component):
     type = "velocity_reference"
+    figure_signals = (("position", "s_ref", "length"), ("velocity", "v_ref", "velocity"))
     doc = "Trapezoidal lift-pause-lower velocity reference and its integral (eq. 3, Fig. 10-11)."
     ports = (Port("velocity", SIGNAL, "v_ref [m/s]", role="out", optional=True),
              Port("position", SIGNAL, "s_ref [m]", role="out", optional=True))
@@ -51,6 +52,17 @@ class VelocityReference(Component):
         e.record("velocity", v, "velocity")
         e.record("position", s, "length")
 
+    def sizing_rules(self):
+        return [self._max_velocity]
+
+    def _max_velocity(self, ctx):
+        """v_max of the trapezoidal profile (eq. 3), which the actuator's flow is sized for."""
+        from ..sizing import Result, max_velocity
+        v = self.values
+        v_max = max_velocity(v["stroke"], v["duration"], v["ramp_time"])
+        ctx.add(self, "v_max", Result(v_max, "velocity", "eq. 3", None, None, "maximum velocity"), 3)
+        ctx.provide(self, "max_velocity", v_max)
+
 
 def controller_output(v_ref, s_ref, s, integral, kv1, kv2, kp, ki):
     """u_ref = u_FF + K_p e_s + K_i ∫e_s, u_FF = K_v1 v_ref lifting, K_v2 v_ref lowering (eq. 28)."""
@@ -62,6 +74,8 @@ def controller_output(v_ref, s_ref, s, integral, kv1, kv2, kp, ki):
 class Controller(Component):
     type = "controller"
     doc = "Feedforward K_v1/K_v2 plus PI on position (section 3.7); K_p = K_i = 0 is feedforward only."
+    assumptions = ("Valve command from feedforward K_v1/K_v2 plus a PI on position (section 3.7), ideal sensors; "
+                   "K_p = K_i = 0 is feedforward only, as in Fig. 11-13.",)
     ports = (
         Port("velocity_ref", SIGNAL, "v_ref [m/s]", role="in"),
         Port("position_ref", SIGNAL, "s_ref [m]", role="in"),
@@ -84,6 +98,19 @@ class Controller(Component):
                    e.th("kv_lift"), e.th("kv_lower"), e.th("kp"), e.th("ki"))
         e.sig_out("command", u)
         e.record("command", u, "dimensionless")
+
+    # --- sizing: feedforward gains (eq. 26-29) -------------------------------------------------------
+    def sizing_rules(self):
+        return [self._gains]
+
+    def _gains(self, ctx):
+        from ..sizing import Result, feedforward_gain
+        a_p, phi, rated = ctx.fact("piston_area"), ctx.fact("area_ratio"), ctx.fact("rated_flow")
+        k1, k2 = feedforward_gain(a_p, rated), feedforward_gain(phi * a_p, rated)
+        ctx.add(self, "kv_lift", Result(k1, "inverse_velocity", "eq. 29", self.values["kv_lift"], None, "K_v1"), 11)
+        ctx.add(self, "kv_lower", Result(k2, "inverse_velocity", "eq. 29", self.values["kv_lower"], None, "K_v2"), 12)
+        ctx.notes.append(f"{self.name}: declared K_v1 = {self.values['kv_lift']:g}, K_v2 = {self.values['kv_lower']:g} "
+                         f"against eq. 29's {k1:.2f} and {k2:.2f}.")
 
 
 @register

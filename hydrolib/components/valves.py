@@ -43,6 +43,7 @@ class CheckValve(Component):
     )
     datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
     kernels = (check_valve_flow,)
+    assumptions = ("Check valves open linearly above cracking (eq. 12), with no spool dynamics.",)
 
     def emit(self, e):
         q = e.call(check_valve_flow, e.p("inlet"), e.p("outlet"), e.th("crack_pressure"),
@@ -83,6 +84,9 @@ class CounterbalanceValve(Component):
                       fit=False))),
     )
     kernels = (check_valve_flow, cbv_flow)
+    figure_signals = (("opening", "ξ_cbv", "openings"),)
+    assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
+                   "CBV opening follows the static pressure balance of eq. 13 (no spool dynamics), as in the paper.")
 
     def emit(self, e):
         # the memory is passed times its switch (1.0 * y when on), which the kernel ignores when
@@ -100,3 +104,38 @@ class CounterbalanceValve(Component):
         e.record("opening", xi, "dimensionless")
         e.record("flow", q, "flow")
         e.record("check_flow", q_cv, "flow")
+
+    # --- sizing (section 4): Cv (eq. 6), crack pressure (eq. 22), pilot ratio (eq. 23-25) ----------
+    def sizing_rules(self):
+        return [self._flow_coefficient, self._crack_pressure, self._pilot_ratio]
+
+    def _flow_coefficient(self, ctx):
+        from ..sizing import Result, flow_coefficient
+        q, dp = ctx.input("cbv_datasheet")
+        ctx.add(self, "cbv_cv", Result(flow_coefficient(q, dp), "flow_coefficient", "eq. 6",
+                                       self.values["flow_coefficient"], None, "CBV Cv from its datasheet point"), 7)
+
+    def _crack_pressure(self, ctx):
+        from ..sizing import Result, crack_pressure_min
+        p_load = ctx.input("max_force") / ctx.fact("piston_area")
+        ctx.add(self, "crack_pressure_min", Result(crack_pressure_min(p_load, ctx.input("crack_factor")), "pressure",
+                                                   "eq. 22", self.values["crack_pressure"], None,
+                                                   "CBV cracking pressure, 1.3·F_max/A_p", "min"), 8)
+
+    def _pilot_ratio(self, ctx):
+        from ..sizing import Result, pilot_ratio_max
+        f, eta, a_p, phi = ctx.input("max_force"), ctx.input("efficiency"), ctx.fact("piston_area"), ctx.fact("area_ratio")
+        p3, p_cr, psi = ctx.input("rod_side_margin"), self.values["crack_pressure"], self.values["pilot_ratio"]
+        psi_max = pilot_ratio_max(p_cr, f, eta, a_p, p3, phi)
+        ctx.add(self, "pilot_ratio_max", Result(psi_max, "dimensionless", "eq. 25", psi, None, "CBV pilot ratio bound",
+                                                "max"), 9)
+        allowed = [p for p in ctx.input("pilot_ratios") if p <= psi_max]
+        ctx.add(self, "pilot_ratio_choice", Result(max(allowed) if allowed else float("nan"), "dimensionless",
+                                                   "eq. 25, largest available", psi, bool(allowed),
+                                                   "largest available ψ within the bound"), 10)
+        p_load = f / (eta * a_p)
+        psi_alt = (p_cr - p_load) / 15e5 - phi   # eq. 25 with the load pressure in place of F·η/A_p
+        ctx.notes.append(
+            f"eq. 25 with F = F_max and p3 = {p3 / 1e5:g} bar gives ψ ≤ {psi_max:.2f}; with the load pressure "
+            f"F_max/(η A_p) = {p_load / 1e5:.1f} bar and p3 = 15 bar it gives ψ ≤ {psi_alt:.2f} (the paper's "
+            "ψ = 3 is a rounded-down choice).")

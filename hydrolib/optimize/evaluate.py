@@ -15,16 +15,12 @@ from typing import Callable
 
 from ..errors import HydroError
 
-METRICS = (("oscillation", "O [bar^2*s]"), ("p2_ss_max", "p2_ss_max [bar]"),
-           ("p3_ss_max", "p3_ss_max [bar]"), ("xi_cbv_mean", "xi_cbv_mean [-]"),
-           ("xi_cbv_ss_min", "xi_cbv_ss_min [-]"))
-
-
-def run_metrics(model, values_list: list[dict]) -> list[dict | None]:
-    """Design metrics (eq. 30-33) of each parameter set, simulated in parallel; None if it failed."""
-    from ..metrics import solution_metrics
+def run_metrics(model, values_list: list[dict], metrics=None) -> list[dict | None]:
+    """The declared metrics of each parameter set, simulated in parallel; None if it failed."""
+    from ..metrics import evaluate, read_metrics
     from ..simulate import simulate_batch
-    return [None if s is None else solution_metrics(s) for s in simulate_batch(model, values_list)]
+    metrics = read_metrics(model) if metrics is None else metrics
+    return [None if s is None else evaluate(s, metrics) for s in simulate_batch(model, values_list)]
 
 
 class LocalBackend:
@@ -35,10 +31,12 @@ class LocalBackend:
         if workers:
             numba.set_num_threads(max(1, min(workers, numba.config.NUMBA_NUM_THREADS)))
         self.model, self.chunk = model, chunk
+        from ..metrics import read_metrics
+        self.metrics = read_metrics(model)
 
     def run(self, values_list, done: Callable[[int, dict | None], None]) -> None:
         for a in range(0, len(values_list), self.chunk):
-            for i, m in enumerate(run_metrics(self.model, values_list[a:a + self.chunk])):
+            for i, m in enumerate(run_metrics(self.model, values_list[a:a + self.chunk], self.metrics)):
                 done(a + i, m)
 
 
@@ -75,13 +73,17 @@ class DaskBackend:
 class Evaluator:
     """Metrics of (design, load) pairs: from the cache, or simulated and appended to the log."""
 
-    def __init__(self, model, base: dict, names: tuple[str, ...], load: str, log: Path | None,
+    def __init__(self, model, base: dict, names: tuple[str, ...], load: str | None, log: Path | None,
                  resume: bool = False, backend=None, progress: Callable[[int], None] | None = None):
+        from ..metrics import read_metrics
         self.model, self.base, self.names, self.load = model, dict(base), names, load
         self.backend = backend or LocalBackend(model)
         self.cache: dict[tuple, dict | None] = {}
         self.progress, self.simulated, self.log = progress, 0, log
-        self.header = [*names, f"{load} [kg]", *(h for _, h in METRICS), "status"]
+        self.metric_names = list(read_metrics(model))
+        columns = [*names] + ([_column(model, load)] if load else [])
+        units = {m.name: m.reported_unit.replace("²", "^2").replace("·", "*") for m in read_metrics(model).values()}
+        self.header = [*columns, *(f"{n} [{units[n]}]" for n in self.metric_names), "status"]
         if log is not None:
             log.parent.mkdir(parents=True, exist_ok=True)
             if resume and log.exists():
@@ -90,14 +92,19 @@ class Evaluator:
                 with log.open("w", newline="") as fh:
                     csv.writer(fh).writerow(self.header)
 
-    def key(self, design: dict, load: float) -> tuple:
-        return (*(float(design[n]) for n in self.names), float(load))
+    def key(self, design: dict, load: float | None) -> tuple:
+        return (*(float(design[n]) for n in self.names), *(() if self.load is None else (float(load),)))
 
-    def metrics(self, pairs: list[tuple[dict, float]]) -> list[dict | None]:
+    def values(self, key: tuple) -> dict:
+        n = len(self.names)
+        case = {} if self.load is None else {self.load: key[n]}
+        return {**self.base, **dict(zip(self.names, key[:n])), **case}
+
+    def metrics(self, pairs: list[tuple[dict, float | None]]) -> list[dict | None]:
         keys = [self.key(d, ld) for d, ld in pairs]
         todo = list(dict.fromkeys(k for k in keys if k not in self.cache))
         if todo:
-            values = [{**self.base, **dict(zip(self.names, k[:-1])), self.load: k[-1]} for k in todo]
+            values = [self.values(k) for k in todo]
 
             def done(i, m):
                 self.cache[todo[i]] = m
@@ -112,7 +119,7 @@ class Evaluator:
         if self.log is None:
             return
         row = [repr(x) for x in key]
-        row += ["nan"] * len(METRICS) if m is None else [repr(float(m[f])) for f, _ in METRICS]
+        row += ["nan"] * len(self.metric_names) if m is None else [repr(float(m[f])) for f in self.metric_names]
         row.append("failed" if m is None else "ok")
         with self.log.open("a", newline="") as fh:
             csv.writer(fh).writerow(row)
@@ -122,17 +129,23 @@ class Evaluator:
             rows = list(csv.reader(fh))
         if not rows or rows[0] != self.header:
             raise HydroError(f"{log}: cannot resume, its header is not {','.join(self.header)}")
-        k, good = len(self.names) + 1, [rows[0]]
+        k, good = len(self.names) + (self.load is not None), [rows[0]]
         for line, row in enumerate(rows[1:], start=2):
             if len(row) != len(self.header):
                 continue  # a row cut short by the interruption: simulate it again
             good.append(row)
             try:
                 key = tuple(float(x) for x in row[:k])
-                vals = [float(x) for x in row[k:k + len(METRICS)]]
+                vals = [float(x) for x in row[k:k + len(self.metric_names)]]
             except ValueError:
                 raise HydroError(f"{log}:{line}: not a number in this row") from None
             ok = row[-1] == "ok" and all(math.isfinite(v) for v in vals)
-            self.cache[key] = {f: v for (f, _), v in zip(METRICS, vals)} if ok else None
+            self.cache[key] = dict(zip(self.metric_names, vals)) if ok else None
         with log.open("w", newline="") as fh:  # without the cut row, so appends start on a new line
             csv.writer(fh).writerows(good)
+
+
+def _column(model, name: str) -> str:
+    """A parameter's CSV column: its name and SI unit (values are written in SI, with repr)."""
+    from ..units import si_unit
+    return f"{name} [{si_unit(model.spec.parameters[name].quantity)}]"

@@ -6,8 +6,8 @@ from pathlib import Path
 
 from ..errors import HydroError
 from .evaluate import DaskBackend, Evaluator, LocalBackend
-from .problem import CONCEPTS, forced_open, override_variables, read_optimize_spec
-from .study import grid_map, load_range, load_range_search, nominal_oscillation, optimize, rank_in_grid
+from .problem import conditions, override_variables, read_optimize_spec
+from .study import grid_map, load_range, load_range_search, nominal_metrics, optimize, rank_in_grid
 
 
 def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=False, grid=False, seed=None, restarts=None,
@@ -16,18 +16,20 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     """Optimise each concept; returns the JSON payload (one concept: its own object)."""
     from ..api import load_model
     model, values = load_model(path, sets)
-    ospec = _problem(model, concepts, min_load, seed, restarts, variables)
+    ospec = _problem(model, min_load, seed, restarts, variables)
+    concepts = _concepts(ospec, concepts)
     out = out_dir(model.spec.name)
     backend = DaskBackend(scheduler, path, sets) if scheduler else LocalBackend(model, workers)
     ev = Evaluator(model, values, tuple(v.name for v in ospec.variables), ospec.load, out / "evaluations.csv",
                    resume=resume, backend=backend, progress=progress)
-    o_nom = nominal_oscillation(ev, ospec)
+    nominal = nominal_metrics(ev, ospec)
     results = []
     for concept in concepts:
         say = (lambda text, c=concept: stage(f"{c}: {text}")) if stage else (lambda text: None)
-        results.append(_concept(model, values, ev, concept, ospec, o_nom, out, search, grid, method, say))
-        _write(out, results, o_nom, ev)   # after each concept: nothing lost if interrupted
-    payload = results[0] if len(results) == 1 else {"concepts": results, "O_nom": o_nom}
+        results.append(_concept(model, values, ev, concept, ospec, nominal, out, search, grid, method, say))
+        _write(out, results, nominal, ev)   # after each concept: nothing lost if interrupted
+    o_nom = next(iter(nominal.values()), None)
+    payload = results[0] if len(results) == 1 else {"concepts": results, "O_nom": o_nom, "nominal": nominal}
     payload["circuit"] = model.spec.name
     payload["table3"] = table3(results)
     payload["simulations"] = ev.simulated
@@ -36,97 +38,131 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     return payload
 
 
-def _problem(model, concepts, min_load, seed, restarts, variables):
+def _problem(model, min_load, seed, restarts, variables):
     """The circuit's optimize: section with the command line's overrides, checked."""
-    for c in concepts:
-        if c not in CONCEPTS:
-            raise HydroError(f"unknown concept '{c}' (choose from {', '.join(CONCEPTS)}, or all)")
-    ospec = read_optimize_spec(model.spec).with_(min_load=min_load, seed=seed, restarts=restarts)
+    from ..metrics import read_metrics
+    metrics = read_metrics(model)
+    ospec = read_optimize_spec(model.spec, metrics, {m.name: m.reported_unit for m in metrics.values()})
+    if min_load is not None and ospec.load is None:
+        raise HydroError("--min-load needs optimize.load in the circuit (the parameter that carries the load)")
+    ospec = ospec.with_(min_load=min_load, seed=seed, restarts=restarts)
     ospec = override_variables(model.spec, ospec, variables)
     if ospec.restarts < 1:
         raise HydroError("--restarts must be at least 1")
-    if not 0 < ospec.min_load < ospec.max_load:
-        raise HydroError(f"--min-load must lie between 0 and the maximum load {ospec.max_load:.0f} kg")
+    if ospec.seed < 0:
+        raise HydroError(f"--seed must be a whole number ≥ 0, got {ospec.seed}")
+    if ospec.load and not 0 < ospec.min_load < ospec.max_load:
+        raise HydroError(f"--min-load must lie between 0 and the maximum load {_load_text(ospec, ospec.max_load)}")
     return ospec
 
 
-def _concept(model, values, ev, concept, ospec, o_nom, out, search, grid, method, say) -> dict:
+def _concepts(ospec, asked: list[str] | None) -> list[str]:
+    """The concepts asked for ('all', or names); the circuit's first by default."""
+    declared = list(ospec.concepts)
+    asked = asked or [next((c for c in declared if ospec.concepts[c].default), declared[0])]
+    out = [c for item in asked for c in (declared if item == "all" else [item])]
+    for c in out:
+        if c not in ospec.concepts:
+            raise HydroError(f"unknown concept '{c}' (the circuit declares {', '.join(declared)}; or all)")
+    return list(dict.fromkeys(out))
+
+
+def _load_text(ospec, load) -> str:
+    if load is None:
+        return "as declared"
+    unit, k = ospec.load_unit
+    return f"{load / k:.0f} {unit}"
+
+
+def _concept(model, values, ev, concept, ospec, nominal, out, search, grid, method, say) -> dict:
     """One concept: optimise (or search the load range), then its figures and JSON entry."""
     from .figures import convergence_figure, grid_figure
     if search:
-        stages = load_range_search(ev, concept, ospec, o_nom, method, stage=lambda ld: say(f"min load {ld:.0f} kg"))
+        stages = load_range_search(ev, concept, ospec, nominal, method,
+                                   stage=lambda ld: say(f"min load {_load_text(ospec, ld)}"))
     else:
-        say(f"min load {ospec.min_load:.0f} kg")
-        stages = [optimize(ev, concept, ospec, ospec.min_load, o_nom, method)]
+        say(f"min load {_load_text(ospec, ospec.min_load)}")
+        stages = [optimize(ev, concept, ospec, ospec.min_load, nominal, method)]
     (lo, hi), chosen = load_range(stages, ospec)
     (lo_c, _), _ = load_range(stages, ospec, own_condition=False)
     best = chosen or stages[0]
-    entry = _entry(concept, best, stages, ospec, o_nom, ev, (lo, hi), lo_c)
-    figures = [convergence_figure(stages, out / f"convergence_{_slug(concept)}.png")]
+    entry = _entry(model, concept, best, stages, ospec, nominal, (lo, hi), lo_c)
+    figures = [convergence_figure(stages, out / f"convergence_{_slug(concept)}.png", ospec)]
     if grid:
         say("grid map")
-        gm = grid_map(ev, concept, ospec, best.min_load, o_nom)
+        gm = grid_map(ev, concept, ospec, best.min_load, nominal)
         entry["grid"] = {"cells": int(gm.e.size), "best_cell_e": float(gm.e.min()),
                          "cells_better_than_optimum": int((gm.e < best.e).sum()),
                          "rank_of_nearest_cell": rank_in_grid(gm, best.design)}
-        figures.append(grid_figure(gm, best.design, concept, ospec.max_load, out / f"grid_{_slug(concept)}.png"))
-    figures.append(_optimum_pressures(model, values, ospec, best, out))
+        figures.append(grid_figure(model, gm, best.design, concept, ospec, out / f"grid_{_slug(concept)}.png"))
+    figures.append(_optimum_figure(model, values, ospec, best, out))
     entry["figures"] = [str(f) for f in figures]
     return entry
 
 
-def _entry(concept, best, stages, ospec, o_nom, ev, rng, lo_constraints) -> dict:
+def works_means(ospec, concept) -> str:
+    what = "the declared constraints" + (" at both loads" if ospec.load else "")
+    own = [b.doc or b.text(ospec.units.get(b.metric, "")) for b in ospec.concepts[concept].works]
+    return what + "".join(f", and {o} ({b.name})" for o, b in zip(own, ospec.concepts[concept].works))
+
+
+def _entry(model, concept, best, stages, ospec, nominal, rng, lo_constraints) -> dict:
     lo, hi = rng
+    k = ospec.load_unit[1]
+    kg = (lambda x: x) if ospec.load_unit[0] == "kg" else (lambda x: None if x is None else x / k)  # noqa: E731
     return {
-        "concept": concept, "description": CONCEPTS[concept], "method_seed": ospec.seed,
-        "best": {**best.design, "objective": best.e, "min_load_kg": best.min_load,
+        "concept": concept, "description": ospec.concepts[concept].doc, "method_seed": ospec.seed,
+        "best": {**best.design, "objective": best.e, "min_load_kg": kg(best.min_load),
                  "works": best.works, "converged": best.converged},
-        "load_range": {"min_kg": lo, "max_kg": hi},
-        "load_range_constraints_only": {"min_kg": lo_constraints, "max_kg": hi},
-        "works_means": ("implicit constraints at both loads and the CBV ≥ "
-                        f"{ospec.forced_open:.0%} open at steady lowering" if concept == "dcv"
-                        else "implicit constraints at both loads"),
-        "O_nom": o_nom, "forced_open": ospec.forced_open,
+        "load": ospec.load, "load_unit": ospec.load_unit[0] or None,
+        "load_range": {"min_kg": kg(lo), "max_kg": kg(hi)},
+        "load_range_constraints_only": {"min_kg": kg(lo_constraints), "max_kg": kg(hi)},
+        "works_means": works_means(ospec, concept),
+        "conditions": conditions(concept, best.ms, ospec),
+        "O_nom": next(iter(nominal.values()), None), "nominal": nominal,
+        "metric_units": dict(ospec.units),
         "at_max_load": best.m_max, "at_min_load": best.m_min,
         "evaluations": sum(s.evaluations for s in stages),
-        "stages": [{"min_load_kg": s.min_load, **s.design, "objective": s.e, "works": s.works,
-                    "works_constraints_only": s.works_constraints_only, "evaluations": s.evaluations}
+        "converged": best.converged,
+        "stages": [{"min_load_kg": kg(s.min_load), **s.design, "objective": s.e, "works": s.works,
+                    "works_constraints_only": s.works_constraints_only, "evaluations": s.evaluations,
+                    "converged": s.converged}
                    for s in stages],
     }
 
 
 def table3(results: list[dict]) -> list[dict]:
-    """The paper's Table 3 with numbers: dynamic performance, reliability, load range."""
+    """The paper's Table 3 with numbers: each concept's design, objective, its metrics at the
+    maximum load (and relative to the nominal design), its own conditions, and the load range."""
     rows = []
     for r in results:
-        mx, mn = r["at_max_load"], r["at_min_load"]
-        forced = forced_open(mx, mn, r["forced_open"])
-        rows.append({"concept": r["concept"], "psi": r["best"].get("psi"), "cv_bt": r["best"].get("cv_bt"),
-                     "objective": r["best"]["objective"],
-                     "O_max_load": mx["oscillation"] if mx else None,
-                     "O_over_O_nom": mx["oscillation"] / r["O_nom"] if mx else None,
-                     "cbv_forced_open": forced,   # operational reliability: no active CBV in series
+        mx = r["at_max_load"]
+        design = {k: v for k, v in r["best"].items() if k not in ("objective", "min_load_kg", "works", "converged")}
+        rows.append({"concept": r["concept"], **design, "objective": r["best"]["objective"],
+                     "at_max_load": mx,
+                     "over_nominal": {n: (mx[n] / v if mx else None) for n, v in r["nominal"].items()},
+                     **r["conditions"],
                      "load_range_kg": [r["load_range"]["min_kg"], r["load_range"]["max_kg"]]})
     return rows
 
 
-def _optimum_pressures(model, values, ospec, best, out: Path) -> Path:
+def _optimum_figure(model, values, ospec, best, out: Path) -> Path:
     from ..simulate import simulate
     from .figures import optimum_figure
     sols, labels = [], []
-    for load in (ospec.max_load, best.min_load):
-        sols.append(simulate(model, values={**values, **best.design, ospec.load: load}))
-        labels.append(f"{load:.0f} kg ({load / ospec.max_load:.0%} load)")
-    names = {"psi": "ψ", "cv_bt": "Cv_BT"}
-    d = ", ".join(f"{names.get(k, k)} = {v:.4g}" for k, v in best.design.items())
+    for load in ospec.cases(best.min_load):
+        case = {} if load is None else {ospec.load: load}
+        sols.append(simulate(model, values={**values, **best.design, **case}))
+        labels.append(_load_text(ospec, load) + (f" ({load / ospec.max_load:.0%} load)" if load else ""))
+    d = ", ".join(f"{k} = {v:.4g}" for k, v in best.design.items())
     return optimum_figure(sols, labels, f"concept {best.concept}: optimum {d}",
                           out / f"optimum_{_slug(best.concept)}.png")
 
 
 def _slug(concept: str) -> str:
-    return concept.replace("+", "_")
+    return "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in concept)
 
 
-def _write(out: Path, results, o_nom, ev):
-    (out / "optimize.partial.json").write_text(json.dumps({"concepts": results, "O_nom": o_nom,
+def _write(out: Path, results, nominal, ev):
+    (out / "optimize.partial.json").write_text(json.dumps({"concepts": results, "nominal": nominal,
                                                            "simulations": ev.simulated}, indent=2) + "\n")

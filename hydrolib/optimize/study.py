@@ -1,6 +1,7 @@
 """Section 5.4 as procedures: O_nom, one optimisation, the load-range search, the grid map."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -15,40 +16,54 @@ METHODS = {"complex": (0.0, 0.0), "complex-rf": (0.3, 0.3)}   # (randomisation, 
 @dataclass
 class Optimum:
     concept: str
-    min_load: float
+    min_load: float | None
     design: dict
     e: float
-    m_max: dict | None
-    m_min: dict | None
-    works: bool                     # by the stated definition (for dcv: also forced open)
-    works_constraints_only: bool    # the implicit constraints alone
+    ms: list                        # metrics at each operating case (max load first)
+    works: bool                     # by the stated definition (with the concept's own conditions)
+    works_constraints_only: bool    # the declared constraints alone
     evaluations: int
     converged: bool
     history: list = field(default_factory=list)   # (design, e) in order
 
+    @property
+    def m_max(self):
+        return self.ms[0]
 
-def nominal_oscillation(ev: Evaluator, ospec: OptimizeSpec) -> float:
-    """O_nom (eq. 32): O of the initial design at the maximum load."""
-    m = ev.metrics([(ospec.initial, ospec.max_load)])[0]
+    @property
+    def m_min(self):
+        return self.ms[-1]
+
+
+def nominal_metrics(ev: Evaluator, ospec: OptimizeSpec) -> dict[str, float]:
+    """The normalising values of eq. 32 (O_nom): the initial design's metrics at the maximum load."""
+    from ..errors import HydroError
+    if not ospec.nominal_metrics:
+        return {}
+    m = ev.metrics([(ospec.initial, ospec.cases(ospec.min_load)[0])])[0]
     if m is None:
-        from ..errors import HydroError
-        raise HydroError("the initial design's simulation failed: O_nom (eq. 32) cannot be found")
-    return m["oscillation"]
+        raise HydroError("the initial design's simulation failed: the nominal values (eq. 32) cannot be found")
+    for name in ospec.nominal_metrics:
+        if not (math.isfinite(m[name]) and m[name] != 0):
+            raise HydroError(f"the initial design's '{name}' is {m[name]:g}: it cannot normalise the objective")
+    return {name: m[name] for name in ospec.nominal_metrics}
 
 
-def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float, o_nom: float,
+def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float | None, nominal: dict,
              method: str = "complex", seed: int | None = None) -> Optimum:
-    """One Complex optimisation of e (eq. 34) for the loads (max_load, min_load)."""
+    """One Complex optimisation of e (eq. 34) over the operating cases (max_load, min_load)."""
     free = ospec.for_concept(concept)
     fixed = {v.name: ospec.initial[v.name] for v in ospec.variables}
+    cases = ospec.cases(min_load)
 
     def designs(xs):
         return [{**fixed, **{v.name: float(x) for v, x in zip(free, xi)}} for xi in xs]
 
     def errors(xs):
         ds = designs(xs)
-        ms = ev.metrics([(d, ld) for d in ds for ld in (ospec.max_load, min_load)])
-        return [design_error(concept, ms[2 * i], ms[2 * i + 1], o_nom, ospec) for i in range(len(ds))]
+        ms = ev.metrics([(d, ld) for d in ds for ld in cases])
+        k = len(cases)
+        return [design_error(concept, ms[k * i:k * i + k], nominal, ospec) for i in range(len(ds))]
 
     rand, forget = METHODS[method]
     seed = ospec.seed if seed is None else seed
@@ -60,21 +75,24 @@ def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float, 
         runs.append(cx.minimize(lambda x: errors([x])[0], f_many=errors))
     res = min(runs, key=lambda r: r.f)
     best = designs([res.x])[0]
-    m_max, m_min = ev.metrics([(best, ospec.max_load), (best, min_load)])
+    ms = ev.metrics([(best, ld) for ld in cases])
     history = [(designs([x])[0], e) for r in runs for x, e in r.history]
-    return Optimum(concept, min_load, best, res.f, m_max, m_min, works(concept, m_max, m_min, ospec),
-                   works(concept, m_max, m_min, ospec, own_condition=False), len(history),
+    return Optimum(concept, min_load, best, res.f, ms, works(concept, ms, ospec),
+                   works(concept, ms, ospec, own_condition=False), len(history),
                    all(r.converged for r in runs), history)
 
 
-def load_range_search(ev, concept, ospec, o_nom, method="complex", seed=None, stage=None) -> list[Optimum]:
+def load_range_search(ev, concept, ospec, nominal, method="complex", seed=None, stage=None) -> list[Optimum]:
     """Lower the minimum load in steps, optimising at each, until no design works at both loads
     by either definition. Returns every stage's optimum, highest minimum load first."""
+    from ..errors import HydroError
+    if not (ospec.load and ospec.load_step):
+        raise HydroError("--search-load-range needs optimize.load and optimize.load_step in the circuit")
     stages, load = [], ospec.max_load - ospec.load_step
     while load > 0.5 * ospec.load_step:
         if stage:
             stage(load)
-        opt = optimize(ev, concept, ospec, load, o_nom, method, seed)
+        opt = optimize(ev, concept, ospec, load, nominal, method, seed)
         stages.append(opt)
         if not (opt.works or opt.works_constraints_only):
             break
@@ -101,10 +119,10 @@ class GridMap:
     feasible: np.ndarray             # works at both loads (constraints only)
     ok_max: np.ndarray               # the constraints hold at the maximum load
     ok_min: np.ndarray
-    min_load: float
+    min_load: float | None
 
 
-def grid_map(ev, concept, ospec, min_load, o_nom, n_continuous: int = 16) -> GridMap:
+def grid_map(ev, concept, ospec, min_load, nominal, n_continuous: int = 16) -> GridMap:
     """e over the whole design space: discrete variables at each value, continuous on a grid."""
     from .problem import feasible, load_error
     free = ospec.for_concept(concept)
@@ -112,14 +130,16 @@ def grid_map(ev, concept, ospec, min_load, o_nom, n_continuous: int = 16) -> Gri
     mesh = np.meshgrid(*axes.values(), indexing="ij")
     fixed = {v.name: ospec.initial[v.name] for v in ospec.variables}
     designs = [{**fixed, **{n: float(m.flat[i]) for n, m in zip(axes, mesh)}} for i in range(mesh[0].size)]
-    ms = ev.metrics([(d, ld) for d in designs for ld in (ospec.max_load, min_load)])
-    mx, mn = ms[0::2], ms[1::2]
+    cases = ospec.cases(min_load)
+    ms = ev.metrics([(d, ld) for d in designs for ld in cases])
+    mx, mn = ms[0::len(cases)], ms[len(cases) - 1::len(cases)]
     shape = mesh[0].shape
-    e_max = np.array([load_error(concept, m, o_nom, ospec) for m in mx]).reshape(shape)
-    e_min = np.array([load_error(concept, m, o_nom, ospec) for m in mn]).reshape(shape)
+    e_max = np.array([load_error(concept, m, nominal, ospec) for m in mx]).reshape(shape)
+    e_min = np.array([load_error(concept, m, nominal, ospec) for m in mn]).reshape(shape)
     ok_max = np.array([feasible(m, ospec) for m in mx]).reshape(shape)
     ok_min = np.array([feasible(m, ospec) for m in mn]).reshape(shape)
-    return GridMap(axes, 0.5 * e_max + 0.5 * e_min, e_max, e_min, ok_max & ok_min, ok_max, ok_min, min_load)
+    e = e_max if len(cases) == 1 else 0.5 * e_max + 0.5 * e_min
+    return GridMap(axes, e, e_max, e_min, ok_max & ok_min, ok_max, ok_min, min_load)
 
 
 def rank_in_grid(gm: GridMap, design: dict) -> int:
