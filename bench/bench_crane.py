@@ -19,8 +19,8 @@ sys.path.insert(0, str(ROOT))
 from hydrolib.api import load_model  # noqa: E402
 from hydrolib.circuit import loads_circuit  # noqa: E402
 from hydrolib.compiler import compile_circuit  # noqa: E402
-from hydrolib.metrics import solution_metrics, design_metrics  # noqa: E402
-from hydrolib.simulate import SolverOptions, initial_state, input_table, simulate, simulate_batch  # noqa: E402
+from hydrolib.metrics import solution_metrics  # noqa: E402
+from hydrolib.simulate import Solution, SolverOptions, initial_state, input_table, simulate, simulate_batch  # noqa: E402
 
 CASES = {"psi=3": {"psi": 3.0}, "psi=1.5, cv_bt=0.85e-6": {"psi": 1.5, "cv_bt": 0.85e-6}}
 
@@ -54,8 +54,8 @@ def scipy_lsoda(model, values, rtol=1e-6):
     wall = time.perf_counter() - t0
     recs = np.zeros((t_out.size, len(model.layout.records)))
     mod.observe(t_out, np.ascontiguousarray(r.y.T), th, tab, recs)
-    xi = recs[:, model.layout.records.index("cbv.opening")]
-    return wall, calls[0], r.y[1], design_metrics(t_out, r.y[1], r.y[2], xi)
+    sol = Solution(model, t_out, np.ascontiguousarray(r.y.T), recs, th)
+    return wall, calls[0], r.y[1], solution_metrics(sol)
 
 
 def row(name, wall, calls, p2, ref_p2, metrics, ref_metrics, base):

@@ -17,7 +17,8 @@ sys.path.insert(0, str(ROOT))
 from hydrolib.api import load_model  # noqa: E402
 from hydrolib.optimize.evaluate import Evaluator  # noqa: E402
 from hydrolib.optimize.problem import read_optimize_spec  # noqa: E402
-from hydrolib.optimize.study import grid_map, nominal_oscillation, optimize  # noqa: E402
+from hydrolib.metrics import read_metrics  # noqa: E402
+from hydrolib.optimize.study import grid_map, nominal_metrics, optimize  # noqa: E402
 
 
 def whole_command(*args) -> float:
@@ -30,9 +31,9 @@ def whole_command(*args) -> float:
 
 def reliability(seeds=20, min_load=3000.0):
     model, values = load_model(ROOT / "circuits" / "crane.yaml")
-    ospec = read_optimize_spec(model.spec)
+    ospec = read_optimize_spec(model.spec, read_metrics(model))
     ev = Evaluator(model, values, tuple(v.name for v in ospec.variables), ospec.load, None)
-    o_nom = nominal_oscillation(ev, ospec)
+    o_nom = nominal_metrics(ev, ospec)
     print(f"\nreliability over {seeds} seeds (min load {min_load:.0f} kg): a hit beats all but <= 2 of the grid cells")
     print(f"  {'concept':9s} {'method':13s} {'hits':>6s} {'median evals':>13s} {'best e':>9s} {'worst e':>9s}")
     for concept in ("cbv+dcv", "dcv"):

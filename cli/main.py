@@ -16,5 +16,21 @@ for optional in ("size_cmd", "optimize_cmd", "calibrate_cmd", "report_cmd"):
             raise
 
 
+def _version(value: bool) -> None:
+    if value:
+        from importlib import metadata
+        try:
+            print(f"hydro {metadata.version('hydro')}")
+        except metadata.PackageNotFoundError:
+            print("hydro (not installed)")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                       help="print the version and exit")) -> None:
+    """hydro: declare, size, simulate, optimise, calibrate and report electro-hydraulic circuits."""
+
+
 def main() -> None:
     app()

@@ -32,7 +32,7 @@ def optimize(
     json_: Optional[Path] = typer.Option(None, "--json", help="write the result as JSON here"),
     resume: bool = typer.Option(False, "--resume", help="continue from DIR/evaluations.csv of an interrupted run"),
 ):
-    """Optimise ψ and Cv_BT (eq. 32-34); write evaluations.csv, figures and optimize.json."""
+    """Optimise the declared design variables (the crane: ψ and Cv_BT by eq. 32-34); write evaluations.csv, figures, optimize.json."""
     from hydrolib.errors import HydroError
     from hydrolib.optimize.run import run_optimization
     from hydrolib.optimize.study import METHODS
@@ -65,7 +65,7 @@ def _table3(payload) -> Table:
     nominal = results[0]["nominal"]
     units = results[0]["metric_units"]
     head = ", ".join(f"{n}_nom = {v:.4g} {units.get(n, '')}" for n, v in nominal.items())
-    table = Table(title=f"hydro optimize{': ' + head if head else ''} (initial design, max load)")
+    table = Table(title=f"hydro optimize{': ' + head + ' (initial design, max load)' if head else ''}")
     variables = [k for k in rows[0] if k not in ("concept", "objective", "at_max_load", "over_nominal", "load_range_kg")
                  and k not in results[0]["conditions"]]
     conds = list(dict.fromkeys(k for r in results for k in r["conditions"]))

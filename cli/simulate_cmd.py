@@ -23,7 +23,7 @@ def simulate(
     json_: Optional[Path] = typer.Option(None, "--json", help="write the summary as JSON here"),
     plain: bool = typer.Option(False, "--plain-python", help="run the plain-Python right-hand side (debugging)"),
 ):
-    """Simulate; write results.csv, Fig. 10-13 style PNGs and a summary."""
+    """Simulate; write results.csv, figures of the declared outputs and summary.json with the declared metrics."""
     from hydrolib.api import run_simulation
 
     with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.fields[t]:.1f} s"),

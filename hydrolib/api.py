@@ -25,10 +25,11 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None) -> 
 
     model, values = load_model(path, sets)
     metrics = read_metrics(model)
+    explicit = t_end is not None
     t_end = default_t_end(model) if t_end is None else t_end
     if not 0 < t_end <= 1e5:
         raise HydroError(f"--t-end must be a positive time in seconds up to 1e5, got {t_end:g}")
-    check_windows(metrics, t_end)
+    metrics = check_windows(metrics, t_end, explicit)
     sol = simulate(model, t_end, values, options=SolverOptions(compiled=compiled),
                    progress=(lambda t: progress(t, t_end)) if progress else None)
     out = out_dir(model.spec.name)

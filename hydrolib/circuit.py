@@ -103,7 +103,7 @@ def did_you_mean(word: str, options) -> str:
 
 class _Builder:
     def __init__(self, src: Source):
-        self.src, self.errors = src, []
+        self.src, self.errors, self.broken = src, [], set()
 
     def err(self, path, message):
         self.errors.append(self.src.error(tuple(path), message))
@@ -139,9 +139,12 @@ class _Builder:
             comp = self.component(name, body, params, ("components", name))
             if comp is not None:
                 comps[name] = comp
+            else:
+                self.broken.add(name)   # its error is reported; its ports must not cascade into more
         self.component_sets({k: v for k, v in overrides.items() if "." in k}, {"fluid": fluid, **comps})
-        self.unused(params)
         nets = self.connections(comps)
+        if not self.errors:   # with a broken component, its parameters look unused: no cascade
+            self.unused(params)
         inputs = self.signals("inputs", "net")
         outputs = self.signals("outputs", "signal")
         sections = {k: data[k] for k in ("initial", "metrics", "sizing", "optimize", "calibration") if k in data}
@@ -405,6 +408,8 @@ class _Builder:
             self.err(path, f"expected 'component.port', got {ref!r}")
             return None
         comp, port = ref.split(".", 1)
+        if comp in self.broken:
+            return None
         if comp not in comps:
             self.err(path, f"no component '{comp}'{did_you_mean(comp, comps)}")
             return None

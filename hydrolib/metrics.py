@@ -44,8 +44,9 @@ class Metric:
     @property
     def reported_unit(self) -> str:
         """The unit the metric is reported in: the signal's, its square·s for O, ..."""
+        integral = self.unit[:-2] if self.unit.endswith("/s") else f"{self.unit}·s"   # ∫ v dt in m
         return {"energy": "kJ", "overshoot": "-", "settling_time": "s", "oscillation": f"{self.unit}²·s",
-                "integral": f"{self.unit}·s"}.get(self.kind, self.unit)
+                "integral": integral}.get(self.kind, self.unit)
 
 
 def read_metrics(model) -> dict[str, Metric]:
@@ -136,12 +137,21 @@ def signal_unit(model, name: str) -> tuple[str, float]:
     return unit, _si_factor(unit)
 
 
-def check_windows(metrics: dict[str, Metric], t_end: float) -> None:
-    """A window must lie within the simulated time: say which metric, where."""
-    for m in metrics.values():
+def check_windows(metrics: dict[str, Metric], t_end: float, explicit: bool = False) -> dict[str, Metric]:
+    """The metrics whose window lies within the simulated time. A window beyond the circuit's own
+    t_end is an error in the file; beyond a shorter --t-end, that metric is left out, with a warning."""
+    import warnings
+    from .errors import HydroWarning
+    keep = {}
+    for name, m in metrics.items():
         if m.window and m.window[1] > t_end * (1 + 1e-9):
-            raise HydroError(f"metric '{m.name}': window ends at {m.window[1]:g} s, after the simulated "
-                             f"time {t_end:g} s", m.where)
+            message = f"metric '{m.name}': window ends at {m.window[1]:g} s, after the simulated time {t_end:g} s"
+            if not explicit:
+                raise HydroError(message, m.where)
+            warnings.warn(HydroWarning(message + " (--t-end): not computed", m.where))
+            continue
+        keep[name] = m
+    return keep
 
 
 def low_pass(t: np.ndarray, x: np.ndarray, cutoff: float) -> np.ndarray:

@@ -113,7 +113,8 @@ def _hold(model, y0, th, tab, module, hold):
     acc = [lay.state_index[f"{c.name}.{c.velocity_state}"] for c in model.spec.components.values()
            if hasattr(c, "velocity_state")]
     if len(acc) != len(hold):
-        raise HydroError(f"'hold' needs one held net per mechanism ({len(acc)} mechanisms, {len(hold)} nets)")
+        raise model.spec.source.error(("initial",), f"'hold' needs one held net per mechanism ({len(acc)} "
+                                      f"mechanisms, {len(hold)} nets)")
     dy, rec = np.zeros(model.n_states), np.zeros(max(1, len(lay.records)))
 
     def residual(p):

@@ -91,3 +91,33 @@ def test_mutated_circuits_load_or_raise_user_error(i, how, junk):
         compile_circuit(loads_circuit("\n".join(lines), "mutant.yaml"))
     except HydroError as exc:
         assert str(exc).strip()
+
+
+def test_a_typo_in_one_type_is_one_error_not_a_cascade(tmp_path):
+    bad = tmp_path / "c.yaml"
+    bad.write_text(CRANE.replace("type: counterbalance_valve", "type: counterbalanse_valve"))
+    r = CliRunner().invoke(app, ["simulate", str(bad)])
+    errors = [ln for ln in r.output.splitlines() if ln.startswith("error:")]
+    assert r.exit_code == 2 and len(errors) == 1 and "no component" not in r.output, r.output
+
+
+def test_hold_without_a_mechanism_names_the_initial_section(tmp_path):
+    bad = tmp_path / "c.yaml"
+    bad.write_text(CRANE.replace("  piston_side: hold ", "  piston_side: hold\n  rod_side: hold "))
+    r = CliRunner().invoke(app, ["simulate", str(bad), "--t-end", "0.1", "--out", str(tmp_path / "o")])
+    line = next(i for i, s in enumerate(bad.read_text().splitlines(), 1) if s.startswith("initial:"))
+    assert r.exit_code == 2 and f"c.yaml:{line}:" in r.output and "one held net per mechanism" in r.output
+
+
+def test_a_nan_set_is_refused(tmp_path):
+    r = CliRunner().invoke(app, ["simulate", str(CIRCUITS / "crane.yaml"), "--set", "psi=nan"])
+    assert r.exit_code == 2 and "not a finite number" in r.output
+
+
+def test_unused_parameter_warns_with_its_line(tmp_path):
+    f = tmp_path / "c.yaml"
+    f.write_text((CIRCUITS / "volume_charge.yaml").read_text().replace(
+        "components:", "parameters:\n  spare: {value: 3, doc: not used}\ncomponents:"))
+    r = CliRunner().invoke(app, ["simulate", str(f), "--out", str(tmp_path / "o")])
+    line = next(i for i, s in enumerate(f.read_text().splitlines(), 1) if "spare:" in s)
+    assert r.exit_code == 0 and "warning:" in r.output and f"c.yaml:{line}:" in r.output and "'spare'" in r.output

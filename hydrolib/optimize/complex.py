@@ -30,7 +30,7 @@ class Complex:
     alpha: float = 1.3            # reflection coefficient (Box)
     tol: float = 1e-4             # stop when best and worst agree within this (absolute on f)
     max_evaluations: int = 300
-    size: int | None = None       # points in the complex; 2n as in the paper
+    size: int | None = None       # points in the complex; 2n as in the paper, at least 3
     randomization: float = 0.0    # Complex-RF: random term in the retraction (0 = classic Box)
     forgetting: float = 0.0       # Complex-RF: ageing of old function values (0 = none)
     penalty: float = 1.0          # e outside the explicit bounds (the paper's e = 1)
@@ -53,7 +53,9 @@ class Complex:
         """Minimise f; f_many, if given, evaluates the starting complex in one call (in parallel)."""
         rng = np.random.default_rng(self.seed)
         lo, hi = (np.array(v, float) for v in zip(*self.bounds))
-        k = self.size or 2 * len(lo)
+        # 2n (the paper); at least 3, since with n = 1 two points collapse onto the better one
+        # (the centroid of the others is that point, and every retraction moves toward it)
+        k = self.size or max(2 * len(lo), 3)
         history: list[tuple[np.ndarray, float]] = []
 
         def evaluate(x):

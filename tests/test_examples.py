@@ -1,0 +1,100 @@
+"""The example circuits that are not the crane, each against its analytic answer (issue 13)."""
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+from hydrolib.metrics import read_metrics, solution_metrics
+from hydrolib.simulate import simulate
+
+from .conftest import CIRCUITS, model_of
+
+G = 9.81
+
+
+def test_meter_out_lowers_at_the_orifice_speed():
+    """Steady: p = m g / A_p and A_p |v| = Cv sqrt(p) (eq. 4), with the declared numbers."""
+    model = model_of("meter_out")
+    m = solution_metrics(simulate(model))
+    a_p = math.pi / 4 * 0.080 ** 2
+    p = 2000 * G / a_p
+    assert m["v_lower"] == pytest.approx(-2e-7 * math.sqrt(p) / a_p, rel=2e-3)
+
+
+def test_meter_out_optimisation_finds_the_orifice_for_50_mm_per_s(tmp_path):
+    """The Complex on one variable reaches the analytic Cv* = 0.05 A_p / sqrt(m g / A_p)."""
+    js = tmp_path / "o.json"
+    r = CliRunner().invoke(app, ["optimize", str(CIRCUITS / "meter_out.yaml"), "--out", str(tmp_path),
+                                 "--json", str(js)])
+    assert r.exit_code == 0, r.output
+    a_p = math.pi / 4 * 0.080 ** 2
+    best = json.loads(js.read_text())["best"]
+    assert best["cv"] == pytest.approx(0.05 * a_p / math.sqrt(2000 * G / a_p), rel=0.01)
+    assert best["objective"] < 5e-4     # |v + 50 mm/s| in m/s
+
+
+def test_valve_lift_speed_is_the_compensated_flow_over_the_area():
+    """The compensator holds p_0 across the metering edge, so Q = ξ(u) Q_rated whatever the load:
+    u = 0.6 on a 10 % overlap gives ξ = 0.5/0.9, and v = ξ Q_rated / A_p, at either load."""
+    model = model_of("valve_lift")
+    a_p = math.pi / 4 * 0.063 ** 2
+    expect = (0.5 / 0.9) * 40 / 60000 / a_p
+    for mass in (1500.0, 500.0):
+        m = solution_metrics(simulate(model, values={"mass": mass}))
+        assert m["v_lift"] == pytest.approx(expect, rel=5e-3), mass
+    assert 0 <= m["overshoot"] < 0.2 and 0 < m["settling"] < 1.0
+
+
+def test_cbv_holds_then_lowers_at_the_pressure_balance_of_eq_13():
+    model = model_of("cbv_lowering")
+    sol = simulate(model)
+    m = solution_metrics(sol)
+    a_p = math.pi / 4 * 0.100 ** 2
+    p2 = 8000 * G / a_p                                   # steady: the load's pressure
+    xi = (p2 + 3 * 30e5 - 150e5) / 300e5                  # eq. 13
+    cv = (120 / 60000) / math.sqrt(16e5)                  # eq. 6 from the datasheet point
+    assert abs(m["drift_held"]) < 1e-9                    # held: shut below cracking
+    assert m["xi_lower"] == pytest.approx(xi, rel=5e-3)
+    assert m["v_lower"] == pytest.approx(-xi * cv * math.sqrt(p2) / a_p, rel=5e-3)
+    assert abs(m["travel_after"]) < 1e-3                  # shut again once the pilot is released
+
+
+def test_metrics_against_hand_computed_values():
+    """Each metric kind on one solution, recomputed here from its definition."""
+    from hydrolib.metrics import Metric, evaluate
+    sol = simulate(model_of("valve_lift"))
+    t, v = sol.t, sol["v"]
+    w = (t >= 0.5) & (t <= 2.5)
+    metrics = {k: Metric(k, k, "v", (0.5, 2.5)) for k in ("mean", "min", "max", "peak", "final", "integral")}
+    got = evaluate(sol, metrics)
+    assert got["mean"] == pytest.approx(v[w].mean()) and got["final"] == pytest.approx(v[w][-1])
+    assert got["max"] == pytest.approx(v[w].max()) and got["peak"] == pytest.approx(np.abs(v[w]).max())
+    assert got["integral"] == pytest.approx(sol["s"][w][-1] - sol["s"][w][0], rel=1e-3)   # ∫ v dt = Δs
+
+
+def test_bad_metrics_are_refused_at_their_line(tmp_path):
+    text = (CIRCUITS / "meter_out.yaml").read_text()
+    cases = [
+        (text.replace("signal: v, window: [2 s, 3 s]", "signal: vv, window: [2 s, 3 s]"), "no signal 'vv'"),
+        (text.replace("window: [2 s, 3 s]", "window: [3 s, 2 s]"), "must run forward"),
+        (text.replace("window: [2 s, 3 s]", "window: [2 s, 30 s]"), "after the simulated time"),
+        (text.replace("kind: mean", "kind: average"), "unknown metric kind"),
+        (text.replace("    cv: {min: 0.5e-7", "    cw: {min: 0.5e-7"), "'cw' is not a circuit parameter"),
+    ]
+    for k, (body, message) in enumerate(cases):
+        f = tmp_path / f"c{k}.yaml"
+        f.write_text(body)
+        command = "optimize" if "cw" in message else "simulate"
+        r = CliRunner().invoke(app, [command, str(f), "--out", str(tmp_path / "o")])
+        assert r.exit_code == 2 and message in r.output and f"c{k}.yaml:" in r.output, (message, r.output)
+        assert len(r.output.strip().splitlines()) == 1, r.output
+
+
+def test_every_example_declares_metrics_that_exist():
+    for name in ("meter_out", "valve_lift", "cbv_lowering", "crane", "cylinder_lift"):
+        model = model_of(name)
+        if name != "cylinder_lift":
+            assert read_metrics(model), name
