@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 import sys
 import warnings
 from pathlib import Path
@@ -40,6 +41,10 @@ def user_errors(fn):
             for line in str(exc).splitlines():
                 print(f"error: {line}", file=sys.stderr)
             raise typer.Exit(2)
+        except OSError as exc:   # a path the user gave: a folder as --json, read-only --out, too long
+            where = exc.filename or ""
+            print(f"error: {where}: cannot write or read ({exc.strerror or exc})", file=sys.stderr)
+            raise typer.Exit(2)
     return wrapper
 
 
@@ -55,11 +60,25 @@ def parse_sets(items: list[str] | None) -> dict[str, str]:
 
 def out_dir(explicit: Path | None, circuit_name: str, sub: str = "") -> Path:
     d = explicit or Path("out") / circuit_name / sub
-    d.mkdir(parents=True, exist_ok=True)
+    if d.exists() and not d.is_dir():
+        raise HydroError("--out is a file, not a folder", str(d))
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise HydroError(f"cannot make the output folder ({exc.strerror})", str(d)) from None
+    if not os.access(d, os.W_OK):
+        raise HydroError("the output folder is not writable", str(d))
     return d
 
 
 def write_json(path: Path | None, payload: dict) -> None:
+    """JSON for scripts: strict (NaN and inf are refused, never written as invalid JSON)."""
     if path:
+        if path.is_dir():
+            raise HydroError("--json is a folder; give a file name", str(path))
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(payload, indent=2) + "\n")
+        try:
+            text = json.dumps(payload, indent=2, allow_nan=False)
+        except ValueError:
+            raise HydroError("the result holds a non-finite number (NaN or inf); nothing written", str(path)) from None
+        path.write_text(text + "\n")

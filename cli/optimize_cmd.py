@@ -37,6 +37,8 @@ def optimize(
     from hydrolib.optimize.run import run_optimization
     from hydrolib.optimize.study import METHODS
 
+    if workers is not None and workers < 1:
+        raise HydroError(f"--workers must be at least 1, got {workers}")
     if method not in METHODS:
         raise HydroError(f"--method must be one of {', '.join(METHODS)}, got '{method}'")
     with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed} simulations"),

@@ -18,7 +18,12 @@ from .errors import HydroError, HydroWarning
 from .units import QUANTITIES, _dims, describe_dims, registry, to_si
 from .yamlsrc import Source, load, loads
 
-NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+# names reach file names, CSV headers and generated code: identifiers only, and not too long
+NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
+
+
+def is_name(x) -> bool:
+    return isinstance(x, str) and NAME.fullmatch(x) is not None
 SECTIONS = ("name", "description", "fluid", "parameters", "components", "connections", "inputs",
             "outputs", "initial", "metrics", "sizing", "optimize", "calibration")
 
@@ -130,7 +135,7 @@ class _Builder:
         fluid = self.component("fluid", {"type": "fluid", **self.section("fluid")}, params, ("fluid",))
         comps = {}
         for name, body in self.section("components").items():
-            if not NAME.match(name) or name == "fluid":
+            if not is_name(name) or name == "fluid":
                 self.err(("components", name), "a component name is a plain identifier (letters, digits, _), not 'fluid'")
                 continue
             if not isinstance(body, dict):
@@ -148,9 +153,12 @@ class _Builder:
         inputs = self.signals("inputs", "net")
         outputs = self.signals("outputs", "signal")
         sections = {k: data[k] for k in ("initial", "metrics", "sizing", "optimize", "calibration") if k in data}
-        name = str(data.get("name", "circuit"))
-        if not NAME.match(name):
-            self.err(("name",), "the circuit name is a plain identifier")
+        name = data.get("name", "circuit")
+        if not is_name(name):
+            self.err(("name",), "the circuit name is a plain identifier of at most 64 letters, digits and _")
+            name = "circuit"
+        if not comps and not self.errors:
+            self.err(("components",) if "components" in data else (), "a circuit needs components and connections")
         return CircuitSpec(name, self.src, fluid, comps, nets, params, self.bindings, inputs, outputs, sections)
 
     # --- circuit parameters -------------------------------------------------------------------
@@ -158,6 +166,9 @@ class _Builder:
         out = {}
         for name, body in self.section("parameters").items():
             path = ("parameters", name)
+            if not is_name(name):
+                self.err(path, f"a parameter name is a plain identifier, got {name!r}")
+                continue
             doc = ""
             if isinstance(body, dict):
                 doc = str(body.get("doc", ""))
@@ -270,6 +281,8 @@ class _Builder:
         if tables:
             self.tables(comp, body.get(table_key), path + (table_key,))
         self.effects(comp, body.get("effects"), params, path + ("effects",))
+        for key, message in comp.validate():
+            self.err(path + (key,), message)
         return comp
 
     def resolve(self, value, params, path):
@@ -381,7 +394,7 @@ class _Builder:
         nets, seen = {}, {}
         for net, ports in self.section("connections").items():
             path = ("connections", net)
-            if not NAME.match(net):
+            if not is_name(net):
                 self.err(path, "a net name is a plain identifier")
                 continue
             if not isinstance(ports, list):
@@ -423,6 +436,9 @@ class _Builder:
         out = {}
         for name, body in self.section(key).items():
             path = (key, name)
+            if not is_name(name):   # it becomes a CSV column header and a file's legend
+                self.err(path, f"an {key[:-1]} name is a plain identifier (letters, digits, _), got {name!r}")
+                continue
             if isinstance(body, str):
                 body = {ref_key: body}
             allowed = {ref_key, "unit", "doc"} | ({"derivative_of"} if key == "inputs" else set())

@@ -6,6 +6,7 @@ dp/dt = β_eff(p)/ΣV · ΣQ (eq. 7, 10-11). Components only see names; this mod
 from __future__ import annotations
 
 import inspect
+import re
 import textwrap
 from dataclasses import dataclass, field
 
@@ -27,14 +28,48 @@ def compile_circuit(spec: CircuitSpec) -> CompiledModel:
     layout = lay_out(spec, nets)
     e = Emitter(spec, nets, layout)
     for comp in order(spec, nets):
-        e.comp = comp
+        e.begin(comp)
         comp.emit(e)
     for comp in spec.components.values():
-        e.comp = comp
+        e.begin(comp, "dynamics")
         comp.emit_dynamics(e)
+    e.begin(None)
     e.finish_nets()
+    check_signals(spec, layout)
     source = generate(spec, e)
     return CompiledModel(spec, layout, source)
+
+
+def check_signals(spec: CircuitSpec, layout: Layout) -> None:
+    """Each output names a signal that exists, and each declared unit fits its quantity."""
+    from .circuit import CircuitErrors, did_you_mean
+    from .results import _si_factor
+    from .units import QUANTITIES, _dims
+    errors = []
+    for key, signals in (("outputs", spec.outputs), ("inputs", spec.inputs)):
+        for sig in signals.values():
+            ref = sig.ref
+            if key == "outputs" and ref not in layout.state_index and ref not in layout.records:
+                errors.append(spec.source.error((key, sig.name, "signal"), f"no signal '{ref}'"
+                              f"{did_you_mean(ref, [*layout.states, *layout.records])} (a net's .p, a "
+                              "mechanical net's .s/.v/.F, or component.quantity)"))
+                continue
+            if sig.unit in ("", "-") or key == "inputs":
+                continue
+            q = layout.record_quantity[layout.records.index(ref)] if ref in layout.records else \
+                layout.state_quantity[layout.state_index[ref]]
+            if q == "any":
+                continue
+            try:
+                _si_factor(sig.unit)
+                ok = _dims(sig.unit) == _dims(QUANTITIES[q][0] or "dimensionless")
+            except Exception:  # noqa: BLE001 - pint's own errors for a unit it cannot read
+                ok = False
+            if not ok:
+                errors.append(spec.source.error((key, sig.name, "unit"), f"'{sig.unit}' is not a unit of "
+                              f"{q.replace('_', ' ')} (e.g. {QUANTITIES[q][2].split()[-1]})"))
+    if errors:
+        raise CircuitErrors(errors)
 
 
 @dataclass
@@ -141,10 +176,20 @@ class Emitter:
 
     def __post_init__(self):
         self.port_net = {cp: n for n in self.nets.values() for cp in n.ports}
-        self.ids = {name: i for i, name in enumerate(self.nets)}
+        self.ids = {name: name for name in self.nets}   # variables named by their net: p_piston_side
+        self.lines.append("# net pressures (states)")
         for name in self.nets:
             if f"{name}.p" in self.layout.state_index:
                 self.lines.append(f"p_{self.ids[name]} = y[{self.layout.state_index[name + '.p']}]")
+        self.names = {}
+
+    def begin(self, comp, what: str = "") -> None:
+        """A comment line per component, so that the generated code reads by name."""
+        self.comp = comp
+        if comp is None:
+            self.lines.append("# nets: flows into volumes (eq. 7, 10-11), motions, records")
+        else:
+            self.lines.append(f"# {comp.name} ({comp.type}){' ' + what if what else ''}")
 
     def _net(self, port) -> Net | None:
         return self.port_net.get((self.comp.name, port))
@@ -172,17 +217,23 @@ class Emitter:
     def deriv(self, name, expr) -> None:
         self.lines.append(f"dy[{self.layout.state_index[f'{self.comp.name}.{name}']}] = {expr}")
 
+    def _name(self, hint) -> str:
+        """A local variable named by its component and what it holds (cbv__cbv_flow_0)."""
+        base = f"{self.comp.name}__{hint}" if self.comp is not None else f"net__{hint}"
+        k = self.names.get(base, 0)
+        self.names[base] = k + 1
+        return base if k == 0 else f"{base}{k + 1}"
+
     def local(self, hint, expr) -> str:
-        self.counter += 1
-        var = f"{hint}_{self.counter}"
+        var = self._name(hint)
         self.lines.append(f"{var} = {expr}")
         return var
 
     def call(self, fn, *args, n=1):
         if fn not in self.kernels:
             self.kernels.append(fn)
-        self.counter += 1
-        outs = [f"x{self.counter}_{i}" for i in range(n)]
+        base = self._name(fn.__name__)
+        outs = [base] if n == 1 else [f"{base}_{i}" for i in range(n)]
         self.lines.append(f"{', '.join(outs)} = {fn.__name__}({', '.join(map(str, args))})")
         return outs[0] if n == 1 else outs
 
@@ -265,12 +316,44 @@ class Emitter:
                 self.lines.append(f"rec[{lay.add_record(net.name, 'any')}] = sig_{i}")
 
 
+INDEX = re.compile(r"\b(th|y|dy|rec)\[(\d+)\]")
+
+
+def annotate(line: str, layout: Layout) -> str:
+    """The line with a trailing comment naming every index it reads or writes (th[66] cbv.pilot_ratio)."""
+    names = {"th": layout.theta_names, "y": layout.states, "dy": [f"d/dt {s}" for s in layout.states],
+             "rec": layout.records}
+    found = dict.fromkeys(f"{v}[{i}] {names[v][int(i)]}" for v, i in INDEX.findall(line)
+                          if int(i) < len(names[v]))
+    return f"{line}  # {', '.join(found)}" if found and not line.lstrip().startswith("#") else line
+
+
+def _drop_empty_headings(lines: list[str]) -> list[str]:
+    """A component's comment line only where code follows it (a volume only adds to a sum)."""
+    out = []
+    for i, line in enumerate(lines):
+        nxt = lines[i + 1] if i + 1 < len(lines) else "#"
+        if line.startswith("# ") and nxt.startswith("# "):
+            continue
+        out.append(line)
+    return out
+
+
+def unique_kernels(fns) -> list:
+    """Each kernel once; two different functions with one name are an error, never a silent merge."""
+    out: dict[str, object] = {}
+    for fn in fns:
+        other = out.get(fn.__name__)
+        if other is not None and other is not fn:
+            raise RuntimeError(f"two kernels named '{fn.__name__}': {other.__module__}.{other.__qualname__} and "
+                               f"{fn.__module__}.{fn.__qualname__}; rename one")
+        out[fn.__name__] = fn
+    return list(out.values())
+
+
 def generate(spec: CircuitSpec, e: Emitter) -> str:
-    kernels = []
     declared = [fn for comp in spec.components.values() for fn in comp.kernels]
-    for fn in [*SHARED_KERNELS, *declared, *e.kernels]:
-        if fn.__name__ not in {k.__name__ for k in kernels}:
-            kernels.append(fn)
+    kernels = unique_kernels([*SHARED_KERNELS, *declared, *e.kernels])
     n = len(e.layout.states)
     switches = frozenset(i for name, i in e.layout.param_index.items() if name.endswith(".on"))
     base, gates = jacobian_pattern(e.lines, n, switches)
@@ -286,11 +369,15 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
              f"JAC_GATE_EXTRA = np.array({extra.tolist()}, dtype=np.bool_).reshape({m}, {n}, {n + 1})", ""]
     for fn in kernels:
         parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
-    body = "\n".join("    " + line for line in e.lines)
+    lines = [annotate(line, e.layout) for line in _drop_empty_headings(e.lines)]
+    body = "\n".join("    " + line for line in lines)
+    states = "\n".join(f"    y[{i}] {name} [{q}]" for i, (name, q) in
+                       enumerate(zip(e.layout.states, e.layout.state_quantity)))
     parts += ["@jit", "def rhs(t, y, th, tab, dy, rec):",
-              f'    """{spec.name}: {len(e.layout.states)} states, {len(e.layout.theta0)} parameters."""',
+              f'    """{spec.name}: {len(e.layout.states)} states, {len(e.layout.theta0)} parameters.\n\n'
+              f'    States, in order:\n{states}\n    """',
               body, ""]
     # the integrator's copy: the same lines without the records, which it never reads (20 % faster)
-    body = "\n".join("    " + line for line in e.lines if not line.startswith("rec["))
+    body = "\n".join("    " + line for line in lines if not line.startswith("rec["))
     parts += ["@jit", "def deriv(t, y, th, tab, dy):", '    """rhs without the records."""', body, ""]
     return "\n".join(parts)

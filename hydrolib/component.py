@@ -93,6 +93,10 @@ class Component:
     def emit_dynamics(self, e) -> None:
         """Derivatives that need every force on a mechanical net (mechanisms only)."""
 
+    def validate(self) -> list[tuple[str, str]]:
+        """(parameter, message) for values that are each in range but impossible together."""
+        return []
+
     def sizing_rules(self) -> list:
         """This component's design rules of section 4: callables rule(ctx) on a sizing.Sizing."""
         return []

@@ -79,6 +79,8 @@ def _sizing_and_simulation(model, circuit, sets, out: Path) -> dict:
         sz = run_sizing(circuit, lambda name: _sub(out, "sizing"))
         ctx["sizing"] = {"rows": sz["results"], "notes": sz["notes"], "warnings": sz["warnings"],
                          "missing": sz["missing"], "figures": [_rel(f, out) for f in sz["figures"]]}
+    if _data_driven(model.spec):
+        return ctx   # its inputs come only from measured data: a run without data says nothing
     sim = run_simulation(circuit, sets, None, lambda name: _sub(out, "simulation"))
     metrics = sim["summary"]["metrics"]
     if metrics or sim["figures"]:
@@ -86,6 +88,15 @@ def _sizing_and_simulation(model, circuit, sets, out: Path) -> dict:
                              "figures": [_rel(f, out) for f in sim["figures"]], "warnings": sim["warnings"],
                              "t_end": sim["summary"]["t_end"]}
     return ctx
+
+
+def _data_driven(spec) -> bool:
+    """Some declared input has no driver but the data (a bench that replays measurements)."""
+    for sig in spec.inputs.values():
+        ports = spec.nets.get(sig.ref, [])
+        if not any(spec.components[c].port(p).role == "out" for c, p in ports):
+            return True
+    return False
 
 
 def _results(model, with_dirs, out: Path) -> dict:

@@ -30,8 +30,9 @@ def overlay_figure(model, exp, curves: dict, path: Path, title: str) -> Path:
         for ax in (a, b):
             ax.grid(alpha=0.3)
         if row == 0:
-            a.legend(loc="upper right", fontsize=8)
-            b.legend(loc="upper right", fontsize=8)
+            # one legend, right of the right-hand panel: off the data of both
+            b.legend(*a.get_legend_handles_labels(), loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,
+                     frameon=False)
             a.set_title("measured and model")
             b.set_title("model − measured")
     for ax in axes[-1]:

@@ -101,6 +101,13 @@ class Cylinder(Component):
         return [f"{self.name} driven past its stroke of {h * 1e3:.0f} mm from {t0:.1f} s to {t1:.1f} s, by up "
                 f"to {over * 1e3:.1f} mm: the end stops hold it there; pressures in that time are end-stop forces"]
 
+    def validate(self):
+        d_p, d_r = self.values.get("piston_diameter"), self.values.get("rod_diameter")
+        if d_p == d_p and d_r == d_r and d_p is not None and d_r is not None and d_r >= d_p:
+            return [("rod_diameter", f"the rod ({d_r * 1e3:g} mm) must be thinner than the piston "
+                                     f"({d_p * 1e3:g} mm)")]
+        return []
+
     # --- sizing (section 4): area and force (eq. 1), buckling (eq. 2), flow (eq. 20), Fig. 9 --------
     def sizing_rules(self):
         return [self._geometry, self._piston_diameter, self._rod_diameter, self._required_flow,

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import csv
 import math
+import os
+import zlib
 from functools import lru_cache
 from pathlib import Path
 from typing import Callable
@@ -83,14 +85,24 @@ class Evaluator:
         self.metric_names = list(read_metrics(model))
         columns = [*names] + ([_column(model, load)] if load else [])
         units = {m.name: m.reported_unit.replace("²", "^2").replace("·", "*") for m in read_metrics(model).values()}
-        self.header = [*columns, *(f"{n} [{units[n]}]" for n in self.metric_names), "status"]
+        self.header = [*columns, *(f"{n} [{units[n]}]" for n in self.metric_names), "status", "crc32"]
         if log is not None:
             log.parent.mkdir(parents=True, exist_ok=True)
+            self.lock = folder_lock(log.parent)
             if resume and log.exists():
                 self._read(log)
             else:
+                if log.exists():   # a finished or abandoned run: kept, not overwritten
+                    log.replace(log.with_name("evaluations.previous.csv"))
                 with log.open("w", newline="") as fh:
                     csv.writer(fh).writerow(self.header)
+
+    def close(self) -> None:
+        """Release the folder's lock (also released when the process ends, however it ends)."""
+        lock = getattr(self, "lock", None)
+        if lock is not None:
+            lock.close()
+            self.lock = None
 
     def key(self, design: dict, load: float | None) -> tuple:
         return (*(float(design[n]) for n in self.names), *(() if self.load is None else (float(load),)))
@@ -121,8 +133,9 @@ class Evaluator:
         row = [repr(x) for x in key]
         row += ["nan"] * len(self.metric_names) if m is None else [repr(float(m[f])) for f in self.metric_names]
         row.append("failed" if m is None else "ok")
+        row.append(_crc(row))
         with self.log.open("a", newline="") as fh:
-            csv.writer(fh).writerow(row)
+            csv.writer(fh).writerow(row)   # one write per row; the checksum catches a torn one
 
     def _read(self, log: Path):
         with log.open(newline="") as fh:
@@ -131,18 +144,45 @@ class Evaluator:
             raise HydroError(f"{log}: cannot resume, its header is not {','.join(self.header)}")
         k, good = len(self.names) + (self.load is not None), [rows[0]]
         for line, row in enumerate(rows[1:], start=2):
-            if len(row) != len(self.header):
-                continue  # a row cut short by the interruption: simulate it again
+            if len(row) != len(self.header) or row[-1] != _crc(row[:-1]):
+                continue  # a row torn by an interruption, or altered: simulated again, never misread
             good.append(row)
             try:
                 key = tuple(float(x) for x in row[:k])
                 vals = [float(x) for x in row[k:k + len(self.metric_names)]]
             except ValueError:
                 raise HydroError(f"{log}:{line}: not a number in this row") from None
-            ok = row[-1] == "ok" and all(math.isfinite(v) for v in vals)
+            ok = row[-2] == "ok" and all(math.isfinite(v) for v in vals)
             self.cache[key] = dict(zip(self.metric_names, vals)) if ok else None
-        with log.open("w", newline="") as fh:  # without the cut row, so appends start on a new line
+        tmp = log.with_suffix(".csv.tmp")   # without the torn rows, so appends start on a new line;
+        with tmp.open("w", newline="") as fh:   # written aside and renamed: a kill now loses nothing
             csv.writer(fh).writerows(good)
+        tmp.replace(log)
+
+
+def _crc(row: list[str]) -> str:
+    """A row's checksum: a torn or edited row fails it (a cut inside a number still parses)."""
+    return f"{zlib.crc32(','.join(row).encode()):08x}"
+
+
+def folder_lock(folder: Path):
+    """An exclusive lock on an output folder for as long as this process lives (released by the
+    kernel even after kill -9): a second run into the same folder is refused, not interleaved."""
+    import fcntl
+    fh = open(folder / ".hydro.lock", "a+")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        fh.seek(0)
+        other = fh.read().strip() or "another process"
+        fh.close()
+        raise HydroError(f"another hydro run ({other}) is writing into this folder; wait for it, or give "
+                         "another --out", str(folder)) from None
+    fh.seek(0)
+    fh.truncate()
+    fh.write(f"pid {os.getpid()}")
+    fh.flush()
+    return fh
 
 
 def _column(model, name: str) -> str:

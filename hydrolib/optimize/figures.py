@@ -30,7 +30,7 @@ def convergence_figure(runs: list, path: Path, ospec) -> Path:
     ax.set_ylabel("error e (eq. 34) [-]")
     ax.set_title("Complex method: every evaluation (dots) and the best so far (lines)")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7, loc="best", ncol=2 if len(runs) > 6 else 1)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, ncol=2 if len(runs) > 12 else 1)
     return _save(fig, path)
 
 
@@ -98,7 +98,7 @@ def optimum_figure(sols: list, labels: list[str], title: str, path: Path) -> Pat
         ax.set_title(label, fontsize=10)
         ax.grid(alpha=0.3)
         if names:
-            ax.legend(loc="best", fontsize=8)
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     axes[-1, 0].set_xlabel("time [s]")
     fig.suptitle(title, fontsize=11)
     return _save(fig, path)

@@ -22,12 +22,15 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     backend = DaskBackend(scheduler, path, sets) if scheduler else LocalBackend(model, workers)
     ev = Evaluator(model, values, tuple(v.name for v in ospec.variables), ospec.load, out / "evaluations.csv",
                    resume=resume, backend=backend, progress=progress)
-    nominal = nominal_metrics(ev, ospec)
-    results = []
-    for concept in concepts:
-        say = (lambda text, c=concept: stage(f"{c}: {text}")) if stage else (lambda text: None)
-        results.append(_concept(model, values, ev, concept, ospec, nominal, out, search, grid, method, say))
-        _write(out, results, nominal, ev)   # after each concept: nothing lost if interrupted
+    try:
+        nominal = nominal_metrics(ev, ospec)
+        results = []
+        for concept in concepts:
+            say = (lambda text, c=concept: stage(f"{c}: {text}")) if stage else (lambda text: None)
+            results.append(_concept(model, values, ev, concept, ospec, nominal, out, search, grid, method, say))
+            _write(out, results, nominal, ev)   # after each concept: nothing lost if interrupted
+    finally:
+        ev.close()
     o_nom = next(iter(nominal.values()), None)
     payload = results[0] if len(results) == 1 else {"concepts": results, "O_nom": o_nom, "nominal": nominal}
     payload["circuit"] = model.spec.name
