@@ -5,6 +5,7 @@ from pathlib import Path
 from typing import Optional
 
 import typer
+from rich.markup import escape
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -86,5 +87,5 @@ def calibrate(
     out.print(ranking)
     out.print(_error_table("error before and after", {"before": payload["error_before"], "after": payload["error_after"]}))
     out.print(payload["verdict"])
-    out.print(f"calibrated circuit: {payload['calibrated_circuit']}")
+    out.print(f"calibrated circuit: {escape(payload['calibrated_circuit'])}")
     write_json(json_, payload)

@@ -46,8 +46,9 @@ def main() -> None:
         hint = f" (see hydro {exc.ctx.command.name} --help)" if exc.ctx and exc.ctx.command.name else ""
         print(f"error: {exc.format_message()}{hint}", file=sys.stderr)
         raise SystemExit(2)
-    except click.Exit as exc:
-        raise SystemExit(exc.exit_code)
+    except click.ClickException as exc:
+        print(f"error: {exc.format_message()}", file=sys.stderr)
+        raise SystemExit(2)
     except click.Abort:
         print("error: interrupted", file=sys.stderr)
         raise SystemExit(130)

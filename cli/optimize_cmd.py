@@ -52,11 +52,14 @@ def optimize(
     out.print(_table3(payload))
     results = payload.get("concepts", [payload])
     for r in results:
+        if not r["best"]["works"]:
+            out.print(f"[yellow]warning:[/yellow] {escape(r['concept'])}: no design found meets the constraints at "
+                      "every case; the best shown violates them (e = penalty)")
         if not r["converged"]:
             out.print(f"[yellow]warning:[/yellow] {escape(r['concept'])}: the Complex stopped at its evaluation limit "
                       "before best and worst agreed within the tolerance (raise max_evaluations or --restarts)")
     folder = Path(payload["evaluations_csv"]).parent
-    out.print(f"{payload['simulations']} new simulations; results in {folder}/ (evaluations.csv, optimize.json, PNGs)")
+    out.print(f"{payload['simulations']} new simulations; results in {escape(str(folder))}/ (evaluations.csv, optimize.json, PNGs)")
     write_json(json_, payload)
 
 

@@ -5,6 +5,7 @@ from pathlib import Path
 from typing import Optional
 
 import typer
+from rich.markup import escape
 
 from .common import out, out_dir, parse_sets, user_errors
 from .main import app
@@ -23,4 +24,4 @@ def report(
     from reports.render import build_report
     folder = out_ or out_dir(None, load_circuit(circuit).name, "report")
     page = build_report(circuit, Path(folder), with_, parse_sets(set_))
-    out.print(f"report: {page}")
+    out.print(f"report: {escape(str(page))}")

@@ -40,5 +40,5 @@ def simulate(
     out.print(table)
     for w in result["warnings"]:
         out.print(f"[yellow]warning:[/yellow] {escape(w)}")
-    out.print(f"results in {result['out']}/ (results.csv, {', '.join(Path(f).name for f in result['figures'])})")
+    out.print(escape(f"results in {result['out']}/ (results.csv, {', '.join(Path(f).name for f in result['figures'])})"))
     write_json(json_, result["summary"])

@@ -1,10 +1,10 @@
 """The library calls behind each command: load, compile, run, write. The CLI only formats."""
 from __future__ import annotations
 
-import json
 
 from .circuit import load_circuit
 from .errors import HydroError
+from .jsonio import write_json
 from .compiler import compile_circuit
 from .simulate import SolverOptions, default_t_end, simulate
 
@@ -46,7 +46,7 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None) -> 
     table["rhs evaluations"] = (sol.stats["rhs_evals"], "")
     summary["warnings"] = validity_warnings(sol)
     summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)]
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_json(out / "summary.json", summary)
     return {"circuit": model.spec.name, "summary": summary, "table": table, "out": str(out),
             "figures": summary["figures"], "warnings": summary["warnings"], "solution": sol}
 
@@ -75,6 +75,6 @@ def run_sizing(path, out_dir) -> dict:
     payload = {"results": {k: {x: v[x] for x in ("value", "unit", "display", "equation", "declared", "ok", "kind")}
                            for k, v in table.items()}, "notes": notes, "warnings": warnings,
                "not_applied": missing, "margin": MARGIN, "failed": [k for k, v in table.items() if v["ok"] is False]}
-    (out / "sizing.json").write_text(json.dumps(payload, indent=2) + "\n")
+    write_json(out / "sizing.json", payload)
     return {"circuit": spec.name, "results": table, "notes": notes, "warnings": warnings, "missing": missing,
             "figures": [str(f) for f in drawn], "figure": str(drawn[0]) if drawn else None, "payload": payload}

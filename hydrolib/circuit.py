@@ -295,6 +295,9 @@ class _Builder:
         return value
 
     def value(self, value, param: Param, params, path, comp_name) -> float:
+        if value is None:
+            self.err(path, f"'{param.name}' has no value; give one ({param.doc})")
+            return float("nan")
         v = self.resolve(value, params, path)
         if v is None:
             return float("nan")

@@ -186,7 +186,11 @@ def evaluate(sol, metrics: dict[str, Metric]) -> dict[str, float]:
         w = (t >= m.window[0]) & (t <= m.window[1]) if m.window else np.ones(t.size, bool)
         if not w.any():
             raise HydroError(f"metric '{m.name}': no output sample in its window", m.where)
-        out[m.name] = float(_KIND[m.kind](sig, m, t, sig[m.signal], w))
+        value = float(_KIND[m.kind](sig, m, t, sig[m.signal], w))
+        if not np.isfinite(value):
+            raise HydroError(f"metric '{m.name}' is {value} ({m.signal} is not finite in its window): "
+                             "the simulation left physics", m.where)
+        out[m.name] = value
     return out
 
 

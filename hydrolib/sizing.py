@@ -71,12 +71,19 @@ class Sizing:
         if spec[0] is list:
             if not isinstance(value, list) or not value:
                 raise src.error(("sizing", key), f"'{key}' is a list of {spec[1]}s")
-            return [si_at(src, ("sizing", key, i), v, spec[1]) for i, v in enumerate(value)]
+            xs = [si_at(src, ("sizing", key, i), v, spec[1]) for i, v in enumerate(value)]
+            for i, x in enumerate(xs):
+                if not (math.isfinite(x) and x > 0):
+                    raise src.error(("sizing", key, i), f"'{key}' holds positive values only, got {value[i]!r}")
+            return xs
         if spec[0] is dict:
             if not isinstance(value, dict) or set(value) != set(spec[1]):
                 raise src.error(("sizing", key), f"'{key}' is {{{', '.join(spec[1])}}}")
-            return (si_at(src, ("sizing", key, "flow"), value["flow"], "flow"),
+            pair = (si_at(src, ("sizing", key, "flow"), value["flow"], "flow"),
                     si_at(src, ("sizing", key, "pressure_drop"), value["pressure_drop"], "pressure"))
+            if not all(math.isfinite(x) and x > 0 for x in pair):
+                raise src.error(("sizing", key), f"'{key}' needs a positive flow and pressure drop")
+            return pair
         x = si_at(src, ("sizing", key), value, spec[0])
         if not (math.isfinite(x) and x > 0) and key not in ("return_pressure",):
             raise src.error(("sizing", key), f"'{key}' must be positive, got {value!r}")

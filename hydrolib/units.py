@@ -40,6 +40,9 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
 }
 
 
+_NUMBER_FIRST = __import__("re").compile(r"\s*[-+]?(\d|\.\d)")
+
+
 @lru_cache(maxsize=1)
 def registry():
     import pint  # imported here: only loading a circuit or data pays for it
@@ -77,6 +80,8 @@ def to_si(value, quantity: str, *, allow_bare: bool = False) -> float:
         number = None
     if number is not None:
         return to_si(number, quantity, allow_bare=allow_bare)
+    if not _NUMBER_FIRST.match(text):   # 'kg' alone would read as 1 kg: a value needs its number
+        raise ValueError(f"'{value}' has no number; expected something like '{example}'")
     try:
         q = registry().Quantity(text)
     except Exception:

@@ -113,10 +113,23 @@ def _results(model, with_dirs, out: Path) -> dict:
     return ctx
 
 
+def _load(path: Path) -> dict:
+    """A result file, or a one-line error naming it (corrupt, truncated, or not hydro's)."""
+    try:
+        payload = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise HydroError(f"--with: cannot read this result file ({exc})", str(path)) from None
+    if not isinstance(payload, dict):
+        raise HydroError("--with: not a hydro result file", str(path))
+    return payload
+
+
 def _same_circuit(folder: Path, name: str) -> None:
+    if not folder.is_dir():
+        raise HydroError("--with takes a result folder (holding optimize.json or calibration.json)", str(folder))
     for f in ("optimize.json", "calibration.json"):
         if (folder / f).exists():
-            other = json.loads((folder / f).read_text()).get("circuit", name)
+            other = _load(folder / f).get("circuit", name)
             if other != name:
                 raise HydroError(f"--with {folder}: these are results of circuit '{other}', not '{name}'")
 
@@ -138,8 +151,10 @@ def _copy_figures(folder: Path, dest: Path) -> list[str]:
 
 
 def _optimisation(folder: Path, dest: Path) -> dict:
-    payload = json.loads((folder / "optimize.json").read_text())
+    payload = _load(folder / "optimize.json")
     concepts = payload.get("concepts", [payload])
+    if not payload.get("table3") or not all(isinstance(c, dict) and "nominal" in c for c in concepts):
+        raise HydroError("--with: an optimisation result of another hydro version, or cut short", str(folder / "optimize.json"))
     c0 = concepts[0]
     variables = [k for k in payload["table3"][0] if k not in ("concept", "objective", "at_max_load",
                                                                "over_nominal", "load_range_kg") and k not in c0["conditions"]]
@@ -150,5 +165,9 @@ def _optimisation(folder: Path, dest: Path) -> dict:
 
 
 def _calibration(folder: Path, dest: Path) -> dict:
-    payload = json.loads((folder / "calibration.json").read_text())
+    payload = _load(folder / "calibration.json")
+    missing = {"verdict", "selected", "fit", "error_before", "error_after", "candidates"} - set(payload)
+    if missing:
+        raise HydroError(f"--with: a calibration result without {', '.join(sorted(missing))} (cut short?)",
+                         str(folder / "calibration.json"))
     return {"folder": str(folder), **payload, "figures": _copy_figures(folder, dest)}

@@ -1,12 +1,12 @@
 """`hydro compare` and `hydro calibrate` as library calls: they return the JSON payload."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import HydroError
+from ..jsonio import write_json
 from ..units import display_unit
 from .compare import error_summary, predict
 from .data import load_experiments
@@ -38,7 +38,7 @@ def run_compare(path, data_files, sets, out_dir) -> dict:
     per_file = {exp.name: error_summary(model, [exp], [p]) for exp, p in zip(exps, preds)}
     payload = {**e, "files": per_file, "figures": figures,
                "ignored_columns": {exp.name: exp.ignored for exp in exps if exp.ignored}}
-    (out / "compare.json").write_text(json.dumps(payload, indent=2) + "\n")
+    write_json(out / "compare.json", payload)
     return payload
 
 
@@ -60,6 +60,10 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     from ..api import load_model
     model, _ = load_model(path, sets)
     cal = read_calibration_spec(model, fit_options)
+    _check_effects(model, effects)
+    if not cal.params and effects == "none":
+        raise HydroError("nothing to fit: the circuit has no 'calibration: {fit: ...}' and no --fit was given "
+                         "(and --effects none adds no effect)", model.spec.source.filename)
     exps = load_experiments(model, data_files)
     sigma = sigmas(model, exps, cal.noise)
     sel = EffectSelection(model, cal.params, model.theta(), sigma, effects=effects, starts=cal.starts,
@@ -68,13 +72,18 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     out.mkdir(parents=True, exist_ok=True)
     after = sel.after_
     fitted = {p.name: (float(v), p.quantity, float(s)) for p, v, s in zip(after.params, after.values, after.stderr)}
+    alone = {qs[0]: cp for cp, qs in model.layout.bindings.items() if len(qs) == 1}
     out_yaml = calibrated_circuit(path, fitted, [(c.component, c.effect) for c in sel.selected_], data_files,
-                                  out / f"{model.spec.name}.calibrated.yaml")
+                                  out / f"{model.spec.name}.calibrated.yaml", alone)
     payload = {"circuit": model.spec.name, **_results(model, sel, exps, sigma),
                "calibrated_circuit": str(out_yaml), "paper_estimate": _paper_estimate(model, exps),
                "figures": _figures(model, sel, exps, out, cal.threshold)}
-    payload["verdict"] = verdict(sel, payload["error_before"], payload["error_after"])
-    (out / "calibration.json").write_text(json.dumps(payload, indent=2) + "\n")
+    as_written = [predict(model, x, model.theta())[0] for x in exps]
+    payload["error_as_written"] = error_summary(model, exps, as_written) if all(p is not None for p in as_written) else None
+    payload["reaches_noise"] = _reaches_noise(payload["error_after"], payload["noise"])
+    payload["verdict"] = verdict(sel, payload["error_before"], payload["error_after"], payload["reaches_noise"],
+                                 payload["error_as_written"])
+    write_json(out / "calibration.json", payload)
     return payload
 
 
@@ -140,11 +149,36 @@ def _paper_estimate(model, exps) -> dict | None:
     return {"spring_stiffness_eq14_16": {"value": est["value"] / 1e5, "unit": "bar", "samples": est["samples"]}}
 
 
-def verdict(sel, e_before, e_after) -> str:
+def _check_effects(model, effects) -> None:
+    """--effects names catalogue effects of this circuit (component.effect or effect)."""
+    from ..circuit import did_you_mean
+    from .select import candidates
+    if effects in ("auto", "none"):
+        return
+    known = {f"{c.component}.{c.effect}" for c in candidates(model, model.theta())}
+    short = {k.split(".", 1)[1] for k in known}
+    for name in effects:
+        if name not in known and name not in short:
+            raise HydroError(f"--effects {name}: not an effect this circuit can switch on"
+                             f"{did_you_mean(name, known | short)} (have: {', '.join(sorted(known)) or 'none'})")
+
+
+def _reaches_noise(e_after, noise) -> bool:
+    """The fit reaches the data: every signal's RMS within twice its noise level σ."""
+    return all(s["rms"] <= 2.0 * noise[n]["value"] for n, s in e_after["signals"].items() if n in noise)
+
+
+def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
     b, a = e_before["total_nrmse"], e_after["total_nrmse"]
+    written = f" (as written: {as_written['total_nrmse']:.3g})" if as_written else ""
+    worst = max(e_after["signals"].items(), key=lambda kv: kv[1]["nrmse"])
+    gap = (f" It does not reach the data: {worst[0]} is still {worst[1]['rms']:.3g} {worst[1]['unit']} RMS, more "
+           "than twice the noise; the model lacks something the catalogue does not have, or the fit stalled."
+           if not reaches_noise else "")
     if not sel.selected_:
-        return (f"The declared model explains the data (total NRMSE {b:.3g}): no catalogue effect lowers "
+        head = (f"The declared model, fitted, leaves total NRMSE {b:.3g}{written}; no catalogue effect lowers "
                 f"the BIC by more than the threshold, so none is added.")
+        return head + (gap or " The fit reaches the noise: the declared model explains the data.")
     names = ", ".join(f"{c.component}.{c.effect}" for c in sel.selected_)
-    return (f"The declared model leaves a structured residual (total NRMSE {b:.3g}); adding {names} "
-            f"lowers it to {a:.3g}.")
+    return (f"The declared model, fitted, leaves a structured residual (total NRMSE {b:.3g}{written}); adding "
+            f"{names} lowers it to {a:.3g}.{gap}")

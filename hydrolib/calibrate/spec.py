@@ -40,8 +40,11 @@ def read_calibration_spec(model, fit_options: list[str] | None = None) -> Calibr
     unknown = set(sec) - {"fit", "noise", "starts", "seed", "threshold"}
     if unknown:
         raise src.error(("calibration", sorted(unknown)[0]), f"unknown calibration setting '{sorted(unknown)[0]}'")
+    fits = sec.get("fit") or {}
+    if not isinstance(fits, dict):
+        raise src.error(("calibration", "fit"), "expected a mapping NAME: {min: ..., max: ...}")
     section = {}
-    for name, body in (sec.get("fit") or {}).items():
+    for name, body in fits.items():
         where = ("calibration", "fit", name)
         d = declared(model, name)
         if d is None:
@@ -55,13 +58,30 @@ def read_calibration_spec(model, fit_options: list[str] | None = None) -> Calibr
         section[name] = p
     params = list(section.values()) if fit_options is None else [_option(model, o, section) for o in fit_options]
     noise = {}
+    if not isinstance(sec.get("noise") or {}, dict):
+        raise src.error(("calibration", "noise"), "expected a mapping OUTPUT: sigma")
     for name, value in (sec.get("noise") or {}).items():
         if name not in spec.outputs:
             raise src.error(("calibration", "noise", name), f"'{name}' is not a declared output")
         from ..results import signal_quantity
         noise[name] = si_at(src, ("calibration", "noise", name), value, signal_quantity(model, spec.outputs[name].ref))
-    return CalibrationSpec(params, noise, int(sec.get("starts", 3)), int(sec.get("seed", 0)),
-                           float(sec.get("threshold", 10.0)))
+    return CalibrationSpec(params, noise, _whole(src, sec, "starts", 3, 1), _whole(src, sec, "seed", 0, 0),
+                           _positive(src, sec, "threshold", 10.0))
+
+
+def _whole(src, sec, key, default, low) -> int:
+    v = sec.get(key, default)
+    if not isinstance(v, int) or isinstance(v, bool) or v < low:
+        raise src.error(("calibration", key), f"'{key}' must be a whole number ≥ {low}, got {v!r}")
+    return v
+
+
+def _positive(src, sec, key, default) -> float:
+    import math
+    v = sec.get(key, default)
+    if not isinstance(v, (int, float)) or isinstance(v, bool) or not (math.isfinite(v) and v > 0):
+        raise src.error(("calibration", key), f"'{key}' must be a positive number, got {v!r}")
+    return float(v)
 
 
 def _option(model, text: str, section: dict) -> FitParam:

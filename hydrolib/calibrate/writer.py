@@ -1,11 +1,13 @@
-"""Write the calibrated circuit: the original file's data with effects switched on and fitted
-values written in, runnable as is (`hydro simulate DIR/<circuit>.calibrated.yaml`)."""
+"""Write the calibrated circuit: the original file with effects switched on and fitted values
+written in, runnable as is (`hydro simulate DIR/<circuit>.calibrated.yaml`).
+
+ruamel.yaml's round trip keeps the user's comments, key order and `$parameter` bindings: a fitted
+component parameter that is bound to a circuit parameter is written into that parameter."""
 from __future__ import annotations
 
 import datetime as _dt
+import io
 from pathlib import Path
-
-import yaml
 
 from ..units import QUANTITIES, display_unit, to_si
 
@@ -23,16 +25,27 @@ def format_value(value: float, quantity: str) -> str | float:
         return f"{value:.6g} {QUANTITIES[quantity][0]}"
 
 
+def _shown(text: str) -> str:
+    """A file name as it may appear in a comment line: no newline or control character gets in."""
+    return text if text.isprintable() else repr(text)
+
+
 def calibrated_circuit(source_path, fitted: dict[str, tuple[float, str, float]], effects: list[tuple[str, str]],
-                       data_files: list[str], out_path: Path) -> Path:
-    """fitted: name -> (value SI, quantity, stderr SI); effects: (component, effect) to switch on."""
-    data = yaml.safe_load(Path(source_path).read_text())
+                       data_files: list[str], out_path: Path, bindings: dict[str, str] | None = None) -> Path:
+    """fitted: name -> (value SI, quantity, stderr SI); effects: (component, effect) to switch on;
+    bindings: qualified parameter -> the circuit parameter it is bound to (only if bound alone)."""
+    from ruamel.yaml import YAML
+    rt = YAML()
+    rt.preserve_quotes = True
+    rt.width = 4096
+    data = rt.load(Path(source_path).read_text(encoding="utf-8-sig"))
     for comp, effect in effects:
         _effects_of(data, comp).setdefault(effect, {})
     notes = []
     for name, (value, quantity, stderr) in fitted.items():
         text = format_value(value, quantity)
         notes.append(f"#   {name} = {text} (± {format_value(stderr, quantity) if stderr == stderr else 'n/a'})")
+        name = (bindings or {}).get(name, name)   # bound to $psi: the fitted value goes into psi
         parts = name.split(".")
         if len(parts) == 1:
             body = data.setdefault("parameters", {}).get(name)
@@ -48,11 +61,13 @@ def calibrated_circuit(source_path, fitted: dict[str, tuple[float, str, float]],
             if not isinstance(effs.get(effect), dict):
                 effs[effect] = {}
             effs[effect][param] = text
-    header = [f"# Calibrated by hydro calibrate on {_dt.date.today().isoformat()} from {Path(source_path).name}",
-              f"# against {', '.join(Path(f).name for f in data_files)}.",
+    header = [f"# Calibrated by hydro calibrate on {_dt.date.today().isoformat()} from {_shown(Path(source_path).name)}",
+              f"# against {', '.join(_shown(Path(f).name) for f in data_files)}.",
               f"# Effects switched on: {', '.join(f'{c}.{e}' for c, e in effects) or 'none'}. Fitted values:",
               *notes, ""]
-    out_path.write_text("\n".join(header) + yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    buf = io.StringIO()
+    rt.dump(data, buf)
+    out_path.write_text("\n".join(header) + buf.getvalue())
     return out_path
 
 

@@ -32,6 +32,14 @@ class VelocityReference(Component):
     type = "velocity_reference"
     figure_signals = (("position", "s_ref", "length"), ("velocity", "v_ref", "velocity"))
     doc = "Trapezoidal lift-pause-lower velocity reference and its integral (eq. 3, Fig. 10-11)."
+
+    def validate(self):
+        """A trapezoid ramps up and down within Δt: eq. 3's v_max = h/(Δt - t_ramp) needs 2 t_ramp ≤ Δt."""
+        dt, tr = self.values.get("duration"), self.values.get("ramp_time")
+        if dt == dt and tr == tr and dt is not None and tr is not None and not 2 * tr <= dt:
+            return [("ramp_time", f"ramp time {tr:g} s: both ramps must fit in the duration {dt:g} s "
+                                  "(2 t_ramp ≤ Δt, eq. 3)")]
+        return []
     ports = (Port("velocity", SIGNAL, "v_ref [m/s]", role="out", optional=True),
              Port("position", SIGNAL, "s_ref [m]", role="out", optional=True))
     params = (

@@ -22,7 +22,15 @@ def run_metrics(model, values_list: list[dict], metrics=None) -> list[dict | Non
     from ..metrics import evaluate, read_metrics
     from ..simulate import simulate_batch
     metrics = read_metrics(model) if metrics is None else metrics
-    return [None if s is None else evaluate(s, metrics) for s in simulate_batch(model, values_list)]
+    return [None if s is None else _or_none(evaluate, s, metrics) for s in simulate_batch(model, values_list)]
+
+
+def _or_none(fn, *args):
+    """A design whose metrics are not finite counts as a failed simulation (e = penalty)."""
+    try:
+        return fn(*args)
+    except HydroError:
+        return None
 
 
 class LocalBackend:

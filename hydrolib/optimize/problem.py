@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, replace
 from ..circuit import did_you_mean, si_at
 from ..errors import HydroError
 
+NON_NEGATIVE = ("peak", "oscillation", "overshoot", "settling_time")
 SETTINGS = {"variables", "load", "max_load", "min_load", "load_step", "objective", "constraints",
             "concepts", "penalty", "tolerance", "max_evaluations", "seed", "restarts"}
 
@@ -203,6 +204,9 @@ def _bound(spec, src, path, name, body, metrics) -> Bound:
     hi = si_at(src, path + ("max",), body["max"], q) if "max" in body else math.inf
     if not lo <= hi:
         raise src.error(path, "min must not exceed max")
+    if metrics[metric].kind in NON_NEGATIVE and hi < 0:
+        raise src.error(path + ("max",), f"'{metric}' ({metrics[metric].kind}) is never negative: "
+                        "no design could meet this bound")
     return Bound(name, metric, lo, hi, scale, str(body.get("doc", "")))
 
 

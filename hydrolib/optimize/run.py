@@ -1,7 +1,7 @@
 """`hydro optimize` as one library call: read the problem, run the concepts, write files, report."""
 from __future__ import annotations
 
-import json
+from ..jsonio import write_json
 from pathlib import Path
 
 from ..errors import HydroError
@@ -37,7 +37,7 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     payload["table3"] = table3(results)
     payload["simulations"] = ev.simulated
     payload["evaluations_csv"] = str(out / "evaluations.csv")
-    (out / "optimize.json").write_text(json.dumps(payload, indent=2) + "\n")
+    write_json(out / "optimize.json", payload)
     return payload
 
 
@@ -167,5 +167,4 @@ def _slug(concept: str) -> str:
 
 
 def _write(out: Path, results, nominal, ev):
-    (out / "optimize.partial.json").write_text(json.dumps({"concepts": results, "nominal": nominal,
-                                                           "simulations": ev.simulated}, indent=2) + "\n")
+    write_json(out / "optimize.partial.json", {"concepts": results, "nominal": nominal, "simulations": ev.simulated})

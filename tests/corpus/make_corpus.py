@@ -1,0 +1,350 @@
+"""Writes tests/corpus/cases.json: broken, extreme and hostile inputs, one case each (issue 17).
+
+Each case is a command line and the files it reads (text, or bytes as latin-1/base64). The test
+(tests/test_corpus.py) runs every case and asserts: exit 2 with `error:` lines and no traceback,
+or exit 0 with finite results — never a traceback, never NaN with exit 0, never a hang.
+Run `python tests/corpus/make_corpus.py` after changing it; the JSON is committed.
+"""
+from __future__ import annotations
+
+import base64
+import json
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+CIRCUITS = HERE.parents[1] / "circuits"
+CRANE = (CIRCUITS / "crane.yaml").read_text()
+METER = (CIRCUITS / "meter_out.yaml").read_text()
+CHARGE = (CIRCUITS / "volume_charge.yaml").read_text()
+BENCH = (CIRCUITS / "cbv_bench.yaml").read_text()
+SEAL = (CIRCUITS / "seal_friction.yaml").read_text()
+
+CASES: list[dict] = []
+
+
+def case(group, name, args, files=None, binary=None):
+    CASES.append({"group": group, "name": name, "args": args, "files": files or {},
+                  "binary": {k: base64.b64encode(v).decode() for k, v in (binary or {}).items()}})
+
+
+def sim(group, name, text, *extra, base="c.yaml"):
+    case(group, name, ["simulate", base, "--t-end", "0.2", "--out", "out", *extra], {base: text})
+
+
+def swap(text, old, new):
+    assert old in text, old
+    return text.replace(old, new, 1)
+
+
+# --- YAML structure and encodings --------------------------------------------------------------
+for name, body in {
+    "empty": "", "only_comment": "# nothing\n", "top_list": "- a\n- b\n", "top_scalar": "crane\n",
+    "tab_indent": "name: x\ncomponents:\n\tpump: {type: flow_source}\n", "unclosed": "name: [x\n",
+    "self_alias": "a: &a [*a]\n", "alias_bomb": "a: &a [1,1,1,1,1,1,1,1,1]\nb: &b [*a,*a,*a,*a,*a,*a,*a,*a,*a]\n"
+    "c: &c [*b,*b,*b,*b,*b,*b,*b,*b,*b]\nd: &d [*c,*c,*c,*c,*c,*c,*c,*c,*c]\ne: [*d,*d,*d,*d,*d,*d,*d,*d,*d]\n",
+    "merge_key": "base: &b {type: tank}\ncomponents:\n  t: {<<: *b}\n",
+    "python_tag": "name: !!python/object/apply:os.system ['echo hi']\n",
+    "python_tag_map": "components: !!python/object:collections.OrderedDict {}\n",
+    "binary_tag": "name: !!binary aGVsbG8=\n", "int_tag": "name: !!int abc\n", "custom_tag": "name: !foo bar\n",
+    "deep_lists": "a: " + "[" * 10000 + "]" * 10000 + "\n", "deep_maps": "a: " + "{b: " * 200 + "1" + "}" * 200 + "\n",
+    "duplicate_top": "name: a\nname: b\n", "nan_name": "name: .nan\n", "null_components": "name: x\ncomponents:\n",
+    "key_is_list": "? [a, b]\n: 1\n", "huge_string": "name: " + "x" * 3_000_000 + "\n",
+}.items():
+    sim("yaml", name, body)
+sim("yaml", "crane_with_bom_runs", "\ufeff" + CRANE)
+case("yaml", "latin1", ["simulate", "c.yaml"], binary={"c.yaml": METER.replace("(chosen)", "(chosen, réf)").encode("latin-1")})
+case("yaml", "utf16", ["simulate", "c.yaml"], binary={"c.yaml": CRANE.encode("utf-16")})
+case("yaml", "nul_byte", ["simulate", "c.yaml"], binary={"c.yaml": CRANE.encode()[:200] + b"\x00" + CRANE.encode()[200:]})
+case("yaml", "missing_file", ["simulate", "nope.yaml"])
+case("yaml", "folder_as_circuit", ["simulate", "."])
+
+# --- circuit schema ----------------------------------------------------------------------------
+SCHEMA = [
+    ("unknown_section", "fluid:", "fluids:"),
+    ("unknown_type", "type: counterbalance_valve", "type: counterbalanse_valve"),
+    ("type_as_list", "type: counterbalance_valve", "type: [counterbalance_valve]"),
+    ("type_missing", "    type: counterbalance_valve\n", ""),
+    ("misspelt_param", "    crack_pressure: 235 bar", "    crack_presure: 235 bar"),
+    ("no_unit", "    piston_dead_volume: 0.5 l", "    piston_dead_volume: 0.5"),
+    ("wrong_quantity", "pilot_ratio: $psi", "pilot_ratio: 4 bar"),
+    ("null_param", "    crack_pressure: 235 bar", "    crack_pressure: ~"),
+    ("nan_param", "    crack_pressure: 235 bar", "    crack_pressure: .nan"),
+    ("nan_text_param", "    crack_pressure: 235 bar", "    crack_pressure: nan bar"),
+    ("inf_param", "    crack_pressure: 235 bar", "    crack_pressure: inf bar"),
+    ("negative_volume", "    piston_dead_volume: 0.5 l", "    piston_dead_volume: -0.5 l"),
+    ("zero_volume", "{type: line, volume: 1.5 l}", "{type: line, volume: 0 l}"),
+    ("zero_bulk", "bulk_modulus: 1.0e9 Pa", "bulk_modulus: 0 Pa"),
+    ("negative_bulk", "bulk_modulus: 1.0e9 Pa", "bulk_modulus: -1e9 Pa"),
+    ("rod_larger", "rod_diameter: 80 mm", "rod_diameter: 130 mm"),
+    ("rod_equal", "rod_diameter: 80 mm", "rod_diameter: 125 mm"),
+    ("bool_param", "    crack_pressure: 235 bar", "    crack_pressure: true"),
+    ("list_param", "    crack_pressure: 235 bar", "    crack_pressure: [235 bar]"),
+    ("name_only", None, "name: crane\n"),
+    ("name_trailing_newline", "name: crane", 'name: "crane\\n"'),
+    ("name_300", "name: crane", "name: " + "c" * 300),
+    ("name_slash", "name: crane", "name: ../crane"),
+    ("name_markup", "name: crane", "name: '[red]x[/red]'"),
+    ("component_bad_name", "  supply: {type: supply", "  sup-ply: {type: supply"),
+    ("component_as_list", "  tank: {type: tank, pressure: 0 bar}", "  tank: [tank]"),
+    ("unknown_effect", "    end_stop_damping: 3.0e6 N*s/m  # (ref)", "    end_stop_damping: 3.0e6 N*s/m\n    effects: {bogus: {}}"),
+    ("effect_param_unknown", "    end_stop_damping: 3.0e6 N*s/m  # (ref)",
+     "    end_stop_damping: 3.0e6 N*s/m\n    effects: {leakage: {coef: 1e-12 m^3/s/Pa}}"),
+    ("effect_param_bound_unknown", "    end_stop_damping: 3.0e6 N*s/m  # (ref)",
+     "    end_stop_damping: 3.0e6 N*s/m\n    effects: {leakage: {coefficient: $leak}}"),
+    ("effect_param_nan", "    end_stop_damping: 3.0e6 N*s/m  # (ref)",
+     "    end_stop_damping: 3.0e6 N*s/m\n    effects: {leakage: {coefficient: .nan}}"),
+    ("effects_as_number", "    end_stop_damping: 3.0e6 N*s/m  # (ref)", "    end_stop_damping: 3.0e6 N*s/m\n    effects: 3"),
+    ("unknown_parameter_ref", "pilot_ratio: $psi", "pilot_ratio: $pis"),
+    ("parameter_nan", "psi: {value: 3,", "psi: {value: .nan,"),
+    ("parameter_null", "psi: {value: 3,", "psi: {value: ~,"),
+    ("parameter_text", "psi: {value: 3,", "psi: {value: three,"),
+    ("parameter_bad_name", "  psi: {value: 3,", "  'p si': {value: 3,"),
+    ("parameter_unused", "  mass: {value: 5000 kg", "  spare: {value: 1, doc: x}\n  mass: {value: 5000 kg"),
+    ("parameter_out_of_range", "psi: {value: 3,", "psi: {value: -3,"),
+    ("edges_missing", "      PB: {overlap: 0.1}           # 10 % overlap (Table 2)\n", ""),
+    ("edge_unknown", "      PB: {overlap: 0.1}", "      PX: {overlap: 0.1}"),
+    ("edge_points_unsorted", "[[-0.02, 0], [0.10, 0.03], [1.0, 1.0]]", "[[0.10, 0.03], [-0.02, 0], [1.0, 1.0]]"),
+    ("edge_points_text", "[[-0.02, 0], [0.10, 0.03], [1.0, 1.0]]", "[[a, 0], [0.10, 0.03], [1.0, 1.0]]"),
+    ("edge_points_too_many", "[[-0.02, 0], [0.10, 0.03], [1.0, 1.0]]", "[" + ", ".join(f"[{i / 10}, 0]" for i in range(10)) + "]"),
+    ("ramp_equals_duration", "    ramp_time: 1.5 s", "    ramp_time: 10 s"),
+    ("duration_zero", "    duration: 10 s", "    duration: 0 s"),
+    ("output_unknown_signal", "  p1: {signal: line.p, unit: bar}", "  p1: {signal: nowhere.p, unit: bar}"),
+    ("output_bad_unit", "  p1: {signal: line.p, unit: bar}", "  p1: {signal: line.p, unit: furlong}"),
+    ("output_wrong_dimension", "  p1: {signal: line.p, unit: bar}", "  p1: {signal: line.p, unit: mm}"),
+    ("output_newline_name", "  p1: {signal: line.p, unit: bar}", '  "p1\\nINJECTED": {signal: line.p, unit: bar}'),
+    ("output_script_name", "  p1: {signal: line.p, unit: bar}", "  '<script>': {signal: line.p, unit: bar}"),
+    ("output_path_name", "  p1: {signal: line.p, unit: bar}", "  '../../p1': {signal: line.p, unit: bar}"),
+    ("input_not_signal", "  u_ref: {net: u_ref, unit: \"-\"}", "  u_ref: {net: line, unit: \"-\"}"),
+    ("initial_bad", "  piston_side: hold ", "  piston_side: lots "),
+    ("initial_unknown_net", "  piston_side: hold ", "  nowhere: hold "),
+    ("initial_two_holds", "  piston_side: hold ", "  piston_side: hold\n  rod_side: hold "),
+    ("description_html", "description: Boom crane", "description: <script>alert(1)</script> Boom crane"),
+]
+for name, old, new in SCHEMA:
+    sim("schema", name, new if old is None else swap(CRANE, old, new))
+
+# --- nets --------------------------------------------------------------------------------------
+NETS = [
+    ("port_twice", "[tank.t, dcv.T]", "[tank.t, dcv.T, dcv.P]"),
+    ("port_in_none", "  rod: [cylinder.mech, boom.mech]\n", "  rod: [boom.mech]\n"),
+    ("unknown_port", "[cbv.load, cylinder.piston]", "[cbv.lode, cylinder.piston]"),
+    ("unknown_component", "[cbv.load, cylinder.piston]", "[cbvv.load, cylinder.piston]"),
+    ("no_dot", "[cbv.load, cylinder.piston]", "[cbv, cylinder.piston]"),
+    ("number_port", "[cbv.load, cylinder.piston]", "[3, cylinder.piston]"),
+    ("mixed_domains", "  rod: [cylinder.mech, boom.mech]", "  rod: [cylinder.mech, boom.mech, tank2.t]\n  spare: []"),
+    ("empty_net", "  rod: [cylinder.mech, boom.mech]", "  rod: [cylinder.mech, boom.mech]\n  spare: []"),
+    ("net_as_map", "  rod: [cylinder.mech, boom.mech]", "  rod: {a: cylinder.mech}"),
+    ("net_bad_name", "  rod: [cylinder.mech, boom.mech]", "  'r od': [cylinder.mech, boom.mech]"),
+    ("no_volume", "[dcv.B, line_volume.a]", "[dcv.B]\n  spare: [line_volume.a]"),
+    ("two_pressure_sources", "  supply_line: [supply.p, dcv.P]", "  supply_line: [supply.p, dcv.P, tank.t]"),
+    ("two_drivers", "  u_ref: [controller.command, dcv.command]", "  u_ref: [controller.command, dcv.command, reference.velocity]"),
+    ("signal_no_driver", "  v_ref: [reference.velocity, controller.velocity_ref]", "  v_ref: [controller.velocity_ref]\n  v2: [reference.velocity]"),
+    ("algebraic_loop", "  u_ref: [controller.command, dcv.command]", "  u_ref: [controller.command, dcv.command, controller.position]"),
+    ("connections_list", "connections:\n", "connections:\n  - [a.b]\nconnections_:\n"),
+]
+for name, old, new in NETS:
+    text = swap(CRANE, old, new)
+    if name == "mixed_domains":
+        text = swap(text, "  tank: {type: tank, pressure: 0 bar}", "  tank: {type: tank, pressure: 0 bar}\n  tank2: {type: tank}")
+    sim("nets", name, text)
+
+# --- --set -------------------------------------------------------------------------------------
+for name, value in {
+    "unknown": "pis=2", "no_equals": "psi", "empty_value": "psi=", "nan": "psi=nan", "inf": "psi=inf",
+    "minus_inf": "psi=-inf", "text": "psi=abc", "wrong_unit": "mass=3 bar", "unit_ok": "mass=3000 kg",
+    "bare_si": "cv_bt=0.7e-6", "negative_mass": "mass=-5 kg", "huge_mass": "mass=1e30 kg",
+    "component_param": "cbv.crack_pressure=240 bar", "component_unknown": "cvb.crack_pressure=240 bar",
+    "component_param_unknown": "cbv.crack=240 bar", "component_out_of_range": "cbv.pilot_ratio=500",
+    "effect_param": "cylinder.leakage.coefficient=1e-12", "component_nan": "cbv.crack_pressure=nan",
+    "markup": "[red]x[/red]=1", "newline": "psi=3\nx", "zero_psi": "psi=0", "spaces": " psi = 2 ",
+    "double_equals": "psi==2", "unit_only": "mass=kg", "percent": "psi=50 %",
+}.items():
+    case("set", name, ["simulate", "c.yaml", "--t-end", "0.2", "--out", "out", "--set", value], {"c.yaml": CRANE})
+
+# --- options -----------------------------------------------------------------------------------
+OPTIONS = {
+    "t_end_zero": ["simulate", "m.yaml", "--t-end", "0"], "t_end_negative": ["simulate", "m.yaml", "--t-end", "-1"],
+    "t_end_huge": ["simulate", "m.yaml", "--t-end", "1e9"], "t_end_nan": ["simulate", "m.yaml", "--t-end", "nan"],
+    "t_end_text": ["simulate", "m.yaml", "--t-end", "soon"], "t_end_short": ["simulate", "m.yaml", "--t-end", "0.5"],
+    "out_is_file": ["simulate", "m.yaml", "--out", "m.yaml"], "out_markup": ["simulate", "m.yaml", "--out", "o[/x]"],
+    "out_long": ["simulate", "m.yaml", "--out", "o" * 300], "json_is_folder": ["simulate", "m.yaml", "--json", "."],
+    "unknown_option": ["simulate", "m.yaml", "--bogus"], "no_circuit": ["simulate"], "unknown_command": ["simulat", "m.yaml"],
+    "seed_negative": ["optimize", "m.yaml", "--seed", "-1"], "seed_text": ["optimize", "m.yaml", "--seed", "x"],
+    "workers_zero": ["optimize", "m.yaml", "--workers", "0"], "restarts_zero": ["optimize", "m.yaml", "--restarts", "0"],
+    "concept_unknown": ["optimize", "m.yaml", "--concept", "cbv"], "method_unknown": ["optimize", "m.yaml", "--method", "nm"],
+    "variable_nan": ["optimize", "m.yaml", "--variable", "cv=nan,1e-7"], "variable_empty": ["optimize", "m.yaml", "--variable", "cv="],
+    "variable_reversed": ["optimize", "m.yaml", "--variable", "cv=2e-7:1e-7"], "variable_unknown": ["optimize", "m.yaml", "--variable", "cw=1:2"],
+    "variable_commas_only": ["optimize", "m.yaml", "--variable", "cv=,,"], "min_load_without_load": ["optimize", "m.yaml", "--min-load", "100"],
+    "search_without_load": ["optimize", "m.yaml", "--search-load-range"], "resume_empty_folder": ["optimize", "m.yaml", "--resume", "--out", "fresh"],
+    "effects_unknown": ["calibrate", "m.yaml", "d.csv", "--effects", "cylinder.bogus"], "fit_unknown": ["calibrate", "m.yaml", "d.csv", "--fit", "bogus"],
+    "fit_bad_range": ["calibrate", "m.yaml", "d.csv", "--fit", "cv=a:b"], "fit_reversed": ["calibrate", "m.yaml", "d.csv", "--fit", "cv=2e-7:1e-7"],
+    "fit_outside_range": ["calibrate", "m.yaml", "d.csv", "--fit", "load.mass=-5:1"], "calibrate_no_data": ["calibrate", "m.yaml"],
+    "components_unknown": ["components", "relief_valv"], "report_with_missing": ["report", "m.yaml", "--with", "nowhere"],
+}
+GOOD_DATA = "time [s],p [bar],s [m]\n" + "".join(f"{t / 100:.2f},{40.0:.1f},{0.7 - 0.0008 * t:.4f}\n" for t in range(300))
+for name, args in OPTIONS.items():
+    case("options", name, args, {"m.yaml": METER, "d.csv": GOOD_DATA})
+
+# --- measured data (CSV) -----------------------------------------------------------------------
+HEAD = "time [s],p [bar],s [m]\n"
+ROWS = "".join(f"{t / 100:.2f},{39.0 + 0.01 * t:.3f},{0.7 - 0.0008 * t:.5f}\n" for t in range(300))
+DATA = {
+    "header_only": HEAD, "one_row": HEAD + "0,39,0.7\n", "two_rows": HEAD + "0,39,0.7\n0.01,39,0.7\n",
+    "empty": "", "blank_lines": HEAD + "\n\n" + ROWS, "all_nan_column": HEAD + "".join(f"{t / 100},nan,0.7\n" for t in range(50)),
+    "inf_value": HEAD + ROWS.replace("39.000", "inf", 1), "text_value": HEAD + ROWS.replace("39.000", "high", 1),
+    "duplicate_column": "time [s],p [bar],p [bar],s [m]\n" + "".join(f"{t / 100},39,40,0.7\n" for t in range(50)),
+    "time_in_bar": "time [bar],p [bar],s [m]\n" + ROWS, "time_in_ms": "time [ms],p [bar],s [m]\n" + ROWS,
+    "no_time": "p [bar],s [m]\n39,0.7\n39,0.7\n39,0.7\n", "time_not_first": "p [bar],time [s],s [m]\n39,0,0.7\n39,1,0.7\n39,2,0.7\n",
+    "time_backwards": HEAD + "0,39,0.7\n0.02,39,0.7\n0.01,39,0.7\n0.03,39,0.7\n",
+    "time_repeated": HEAD + "0,39,0.7\n0.01,39,0.7\n0.01,39,0.7\n0.03,39,0.7\n",
+    "time_missing": HEAD + "0,39,0.7\n,39,0.7\n0.02,39,0.7\n0.03,39,0.7\n",
+    "unknown_unit": "time [s],p [furlong],s [m]\n" + ROWS, "wrong_dimension": "time [s],p [mm],s [m]\n" + ROWS,
+    "no_unit_brackets": "time,p,s\n" + ROWS, "short_row": HEAD + "0,39\n" + ROWS, "long_row": HEAD + "0,39,0.7,1\n" + ROWS,
+    "no_matching_output": "time [s],q [l/min]\n" + "".join(f"{t / 100},1\n" for t in range(50)),
+    "last_sample_far": HEAD + "0,39,0.7\n0.01,39,0.7\n10000000,39,0.7\n",
+    "shorter_than_dynamics": HEAD + "0,39,0.7\n0.0001,39,0.7\n0.0002,39,0.7\n",
+    "constant_signal": HEAD + "".join(f"{t / 100},39,0.7\n" for t in range(100)),
+    "bom_header": "\ufeff" + HEAD + ROWS, "semicolons": HEAD.replace(",", ";") + ROWS.replace(",", ";"),
+    "huge_numbers": HEAD + ROWS.replace("39.000", "1e300", 1), "markup_header": "time [s],[red]p[/red] [bar]\n0,1\n1,1\n2,1\n",
+    "newline_in_field": HEAD + '0,"39\n40",0.7\n' + ROWS,
+}
+for name, text in DATA.items():
+    case("csv", name, ["compare", "m.yaml", "d.csv", "--out", "out"], {"m.yaml": METER, "d.csv": text})
+case("csv", "latin1_header", ["compare", "m.yaml", "d.csv"], {"m.yaml": METER},
+     {"d.csv": ("time [s],p [bar],s [m],temp [°C]\n" + "".join(f"{t / 100},39,0.7,20\n" for t in range(50))).encode("latin-1")})
+case("csv", "data_is_folder", ["compare", "m.yaml", "."], {"m.yaml": METER})
+case("csv", "newline_file_name", ["calibrate", "m.yaml", "d\nname: injected.csv", "--effects", "none", "--fit",
+                                  "cv=1e-7:4e-7", "--out", "out"],
+     {"m.yaml": METER, "d\nname: injected.csv": GOOD_DATA})
+
+# --- sizing ------------------------------------------------------------------------------------
+SIZING = [
+    ("no_section", "sizing:                            # design inputs", "sizing_:                            # design inputs"),
+    ("unknown_input", "  buckling_safety: 4", "  bucling_safety: 4"),
+    ("zero_force", "  max_force: 195 kN", "  max_force: 0 kN"),
+    ("negative_force", "  max_force: 195 kN", "  max_force: -195 kN"),
+    ("zero_efficiency", "  efficiency: 0.9", "  efficiency: 0"),
+    ("negative_efficiency", "  efficiency: 0.9", "  efficiency: -0.9"),
+    ("zero_inlet", "  inlet_pressure: 180 bar", "  inlet_pressure: 0 bar"),
+    ("zero_buckling", "  buckling_safety: 4", "  buckling_safety: 0"),
+    ("zero_margin", "  rod_side_margin: 20 bar", "  rod_side_margin: 0 bar"),
+    ("sizes_empty", "  valve_sizes: [25 l/min", "  valve_sizes: []\n  x_: [25 l/min"),
+    ("sizes_not_list", "  valve_sizes: [25 l/min, 40 l/min, 60 l/min, 80 l/min, 100 l/min, 130 l/min, 160 l/min]", "  valve_sizes: 25 l/min"),
+    ("sizes_wrong_unit", "  valve_sizes: [25 l/min", "  valve_sizes: [25 bar"),
+    ("datasheet_partial", "  cbv_datasheet: {flow: 120 l/min, pressure_drop: 16 bar}", "  cbv_datasheet: {flow: 120 l/min}"),
+    ("loads_zero", "  load_cases: [5000 kg, 3000 kg, 1500 kg]", "  load_cases: [0 kg]"),
+    ("force_text", "  max_force: 195 kN", "  max_force: lots"),
+    ("sizing_as_list", "sizing:                            # design inputs of section 4 (Table 1, text)", "sizing: [1, 2]\nsizing_x:"),
+]
+for name, old, new in SIZING:
+    text = swap(CRANE, old, new)
+    if name == "sizes_empty":
+        text = text.replace("  x_: [25 l/min", "  #").replace("valve_sizes: []\n  #", "valve_sizes: []\n  # ")
+    case("sizing", name, ["size", "c.yaml", "--out", "out"], {"c.yaml": text})
+
+# --- optimisation section ----------------------------------------------------------------------
+OPT = [
+    ("variables_list", "    cv: {min: 0.5e-7 m^3/s/Pa^0.5, max: 5.0e-7 m^3/s/Pa^0.5}", "    - cv"),
+    ("values_empty", "    cv: {min: 0.5e-7 m^3/s/Pa^0.5, max: 5.0e-7 m^3/s/Pa^0.5}", "    cv: {values: []}"),
+    ("values_nan", "    cv: {min: 0.5e-7 m^3/s/Pa^0.5, max: 5.0e-7 m^3/s/Pa^0.5}", "    cv: {values: [.nan]}"),
+    ("min_above_max", "    cv: {min: 0.5e-7 m^3/s/Pa^0.5, max: 5.0e-7 m^3/s/Pa^0.5}", "    cv: {min: 5e-7 m^3/s/Pa^0.5, max: 1e-7 m^3/s/Pa^0.5}"),
+    ("unknown_variable", "    cv: {min: 0.5e-7", "    cw: {min: 0.5e-7"),
+    ("objective_unknown_metric", "    - {metric: v_lower, target: -0.05}", "    - {metric: speed, target: -0.05}"),
+    ("objective_nan_weight", "    - {metric: v_lower, target: -0.05}", "    - {metric: v_lower, target: -0.05, weight: .nan}"),
+    ("objective_text_weight", "    - {metric: v_lower, target: -0.05}", "    - {metric: v_lower, target: -0.05, weight: a}"),
+    ("objective_empty", "  objective:\n    - {metric: v_lower, target: -0.05}   # |v - (-50 mm/s)|", "  objective: []"),
+    ("constraint_unknown_metric", "    p_peak: {max: 100 bar}", "    p_top: {max: 100 bar}"),
+    ("constraint_no_bound", "    p_peak: {max: 100 bar}", "    p_peak: {}"),
+    ("constraint_wrong_unit", "    p_peak: {max: 100 bar}", "    p_peak: {max: 100 mm}"),
+    ("constraint_negative", "    p_peak: {max: 100 bar}", "    p_peak: {max: -100 bar}"),
+    ("constraint_list", "    p_peak: {max: 100 bar}", "    p_peak: [100 bar]"),
+    ("max_evaluations_zero", "  max_evaluations: 60", "  max_evaluations: 0"),
+    ("max_evaluations_text", "  max_evaluations: 60", "  max_evaluations: many"),
+    ("tolerance_negative", "  tolerance: 1.0e-4", "  tolerance: -1"),
+    ("unknown_setting", "  tolerance: 1.0e-4", "  tolerence: 1.0e-4"),
+    ("load_unknown", "  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  load: weight\n  min_load: 100 kg"),
+    ("load_without_min", "  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  load: mass"),
+    ("load_step_zero", "  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  load: mass\n  min_load: 1000 kg\n  load_step: 0 kg"),
+    ("load_step_negative", "  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  load: mass\n  min_load: 1000 kg\n  load_step: -500 kg"),
+    ("min_load_above_max", "  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  load: mass\n  min_load: 9000 kg"),
+    ("concept_fixed_unknown", "  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  concepts: {a: {fixed: [zz]}}"),
+    ("concept_as_list", "  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  concepts: [a, b]"),
+    ("no_section", "optimize:", "optimize_x:"),
+]
+for name, old, new in OPT:
+    text = swap(METER, old, new)
+    if name == "no_section":
+        text = text.replace("optimize_x:", "optimize_x:").replace("optimize_x:", "# optimize:\nx_optimize:")
+    case("optimize", name, ["optimize", "m.yaml", "--out", "out"], {"m.yaml": text})
+
+# --- calibration section -----------------------------------------------------------------------
+CAL = [
+    ("starts_text", "  starts: 2", "  starts: many"), ("starts_zero", "  starts: 2", "  starts: 0"),
+    ("starts_negative", "  starts: 2", "  starts: -1"), ("fit_unknown", "    spring_stiffness: {min: 50 bar",
+                                                           "    spring_stifness: {min: 50 bar"),
+    ("fit_reversed", "{min: 50 bar, max: 1000 bar}", "{min: 1000 bar, max: 50 bar}"),
+    ("fit_outside_range", "{min: 50 bar, max: 1000 bar}", "{min: -50 bar, max: 1000 bar}"),
+    ("fit_no_max", "{min: 50 bar, max: 1000 bar}", "{min: 50 bar}"), ("fit_wrong_unit", "{min: 50 bar, max: 1000 bar}",
+                                                                       "{min: 50 mm, max: 1000 mm}"),
+    ("fit_as_list", "    spring_stiffness: {min: 50 bar, max: 1000 bar}", "    - spring_stiffness"),
+    ("unknown_setting", "  starts: 2", "  starts: 2\n  seeds: 3"), ("noise_unknown_output", "  starts: 2",
+                                                                    "  starts: 2\n  noise: {p9: 0.5 bar}"),
+    ("threshold_text", "  starts: 2", "  starts: 2\n  threshold: high"), ("seed_negative", "  starts: 2", "  starts: 2\n  seed: -4"),
+    ("section_list", "calibration:                       # section 3.4: the spring stiffness is the unknown",
+     "calibration: [a]\nx_calibration:"),
+]
+BENCH_DATA = "time [s],Q [l/min],p1 [bar],p3 [bar],p2 [bar]\n" + "".join(
+    f"{t / 10:.1f},{max(0.0, (t / 10 - 1) * 5):.2f},1,25,{min(180.0, 50 + t):.1f}\n" for t in range(200))
+for name, old, new in CAL:
+    text = swap(BENCH, old, new)
+    if name == "section_list":
+        text = text.replace("x_calibration:\n  fit:", "x_calibration:\n  fit:")
+    case("calibration", name, ["calibrate", "b.yaml", "d.csv", "--out", "out"], {"b.yaml": text, "d.csv": BENCH_DATA})
+case("calibration", "no_calibration_section", ["calibrate", "b.yaml", "d.csv", "--out", "out", "--effects", "none"],
+     {"b.yaml": BENCH[: BENCH.index("calibration:")], "d.csv": BENCH_DATA})
+
+# --- metrics section ---------------------------------------------------------------------------
+MET = [
+    ("as_list", "metrics:\n  t_end: 3 s", "metrics:\n  - t_end\nx_metrics:\n  t_end: 3 s"),
+    ("t_end_no_unit", "  t_end: 3 s", "  t_end: 3"), ("t_end_negative", "  t_end: 3 s", "  t_end: -5 s"),
+    ("t_end_zero", "  t_end: 3 s", "  t_end: 0 s"), ("t_end_huge", "  t_end: 3 s", "  t_end: 1e9 s"),
+    ("t_end_text", "  t_end: 3 s", "  t_end: later"), ("no_t_end", "  t_end: 3 s\n", ""),
+    ("window_reversed", "window: [2 s, 3 s]", "window: [3 s, 2 s]"), ("window_outside", "window: [2 s, 3 s]", "window: [2 s, 30 s]"),
+    ("window_negative", "window: [2 s, 3 s]", "window: [-2 s, 3 s]"), ("window_no_unit", "window: [2 s, 3 s]", "window: [2, 3]"),
+    ("window_one", "window: [2 s, 3 s]", "window: [2 s]"), ("unknown_signal", "signal: v, window", "signal: vv, window"),
+    ("unknown_kind", "kind: mean", "kind: average"), ("unknown_key", "kind: mean,", "kind: mean, colour: red,"),
+    ("metric_scalar", "  v_lower: {kind: mean, signal: v, window: [2 s, 3 s], doc: steady lowering speed}", "  v_lower: 3"),
+    ("cutoff_zero", "kind: mean,", "kind: mean, filter_cutoff: 0 Hz,"), ("old_form", "  t_end: 3 s", "  t_end: 3 s\n  lowering: [1 s, 2 s]"),
+    ("energy_without_flow", "kind: mean, signal: v", "kind: energy, signal: p"),
+]
+for name, old, new in MET:
+    case("metrics", name, ["simulate", "m.yaml", "--out", "out"], {"m.yaml": swap(METER, old, new)})
+
+# --- report --------------------------------------------------------------------------------------
+case("report", "with_corrupt_json", ["report", "m.yaml", "--with", "res", "--out", "rep"],
+     {"m.yaml": METER, "res/optimize.json": "{not json"})
+case("report", "with_empty_folder", ["report", "m.yaml", "--with", "res", "--out", "rep"], {"m.yaml": METER, "res/x.txt": "x"})
+case("report", "with_other_circuit", ["report", "m.yaml", "--with", "res", "--out", "rep"],
+     {"m.yaml": METER, "res/optimize.json": json.dumps({"circuit": "crane", "table3": []})})
+case("report", "with_truncated_json", ["report", "m.yaml", "--with", "res", "--out", "rep"],
+     {"m.yaml": METER, "res/calibration.json": json.dumps({"circuit": "meter_out"})})
+case("report", "with_a_file", ["report", "m.yaml", "--with", "m.yaml", "--out", "rep"], {"m.yaml": METER})
+case("report", "html_in_description", ["report", "m.yaml", "--out", "rep"],
+     {"m.yaml": swap(METER, "description: A load lowered", "description: <b>bold</b> <script>x</script> A load lowered")})
+
+
+# the cases that are valid input: exit 0 with finite results (a warning at most); all others exit 2
+VALID = {"crane_with_bom_runs", "parameter_unused", "description_html", "unit_ok", "bare_si", "component_param",
+         "effect_param", "zero_psi", "spaces", "percent", "t_end_short", "out_markup", "resume_empty_folder",
+         "blank_lines", "time_in_ms", "shorter_than_dynamics", "constant_signal", "bom_header", "html_in_description",
+         "newline_file_name"}
+for c in CASES:
+    c["expect"] = 0 if c["name"] in VALID else 2
+
+
+if __name__ == "__main__":
+    (HERE / "cases.json").write_text(json.dumps(CASES, indent=1, ensure_ascii=False) + "\n")
+    groups = {}
+    for c in CASES:
+        groups[c["group"]] = groups.get(c["group"], 0) + 1
+    print(f"{len(CASES)} cases: " + ", ".join(f"{g} {n}" for g, n in groups.items()))
