@@ -72,7 +72,7 @@ def calibrate(
     for col in ("parameter", "value", "± stderr"):
         fits.add_column(col, justify="left" if col == "parameter" else "right")
     for name, p in payload["fit"].items():
-        fits.add_row(name, f"{p['value']:.5g} {p['unit']}", f"{p['stderr']:.2g}")
+        fits.add_row(name, f"{p['value']:.5g} {p['unit']}", f"{p['stderr']:.2g}" if p['stderr'] is not None else "not identifiable")
     out.print(fits)
     if payload.get("paper_estimate"):
         est = payload["paper_estimate"]["spring_stiffness_eq14_16"]

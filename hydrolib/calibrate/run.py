@@ -125,7 +125,9 @@ def _param_json(result, name):
     i = [p.name for p in result.params].index(name)
     p = result.params[i]
     unit, k = display_unit(p.quantity)
-    return {"value": float(result.values[i] * k), "unit": unit or "-", "stderr": float(result.stderr[i] * k)}
+    se = float(result.stderr[i] * k)   # inf: the data cannot tell this parameter (singular JᵀJ)
+    return {"value": float(result.values[i] * k), "unit": unit or "-", "stderr": se if np.isfinite(se) else None,
+            "identifiable": bool(np.isfinite(se))}
 
 
 def _fit_json(result) -> dict:
@@ -137,7 +139,8 @@ def _trial_json(model, t, exps) -> dict:
     return {"component": c.component, "type": c.type, "effect": c.effect, "round": t.round,
             "params": {p.name: _param_json(t.result, p.name) for p in c.params},
             "total_nrmse": error_summary(model, exps, t.result.preds)["total_nrmse"],
-            "bic": t.bic, "delta_bic": t.delta_bic, "accepted": t.accepted}
+            "bic": t.bic, "delta_bic": t.delta_bic, "accepted": t.accepted,
+            "at_bound": t.at_bound or None}
 
 
 def _paper_estimate(model, exps) -> dict | None:

@@ -10,8 +10,11 @@ already explains leave a white residual, where no extra parameter can pay its ln
 """
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from .fit import FitParam, Residuals, fit
 from .residual import n_effective
@@ -60,6 +63,42 @@ class Trial:
     delta_bic: float
     round: int
     accepted: bool = False
+    at_bound: str = ""      # the parameter whose fit ended at a bound of its range ("" if none)
+
+
+SCAN_POINTS = 9   # per parameter: a log grid two decades either side of the declared typical value
+
+
+def scan_grid(p) -> np.ndarray:
+    """Values of one effect parameter to try: logarithmic around its typical value (its start
+    ×10), both signs where the range allows, clipped to the range."""
+    typical = abs(p.start) * 10 if p.start else max(abs(p.lo), abs(p.hi), 1.0) * 1e-2
+    mags = np.geomspace(typical * 1e-2, typical * 1e2, SCAN_POINTS)
+    vals = np.concatenate([mags, -mags]) if p.lo < 0 else mags
+    return np.unique(np.clip(vals, p.lo, p.hi))
+
+
+def scan(res, c: Candidate, current: list[float]):
+    """The best point of a grid over c's parameters (the others at their current fit), in SI;
+    None if the grid is empty. One parallel batch of simulations."""
+    grids = [scan_grid(p) for p in c.params]
+    if not grids:
+        return None
+    points = [list(current) + list(v) for v in itertools.product(*grids)]
+    rss = [float(r @ r) for r in res.batch(points)]
+    return points[int(np.argmin(rss))]
+
+
+def at_bound(r, n_base: int) -> str:
+    """The candidate's parameter (after the n_base existing ones) that ended at a bound, if any."""
+    for p, v in list(zip(r.params, r.values))[n_base:]:
+        span = p.hi - p.lo
+        if not np.isfinite(span):
+            continue
+        near_hi, near_lo = p.hi - v < 1e-4 * span, v - p.lo < 1e-4 * span
+        if near_hi or (near_lo and p.lo != 0):   # at zero, the effect has simply vanished: BIC's call
+            return p.name
+    return ""
 
 
 def with_values(res: Residuals, values) -> list[FitParam]:
@@ -98,9 +137,14 @@ class EffectSelection:
             if not pool:
                 break
             trials = [self._try(c, current_res, n_eff, current_bic, rnd) for c in pool]
-            best, best_res = min(trials, key=lambda tr: tr[0].bic)
-            self._polish(best, best_res, n_eff, current_bic)
+            leader, leader_res = min(trials, key=lambda tr: tr[0].bic)
+            self._polish(leader, leader_res, n_eff, current_bic)
             self.trials_ += [t for t, _ in trials]
+            # an effect whose fit ends at a bound of its range explains nothing physical: not taken
+            usable = [(t, r) for t, r in trials if not t.at_bound]
+            if not usable:
+                break
+            best, best_res = min(usable, key=lambda tr: tr[0].bic)
             if best.delta_bic >= -self.threshold:
                 break
             best.accepted = True
@@ -113,16 +157,21 @@ class EffectSelection:
         return self
 
     def _try(self, c: Candidate, current_res, n_eff, current_bic, rnd):
-        """Refit with candidate c switched on, from the current fit and c's small start."""
+        """Refit with candidate c switched on, from c's small start and from the best point of a
+        scan over c's parameters: an effect that shifts the phase of an oscillation (entrained air)
+        has a multimodal error, which a local fit from a small start cannot cross."""
         th = self.theta_after_.copy()
         th[self.model.layout.param_index[c.switch]] = 1.0
-        res = Residuals(self.model, self.experiments, with_values(current_res, self.after_.values) + list(c.params),
-                        th, self.sigma)
-        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff)
+        base = with_values(current_res, self.after_.values)
+        res = Residuals(self.model, self.experiments, base + list(c.params), th, self.sigma)
+        scanned = scan(res, c, [p.start for p in base])
+        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=[scanned] if scanned is not None else None)
         b = bic(r.rss, r.n, n_eff, len(res.params))
         if self.progress:
             self.progress(f"round {rnd}: {c.component}.{c.effect}")
-        return Trial(c, r, b, b - current_bic, rnd), res
+        trial = Trial(c, r, b, b - current_bic, rnd)
+        trial.at_bound = at_bound(r, len(base))
+        return trial, res
 
     def _polish(self, best: Trial, res, n_eff, current_bic) -> None:
         """Refit the leader also from the declared values: the current fit may have bent a

@@ -19,11 +19,22 @@ def cylinder_chambers(s, d_p, d_r, h, v_dead_a, v_dead_b):
 
 
 def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end,
-                   visc_on, visc_b, pf_on, pf_c):
-    """Rod force along extension [N]: F_h minus friction (eq. 8-9), plus end stops and effects."""
+                   visc_on, visc_b, pf_on, pf_c, st_on, st_f, st_v, dir_on, dir_d):
+    """Rod force along extension [N]: F_h minus friction (eq. 8-9), plus end stops and effects.
+
+    stribeck: extra friction F_st·exp(-(v/v_s)²) that a seal shows near standstill (breakaway) and
+    loses with speed. direction_friction: friction larger by Δ when extending than when
+    retracting — a term -Δ·|sat(v)|, so it vanishes at rest and does not flip with v.
+    """
     f_h = (p_a - phi * p_b) * a_p
     f_fric = f_s + (c_p + pf_on * pf_c) * abs(f_h)
-    f = f_h - f_fric * sat(v, v0) - visc_on * visc_b * v
+    if st_on > 0.5:
+        x = v / st_v
+        f_fric += st_f * math.exp(-x * x)
+    direction = sat(v, v0)
+    f = f_h - f_fric * direction - visc_on * visc_b * v
+    if dir_on > 0.5:
+        f -= dir_d * abs(direction)
     if s < 0.0:
         f += max(0.0, -k_end * s - c_end * v)
     elif s > h:
@@ -61,6 +72,12 @@ class Cylinder(Component):
                (Param("coefficient", "dimensionless", 0.02, "added C_p", 0.0, 0.5),)),
         Effect("leakage", "internal leakage across the piston, Q = C_l (p_A - p_B)",
                (Param("coefficient", "flow_per_pressure", 1e-12, "leakage coefficient C_l", 0.0, 1e-8),)),
+        Effect("stribeck", "breakaway: extra friction F_st·exp(-(v/v_s)²) near standstill, lost with speed",
+               (Param("breakaway", "force", 10.0, "extra friction at standstill F_st", 0.0, 1e6),
+                Param("speed", "velocity", 0.002, "Stribeck speed v_s, where it has fallen to 1/e", 1e-5, 1.0))),
+        Effect("direction_friction", "friction that differs by direction: larger by Δ extending than retracting",
+               (Param("difference", "force", 1.0, "Δ = F_extending − F_retracting (negative: the other way)",
+                      -1e6, 1e6),)),
     )
     kernels = (cylinder_chambers, cylinder_force)
     assumptions = ("Cylinder friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck "
@@ -79,7 +96,9 @@ class Cylinder(Component):
         f = e.call(cylinder_force, p_a, p_b, s, v, a_p, phi, e.th("stroke"), e.th("static_friction"),
                    e.th("pressure_friction"), e.th("friction_velocity"), e.th("end_stop_stiffness"),
                    e.th("end_stop_damping"), e.on("viscous_friction"), e.th("viscous_friction.coefficient"),
-                   e.on("pressure_friction"), e.th("pressure_friction.coefficient"))
+                   e.on("pressure_friction"), e.th("pressure_friction.coefficient"), e.on("stribeck"),
+                   e.th("stribeck.breakaway"), e.th("stribeck.speed"), e.on("direction_friction"),
+                   e.th("direction_friction.difference"))
         e.force("mech", f)
         e.sig_out("position", s)
         e.sig_out("force", f)
