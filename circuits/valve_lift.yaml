@@ -54,6 +54,7 @@ metrics:
   overshoot: {kind: overshoot, signal: v, window: [0.5 s, 2.5 s], doc: velocity overshoot}
   settling: {kind: settling_time, signal: v, window: [0.5 s, 2.5 s], doc: velocity settling time (2 %)}
   p_peak: {kind: peak, signal: p_piston, window: [0 s, 4 s], doc: peak piston pressure}
+  energy: {kind: energy, signal: supply_line.p, flow: supply_line.q, window: [0 s, 4 s], doc: energy drawn from the supply}
 sizing:
   max_force: 20 kN
   efficiency: 0.9

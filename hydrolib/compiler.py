@@ -296,6 +296,9 @@ class Emitter:
             i = self.ids[net.name]
             if net.domain == HYDRAULIC:
                 self.lines.append(f"rec[{lay.add_record(net.name + '.p', 'pressure')}] = p_{i}")
+                if net.owner is not None:   # a held pressure: what flows out of the source into it
+                    flows = " + ".join(self.flows.get(net.name, ["0.0"]))
+                    self.lines.append(f"rec[{lay.add_record(net.name + '.q', 'flow')}] = -({flows})")
                 if net.owner is None:
                     vols = self.volumes.get(net.name)
                     if not vols:

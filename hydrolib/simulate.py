@@ -19,7 +19,7 @@ class SolverOptions:
     # bench/: max |Δp2| ≤ 0.061 bar at ψ = 1.5 over rtol ±10 % (1e-5 gave up to 0.115), O within 0.01 %
     rtol: float = 5e-6
     h_max: float = 0.05          # [s] so that no input feature is stepped over
-    max_steps: int = 2_000_000
+    max_steps: int | None = None  # None: 2e6, or 4·t_end/h_max for a long quiet run
     output_rate: float = 1000.0  # [Hz] uniform output grid
     compiled: bool = True
 
@@ -128,10 +128,26 @@ def _hold(model, y0, th, tab, module, hold):
     y0[hold] = p0 - np.linalg.solve(jac, r0)
 
 
+def step_limit(opt: SolverOptions, t_end: float) -> int:
+    """The step budget: as given, or 2e6 and at least 4·t_end/h_max (a long quiet run needs them)."""
+    return opt.max_steps if opt.max_steps is not None else max(2_000_000, int(4 * t_end / opt.h_max))
+
+
+MAX_SAMPLES = 5_000_000   # output points: 5e6 × (states + records) doubles is already ~2 GB for a crane
+
+
 def _grid(model: CompiledModel, t_end: float, opt: SolverOptions, t_out=None):
-    """The output times (uniform, or the given ones from t = 0) and the per-state tolerances."""
+    """The output times (uniform, or the given ones from t = 0) and the per-state tolerances.
+    A long run is sampled more coarsely rather than filling the memory (and says so)."""
     if t_out is None:
-        t_out = np.linspace(0.0, t_end, int(round(t_end * opt.output_rate)) + 1)
+        rate = opt.output_rate
+        if t_end * rate > MAX_SAMPLES:
+            import warnings
+            from .errors import HydroWarning
+            rate = MAX_SAMPLES / t_end
+            warnings.warn(HydroWarning(f"{t_end:g} s at {opt.output_rate:g} Hz would be {t_end * opt.output_rate:.3g} "
+                                       f"output samples; writing {rate:.3g} Hz instead"))
+        t_out = np.linspace(0.0, t_end, int(round(t_end * rate)) + 1)
     else:
         t_out = np.asarray(t_out, float)
         t_out = t_out if t_out[0] == 0.0 else np.concatenate([[0.0], t_out])
@@ -151,6 +167,7 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     mod = model.module(opt.compiled)
     y0 = initial_state(model, th, tab, mod)
     t_out, atol, typ = _grid(model, t_end, opt, t_out)
+    max_steps = step_limit(opt, t_end)
     y_out = np.zeros((t_out.size, model.n_states))
     totals, y_last = np.zeros(4), y0.copy()
     # chunks only to report progress: each continues with the last step size (a new Jacobian only)
@@ -162,7 +179,7 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
         y_out[a] = y_last
         t0 = time.perf_counter()
         status = mod.integrate(y_last.copy(), th, tab, t_out[a:b + 1], opt.rtol, atol, typ, opt.h_max,
-                               opt.max_steps, y_out[a:b + 1], stats, y_last)
+                               max_steps, y_out[a:b + 1], stats, y_last)
         wall += time.perf_counter() - t0
         totals += stats[:4]
         if status != 0:
@@ -232,7 +249,7 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
     status = np.zeros(b, np.int64)
     t0 = time.perf_counter()
     lanes = _lanes(b)
-    mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, opt.max_steps,
+    mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, step_limit(opt, t_end),
                         y_outs, stats, y_lasts, status, lanes)
     recs = np.zeros((b, t_out.size, max(1, len(model.layout.records))))
     mod.observe_batch(t_out, y_outs, thetas, tab, recs, lanes)

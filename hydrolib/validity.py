@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 TENSION = -1e5   # [Pa] gauge: about -1 bar, below which oil would have cavitated (vapour pressure)
+BURST = 2000e5   # [Pa] 2000 bar: beyond the rating of any industrial hydraulic component (chosen)
 
 
 def spans(t: np.ndarray, bad: np.ndarray) -> tuple[float, float]:
@@ -30,6 +31,12 @@ def validity_warnings(sol) -> list[str]:
             label = f"{name[:-2]} ({aliases[name]})" if name in aliases else name[:-2]
             out.append(f"{label} below -1 bar from {t0:.1f} s to {t1:.1f} s, minimum {p.min() / 1e5:.0f} bar: "
                        "the fluid cannot hold tension; the model has no cavitation, as in the paper")
+        high = p > BURST
+        if high.any():
+            t0, t1 = spans(sol.t, high)
+            label = f"{name[:-2]} ({aliases[name]})" if name in aliases else name[:-2]
+            out.append(f"{label} above 2000 bar from {t0:.1f} s to {t1:.1f} s, maximum {p.max() / 1e5:.3g} bar: "
+                       "beyond any component's rating; a closed volume keeps being filled, or a stop is hit")
     for comp in model.spec.components.values():
         out += comp.check(sol)
     return out

@@ -91,7 +91,7 @@ def _twin() -> dict:
                        "objective": [{"metric": "b_oscillation", "normalise": "nominal"}],
                        "constraints": {"b_p3_ss_max": {"max": "180 bar"}, "b_p2_ss_max": {"max": "250 bar"}},
                        "max_evaluations": 12}
-    return out
+    return json.loads(json.dumps(out))   # no shared objects: a YAML dump would write them as aliases
 
 
 @pytest.fixture(scope="module")

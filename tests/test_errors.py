@@ -121,3 +121,29 @@ def test_unused_parameter_warns_with_its_line(tmp_path):
     r = CliRunner().invoke(app, ["simulate", str(f), "--out", str(tmp_path / "o")])
     line = next(i for i, s in enumerate(f.read_text().splitlines(), 1) if "spare:" in s)
     assert r.exit_code == 0 and "warning:" in r.output and f"c.yaml:{line}:" in r.output and "'spare'" in r.output
+
+
+def test_two_kernels_with_one_name_are_an_error():
+    from hydrolib.compiler import unique_kernels
+
+    def orifice_flow(a):       # same name as the orifice's kernel, another function
+        return a
+    from hydrolib.components.restrictors import orifice_flow as real
+    assert unique_kernels([real, real]) == [real]
+    with pytest.raises(RuntimeError, match="two kernels named 'orifice_flow'"):
+        unique_kernels([real, orifice_flow])
+
+
+def test_show_code_names_every_state_parameter_and_kernel_call():
+    import re as _re
+    r = CliRunner().invoke(app, ["show-code", str(CIRCUITS / "crane.yaml")])
+    assert r.exit_code == 0, r.output
+    code = r.output
+    assert "# cbv (counterbalance_valve)" in code and "y[1] piston_side.p" in code
+    for line in code.splitlines():
+        if _re.search(r"\b(th|y|dy)\[\d+\]", line) and not line.strip().startswith(("y[", '"""')):
+            assert "#" in line, line          # every index read or written is named on its line
+    calls = [ln for ln in code.splitlines() if _re.search(r"= [a-z_]+\(", ln) and "__" in ln.split("=")[0]]
+    assert calls and all(ln.split("=")[0].strip().split("__")[0] in
+                         {"supply", "tank", "line_volume", "boom", "reference", "cbv", "cylinder", "dcv", "controller"}
+                         for ln in calls if "__" in ln.split("=")[0])

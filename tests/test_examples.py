@@ -48,6 +48,15 @@ def test_valve_lift_speed_is_the_compensated_flow_over_the_area():
     assert 0 <= m["overshoot"] < 0.2 and 0 < m["settling"] < 1.0
 
 
+def test_energy_drawn_from_the_supply_is_its_pressure_times_the_displaced_oil():
+    """E = ∫ p_S Q_S dt = p_S · A_p · Δs: the supply fills the piston side as it extends."""
+    sol = simulate(model_of("valve_lift"))
+    m = solution_metrics(sol)
+    a_p = math.pi / 4 * 0.063 ** 2
+    travel = sol["s"][-1] - sol["s"][0]
+    assert m["energy"] == pytest.approx(160e5 * a_p * travel / 1e3, rel=0.02)   # kJ
+
+
 def test_cbv_holds_then_lowers_at_the_pressure_balance_of_eq_13():
     model = model_of("cbv_lowering")
     sol = simulate(model)

@@ -162,7 +162,20 @@ def _variables(spec, src, sec) -> list[Variable]:
             out.append(Variable(name, lo, hi))
         else:
             raise src.error(where, f"variable '{name}' needs {{values: [...]}} or {{min: ..., max: ...}}")
+        _within_range(spec, src, where, out[-1])
     return out
+
+
+def _within_range(spec, src, where, var: Variable) -> None:
+    """Every value a variable may take is legal for each component parameter bound to it."""
+    for (comp, param), cparam in spec.bindings.items():
+        if cparam != var.name:
+            continue
+        c = spec.fluid if comp == "fluid" else spec.components[comp]
+        p = next(q for q in c.all_params() if q.name == param)
+        if var.lo < p.lo or var.hi > p.hi:
+            raise src.error(where, f"'{var.name}' spans [{var.lo:g}, {var.hi:g}] (SI), outside the range of "
+                            f"{comp}.{param} [{p.lo:g}, {p.hi:g}]")
 
 
 def _load(spec, src, sec):

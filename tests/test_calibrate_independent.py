@@ -1,0 +1,56 @@
+"""Calibration on data hydro did not make (issue 12): small models written in tests/independent.py
+from the physical description, with their own formulas, regularisation and solver. For each
+catalogue effect that applies, on two noise seeds: that effect is selected, alone, its parameter
+recovered within 20 %, the error falls to the noise; data without an effect get none."""
+import math
+
+import pytest
+
+from hydrolib.calibrate.run import run_calibration
+
+from .conftest import CIRCUITS, ROOT
+from .independent import BAR, cbv_bench_run, orifice_lift_run
+
+BENCH = [  # (effect, kwargs of the independent model, qualified parameter, its true value in the JSON unit)
+    (None, {}, None, None),
+    ("flow_force", {"flow_force": 0.2}, "cbv.flow_force.gain", 0.2),
+    ("hysteresis", {"band": 10 * BAR}, "cbv.hysteresis.band", 10.0),            # bar
+]
+LIFT = [
+    (None, {}, None, None),
+    ("viscous_friction", {"viscous": 2e4}, "cylinder.viscous_friction.coefficient", 2e4),   # N·s/m
+    ("leakage", {"leakage": 2e-12}, "cylinder.leakage.coefficient", 2e-12 * 6e4 * 1e5),   # l/min/bar
+    # this experiment resolves the air fraction to about ±0.001 (its standard error): 1 % is found
+    # on every seed but recovered within 20 % on 3 of 4; 2 % on all
+    ("entrained_air", {"air": 0.02}, "fluid.entrained_air.air_fraction", 0.02),
+    ("pressure_friction", {"c_p": 0.03}, "cylinder.pressure_friction.coefficient", 0.03),
+]
+
+
+def _check(r, effect, name, truth):
+    got = [s["effect"] for s in r["selected"]]
+    assert got == ([effect] if effect else []), (got, r["verdict"])
+    if effect:
+        assert r["fit"][name]["value"] == pytest.approx(truth, rel=0.2), r["fit"][name]
+    for sig, e in r["error_after"]["signals"].items():    # at the noise (0.5 bar, 0.5 mm)
+        assert e["rms"] < 1.15 * r["noise"][sig]["value"] + 0.05, (sig, e)
+    assert r["reaches_noise"]
+    assert all(math.isfinite(v["value"]) for v in r["fit"].values())
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("effect, kw, name, truth", BENCH, ids=[b[0] or "no_effect" for b in BENCH])
+def test_independent_cbv_bench_ramped_up_and_down(tmp_path, effect, kw, name, truth, seed):
+    data = cbv_bench_run(tmp_path / "bench.csv", seed=seed, **kw)
+    r = run_calibration(CIRCUITS / "cbv_bench.yaml", [data], {}, lambda n: tmp_path / "out")
+    _check(r, effect, name, truth)
+    assert r["fit"]["spring_stiffness"]["value"] == pytest.approx(260.0, rel=0.02)   # k_s of the data
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("effect, kw, name, truth", LIFT, ids=[b[0] or "no_effect" for b in LIFT])
+def test_independent_loaded_cylinder_with_an_orifice(tmp_path, effect, kw, name, truth, seed):
+    data = orifice_lift_run(tmp_path / "lift.csv", seed=seed, **kw)
+    r = run_calibration(ROOT / "tests" / "circuits" / "orifice_lift.yaml", [data], {}, lambda n: tmp_path / "out")
+    _check(r, effect, name, truth)
+    assert r["fit"]["feed.flow_coefficient"]["value"] == pytest.approx(1.2e-7, rel=0.02)
