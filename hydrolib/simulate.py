@@ -128,6 +128,21 @@ def _hold(model, y0, th, tab, module, hold):
     y0[hold] = p0 - np.linalg.solve(jac, r0)
 
 
+def check_theta(model: CompiledModel, th: np.ndarray) -> None:
+    """Before running: every parameter finite and inside its declared range, named if not (a
+    solver failure would otherwise be the first sign, far from its cause)."""
+    lay = model.layout
+    bad = np.nonzero(~np.isfinite(th))[0]
+    if bad.size:
+        raise HydroError(f"parameter {lay.theta_names[bad[0]]} is {th[bad[0]]}: not a number to simulate with",
+                         model.spec.source.filename)
+    for name, p in lay.params.items():
+        x = th[lay.param_index[name]]
+        if not p.lo <= x <= p.hi:
+            raise HydroError(f"parameter {name} = {x:g} is outside its range [{p.lo:g}, {p.hi:g}] (SI)",
+                             model.spec.source.filename)
+
+
 def step_limit(opt: SolverOptions, t_end: float) -> int:
     """The step budget: as given, or 2e6 and at least 4·t_end/h_max (a long quiet run needs them)."""
     return opt.max_steps if opt.max_steps is not None else max(2_000_000, int(4 * t_end / opt.h_max))
@@ -162,6 +177,7 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     data file's sample times (exact, no interpolation between grids)."""
     opt = options or SolverOptions()
     th = model.theta(values, base=theta)
+    check_theta(model, th)
     tab = input_table(model, th, data)
     t_end = default_t_end(model) if t_end is None else t_end
     mod = model.module(opt.compiled)

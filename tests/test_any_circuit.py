@@ -1,8 +1,6 @@
 """Every command on every bundled circuit; two cranes in one file; effect parameters as parameters."""
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -21,10 +19,10 @@ BUNDLED = sorted(p.stem for p in CIRCUITS.glob("*.yaml"))
 
 
 def _run(*args):
-    """A real process, as a user runs it: exit code, stdout, stderr."""
-    r = subprocess.run([sys.executable, "-m", "cli", *map(str, args)], capture_output=True, text=True,
-                       cwd=ROOT, timeout=600)
-    return r.returncode, r.stdout, r.stderr
+    """The real entry point (cli.main.main, as `hydro` runs it), in this process: exit code,
+    stdout, stderr (a process per command would spend most of the test starting Python)."""
+    from .test_corpus import run_case
+    return run_case({"args": [str(a) for a in args], "files": {}, "binary": {}}, ROOT)
 
 
 def _ok_or_one_line_reason(code, stdout, stderr):

@@ -28,6 +28,12 @@ def _strict(text: str):
     return json.loads(text, parse_constant=refuse)
 
 
+def _has_nan_values(path: Path) -> bool:
+    """A NaN (or inf) among the values of a results file (its header may hold any names)."""
+    lines = path.read_text().splitlines()[1:]
+    return any(field.strip().lower() in ("nan", "inf", "-inf") for ln in lines for field in ln.split(","))
+
+
 def _timeout(signum, frame):
     raise TimeoutError(f"case ran longer than {BOUND_S} s")
 
@@ -74,7 +80,7 @@ def test_hostile_input(tmp_path, c):
             continue
         _strict(f.read_text())
     for f in tmp_path.rglob("results.csv"):
-        assert "nan" not in f.read_text().lower(), f
+        assert not _has_nan_values(f), f
     for f in tmp_path.rglob("*.calibrated.yaml"):   # a file name cannot inject lines into its header
         header = [ln for ln in f.read_text().splitlines() if not ln.startswith("#")]
         assert not any(ln.startswith("name: injected") for ln in header), f

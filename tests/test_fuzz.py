@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from .conftest import CIRCUITS, ROOT
-from .test_corpus import _strict, run_case
+from .test_corpus import _has_nan_values, _strict, run_case
 
 NAMES = sorted(p.stem for p in CIRCUITS.glob("*.yaml"))
 TEXTS = {n: (CIRCUITS / f"{n}.yaml").read_text() for n in NAMES}
@@ -58,7 +58,7 @@ def _check(code, out, err, folder: Path):
     for f in folder.rglob("summary.json"):
         assert all(math.isfinite(m["value"]) for m in _strict(f.read_text())["metrics"].values())
     for f in folder.rglob("results.csv"):
-        assert "nan" not in f.read_text().lower()
+        assert not _has_nan_values(f), f
 
 
 HOW = st.sampled_from(["number", "value", "unit", "delete", "duplicate", "latin1", "utf16", "bom", "nul"])

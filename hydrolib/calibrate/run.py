@@ -65,6 +65,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
         raise HydroError("nothing to fit: the circuit has no 'calibration: {fit: ...}' and no --fit was given "
                          "(and --effects none adds no effect)", model.spec.source.filename)
     exps = load_experiments(model, data_files)
+    _informative(exps)
     sigma = sigmas(model, exps, cal.noise)
     sel = EffectSelection(model, cal.params, model.theta(), sigma, effects=effects, starts=cal.starts,
                           seed=cal.seed, threshold=cal.threshold, progress=progress).fit(exps)
@@ -150,6 +151,21 @@ def _paper_estimate(model, exps) -> dict | None:
     if est is None:
         return None
     return {"spring_stiffness_eq14_16": {"value": est["value"] / 1e5, "unit": "bar", "samples": est["samples"]}}
+
+
+MIN_SPAN = 0.05   # [s] shorter data cannot show a hydraulic transient (ms) and a mechanism's (0.1 s+)
+
+
+def _informative(exps) -> None:
+    """Data a fit can learn from: long enough, and outputs that vary (a constant fits anything)."""
+    for e in exps:
+        if e.t[-1] - e.t[0] < MIN_SPAN:
+            raise HydroError(f"the data span {e.t[-1] - e.t[0]:.3g} s, shorter than a circuit's time constants "
+                             f"(at least {MIN_SPAN:g} s to calibrate)", f"{e.path}:{len(e.t) + 1}")
+        for name, x in e.outputs.items():
+            ok = x[np.isfinite(x)]
+            if ok.size and np.ptp(ok) == 0:
+                raise HydroError(f"column '{name}' is constant: it carries nothing to fit", f"{e.path}:2")
 
 
 def _check_effects(model, effects) -> None:

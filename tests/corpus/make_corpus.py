@@ -181,7 +181,7 @@ OPTIONS = {
     "fit_outside_range": ["calibrate", "m.yaml", "d.csv", "--fit", "load.mass=-5:1"], "calibrate_no_data": ["calibrate", "m.yaml"],
     "components_unknown": ["components", "relief_valv"], "report_with_missing": ["report", "m.yaml", "--with", "nowhere"],
 }
-GOOD_DATA = "time [s],p [bar],s [m]\n" + "".join(f"{t / 100:.2f},{40.0:.1f},{0.7 - 0.0008 * t:.4f}\n" for t in range(300))
+GOOD_DATA = "time [s],p [bar],s [m]\n" + "".join(f"{t / 100:.2f},{39.0 + 0.01 * t:.2f},{0.7 - 0.0008 * t:.4f}\n" for t in range(300))
 for name, args in OPTIONS.items():
     case("options", name, args, {"m.yaml": METER, "d.csv": GOOD_DATA})
 
@@ -210,6 +210,10 @@ DATA = {
 }
 for name, text in DATA.items():
     case("csv", name, ["compare", "m.yaml", "d.csv", "--out", "out"], {"m.yaml": METER, "d.csv": text})
+case("csv", "calibrate_too_short", ["calibrate", "m.yaml", "d.csv", "--fit", "cv=1e-7:4e-7", "--out", "out"],
+     {"m.yaml": METER, "d.csv": DATA["shorter_than_dynamics"]})
+case("csv", "calibrate_constant", ["calibrate", "m.yaml", "d.csv", "--fit", "cv=1e-7:4e-7", "--out", "out"],
+     {"m.yaml": METER, "d.csv": DATA["constant_signal"]})
 case("csv", "latin1_header", ["compare", "m.yaml", "d.csv"], {"m.yaml": METER},
      {"d.csv": ("time [s],p [bar],s [m],temp [°C]\n" + "".join(f"{t / 100},39,0.7,20\n" for t in range(50))).encode("latin-1")})
 case("csv", "data_is_folder", ["compare", "m.yaml", "."], {"m.yaml": METER})
