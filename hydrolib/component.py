@@ -59,10 +59,12 @@ class State:
 
 @dataclass(frozen=True)
 class Effect:
-    """Switchable physics of a component: off by default, with its own parameters."""
+    """Switchable physics of a component: off by default, with its own parameters; `reveal` says
+    which experiment shows it apart from effects that look alike on other data."""
     name: str
     doc: str
     params: tuple[Param, ...] = ()
+    reveal: str = ""
 
 
 @dataclass

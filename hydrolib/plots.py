@@ -27,9 +27,9 @@ class _Every:
 
 
 # figure file per quantity of the declared outputs (position.png keeps the paper's Fig. 10-11 name)
-GROUPS = {"pressure": ("pressures.png", "pressure [bar]", 1e-5, "system pressures (Fig. 12-13)"),
-          "length": ("position.png", "position [m]", 1.0, "positions (Fig. 11)"),
-          "velocity": ("velocity.png", "velocity [m/s]", 1.0, "velocities (Fig. 10)"),
+GROUPS = {"pressure": ("pressures.png", "pressure [bar]", 1e-5, "pressures"),
+          "length": ("position.png", "position [m]", 1.0, "positions"),
+          "velocity": ("velocity.png", "velocity [m/s]", 1.0, "velocities"),
           "flow": ("flows.png", "flow [l/min]", 6e4, "flows"),
           "force": ("forces.png", "force [kN]", 1e-3, "forces"),
           "angle": ("angles.png", "angle [deg]", 57.29577951308232, "angles"),

@@ -35,6 +35,7 @@ def _check(r, effect, name, truth):
     for sig, e in r["error_after"]["signals"].items():    # at the noise (0.5 bar, 0.5 mm)
         assert e["rms"] < 1.15 * r["noise"][sig]["value"] + 0.05, (sig, e)
     assert r["reaches_noise"]
+    assert all(isinstance(s["indistinguishable_from"], list) for s in r["selected"])
     assert all(math.isfinite(v["value"]) for v in r["fit"].values())
 
 

@@ -100,11 +100,19 @@ def _results(model, sel, exps, sigma) -> dict:
         "residual_before": analyse(model, before, exps, sols_b),
         "candidates": [_trial_json(model, t, exps) for t in sel.trials_],
         "selected": [{"component": c.component, "type": c.type, "effect": c.effect,
-                      "params": {p.name: _param_json(after, p.name) for p in c.params}} for c in sel.selected_],
+                      "params": {p.name: _param_json(after, p.name) for p in c.params},
+                      "indistinguishable_from": _rivals(sel, c)} for c in sel.selected_],
         "error_after": error_summary(model, exps, after.preds),
         "residual_after": analyse(model, after, exps, sols_a),
         "bic_before": sel.bic_before_, "n_samples": before.n, "n_effective": sel.n_eff_before_,
     }
+
+
+def _rivals(sel, c) -> list[dict]:
+    """Other effects that explain these data about as well as c (ΔBIC < RIVAL), and what would tell."""
+    trial = next(t for t in sel.trials_ if t.accepted and t.candidate == c)
+    return [{"effect": f"{r.candidate.component}.{r.candidate.effect}", "bic_above": r.bic - trial.bic,
+             "experiment": " / ".join(x for x in (c.reveal, r.candidate.reveal) if x) or None} for r in trial.rivals]
 
 
 def _figures(model, sel, exps, out: Path, threshold) -> list[str]:
@@ -199,5 +207,9 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
                 f"the BIC by more than the threshold, so none is added.")
         return head + (gap or " The fit reaches the noise: the declared model explains the data.")
     names = ", ".join(f"{c.component}.{c.effect}" for c in sel.selected_)
+    alike = [(t.candidate, r.candidate) for t in sel.trials_ if t.accepted for r in t.rivals]
+    tell = "".join(f" On these data {a.component}.{a.effect} and {b.component}.{b.effect} explain it about "
+                   f"equally well; to tell them apart: {' / '.join(x for x in (a.reveal, b.reveal) if x) or 'vary the conditions'}."
+                   for a, b in alike)
     return (f"The declared model, fitted, leaves a structured residual (total NRMSE {b:.3g}{written}); adding "
-            f"{names} lowers it to {a:.3g}.{gap}")
+            f"{names} lowers it to {a:.3g}.{gap}{tell}")

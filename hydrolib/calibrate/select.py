@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -22,12 +22,16 @@ from .residual import n_effective
 THRESHOLD = 10.0
 
 
+RIVAL = 10.0   # ΔBIC below which two explanations cannot be told apart on these data
+
+
 @dataclass(frozen=True)
 class Candidate:
     component: str
     type: str
     effect: str
     params: tuple[FitParam, ...]
+    reveal: str = ""
 
     @property
     def switch(self) -> str:
@@ -47,7 +51,7 @@ def candidates(model, theta) -> list[Candidate]:
             params = tuple(FitParam(q, p.quantity, p.lo, p.hi,
                                     max(p.lo, 0.1 * float(theta[lay.param_index[q]])) if p.lo < p.default else p.default)
                            for p in eff.params if p.fit for q in [f"{comp.name}.{eff.name}.{p.name}"])
-            out.append(Candidate(comp.name, comp.type, eff.name, params))
+            out.append(Candidate(comp.name, comp.type, eff.name, params, eff.reveal))
     return out
 
 
@@ -64,6 +68,7 @@ class Trial:
     round: int
     accepted: bool = False
     at_bound: str = ""      # the parameter whose fit ended at a bound of its range ("" if none)
+    rivals: list = field(default_factory=list)   # Trials within RIVAL of this one, when accepted
 
 
 SCAN_POINTS = 9   # per parameter: a log grid two decades either side of the declared typical value
@@ -148,6 +153,10 @@ class EffectSelection:
             if best.delta_bic >= -self.threshold:
                 break
             best.accepted = True
+            # explanations the data cannot tell from the one taken: reported beside it, with the
+            # experiment that would separate them (the effects' own `reveal`)
+            best.rivals = [t for t, _ in usable if t is not best and t.bic - best.bic < RIVAL
+                           and t.delta_bic < -self.threshold]
             self._first.update({p.name: p.start for p in best.candidate.params})
             self.selected_.append(best.candidate)
             current_res, self.after_ = best_res, best.result

@@ -31,7 +31,7 @@ class Fluid(Component):
         Param("air_fraction", "dimensionless", 0.01, "air volume fraction at atmospheric pressure", 0.0, 0.3),
         Param("polytropic_exponent", "dimensionless", 1.4, "κ of the air (1 isothermal, 1.4 adiabatic)", 1.0, 1.4,
               fit=False),
-    )),)
+    ), reveal="step the pressure at low and at high level (air softens the oil only at low pressure)"),)
     kernels = (effective_bulk_modulus,)
     assumptions = ("Constant effective bulk modulus unless the fluid's entrained_air effect is on; no cavitation "
                    "model (pressures may go below zero, as in the paper's Fig. 12).",)

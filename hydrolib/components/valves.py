@@ -76,12 +76,13 @@ class CounterbalanceValve(Component):
     effects = (
         Effect("flow_force", "steady flow force closing the valve as flow and pressure drop grow",
                (Param("gain", "dimensionless", 0.1, "flow-force gain K_f: closing force per ξ·Δp, "
-                      "relative to the spring's", 0.0, 5.0),)),
+                      "relative to the spring's", 0.0, 5.0),),
+               reveal="ramp the flow down as well as up (a flow force grows with flow, a spring does not)"),
         Effect("hysteresis", "spool friction: the opening follows the pressure balance only "
                "after it changes by more than a band",
                (Param("band", "pressure", 10e5, "friction band in pilot-balance pressure", 0.0, 1e8),
                 Param("time_constant", "time", 0.005, "lag of the freed spool (chosen: 5 ms)", 1e-4, 1.0,
-                      fit=False))),
+                      fit=False)), reveal="ramp up, hold and ramp down: friction shows as a gap between the two"),
     )
     kernels = (check_valve_flow, cbv_flow)
     figure_signals = (("opening", "ξ_cbv", "openings"),)
