@@ -208,6 +208,10 @@ class Emitter:
         a, n = self.layout.tables[f"{self.comp.name}.{name}"]
         return "th", str(a), str(n)
 
+    def fluid(self, param) -> str:
+        """A fluid parameter (bulk_modulus, density, ...) as a theta read."""
+        return f"th[{self.layout.param_index[f'fluid.{param}']}]"
+
     def dp_t(self) -> str:
         return f"th[{self.layout.param_index['fluid.laminar_pressure_drop']}]"
 
@@ -287,7 +291,8 @@ class Emitter:
         """β_eff at pressure p (eq. 7 with the fluid's effects)."""
         args = ", ".join(f"th[{self.layout.param_index[f'fluid.{n}']}]" for n in
                          ("bulk_modulus", "entrained_air.on", "entrained_air.air_fraction",
-                          "entrained_air.polytropic_exponent"))
+                          "entrained_air.polytropic_exponent", "cavitation.on", "cavitation.vapour_pressure",
+                          "cavitation.width"))
         return f"effective_bulk_modulus({p}, {args})"
 
     def finish_nets(self) -> None:

@@ -30,7 +30,8 @@ def validity_warnings(sol) -> list[str]:
             t0, t1 = spans(sol.t, bad)
             label = f"{name[:-2]} ({aliases[name]})" if name in aliases else name[:-2]
             out.append(f"{label} below -1 bar from {t0:.1f} s to {t1:.1f} s, minimum {p.min() / 1e5:.0f} bar: "
-                       "the fluid cannot hold tension; the model has no cavitation, as in the paper")
+                       "the fluid cannot hold tension; the model has no cavitation, as in the paper: switch on "
+                       "the fluid's cavitation effect")
         high = p > BURST
         if high.any():
             t0, t1 = spans(sol.t, high)

@@ -175,8 +175,8 @@ def test_deadband_closes_an_underlapped_return_edge_at_neutral():
 
 def test_entrained_air_vanishes_at_high_pressure_and_zero_fraction():
     beta = 1e9
-    assert effective_bulk_modulus(50e5, beta, 1.0, 0.0, 1.4) == pytest.approx(beta)
-    low, mid, high = (effective_bulk_modulus(p, beta, 1.0, 0.015, 1.4) for p in (5e5, 200e5, 2000e5))
+    assert effective_bulk_modulus(50e5, beta, 1.0, 0.0, 1.4, 0.0, -0.97e5, 0.2e5) == pytest.approx(beta)
+    low, mid, high = (effective_bulk_modulus(p, beta, 1.0, 0.015, 1.4, 0.0, -0.97e5, 0.2e5) for p in (5e5, 200e5, 2000e5))
     assert low < 0.2 * beta < mid            # air dominates near atmospheric pressure
     assert mid == pytest.approx(beta, rel=0.03) and high == pytest.approx(beta, rel=2e-3)
 

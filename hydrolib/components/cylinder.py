@@ -114,14 +114,16 @@ class Cylinder(Component):
         stiffness (a reference-page choice), not on the hydraulics."""
         from ..validity import spans
         s, h = sol[f"{self.name}.position"], self.values["stroke"]
-        tol = 1e-3 * h + 1e-4    # 0.1 % of the stroke: the end stops' own compression
+        tol = 1e-5 + 1e-6 * h    # 10 µm: any real overtravel (the crane never goes beyond 1e-15 m)
         bad = (s < -tol) | (s > h + tol)
         if not bad.any():
             return []
         t0, t1 = spans(sol.t, bad)
         over = max(-s.min(), s.max() - h)
+        stop = self.values["end_stop_stiffness"] * over
         return [f"{self.name} driven past its stroke of {h * 1e3:.0f} mm from {t0:.1f} s to {t1:.1f} s, by up "
-                f"to {over * 1e3:.1f} mm: the end stops hold it there; pressures in that time are end-stop forces"]
+                f"to {over * 1e3:.2f} mm: the end stop holds it (up to {stop / 1e3:.3g} kN); the pressures then "
+                "push against the stop"]
 
     def validate(self):
         d_p, d_r = self.values.get("piston_diameter"), self.values.get("rod_diameter")

@@ -1,0 +1,67 @@
+"""New components, each in a small circuit against its textbook answer (issue 14)."""
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from hydrolib.circuit import loads_circuit
+from hydrolib.compiler import compile_circuit
+from hydrolib.simulate import simulate
+
+RELIEF = """
+name: relief_test
+fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  pump: {type: flow_source, flow: 30 l/min}
+  hose: {type: volume, volume: 0.5 l}
+  relief: {type: relief_valve, crack_pressure: 150 bar, spring_stiffness: 20 bar, nominal_flow: 60 l/min,
+           nominal_pressure_drop: 170 bar}
+  tank: {type: tank}
+connections:
+  line: [pump.out, hose.a, relief.P]
+  drain: [relief.T, tank.t]
+outputs:
+  p: {signal: line.p, unit: bar}
+metrics: {t_end: 1 s}
+"""
+
+
+def test_relief_valve_holds_the_pressure_its_characteristic_gives_at_the_flow():
+    """Steady: Q = ξ Cv sqrt(p), ξ = (p - p_cr)/k_s (the pressure-flow characteristic), solved here."""
+    sol = simulate(compile_circuit(loads_circuit(RELIEF)))
+    cv = 60 / 60000 / math.sqrt(170e5)
+    q = 30 / 60000
+    p = brentq(lambda x: min(1.0, (x - 150e5) / 20e5) * cv * math.sqrt(x) - q, 150e5, 200e5)
+    assert sol["p"][-1] == pytest.approx(p, abs=0.01e5)
+    assert 150e5 < sol["p"][-1] < 170e5                    # above cracking, within the override
+
+
+ACCU = """
+name: accu_test
+fluid: {bulk_modulus: 1.0e9 Pa}
+components:
+  pump: {type: flow_source, flow: 6 l/min}
+  accu: {type: accumulator, gas_volume: 2 l, precharge_pressure: 50 bar, polytropic_exponent: 1.4,
+         port_volume: 0.01 l}
+connections:
+  node: [pump.out, accu.a]
+initial: {node: 50.5 bar}
+outputs:
+  p: {signal: node.p, unit: bar}
+metrics: {t_end: 10 s}
+"""
+
+
+def test_accumulator_charges_along_the_polytropic_law():
+    """Oil in = V0 (1 - (p0/p)^(1/n)), pressures absolute: p = p0 / (1 - V_oil/V0)^n, with
+    V_oil = the oil at the start plus Q t (0.9 l of oil into a 2 l accumulator precharged to 50 bar)."""
+    sol = simulate(compile_circuit(loads_circuit(ACCU)))
+    q, v0, p0, n = 6 / 60000, 2e-3, 51e5, 1.4            # p0 absolute
+    v_start = v0 * (1 - (p0 / 51.5e5) ** (1 / n))        # oil already in at the initial 50.5 bar gauge
+    for t in (2.0, 5.0, 9.0):
+        k = int(round(t * 1000))
+        v_oil = v_start + q * t
+        expect = p0 / (1 - v_oil / v0) ** n - 1e5       # gauge
+        assert sol["p"][k] == pytest.approx(expect, rel=0.01), t
+    assert sol["accu.oil_volume"][9000] == pytest.approx(v_start + q * 9.0, rel=0.01)
