@@ -248,7 +248,7 @@ class _Builder:
             self.err(path + ("type",), f"unknown component type '{type_}'"
                      f"{did_you_mean(type_, [t for t in REGISTRY if t != 'fluid'])}")
             return None
-        comp = cls(name=name)
+        comp = cls(name=name, given=set(body))
         declared = {p.name: p for p in cls.params}
         datasheet = getattr(cls, "datasheet", {})
         ds_keys = {k for pair in datasheet.values() for k in pair}

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .circuit import CircuitSpec
-from .component import HYDRAULIC, MECHANICAL, SIGNAL, Component
+from .component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, Component
 from .components.fluid import effective_bulk_modulus
 from .errors import HydroError
 from .regularize import clip01, follow_band, pwl, sat, signed_sqrt, table_at
@@ -95,12 +95,14 @@ def check_structure(spec: CircuitSpec) -> dict[str, Net]:
         domain = domains.pop()
         owners = [c for c, p in ports if spec.components[c].port(p).role in ("pressure", "motion", "out")]
         if len(owners) > 1:
-            what = {HYDRAULIC: "fix its pressure", MECHANICAL: "own its motion", SIGNAL: "drive it"}[domain]
+            what = {HYDRAULIC: "fix its pressure", MECHANICAL: "own its motion", ROTARY: "own its rotation",
+                    SIGNAL: "drive it"}[domain]
             errors.append(HydroError(f"net '{name}': {', '.join(owners)} all {what}; only one may", where))
             continue
         nets[name] = Net(name, domain, ports, owners[0] if owners else None)
-        if domain == MECHANICAL and not owners:
-            errors.append(HydroError(f"mechanical net '{name}' has nothing that moves (a boom, a mass)", where))
+        if domain in MOTION_DOMAINS and not owners:
+            what = "a boom, a mass" if domain == MECHANICAL else "a rotary inertia"
+            errors.append(HydroError(f"{domain} net '{name}' has nothing that moves ({what})", where))
     for sig in spec.inputs.values():
         net = nets.get(sig.ref)
         if net is None or net.domain != SIGNAL:
@@ -313,10 +315,12 @@ class Emitter:
                     k = lay.state_index[f"{net.name}.p"]
                     self.lines.append(f"dy[{k}] = {self.beta(f'p_{i}')} / "
                                       f"({' + '.join(vols)}) * ({flows})")
-            elif net.domain == MECHANICAL:
-                for q, var, qty in (("s", f"s_{i}", "length"), ("v", f"v_{i}", "velocity")):
+            elif net.domain in MOTION_DOMAINS:
+                names = (("s", "length"), ("v", "velocity"), ("F", "force")) if net.domain == MECHANICAL else \
+                    (("angle", "angle"), ("speed", "shaft_speed"), ("torque", "torque"))
+                for (q, qty), var in zip(names, (f"s_{i}", f"v_{i}")):
                     self.lines.append(f"rec[{lay.add_record(f'{net.name}.{q}', qty)}] = {var}")
-                self.lines.append(f"rec[{lay.add_record(net.name + '.F', 'force')}] = "
+                self.lines.append(f"rec[{lay.add_record(f'{net.name}.{names[2][0]}', names[2][1])}] = "
                                   f"{' + '.join(self.forces.get(net.name, ['0.0']))}")
             else:
                 if net.owner is None:   # driven by data only

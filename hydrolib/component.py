@@ -13,7 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, ClassVar
 
-HYDRAULIC, MECHANICAL, SIGNAL = "hydraulic", "mechanical", "signal"
+HYDRAULIC, MECHANICAL, SIGNAL, ROTARY = "hydraulic", "mechanical", "signal", "rotary"
+MOTION_DOMAINS = (MECHANICAL, ROTARY)   # a net owned by what moves: (s, v, F) or (angle, speed, torque)
 
 
 @dataclass(frozen=True)
@@ -88,6 +89,7 @@ class Component:
     values: dict[str, float] = field(default_factory=dict)
     table_values: dict[str, tuple[list[float], list[float]]] = field(default_factory=dict)
     effects_on: set[str] = field(default_factory=set)
+    given: set[str] = field(default_factory=set)     # the keys the circuit file wrote for it
 
     def emit(self, e) -> None:  # pragma: no cover - every component overrides
         raise NotImplementedError
@@ -145,6 +147,7 @@ _TOL = {
     "pressure": (10.0, 1e6),             # 1e-4 bar
     "angle": (1e-8, 1.0),
     "angular_velocity": (1e-8, 0.1),
+    "shaft_speed": (1e-6, 10.0),
     "length": (1e-8, 0.1),
     "velocity": (1e-8, 0.1),
     "dimensionless": (1e-8, 1.0),

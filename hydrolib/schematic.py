@@ -13,10 +13,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.patches import Circle, Ellipse, FancyBboxPatch, Polygon, Rectangle
 
-from .component import HYDRAULIC, MECHANICAL, SIGNAL
+from .component import HYDRAULIC, MECHANICAL, ROTARY, SIGNAL
 from .plots import plt
 
 STYLE = {HYDRAULIC: dict(color="tab:blue", lw=1.3, ls="-"), MECHANICAL: dict(color="0.45", lw=2.6, ls="-"),
+         ROTARY: dict(color="tab:brown", lw=2.6, ls="-"),
          SIGNAL: dict(color="tab:green", lw=1.0, ls="--")}
 W, H = 1.0, 0.7    # symbol box
 

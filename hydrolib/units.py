@@ -37,6 +37,10 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
     "inverse_velocity": ("s/m", "s/m", "7.4 s/m"),
     "position_integral": ("m*s", "m*s", "0.01 m*s"),
     "integral_gain": ("1/m/s", "1/m/s", "1 1/m/s"),
+    "torque": ("N*m", "N*m", "250 N*m"),
+    "displacement": ("m^3/rad", "cm^3/rev", "100 cm^3/rev"),
+    "rotary_damping": ("N*m*s/rad", "N*m*s/rad", "0.5 N*m*s/rad"),
+    "shaft_speed": ("rad/s", "rpm", "1500 rpm"),
 }
 
 
@@ -48,9 +52,11 @@ def registry():
     import pint  # imported here: only loading a circuit or data pays for it
 
     try:   # pint's own disk cache of the parsed definitions: a third of a second on every start
-        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+        reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
     except Exception:  # noqa: BLE001 - a cache that cannot be written must not stop a run
-        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+        reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    reg.define("rev = revolution")   # pump and motor datasheets: cm³/rev
+    return reg
 
 
 @lru_cache(maxsize=None)
@@ -111,6 +117,7 @@ _DISPLAY = {
     "pressure": ("bar", 1e-5), "flow": ("l/min", 6e4), "length": ("mm", 1e3), "volume": ("l", 1e3),
     "force": ("kN", 1e-3), "angle": ("deg", 180 / math.pi), "area": ("cm^2", 1e4),
     "leakage_coefficient": ("l/min/bar", 6e4 * 1e5), "flow_per_pressure": ("l/min/bar", 6e4 * 1e5),
+    "displacement": ("cm^3/rev", 1e6 * 2 * math.pi), "shaft_speed": ("rpm", 60 / (2 * math.pi)),
 }
 
 

@@ -65,3 +65,52 @@ def test_accumulator_charges_along_the_polytropic_law():
         expect = p0 / (1 - v_oil / v0) ** n - 1e5       # gauge
         assert sol["p"][k] == pytest.approx(expect, rel=0.01), t
     assert sol["accu.oil_volume"][9000] == pytest.approx(v_start + q * 9.0, rel=0.01)
+
+
+PUMP_MOTOR = """
+name: pump_motor
+fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  tank: {type: tank}
+  pump: {type: pump, displacement: 20 cm^3/rev, speed: 1500 rpm, volumetric_efficiency: 0.95,
+         hydromechanical_efficiency: 0.9}
+  hose: {type: volume, volume: 1 l}
+  motor: {type: hydraulic_motor, displacement: 50 cm^3/rev, hydromechanical_efficiency: 0.92,
+          leakage_coefficient: 0.05 l/min/bar}
+  drum: {type: rotary_inertia, inertia: 0.5 kg*m^2, viscous_friction: 2 N*m*s/rad}
+connections:
+  suction: [tank.t, pump.inlet, motor.B]
+  line: [pump.outlet, hose.a, motor.A]
+  shaft: [motor.shaft, drum.shaft]
+outputs:
+  p: {signal: line.p, unit: bar}
+  n: {signal: shaft.speed, unit: rpm}
+metrics: {t_end: 8 s}
+"""
+
+
+def test_pump_drives_a_motor_to_the_speed_flow_and_torque_balance():
+    """Steady (Merritt): pump flow η_v D_p n = D_m ω + C_l p, torque η_hm D_m p = b ω; solved here
+    for ω and p, and the pump's drive torque D_p p / η_hm."""
+    model = compile_circuit(loads_circuit(PUMP_MOTOR))
+    sol = simulate(model)
+    d_p, d_m = 20e-6 / (2 * math.pi), 50e-6 / (2 * math.pi)
+    q = 0.95 * d_p * 1500 * 2 * math.pi / 60
+    c_l, b, eta = 0.05 / 60000 / 1e5, 2.0, 0.92
+    # q = d_m w + c_l p and eta d_m p = b w  ->  w = eta d_m p / b
+    p = q / (d_m * eta * d_m / b + c_l)
+    w = eta * d_m * p / b
+    assert sol["shaft.speed"][-1] == pytest.approx(w, rel=2e-3)
+    assert sol["p"][-1] == pytest.approx(p, rel=2e-3)                  # SI inside: Pa
+    assert sol["pump.torque"][-1] == pytest.approx(d_p * p / 0.9, rel=2e-3)
+    assert sol["pump.flow"][-1] == pytest.approx(q, rel=1e-9)
+
+
+def test_a_pump_without_a_speed_source_and_a_rotary_port_on_a_hydraulic_net_are_refused():
+    from hydrolib.errors import HydroError
+    with pytest.raises(HydroError, match="no speed source"):
+        compile_circuit(loads_circuit(PUMP_MOTOR.replace(" speed: 1500 rpm,", "")))
+    with pytest.raises(HydroError, match="mixes hydraulic and rotary"):
+        compile_circuit(loads_circuit(PUMP_MOTOR.replace("  shaft: [motor.shaft, drum.shaft]",
+                                                         "  shaft: [motor.shaft, drum.shaft, hose.a]")
+                                      .replace("  line: [pump.outlet, hose.a, motor.A]", "  line: [pump.outlet, motor.A]")))
