@@ -49,7 +49,7 @@ def main() -> None:
     except click.ClickException as exc:
         print(f"error: {exc.format_message()}", file=sys.stderr)
         raise SystemExit(2)
-    except click.Abort:
+    except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
         raise SystemExit(130)
     raise SystemExit(code if isinstance(code, int) else 0)

@@ -453,6 +453,8 @@ class _Builder:
 
 
 def same_dimension(a: str, b: str) -> bool:
+    if "any" in (a, b):   # a signal block's gain or limit takes whatever it is given
+        return True
     return a == b or _dims(QUANTITIES[a][0] or "dimensionless") == _dims(QUANTITIES[b][0] or "dimensionless")
 
 

@@ -146,8 +146,10 @@ def order(spec: CircuitSpec, nets: dict[str, Net]) -> list[Component]:
     after: dict[str, set[str]] = {c: set() for c in spec.components}
     for net in nets.values():
         if net.owner:
-            for c, _ in net.ports:
-                if c != net.owner:
+            for c, p in net.ports:
+                # a port read only by the dynamics (an integrator's input) needs no order: its
+                # derivative is emitted after every component has set its outputs
+                if c != net.owner and p not in spec.components[c].dynamics_inputs:
                     after[c].add(net.owner)
     done, out = set(), []
     while len(out) < len(after):

@@ -82,6 +82,8 @@ class Component:
     kernels: ClassVar[tuple[Callable, ...]] = ()  # functions whose source goes into the rhs
     # (recorded signal, legend label, figure group) offered to `hydro simulate`'s figures
     figure_signals: ClassVar[tuple[tuple[str, str, str], ...]] = ()
+    # signal inputs read only in emit_dynamics (not by the outputs): they impose no emit order
+    dynamics_inputs: ClassVar[tuple[str, ...]] = ()
     # what the model of this component leaves out, in a sentence each, for the report
     assumptions: ClassVar[tuple[str, ...]] = ()
 

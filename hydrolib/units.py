@@ -70,6 +70,8 @@ def to_si(value, quantity: str, *, allow_bare: bool = False) -> float:
     Raises ValueError with a message fit for the user. `allow_bare` takes a bare number as SI
     (used by `--set NAME=VALUE`, documented there).
     """
+    if quantity == "any":   # a signal block's value: a bare number is SI, a value with a unit goes to SI
+        return _any_to_si(value)
     si, _, example = QUANTITIES[quantity]
     if isinstance(value, bool):
         raise ValueError(f"expected a {_name(quantity)} like '{example}', got {value!r}")
@@ -101,6 +103,20 @@ def to_si(value, quantity: str, *, allow_bare: bool = False) -> float:
     return mag
 
 
+def _any_to_si(value) -> float:
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if not isinstance(value, str) or not _NUMBER_FIRST.match(value):
+        raise ValueError(f"expected a number or a value with a unit, got {value!r}")
+    try:
+        mag = float(registry().Quantity(value.strip()).to_base_units().magnitude)
+    except Exception:
+        raise ValueError(f"cannot read '{value}' as a value with a unit") from None
+    if not math.isfinite(mag):
+        raise ValueError(f"'{value}' is not a finite number")
+    return mag
+
+
 def describe_dims(q) -> str:
     for name, (si, _, _) in QUANTITIES.items():
         if si and q.dimensionality == _dims(si):
@@ -123,6 +139,8 @@ _DISPLAY = {
 
 def display_unit(quantity: str) -> tuple[str, float]:
     """(unit, factor) so that value_display = factor * value_si."""
+    if quantity == "any":
+        return "", 1.0
     if quantity in _DISPLAY:
         return _DISPLAY[quantity]
     return QUANTITIES[quantity][0], 1.0
@@ -134,4 +152,4 @@ def fmt(value: float, quantity: str, digits: int = 4) -> str:
 
 
 def si_unit(quantity: str) -> str:
-    return QUANTITIES[quantity][0] or "-"
+    return "-" if quantity == "any" else QUANTITIES[quantity][0] or "-"

@@ -114,3 +114,86 @@ def test_a_pump_without_a_speed_source_and_a_rotary_port_on_a_hydraulic_net_are_
         compile_circuit(loads_circuit(PUMP_MOTOR.replace("  shaft: [motor.shaft, drum.shaft]",
                                                          "  shaft: [motor.shaft, drum.shaft, hose.a]")
                                       .replace("  line: [pump.outlet, hose.a, motor.A]", "  line: [pump.outlet, motor.A]")))
+
+
+LOOP = """
+name: p_loop
+fluid: {bulk_modulus: 1.0e9 Pa}
+components:
+  setpoint: {type: step, time: 0.1 s, initial: 0, final: 1}
+  pid: {type: pid, kp: KP, ki: KI, kd: 0, lower: -LIM, upper: LIM}
+  plant: {type: integrator, gain: 1}
+connections:
+  r: [setpoint.out, pid.reference]
+  y: [plant.out, pid.measurement]
+  u: [pid.out, plant.in]
+outputs:
+  y: {signal: y, unit: "-"}
+metrics: {t_end: 6 s}
+"""
+
+
+def _loop(kp, ki, lim):
+    text = LOOP.replace("KP", str(kp)).replace("KI", str(ki)).replace("LIM", str(lim))
+    return simulate(compile_circuit(loads_circuit(text)))
+
+
+def test_p_control_of_an_integrator_is_first_order_and_saturation_makes_it_ramp():
+    """y' = clip(kp (r - y)): unsaturated y = 1 - exp(-kp t); with |u| ≤ 0.5 it ramps at 0.5 until
+    kp (1 - y) = 0.5, then decays exponentially (the integrator closes the loop through its state)."""
+    kp = 4.0
+    sol = _loop(kp, 0, 1e9)
+    t = sol.t - 0.1
+    k = t > 0
+    assert np.allclose(sol["y"][k], 1 - np.exp(-kp * t[k]), atol=2e-3)
+    sol = _loop(kp, 0, 0.5)
+    y_knee = 1 - 0.5 / kp                                        # where the saturation lets go
+    t_knee = y_knee / 0.5
+    for tk in (0.2, 0.8, 1.5, 2.5):
+        expect = 0.5 * tk if tk < t_knee else 1 - (1 - y_knee) * math.exp(-kp * (tk - t_knee))
+        assert sol["y"][int(round((tk + 0.1) * 1000))] == pytest.approx(expect, abs=3e-3), tk
+
+
+def test_pi_with_anti_windup_does_not_overshoot_far_when_saturated():
+    """A PI on an integrator saturated at ±0.5: with clamping the integral stays near what the
+    steady state needs (zero), so the overshoot stays small; the error ends at zero."""
+    sol = _loop(4.0, 4.0, 0.5)
+    assert sol["y"][-1] == pytest.approx(1.0, abs=1e-3)
+    assert sol["y"].max() < 1.1
+    assert abs(sol["pid.integral"][-1]) < 0.05
+
+
+MSD = """
+name: msd
+fluid: {bulk_modulus: 1.0e9 Pa}
+components:
+  body: {type: mass, mass: 10 kg, incline: 0 deg, initial_position: 0.1 m}
+  spring: {type: spring, stiffness: 4000 N/m}
+  damper: {type: damper, damping: 20 N*s/m}
+  push: {type: force_source, force: 0 N}
+connections:
+  m: [body.mech, spring.mech, damper.mech, push.mech]
+outputs:
+  s: {signal: m.s, unit: m}
+metrics: {t_end: 2 s}
+"""
+
+
+def test_mass_spring_damper_rings_at_its_damped_natural_frequency():
+    """s = s0 e^(-ζωt)(cos ω_d t + ζ/√(1-ζ²) sin ω_d t), ω = √(k/m), ζ = c/(2√(km)), horizontal."""
+    sol = simulate(compile_circuit(loads_circuit(MSD)))
+    w = math.sqrt(4000 / 10)
+    z = 20 / (2 * math.sqrt(4000 * 10))
+    wd = w * math.sqrt(1 - z * z)
+    t = sol.t
+    expect = 0.1 * np.exp(-z * w * t) * (np.cos(wd * t) + z / math.sqrt(1 - z * z) * np.sin(wd * t))
+    assert np.allclose(sol["s"], expect, atol=1e-5)
+
+
+def test_a_force_on_a_damper_gives_the_steady_speed_f_over_c_and_a_slope_adds_gravity():
+    text = MSD.replace("  spring: {type: spring, stiffness: 4000 N/m}\n", "").replace("spring.mech, ", "") \
+              .replace("force: 0 N", "force: 100 N").replace("incline: 0 deg", "incline: 30 deg") \
+              .replace("t_end: 2 s", "t_end: 6 s")     # 12 time constants m/c
+    sol = simulate(compile_circuit(loads_circuit(text)))
+    v = np.gradient(sol["s"], sol.t)
+    assert v[-1] == pytest.approx((100 - 10 * 9.81 * 0.5) / 20, rel=1e-3)   # (F - m g sin 30°) / c

@@ -111,6 +111,7 @@ def static_force(s, value) -> float:
 
 
 def mass_acceleration(f, m, g):
+    """s'' of a mass along its line of motion: the forces, less gravity's component along it."""
     return f / m - g
 
 
@@ -123,6 +124,8 @@ class Mass(Component):
         Param("mass", "mass", None, "lifted mass m", 1e-6, 1e8),
         Param("gravity", "acceleration", G, "gravitational acceleration g", 0, 100),
         Param("initial_position", "length", 0.0, "stroke at t = 0", -100, 100, "initial"),
+        Param("incline", "angle", math.pi / 2, "slope of its line of motion: 90° vertical (lifted), 0° horizontal",
+              -math.pi / 2, math.pi / 2),
     )
     states = (state("position", "length", "stroke s"), state("velocity", "velocity", "ds/dt"))
     kernels = (mass_acceleration,)
@@ -133,7 +136,8 @@ class Mass(Component):
 
     def emit_dynamics(self, e):
         e.deriv("position", e.state("velocity"))
-        e.deriv("velocity", e.call(mass_acceleration, e.total_force("mech"), e.th("mass"), e.th("gravity")))
+        g = f"{e.th('gravity')} * math.sin({e.th('incline')})"
+        e.deriv("velocity", e.call(mass_acceleration, e.total_force("mech"), e.th("mass"), g))
 
     def initial(self, value):
         return {"position": value("initial_position"), "velocity": 0.0}
@@ -166,3 +170,46 @@ class MotionSource(Component):
         s = e.sig_in("position") or e.th("position")
         v = e.sig_in("velocity") or e.th("velocity")
         e.set_motion("mech", f"{e.th('offset')} + {k} * {s}", f"{k} * {v}")
+
+
+@register
+class ForceSource(Component):
+    type = "force_source"
+    doc = "A force on a mechanical net: constant, or the value of a signal (a load profile, measured data)."
+    ports = (Port("mech", MECHANICAL, "where it acts (positive: along the net's s)", role="force"),
+             Port("value", SIGNAL, "force [N] (optional)", role="in", optional=True))
+    params = (Param("force", "force", 0.0, "force when no signal drives it", -1e9, 1e9),)
+
+    def emit(self, e):
+        f = e.local("force", e.sig_in("value") or e.th("force"))
+        e.force("mech", f)
+        e.record("force", f, "force")
+
+
+@register
+class Spring(Component):
+    type = "spring"
+    doc = "A linear spring to ground: F = -k (s - s0)."
+    ports = (Port("mech", MECHANICAL, "the moving end", role="force"),)
+    params = (Param("stiffness", "stiffness", None, "spring rate k", 0, 1e12),
+              Param("free_position", "length", 0.0, "s where it is relaxed, s0", -100, 100))
+
+    def emit(self, e):
+        s, _ = e.motion("mech")
+        f = e.local("force", f"-{e.th('stiffness')} * ({s} - {e.th('free_position')})")
+        e.force("mech", f)
+        e.record("force", f, "force")
+
+
+@register
+class Damper(Component):
+    type = "damper"
+    doc = "A linear damper to ground: F = -c v."
+    ports = (Port("mech", MECHANICAL, "the moving end", role="force"),)
+    params = (Param("damping", "damping", None, "damping coefficient c", 0, 1e12),)
+
+    def emit(self, e):
+        _, v = e.motion("mech")
+        f = e.local("force", f"-{e.th('damping')} * {v}")
+        e.force("mech", f)
+        e.record("force", f, "force")
