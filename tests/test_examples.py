@@ -107,3 +107,34 @@ def test_every_example_declares_metrics_that_exist():
         model = model_of(name)
         if name != "cylinder_lift":
             assert read_metrics(model), name
+
+
+def test_winch_holds_its_load_then_lowers_at_the_metered_flow():
+    """Held: the motor's load side carries p = m g r / D and the drum does not move. Lowering at
+    u = -0.5: the compensated inflow ξ Q_rated (ξ = 0.4/0.9) sets the drum speed ω = -ξ Q / D."""
+    sol = simulate(model_of("winch_lowering"))
+    m = solution_metrics(sol)
+    d = 1000e-6 / (2 * math.pi)
+    assert sol["p_load"][500] == pytest.approx(1000 * 9.81 * 0.2 / d, rel=1e-3)
+    assert m["drift_held"] < 1e-6                                   # mm of rope
+    omega = -(0.4 / 0.9) * 60 / 60000 / d
+    assert m["speed_lowering"] == pytest.approx(omega * 60 / (2 * math.pi), rel=5e-3)   # rpm
+    assert not r_warnings(sol)
+
+
+def r_warnings(sol):
+    from hydrolib.validity import validity_warnings
+    return validity_warnings(sol)
+
+
+def test_press_ends_at_the_relief_pressure_for_the_pump_flow_and_holds_the_workpiece():
+    """All the pump's flow η_v D n goes over the relief at the end: p solves ξ(p) Cv √p = Q with
+    ξ = (p - p_cr)/k_s; the ram then compresses the workpiece (a spring) by p A_p / k."""
+    from scipy.optimize import brentq
+    m = solution_metrics(simulate(model_of("press")))
+    q = 0.95 * 20e-6 * 1500 / 60
+    cv = 60 / 60000 / math.sqrt(160e5)
+    p = brentq(lambda x: min(1.0, (x - 150e5) / 10e5) * cv * math.sqrt(x) - q, 150e5, 170e5)
+    assert m["p_final"] == pytest.approx(p / 1e5, abs=0.05)
+    assert m["s_final"] == pytest.approx(p * math.pi / 4 * 0.1 ** 2 / 2e7 * 1e3, rel=0.01)   # mm
+    assert m["p_peak"] < p / 1e5 + 1.0              # the relief bounds it: no overshoot past its setting

@@ -120,3 +120,37 @@ class Pump(Component):
         e.record("flow", q, "flow")
         e.record("torque", f"{e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
                  f"{e.th('hydromechanical_efficiency')}", "torque")
+
+
+def drum_acceleration(torque, omega, j, m, r, g, b):
+    """dω/dt of a winch drum hoisting a load on its rope: (J + m r²) dω/dt = ΣT - m g r - b ω
+    (θ > 0 winds the rope in and lifts the load)."""
+    return (torque - m * g * r - b * omega) / (j + m * r * r)
+
+
+@register
+class WinchDrum(Component):
+    """A winch drum with a load hanging on its rope: the drum owns the rotation, the load's mass
+    reflected as m r² and its weight as the torque m g r (one layer of rope: r fixed)."""
+    type = "winch_drum"
+    doc = "Winch drum with a hanging load: rope force m g becomes the torque m g r on the shaft."
+    ports = (Port("shaft", ROTARY, "drum shaft: gives angle and speed, takes the torques", role="motion"),)
+    params = (
+        Param("radius", "length", None, "rope radius r on the drum", 1e-3, 10.0, "sizing"),
+        Param("inertia", "inertia", 1.0, "drum inertia J", 1e-6, 1e8),
+        Param("load_mass", "mass", None, "mass on the rope m", 0.0, 1e7),
+        Param("gravity", "acceleration", 9.81, "g", 0, 100),
+        Param("viscous_friction", "rotary_damping", 0.0, "bearing friction b", 0.0, 1e8),
+    )
+    states = (state("angle", "angle", "drum angle (positive: hoisting)"), state("speed", "shaft_speed", "drum speed ω"))
+    kernels = (drum_acceleration,)
+    velocity_state = "speed"     # `hold` finds the pressure that holds the load at rest
+
+    def emit(self, e):
+        e.set_motion("shaft", e.state("angle"), e.state("speed"))
+        e.record("rope_position", f"{e.th('radius')} * {e.state('angle')}", "length")
+
+    def emit_dynamics(self, e):
+        e.deriv("angle", e.state("speed"))
+        e.deriv("speed", e.call(drum_acceleration, e.total_force("shaft"), e.state("speed"), e.th("inertia"),
+                                e.th("load_mass"), e.th("radius"), e.th("gravity"), e.th("viscous_friction")))
