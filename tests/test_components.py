@@ -197,3 +197,31 @@ def test_a_force_on_a_damper_gives_the_steady_speed_f_over_c_and_a_slope_adds_gr
     sol = simulate(compile_circuit(loads_circuit(text)))
     v = np.gradient(sol["s"], sol.t)
     assert v[-1] == pytest.approx((100 - 10 * 9.81 * 0.5) / 20, rel=1e-3)   # (F - m g sin 30°) / c
+
+
+ONOFF = """
+name: onoff
+fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  supply: {type: supply, pressure: 100 bar}
+  tank: {type: tank}
+  valve: {type: on_off_valve, nominal_flow: 30 l/min, nominal_pressure_drop: 5 bar, switching_time: 20 ms}
+  command: {type: step, time: 0.1 s, initial: 0, final: 1}
+connections:
+  p: [supply.p, valve.a]
+  t: [valve.b, tank.t]
+  c: [command.out, valve.command]
+outputs:
+  q: {signal: valve.flow, unit: l/min}
+metrics: {t_end: 0.3 s}
+"""
+
+
+def test_on_off_valve_opens_with_its_switching_time_to_its_orifice_flow():
+    sol = simulate(compile_circuit(loads_circuit(ONOFF)))
+    cv = 30 / 60000 / math.sqrt(5e5)
+    full = cv * math.sqrt(100e5)
+    assert abs(sol["q"][50]) < 1e-12                               # shut before the command
+    for dt in (0.01, 0.02, 0.06):
+        k = int(round((0.1 + dt) * 1000))
+        assert sol["q"][k] == pytest.approx(full * (1 - math.exp(-dt / 0.02)), rel=2e-3), dt

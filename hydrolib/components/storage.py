@@ -1,6 +1,6 @@
-"""Pressure relief and storage: the direct-acting relief valve and the gas-charged accumulator."""
-from ..component import HYDRAULIC, Component, Param, Port, register
-from ..regularize import clip01
+"""Pressure relief, storage and switching: the relief valve, the gas-charged accumulator, the on-off valve."""
+from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register, state
+from ..regularize import clip01, signed_sqrt
 from .valves import check_valve_flow
 
 
@@ -67,3 +67,36 @@ class Accumulator(Component):
                                    e.th("precharge_pressure"), e.th("polytropic_exponent"), e.th("edge_width"), n=2)
         e.volume("a", f"{e.th('port_volume')} + {e.fluid('bulk_modulus')} * {compliance}")
         e.record("oil_volume", v_oil, "volume")
+
+
+def on_off_flow(p_a, p_b, x, cv, dp_t):
+    """Q a→b [m³/s] of a 2/2 on-off valve at opening x (eq. 4)."""
+    return clip01(x) * cv * signed_sqrt(p_a - p_b, dp_t)
+
+
+@register
+class OnOffValve(Component):
+    """A 2/2 solenoid on-off valve: open while its command exceeds 0.5, moving with a first-order
+    switching time (the datasheet's response time is about 3 τ to 95 %)."""
+    type = "on_off_valve"
+    doc = "2/2 solenoid on-off valve a↔b: command > 0.5 opens it, with a switching time constant τ."
+    ports = (Port("a", HYDRAULIC, "port a"), Port("b", HYDRAULIC, "port b"),
+             Port("command", SIGNAL, "open when > 0.5", role="in"))
+    params = (Param("flow_coefficient", "flow_coefficient", None, "Cv fully open (eq. 4-6)", 0, 1e-2, "sizing"),
+              Param("switching_time", "time", 0.02, "time constant τ of the opening and closing", 1e-5, 10.0),
+              Param("normally_open", "dimensionless", 0.0, "1: open without a command (inverted logic)", 0.0, 1.0,
+                    fit=False))
+    datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
+    states = (state("opening", "dimensionless", "spool opening x in [0, 1]"),)
+    kernels = (on_off_flow,)
+    dynamics_inputs = ("command",)
+
+    def emit(self, e):
+        q = e.call(on_off_flow, e.p("a"), e.p("b"), e.state("opening"), e.th("flow_coefficient"), e.dp_t())
+        e.flow("a", f"-{q}")
+        e.flow("b", q)
+        e.record("flow", q, "flow")
+
+    def emit_dynamics(self, e):
+        on = e.local("target", f"abs((1.0 if {e.sig_in('command')} > 0.5 else 0.0) - {e.th('normally_open')})")
+        e.deriv("opening", f"({on} - {e.state('opening')}) / {e.th('switching_time')}")
