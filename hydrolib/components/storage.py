@@ -1,7 +1,7 @@
 """Pressure relief, storage and switching: the relief valve, the gas-charged accumulator, the on-off valve."""
 from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register, state
 from ..regularize import clip01, signed_sqrt
-from .valves import check_valve_flow
+from .valves import check_valve_flow, emit_spring_valve
 
 
 def accumulator_compliance(p, v0, p0, n, width):
@@ -36,11 +36,7 @@ class ReliefValve(Component):
                    "damping orifice).",)
 
     def emit(self, e):
-        q = e.call(check_valve_flow, e.p("P"), e.p("T"), e.th("crack_pressure"), e.th("spring_stiffness"),
-                   e.th("flow_coefficient"), e.dp_t())
-        e.flow("P", f"-{q}")
-        e.flow("T", q)
-        e.record("flow", q, "flow")
+        emit_spring_valve(e, "P", "T")
 
 
 @register

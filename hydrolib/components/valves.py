@@ -46,11 +46,17 @@ class CheckValve(Component):
     assumptions = ("Check valves open linearly above cracking (eq. 12), with no spool dynamics.",)
 
     def emit(self, e):
-        q = e.call(check_valve_flow, e.p("inlet"), e.p("outlet"), e.th("crack_pressure"),
-                   e.th("spring_stiffness"), e.th("flow_coefficient"), e.dp_t())
-        e.flow("inlet", f"-{q}")
-        e.flow("outlet", q)
-        e.record("flow", q, "flow")
+        emit_spring_valve(e, "inlet", "outlet")
+
+
+def emit_spring_valve(e, inlet, outlet) -> None:
+    """A spring-loaded valve inlet→outlet by eq. 12 (a check valve, a direct-acting relief): its
+    component declares crack_pressure, spring_stiffness and flow_coefficient."""
+    q = e.call(check_valve_flow, e.p(inlet), e.p(outlet), e.th("crack_pressure"), e.th("spring_stiffness"),
+               e.th("flow_coefficient"), e.dp_t())
+    e.flow(inlet, f"-{q}")
+    e.flow(outlet, q)
+    e.record("flow", q, "flow")
 
 
 @register
