@@ -225,3 +225,96 @@ def test_on_off_valve_opens_with_its_switching_time_to_its_orifice_flow():
     for dt in (0.01, 0.02, 0.06):
         k = int(round((0.1 + dt) * 1000))
         assert sol["q"][k] == pytest.approx(full * (1 - math.exp(-dt / 0.02)), rel=2e-3), dt
+
+
+REDUCER = """
+name: reducer
+fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  supply: {type: supply, pressure: 200 bar}
+  prv: {type: pressure_reducing_valve, setting: 50 bar, spring_stiffness: 5 bar, nominal_flow: 40 l/min,
+        nominal_pressure_drop: 10 bar}
+  hose: {type: volume, volume: 0.5 l}
+  user: {type: orifice, nominal_flow: 20 l/min, nominal_pressure_drop: 40 bar}
+  tank: {type: tank}
+connections:
+  p: [supply.p, prv.P]
+  reduced: [prv.A, hose.a, user.a]
+  t: [user.b, tank.t]
+outputs:
+  pr: {signal: reduced.p, unit: bar}
+metrics: {t_end: 1 s}
+"""
+
+
+def test_pressure_reducing_valve_holds_just_below_its_setting_at_the_consumers_flow():
+    """Steady: the consumer's orifice takes Q = Cv_u sqrt(p_A); the valve passes it with
+    ξ = (p_set - p_A)/k_s: both solved here for p_A (a little below the 50 bar setting)."""
+    sol = simulate(compile_circuit(loads_circuit(REDUCER)))
+    cv, cu = 40 / 60000 / math.sqrt(10e5), 20 / 60000 / math.sqrt(40e5)
+    pa = brentq(lambda p: min(1, max(0, (50e5 - p) / 5e5)) * cv * math.sqrt(200e5 - p) - cu * math.sqrt(p), 1e5, 50e5)
+    assert sol["pr"][-1] == pytest.approx(pa, abs=0.01e5)
+    assert 45e5 < pa < 50e5
+
+
+SHUTTLE = """
+name: shuttle
+fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  a: {type: pressure_source}
+  b: {type: pressure_source, pressure: 60 bar}
+  sv: {type: shuttle_valve, flow_coefficient: 1e-7 m^3/s/Pa^0.5}
+  ls: {type: volume, volume: 0.1 l}
+  ramp: {type: profile, points: [[0 s, 20 bar], [1 s, 20 bar], [2 s, 100 bar], [3 s, 100 bar]]}
+connections:
+  pa: [a.out, sv.A]
+  pb: [b.out, sv.B]
+  pc: [sv.C, ls.a]
+  ra: [ramp.out, a.value]
+outputs:
+  pc: {signal: pc.p, unit: bar}
+metrics: {t_end: 3 s}
+"""
+
+
+def test_shuttle_valve_passes_the_higher_pressure():
+    sol = simulate(compile_circuit(loads_circuit(SHUTTLE)))
+    assert sol["pc"][900] == pytest.approx(60e5, abs=0.05e5)      # B is higher
+    assert sol["pc"][-1] == pytest.approx(100e5, abs=0.05e5)      # then A
+
+
+POCV = """
+name: pocv
+fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  tank: {type: tank}
+  pocv: {type: pilot_check_valve, pilot_ratio: 4, crack_pressure: 2 bar, spring_stiffness: 2 bar,
+         flow_coefficient: 2e-7 m^3/s/Pa^0.5}
+  cylinder: {type: cylinder, piston_diameter: 63 mm, rod_diameter: 36 mm, stroke: 1 m,
+             piston_dead_volume: 0.2 l, rod_dead_volume: 0.2 l}
+  load: {type: mass, mass: 1000 kg, initial_position: 0.5 m}
+  pilot: {type: pressure_source}
+  x: {type: profile, points: [[0 s, 0 bar], [1 s, 0 bar], [1.2 s, 30 bar], [3 s, 30 bar]]}
+connections:
+  drain: [tank.t, pocv.inlet]
+  piston_side: [pocv.outlet, cylinder.piston]
+  rod_side: [tank2.t, cylinder.rod]
+  rod: [cylinder.mech, load.mech]
+  px: [pilot.out, pocv.pilot]
+  xs: [x.out, pilot.value]
+initial: {piston_side: hold}
+outputs:
+  s: {signal: rod.s, unit: m}
+  v: {signal: rod.v, unit: m/s}
+metrics: {t_end: 3 s}
+"""
+
+
+def test_pilot_operated_check_holds_a_load_until_piloted_then_lets_it_down():
+    """Held: shut, no drift. Piloted at 30 bar (ψ p_x = 120 bar ≫ p_load + p_cr): fully open,
+    the load sinks at A_p |v| = Cv sqrt(p_load), p_load = m g / A_p."""
+    sol = simulate(compile_circuit(loads_circuit(POCV.replace("  tank: {type: tank}", "  tank: {type: tank}\n  tank2: {type: tank}"))))
+    a = math.pi / 4 * 0.063 ** 2
+    assert abs(sol["s"][900] - 0.5) < 1e-6
+    v = -2e-7 * math.sqrt(1000 * 9.81 / a) / a
+    assert sol["v"][2800] == pytest.approx(v, rel=5e-3)

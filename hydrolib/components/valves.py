@@ -146,3 +146,89 @@ class CounterbalanceValve(Component):
             f"eq. 25 with F = F_max and p3 = {p3 / 1e5:g} bar gives ψ ≤ {psi_max:.2f}; with the load pressure "
             f"F_max/(η A_p) = {p_load / 1e5:.1f} bar and p3 = 15 bar it gives ψ ≤ {psi_alt:.2f} (the paper's "
             "ψ = 3 is a rounded-down choice).")
+
+
+def reducing_valve_flow(p_in, p_out, p_set, k_s, cv, dp_t):
+    """Q in→out of a direct-acting pressure-reducing valve: open below the setting, closing as the
+    reduced pressure p_out rises to it, ξ = (p_set - p_out)/k_s clipped to [0, 1] (no back flow)."""
+    return clip01((p_set - p_out) / k_s) * cv * signed_sqrt(max(p_in - p_out, 0.0), dp_t)
+
+
+def shuttle_flows(p_a, p_b, p_c, cv, dp_s, dp_t):
+    """(Q a→c, Q b→c): the ball sits against the lower inlet; it is fully over once the inlets
+    differ by dp_s, so c connects to the higher of a and b (a load-sensing shuttle)."""
+    x = clip01(0.5 + 0.5 * (p_a - p_b) / dp_s)
+    return x * cv * signed_sqrt(p_a - p_c, dp_t), (1.0 - x) * cv * signed_sqrt(p_b - p_c, dp_t)
+
+
+def pilot_check_flow(p_in, p_out, p_x, p_cr, k_s, psi, cv, dp_t):
+    """Q in→out of a pilot-operated check valve: free flow in→out above cracking (eq. 12); back
+    flow out→in once the pilot lifts the poppet, ψ p_x > p_out - p_in + p_cr."""
+    dp = p_in - p_out
+    forward = clip01((dp - p_cr) / k_s)
+    reverse = clip01((psi * p_x + dp - p_cr) / k_s)
+    return max(forward, reverse) * cv * signed_sqrt(dp, dp_t)
+
+
+@register
+class PressureReducingValve(Component):
+    type = "pressure_reducing_valve"
+    doc = "Direct-acting pressure-reducing valve P→A: holds A at its setting, closing as A rises to it."
+    ports = (Port("P", HYDRAULIC, "supply (inlet)"), Port("A", HYDRAULIC, "reduced pressure (outlet)"))
+    params = (
+        Param("setting", "pressure", None, "reduced pressure at which it closes, p_set", 0, 1e9, "sizing"),
+        Param("spring_stiffness", "pressure", 5e5, "pressure below the setting at which it is fully open", 1.0, 1e9),
+        Param("flow_coefficient", "flow_coefficient", None, "Cv fully open (eq. 4-6)", 0, 1e-2, "sizing"),
+    )
+    datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
+    kernels = (reducing_valve_flow,)
+
+    def emit(self, e):
+        q = e.call(reducing_valve_flow, e.p("P"), e.p("A"), e.th("setting"), e.th("spring_stiffness"),
+                   e.th("flow_coefficient"), e.dp_t())
+        e.flow("P", f"-{q}")
+        e.flow("A", q)
+        e.record("flow", q, "flow")
+
+
+@register
+class ShuttleValve(Component):
+    type = "shuttle_valve"
+    doc = "Shuttle (OR) valve: port C connects to the higher-pressure inlet of A and B."
+    ports = (Port("A", HYDRAULIC, "inlet A"), Port("B", HYDRAULIC, "inlet B"), Port("C", HYDRAULIC, "outlet"))
+    params = (
+        Param("flow_coefficient", "flow_coefficient", None, "Cv of the open path (eq. 4-6)", 0, 1e-2),
+        Param("switching_pressure", "pressure", 0.5e5, "inlet difference over which the ball crosses (chosen)",
+              1.0, 1e7, fit=False),
+    )
+    kernels = (shuttle_flows,)
+
+    def emit(self, e):
+        q_a, q_b = e.call(shuttle_flows, e.p("A"), e.p("B"), e.p("C"), e.th("flow_coefficient"),
+                          e.th("switching_pressure"), e.dp_t(), n=2)
+        e.flow("A", f"-{q_a}")
+        e.flow("B", f"-{q_b}")
+        e.flow("C", f"{q_a} + {q_b}")
+
+
+@register
+class PilotCheckValve(Component):
+    type = "pilot_check_valve"
+    doc = "Pilot-operated check valve: free flow inlet→outlet; back flow once the pilot opens it."
+    ports = (Port("inlet", HYDRAULIC, "free-flow inlet"), Port("outlet", HYDRAULIC, "outlet (the held side)"),
+             Port("pilot", HYDRAULIC, "pilot port X (no flow)"))
+    params = (
+        Param("crack_pressure", "pressure", 2e5, "cracking pressure p_cr", 0, 1e8),
+        Param("spring_stiffness", "pressure", 2e5, "pressure from cracking to fully open", 1.0, 1e9),
+        Param("pilot_ratio", "dimensionless", 4.0, "pilot area ratio ψ (pilot piston / seat)", 0.1, 100, "sizing"),
+        Param("flow_coefficient", "flow_coefficient", None, "Cv fully open (eq. 4-6)", 0, 1e-2, "sizing"),
+    )
+    datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
+    kernels = (pilot_check_flow,)
+
+    def emit(self, e):
+        q = e.call(pilot_check_flow, e.p("inlet"), e.p("outlet"), e.p("pilot"), e.th("crack_pressure"),
+                   e.th("spring_stiffness"), e.th("pilot_ratio"), e.th("flow_coefficient"), e.dp_t())
+        e.flow("inlet", f"-{q}")
+        e.flow("outlet", q)
+        e.record("flow", q, "flow")
