@@ -254,10 +254,17 @@ class _Builder:
         ds_keys = {k for pair in datasheet.values() for k in pair}
         tables = {t.name: t for t in cls.tables}
         table_key = "edges" if cls.type == "directional_valve" else "points"
-        known = set(declared) | ds_keys | {"type", "effects", "doc"} | ({table_key} if tables else set())
+        known = set(declared) | ds_keys | {"type", "effects", "doc"} | ({table_key} if tables else set()) | set(cls.choices)
+        comp.choice = {k: options[0] for k, options in cls.choices.items()}
         for key, value in body.items():
             kpath = path + (key,)
-            if key not in known:
+            if key in cls.choices:
+                if value not in cls.choices[key]:
+                    self.err(kpath, f"'{cls.type}' has no {key} {value!r}{did_you_mean(value, cls.choices[key])}; "
+                             f"choose from {', '.join(cls.choices[key])}")
+                else:
+                    comp.choice[key] = value
+            elif key not in known:
                 self.err(kpath, f"'{cls.type}' has no parameter '{key}'{did_you_mean(key, known - {'type'})}")
             elif key in declared:
                 comp.values[key] = self.value(value, declared[key], params, kpath, name)

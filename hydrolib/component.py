@@ -80,6 +80,8 @@ class Component:
     states: ClassVar[tuple[State, ...]] = ()
     effects: ClassVar[tuple[Effect, ...]] = ()
     kernels: ClassVar[tuple[Callable, ...]] = ()  # functions whose source goes into the rhs
+    # named options written as words in the file (a valve's centre): key -> allowed, first = default
+    choices: ClassVar[dict[str, tuple[str, ...]]] = {}
     # (recorded signal, legend label, figure group) offered to `hydro simulate`'s figures
     figure_signals: ClassVar[tuple[tuple[str, str, str], ...]] = ()
     # signal inputs read only in emit_dynamics (not by the outputs): they impose no emit order
@@ -92,6 +94,7 @@ class Component:
     table_values: dict[str, tuple[list[float], list[float]]] = field(default_factory=dict)
     effects_on: set[str] = field(default_factory=set)
     given: set[str] = field(default_factory=set)     # the keys the circuit file wrote for it
+    choice: dict[str, str] = field(default_factory=dict)   # the options chosen (see `choices`)
 
     def emit(self, e) -> None:  # pragma: no cover - every component overrides
         raise NotImplementedError

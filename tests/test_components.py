@@ -318,3 +318,60 @@ def test_pilot_operated_check_holds_a_load_until_piloted_then_lets_it_down():
     assert abs(sol["s"][900] - 0.5) < 1e-6
     v = -2e-7 * math.sqrt(1000 * 9.81 / a) / a
     assert sol["v"][2800] == pytest.approx(v, rel=5e-3)
+
+
+V43 = """
+name: v43
+fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  supply: {type: supply, pressure: 200 bar}
+  tank: {type: tank}
+  a: {type: pressure_source, pressure: 50 bar}
+  b: {type: pressure_source, pressure: 10 bar}
+  valve: {type: valve_4_3, rated_flow: 40 l/min, rated_pressure_drop: 7 bar, overlap: 0.1, centre: CENTRE,
+          compensator: COMP, centre_flow_coefficient: 1e-7 m^3/s/Pa^0.5}
+  u: {type: step, time: 0 s, initial: U, final: U}
+connections:
+  p: [supply.p, valve.P]
+  t: [tank.t, valve.T]
+  pa: [a.out, valve.A]
+  pb: [b.out, valve.B]
+  cmd: [u.out, valve.command]
+outputs:
+  qa: {signal: valve.flow_pa, unit: l/min}
+metrics: {t_end: 0.5 s}
+"""
+
+
+def _v43(u, centre="closed", comp="inlet"):
+    text = V43.replace("CENTRE", centre).replace("COMP", comp).replace("U", str(u))
+    return simulate(compile_circuit(loads_circuit(text)))
+
+
+def test_4_3_valve_u_positive_opens_p_to_a_and_b_to_t_compensated():
+    """ISO: u = 0.6 on a 10 % overlap gives ξ = 0.5/0.9; compensated, Q_PA = ξ Q_rated whatever
+    p_A; B→T passes ξ Cv sqrt(p_B)."""
+    sol = _v43(0.6)
+    xi, cv = 0.5 / 0.9, 40 / 60000 / math.sqrt(7e5)
+    assert sol["valve.flow_pa"][-1] == pytest.approx(xi * 40 / 60000, rel=1e-3)
+    assert sol["valve.flow_bt"][-1] == pytest.approx(xi * cv * math.sqrt(10e5), rel=1e-3)
+    assert abs(sol["valve.flow_pb"][-1]) < 1e-12 and abs(sol["valve.flow_pt"][-1]) < 1e-12
+    unc = _v43(0.6, comp="none")                       # without it, the full 150 bar drop
+    assert unc["valve.flow_pa"][-1] == pytest.approx(xi * cv * math.sqrt(150e5), rel=1e-3)
+
+
+@pytest.mark.parametrize("centre, pt, at, bt", [("closed", 0, 0, 0), ("open", 1, 1, 1), ("tandem", 1, 0, 0),
+                                                 ("float", 0, 1, 1)])
+def test_4_3_valve_centres_connect_what_iso_1219_says(centre, pt, at, bt):
+    sol = _v43(0.0, centre)
+    cc = 1e-7
+    # √Δp, less the laminar blend of eq. 4 (1e-4 at 10 bar)
+    assert sol["valve.flow_pt"][-1] == pytest.approx(pt * cc * math.sqrt(200e5), rel=3e-4, abs=1e-12)
+    assert sol["valve.flow_at"][-1] == pytest.approx(at * cc * math.sqrt(50e5), rel=3e-4, abs=1e-12)
+    assert sol["valve.flow_bt"][-1] == pytest.approx(bt * cc * math.sqrt(10e5), rel=3e-4, abs=1e-12)
+
+
+def test_a_centre_that_does_not_exist_is_one_error_at_its_line():
+    from hydrolib.errors import HydroError
+    with pytest.raises(HydroError, match=r"<string>:\d+:\d+: components.valve.centre: .* no centre 'opn'.*did you mean 'open'"):
+        loads_circuit(V43.replace("CENTRE", "opn").replace("COMP", "inlet").replace("U", "0"))
