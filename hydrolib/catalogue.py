@@ -20,6 +20,8 @@ def describe(type_: str) -> dict:
                p.group, p.doc) for p in cls.all_params()]
     for t in cls.tables:
         params.append((t.name if type_ != "directional_valve" else f"edges.{t.name}", "table", "required", "tables", t.doc))
+    for key, options in cls.choices.items():
+        params.append((key, "choice", options[0], "options", f"one of {', '.join(options)}"))
     for cv, (q, dp) in getattr(cls, "datasheet", {}).items():
         params.append((f"{q} + {dp}", "datasheet", "-", "sizing", f"instead of {cv}: Cv = Q/sqrt(Δp) (eq. 6)"))
     effects = [(e.name, ", ".join(p.name for p in e.params) or "-", e.doc) for e in cls.effects]
