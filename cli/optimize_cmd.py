@@ -71,8 +71,7 @@ def _table3(payload) -> Table:
     units = results[0]["metric_units"]
     head = ", ".join(f"{n}_nom = {v:.4g} {units.get(n, '')}" for n, v in nominal.items())
     table = Table(title=f"hydro optimize{': ' + head + ' (initial design, max load)' if head else ''}")
-    variables = [k for k in rows[0] if k not in ("concept", "objective", "at_max_load", "over_nominal", "load_range_kg")
-                 and k not in results[0]["conditions"]]
+    variables = payload["variables"]
     conds = list(dict.fromkeys(k for r in results for k in r["conditions"]))
     cols = ["concept", *variables, "e (eq. 34)", *(f"{n}/{n}_nom at max load" for n in nominal), *conds,
             f"load range [{results[0]['load_unit'] or '-'}]", "evaluations", "converged"]

@@ -333,10 +333,13 @@ class Emitter:
 INDEX = re.compile(r"\b(th|y|dy|rec)\[(\d+)\]")
 
 
-def annotate(line: str, layout: Layout) -> str:
+def index_names(layout: Layout) -> dict[str, list[str]]:
+    return {"th": layout.theta_names, "y": layout.states, "dy": [f"d/dt {s}" for s in layout.states],
+            "rec": layout.records}
+
+
+def annotate(line: str, names: dict[str, list[str]]) -> str:
     """The line with a trailing comment naming every index it reads or writes (th[66] cbv.pilot_ratio)."""
-    names = {"th": layout.theta_names, "y": layout.states, "dy": [f"d/dt {s}" for s in layout.states],
-             "rec": layout.records}
     found = dict.fromkeys(f"{v}[{i}] {names[v][int(i)]}" for v, i in INDEX.findall(line)
                           if int(i) < len(names[v]))
     return f"{line}  # {', '.join(found)}" if found and not line.lstrip().startswith("#") else line
@@ -383,7 +386,8 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
              f"JAC_GATE_EXTRA = np.array({extra.tolist()}, dtype=np.bool_).reshape({m}, {n}, {n + 1})", ""]
     for fn in kernels:
         parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
-    lines = [annotate(line, e.layout) for line in _drop_empty_headings(e.lines)]
+    names = index_names(e.layout)
+    lines = [annotate(line, names) for line in _drop_empty_headings(e.lines)]
     body = "\n".join("    " + line for line in lines)
     states = "\n".join(f"    y[{i}] {name} [{q}]" for i, (name, q) in
                        enumerate(zip(e.layout.states, e.layout.state_quantity)))

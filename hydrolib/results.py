@@ -78,11 +78,10 @@ def read_data(path: str | Path) -> dict[str, tuple[str, np.ndarray]]:
         except ValueError:
             raise HydroError(f"column '{n}': cannot read the unit '{u}'", f"{path}:1") from None
         out[n] = (u, values[:, j] * k)
-        big = np.abs(out[n][1]) > 1e15   # SI: 1e10 bar, 1e15 m — a corrupt field, not a measurement
-        if big.any():
-            row = rows[1:][int(np.nonzero(big)[0][0])][0]
-            raise HydroError(f"column '{n}': {values[int(np.nonzero(big)[0][0]), j]:g} {u} is not a plausible "
-                             "measurement", f"{path}:{row}")
+        big = np.nonzero(np.abs(out[n][1]) > 1e15)[0]   # SI: 1e10 bar, 1e15 m — a corrupt field
+        if big.size:
+            raise HydroError(f"column '{n}': {values[big[0], j]:g} {u} is not a plausible measurement",
+                             f"{path}:{rows[1:][big[0]][0]}")
     _check_time(out["time"][1], path)
     for j, n in enumerate(names[1:], start=1):
         if not np.isfinite(values[:, j]).any():

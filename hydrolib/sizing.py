@@ -61,9 +61,15 @@ class Sizing:
     facts: dict = field(default_factory=dict)     # name -> {component: value}
     notes: list = field(default_factory=list)
     figures: dict = field(default_factory=dict)   # figure name -> data for plots
+    parsed: dict = field(default_factory=dict)    # inputs read so far (rules retry across passes)
 
     def input(self, key):
         """A sizing input in SI; Missing (with the equation that needs it) if the section lacks it."""
+        if key not in self.parsed:
+            self.parsed[key] = self._read(key)
+        return self.parsed[key]
+
+    def _read(self, key):
         spec = INPUTS[key]
         if key not in self.raw:
             raise Missing(f"sizing input '{key}' ({_what(spec)}), needed by {spec[-1]}")

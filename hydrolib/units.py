@@ -5,6 +5,7 @@ pint does the parsing and dimensional checks; this module only names the quantit
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 
 # quantity -> (SI unit, display unit, example)
@@ -44,7 +45,7 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
 }
 
 
-_NUMBER_FIRST = __import__("re").compile(r"\s*[-+]?(\d|\.\d)")
+_NUMBER_FIRST = re.compile(r"\s*[-+]?(\d|\.\d)")
 
 
 @lru_cache(maxsize=1)

@@ -25,17 +25,16 @@ def validity_warnings(sol) -> list[str]:
         if not (name.endswith(".p") and model.layout.record_quantity[i] == "pressure"):
             continue
         p = sol.rec[:, i]
+        label = f"{name[:-2]} ({aliases[name]})" if name in aliases else name[:-2]
         bad = p < TENSION
         if bad.any():
             t0, t1 = spans(sol.t, bad)
-            label = f"{name[:-2]} ({aliases[name]})" if name in aliases else name[:-2]
             out.append(f"{label} below -1 bar from {t0:.1f} s to {t1:.1f} s, minimum {p.min() / 1e5:.0f} bar: "
                        "the fluid cannot hold tension; the model has no cavitation, as in the paper: switch on "
                        "the fluid's cavitation effect")
         high = p > BURST
         if high.any():
             t0, t1 = spans(sol.t, high)
-            label = f"{name[:-2]} ({aliases[name]})" if name in aliases else name[:-2]
             out.append(f"{label} above 2000 bar from {t0:.1f} s to {t1:.1f} s, maximum {p.max() / 1e5:.3g} bar: "
                        "beyond any component's rating; a closed volume keeps being filled, or a stop is hit")
     for comp in model.spec.components.values():

@@ -153,11 +153,11 @@ def _copy_figures(folder: Path, dest: Path) -> list[str]:
 def _optimisation(folder: Path, dest: Path) -> dict:
     payload = _load(folder / "optimize.json")
     concepts = payload.get("concepts", [payload])
-    if not payload.get("table3") or not all(isinstance(c, dict) and "nominal" in c for c in concepts):
+    if not payload.get("table3") or "variables" not in payload or \
+            not all(isinstance(c, dict) and "nominal" in c for c in concepts):
         raise HydroError("--with: an optimisation result of another hydro version, or cut short", str(folder / "optimize.json"))
     c0 = concepts[0]
-    variables = [k for k in payload["table3"][0] if k not in ("concept", "objective", "at_max_load",
-                                                               "over_nominal", "load_range_kg") and k not in c0["conditions"]]
+    variables = payload["variables"]
     conditions = list(dict.fromkeys(k for c in concepts for k in c["conditions"]))
     return {"folder": str(folder), "table3": payload["table3"], "concepts": concepts, "variables": variables,
             "conditions": conditions, "nominal": c0["nominal"], "units": c0["metric_units"],

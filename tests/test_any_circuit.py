@@ -44,19 +44,16 @@ def test_every_command_on_every_bundled_circuit(tmp_path, name):
     assert summary["figures"], "every circuit with outputs gets figures"
     data = tmp_path / "sim" / "results.csv"
     for args in (("size", circuit, "--out", tmp_path / "size"),
-                 ("optimize", circuit, "--out", tmp_path / "opt", "--variable", _one_variable(name)),
+                 ("optimize", circuit, "--out", tmp_path / "opt", *_small_design_space(name)),
                  ("compare", circuit, data, "--out", tmp_path / "cmp"),
                  ("calibrate", circuit, data, "--effects", "none", "--out", tmp_path / "cal"),
                  ("report", circuit, "--out", tmp_path / "rep")):
-        args = tuple(a for a in args if a is not None)
-        if args[-2:] == ("--variable", ""):
-            args = args[:-2]
         _ok_or_one_line_reason(*_run(*args))
 
 
-def _one_variable(name) -> str:
+def _small_design_space(name) -> list[str]:
     """A small design space so that the loop stays quick (the crane's: two pilot ratios)."""
-    return {"crane": "psi=1,1.5"}.get(name, "")
+    return ["--variable", "psi=1,1.5"] if name == "crane" else []
 
 
 def _twin() -> dict:

@@ -181,9 +181,14 @@ class ForceSource(Component):
     params = (Param("force", "force", 0.0, "force when no signal drives it", -1e9, 1e9),)
 
     def emit(self, e):
-        f = e.local("force", e.sig_in("value") or e.th("force"))
-        e.force("mech", f)
-        e.record("force", f, "force")
+        emit_effort(e, "mech", "force", "force")
+
+
+def emit_effort(e, port, param, quantity) -> None:
+    """A force (or torque) on a motion net: the `value` signal if connected, else the parameter."""
+    f = e.local(param, e.sig_in("value") or e.th(param))
+    e.force(port, f)
+    e.record(param, f, quantity)
 
 
 @register

@@ -5,6 +5,7 @@ component (an inertia) owns the rotation, the others add torques to it.
 """
 from ..component import HYDRAULIC, ROTARY, SIGNAL, Component, Param, Port, register, state
 from ..regularize import sat
+from .mechanics import emit_effort
 
 
 def inertia_acceleration(torque, omega, j, b, t_c, w0):
@@ -59,9 +60,7 @@ class TorqueSource(Component):
     params = (Param("torque", "torque", 0.0, "torque when no signal drives it (positive: forward)", -1e9, 1e9),)
 
     def emit(self, e):
-        t = e.local("torque", e.sig_in("value") or e.th("torque"))
-        e.force("shaft", t)
-        e.record("torque", t, "torque")
+        emit_effort(e, "shaft", "torque", "torque")
 
 
 @register

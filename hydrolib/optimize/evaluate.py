@@ -52,13 +52,17 @@ class LocalBackend:
 
 @lru_cache(maxsize=4)
 def _worker_model(path: str, sets: tuple):
+    """A worker's model and its declared metrics, loaded once per circuit."""
     from ..api import load_model
-    return load_model(path, dict(sets))[0]
+    from ..metrics import read_metrics
+    model = load_model(path, dict(sets))[0]
+    return model, read_metrics(model)
 
 
 def remote_metrics(path: str, sets: tuple, values: dict) -> dict | None:
     """One simulation on a Dask worker (the compiled code comes from its disk cache)."""
-    return run_metrics(_worker_model(path, sets), [values])[0]
+    model, metrics = _worker_model(path, sets)
+    return run_metrics(model, [values], metrics)[0]
 
 
 class DaskBackend:
@@ -90,9 +94,10 @@ class Evaluator:
         self.backend = backend or LocalBackend(model)
         self.cache: dict[tuple, dict | None] = {}
         self.progress, self.simulated, self.log = progress, 0, log
-        self.metric_names = list(read_metrics(model))
+        metrics = read_metrics(model)
+        self.metric_names = list(metrics)
         columns = [*names] + ([_column(model, load)] if load else [])
-        units = {m.name: m.reported_unit.replace("²", "^2").replace("·", "*") for m in read_metrics(model).values()}
+        units = {m.name: m.reported_unit.replace("²", "^2").replace("·", "*") for m in metrics.values()}
         self.header = [*columns, *(f"{n} [{units[n]}]" for n in self.metric_names), "status", "crc32"]
         if log is not None:
             log.parent.mkdir(parents=True, exist_ok=True)

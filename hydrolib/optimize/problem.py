@@ -212,7 +212,7 @@ def _bound(spec, src, path, name, body, metrics) -> Bound:
     if metric not in metrics:
         raise src.error(path, f"no metric '{metric}'{did_you_mean(metric, metrics)} (declared: "
                         f"{', '.join(metrics) or 'none'}; add it under metrics:)")
-    q, scale = _metric_quantity(spec, metrics[metric])
+    q, scale = _metric_quantity(metrics[metric])
     lo = si_at(src, path + ("min",), body["min"], q) if "min" in body else -math.inf
     hi = si_at(src, path + ("max",), body["max"], q) if "max" in body else math.inf
     if not lo <= hi:
@@ -223,7 +223,7 @@ def _bound(spec, src, path, name, body, metrics) -> Bound:
     return Bound(name, metric, lo, hi, scale, str(body.get("doc", "")))
 
 
-def _metric_quantity(spec, m) -> tuple[str, float]:
+def _metric_quantity(m) -> tuple[str, float]:
     """The quantity a bound on metric m is written in, and SI per reported unit. Metrics reported
     in their signal's unit (steady_max, mean, ...) take that unit ('180 bar'); others bare numbers."""
     if m.kind in ("steady_max", "steady_min", "mean", "min", "max", "peak", "final"):
@@ -362,7 +362,7 @@ def works(concept, ms: list, ospec, own_condition: bool = True) -> bool:
     which the mean ξ̄_cbv of eq. 33 cannot tell, since it includes the ramps)."""
     if not all(feasible(m, ospec) for m in ms):
         return False
-    return not own_condition or conditions(concept, ms, ospec) == {} or all(conditions(concept, ms, ospec).values())
+    return not own_condition or all(conditions(concept, ms, ospec).values())
 
 
 def conditions(concept, ms: list, ospec) -> dict[str, bool]:

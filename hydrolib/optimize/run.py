@@ -34,6 +34,7 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     o_nom = next(iter(nominal.values()), None)
     payload = results[0] if len(results) == 1 else {"concepts": results, "O_nom": o_nom, "nominal": nominal}
     payload["circuit"] = model.spec.name
+    payload["variables"] = [v.name for v in ospec.variables]
     payload["table3"] = table3(results)
     payload["simulations"] = ev.simulated
     payload["evaluations_csv"] = str(out / "evaluations.csv")
@@ -112,7 +113,9 @@ def works_means(ospec, concept) -> str:
 def _entry(model, concept, best, stages, ospec, nominal, rng, lo_constraints) -> dict:
     lo, hi = rng
     k = ospec.load_unit[1]
-    kg = (lambda x: x) if ospec.load_unit[0] == "kg" else (lambda x: None if x is None else x / k)  # noqa: E731
+
+    def kg(x):   # the load in its display unit (kg for a mass: x / 1.0, exactly x)
+        return None if x is None else x / k
     return {
         "concept": concept, "description": ospec.concepts[concept].doc, "method_seed": ospec.seed,
         "best": {**best.design, "objective": best.e, "min_load_kg": kg(best.min_load),
