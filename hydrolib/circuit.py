@@ -280,9 +280,11 @@ class _Builder:
                 self.err(path + (q_key,), f"'{q_key}' needs '{dp_key}' too (eq. 6)")
             elif q is not None:
                 comp.values[cv_name] = q / dp ** 0.5  # eq. 6: Cv = Q_nom / sqrt(dp_nom)
+        misspelt = {k for k in body if k not in known}
         for p in cls.params:
             if p.name not in comp.values:
-                if p.default is None:
+                # a misspelling of it is already reported: one mistake, one error line
+                if p.default is None and not difflib.get_close_matches(p.name, misspelt, n=1, cutoff=0.6):
                     self.err(path, f"missing parameter '{p.name}' ({p.doc})")
                 comp.values[p.name] = p.default if p.default is not None else float("nan")
         if tables:

@@ -101,6 +101,14 @@ def test_a_typo_in_one_type_is_one_error_not_a_cascade(tmp_path):
     assert r.exit_code == 2 and len(errors) == 1 and "no component" not in r.output, r.output
 
 
+def test_a_misspelt_required_parameter_is_one_error_not_two(tmp_path):
+    bad = tmp_path / "c.yaml"
+    bad.write_text(CRANE.replace("    crack_pressure: 235 bar", "    crak_pressure: 235 bar"))
+    r = CliRunner().invoke(app, ["simulate", str(bad)])
+    errors = [ln for ln in r.output.splitlines() if ln.startswith("error:")]
+    assert r.exit_code == 2 and len(errors) == 1 and "did you mean 'crack_pressure'" in errors[0], r.output
+
+
 def test_hold_without_a_mechanism_names_the_initial_section(tmp_path):
     bad = tmp_path / "c.yaml"
     bad.write_text(CRANE.replace("  piston_side: hold ", "  piston_side: hold\n  rod_side: hold "))
