@@ -22,15 +22,15 @@ def components(type_: Optional[str] = typer.Argument(None, metavar="TYPE", help=
         table.add_column("type")
         table.add_column("what it is")
         for name, doc in types():
-            table.add_row(name, doc)
+            table.add_row(name, escape(doc))   # '[lo, hi]' in a doc is text, not markup
         out.print(table)
         return
     info = describe(type_)
-    out.print(f"[bold]{info['type']}[/bold]: {info['doc']}")
+    out.print(f"[bold]{info['type']}[/bold]: {escape(info['doc'])}")
     for title, cols, rows in info["sections"]:
         table = Table(title=escape(title))
         for c in cols:
             table.add_column(c)
         for r in rows:
-            table.add_row(*r)
+            table.add_row(*(escape(str(c)) for c in r))
         out.print(table)

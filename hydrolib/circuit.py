@@ -426,6 +426,9 @@ class _Builder:
             for port in comp.ports:
                 if not port.optional and (name, port.name) not in seen:
                     self.err(("components", name), f"port '{name}.{port.name}' ({port.doc}) is in no net")
+            for port, why in comp.required_ports().items():
+                if (name, port) not in seen:
+                    self.err(("components", name), f"port '{name}.{port}' is in no net, and {why}")
         return nets
 
     def port_ref(self, ref, comps, path):

@@ -186,6 +186,20 @@ class Emitter:
             if f"{name}.p" in self.layout.state_index:
                 self.lines.append(f"p_{self.ids[name]} = y[{self.layout.state_index[name + '.p']}]")
         self.names = {}
+        # the oil away from its reference temperature: two factors, computed once per call, and
+        # only where the circuit asks for it (every other circuit's code stays as it was)
+        self.warm = "temperature" in self.spec.fluid.effects_on
+        if self.warm:
+            from .components.fluid import temperature_factors, walther_viscosity
+            self.kernels += [walther_viscosity, temperature_factors]
+            args = ", ".join(self._fluid_th(n) for n in (
+                "temperature.on", "temperature.temperature", "temperature.reference_temperature",
+                "temperature.bulk_modulus_coefficient", "temperature.viscosity", "temperature.viscosity_100"))
+            self.lines += ["# the oil at its temperature (fluid effect `temperature`)",
+                           f"beta_factor, dpt_factor = temperature_factors({args})"]
+
+    def _fluid_th(self, param) -> str:
+        return f"th[{self.layout.param_index[f'fluid.{param}']}]"
 
     def begin(self, comp, what: str = "") -> None:
         """A comment line per component, so that the generated code reads by name."""
@@ -213,11 +227,15 @@ class Emitter:
         return "th", str(a), str(n)
 
     def fluid(self, param) -> str:
-        """A fluid parameter (bulk_modulus, density, ...) as a theta read."""
-        return f"th[{self.layout.param_index[f'fluid.{param}']}]"
+        """A fluid parameter (bulk_modulus, density, ...) as a theta read, at the oil's temperature."""
+        if self.warm and param == "bulk_modulus":
+            return f"({self._fluid_th(param)} * beta_factor)"
+        if self.warm and param == "laminar_pressure_drop":
+            return f"({self._fluid_th(param)} * dpt_factor)"
+        return self._fluid_th(param)
 
     def dp_t(self) -> str:
-        return f"th[{self.layout.param_index['fluid.laminar_pressure_drop']}]"
+        return self.fluid("laminar_pressure_drop")
 
     def state(self, name) -> str:
         return f"y[{self.layout.state_index[f'{self.comp.name}.{name}']}]"
@@ -257,6 +275,9 @@ class Emitter:
     def volume(self, port, expr) -> None:
         self.volumes.setdefault(self._net(port).name, []).append(str(expr))
 
+    def connected(self, port) -> bool:
+        return self._net(port) is not None
+
     def sig_in(self, port) -> str | None:
         net = self._net(port)
         return f"sig_{self.ids[net.name]}" if net else None
@@ -293,10 +314,10 @@ class Emitter:
 
     def beta(self, p) -> str:
         """β_eff at pressure p (eq. 7 with the fluid's effects)."""
-        args = ", ".join(f"th[{self.layout.param_index[f'fluid.{n}']}]" for n in
-                         ("bulk_modulus", "entrained_air.on", "entrained_air.air_fraction",
+        args = ", ".join([self.fluid("bulk_modulus")] + [self._fluid_th(n) for n in
+                         ("entrained_air.on", "entrained_air.air_fraction",
                           "entrained_air.polytropic_exponent", "cavitation.on", "cavitation.vapour_pressure",
-                          "cavitation.width"))
+                          "cavitation.width")])
         return f"effective_bulk_modulus({p}, {args})"
 
     def finish_nets(self) -> None:

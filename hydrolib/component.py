@@ -106,6 +106,10 @@ class Component:
         """(parameter, message) for values that are each in range but impossible together."""
         return []
 
+    def required_ports(self) -> dict[str, str]:
+        """Optional ports that this instance's choices need connected: port -> why."""
+        return {}
+
     def sizing_rules(self) -> list:
         """This component's design rules of section 4: callables rule(ctx) on a sizing.Sizing."""
         return []

@@ -56,3 +56,28 @@ def feedforward_gain(a_q, q_max) -> float:
 def natural_frequency(beta, a_p, phi, v1, v2, m_eq) -> float:
     """ω_sys [rad/s] = sqrt(β A_p²/(V1 m_eq) + β (φA_p)²/(V2 m_eq)) (Fig. 9; closed CBV, DCV as flow source)."""
     return math.sqrt(beta * a_p ** 2 / (v1 * m_eq) + beta * (phi * a_p) ** 2 / (v2 * m_eq))
+
+
+# --- supply and rotation (textbook rules beside the paper's; Merritt ch. 4, Jelali & Kroll ch. 3) ---
+
+def relief_setting_min(p_working, margin) -> float:
+    """p_cr,relief [Pa] ≥ p_working + margin: a relief valve that cracks in normal running wastes the
+    flow as heat and caps the force (the margin, often 10-15 % of the working pressure, is the user's)."""
+    return p_working + margin
+
+
+def pump_displacement_min(q_required, speed, eta_v) -> float:
+    """D [m³/rad] ≥ Q_required / (η_v n): the pump delivers the flow the actuator needs at speed n."""
+    return q_required / (eta_v * speed)
+
+
+def motor_displacement_min(torque, dp, eta_hm) -> float:
+    """D [m³/rad] ≥ T / (η_hm Δp): the motor holds and turns the load torque at the available Δp."""
+    return torque / (eta_hm * dp)
+
+
+def accumulator_volume_min(dv, p0, p1, p2, n) -> float:
+    """V0 [m³] ≥ ΔV / ((p0/p1)^(1/n) - (p0/p2)^(1/n)), absolute pressures: the gas volume at precharge
+    p0 that gives the oil volume ΔV between the lowest working pressure p1 and the highest p2
+    (polytropic gas, p V^n constant)."""
+    return dv / ((p0 / p1) ** (1.0 / n) - (p0 / p2) ** (1.0 / n))

@@ -27,6 +27,10 @@ INPUTS = {  # sizing input -> (quantity, what needs it); a list-valued input is 
     "valve_sizes": (list, "flow", "eq. 20"), "pilot_ratios": (list, "dimensionless", "eq. 25"),
     "load_cases": (list, "mass", "eq. 21, Fig. 9"),
     "cbv_datasheet": (dict, ("flow", "pressure_drop"), "eq. 6"),
+    "max_velocity": ("velocity", "eq. 3, without a velocity reference that gives it"),
+    "relief_margin": ("pressure", "a relief valve's setting above the working (inlet) pressure"),
+    "accumulator_pressures": (list, "pressure", "an accumulator's size: lowest and highest working pressure"),
+    "accumulator_oil_volume": ("volume", "an accumulator's size: the oil it must deliver between them"),
 }
 
 

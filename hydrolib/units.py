@@ -42,6 +42,9 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
     "displacement": ("m^3/rad", "cm^3/rev", "100 cm^3/rev"),
     "rotary_damping": ("N*m*s/rad", "N*m*s/rad", "0.5 N*m*s/rad"),
     "shaft_speed": ("rad/s", "rpm", "1500 rpm"),
+    "temperature": ("K", "K", "60 degC"),
+    "per_temperature": ("1/K", "1/K", "0.004 1/K"),
+    "kinematic_viscosity": ("m^2/s", "mm^2/s", "46 mm^2/s"),
 }
 
 
@@ -135,6 +138,7 @@ _DISPLAY = {
     "force": ("kN", 1e-3), "angle": ("deg", 180 / math.pi), "area": ("cm^2", 1e4),
     "leakage_coefficient": ("l/min/bar", 6e4 * 1e5), "flow_per_pressure": ("l/min/bar", 6e4 * 1e5),
     "displacement": ("cm^3/rev", 1e6 * 2 * math.pi), "shaft_speed": ("rpm", 60 / (2 * math.pi)),
+    "kinematic_viscosity": ("mm^2/s", 1e6),
 }
 
 

@@ -138,3 +138,38 @@ def test_press_ends_at_the_relief_pressure_for_the_pump_flow_and_holds_the_workp
     assert m["p_final"] == pytest.approx(p / 1e5, abs=0.05)
     assert m["s_final"] == pytest.approx(p * math.pi / 4 * 0.1 ** 2 / 2e7 * 1e3, rel=0.01)   # mm
     assert m["p_peak"] < p / 1e5 + 1.0              # the relief bounds it: no overshoot past its setting
+
+
+def test_load_sensing_pump_lifts_at_the_margin_speed_whatever_the_load():
+    """The open edge P→A always sees the LS margin: Q = ξ(u) Cv sqrt(Δp_LS), ξ = (0.6 - 0.05)/0.95,
+    Cv = 30 l/min at 20 bar, so v = Q / A_p at either load; the pump stands a margin above p_LS."""
+    model = model_of("ls_lift")
+    a_p = math.pi / 4 * 0.063 ** 2
+    expect = (0.55 / 0.95) * 30 / 60000 / a_p
+    for mass in (1500.0, 500.0):
+        m = solution_metrics(simulate(model, values={"mass": mass}))
+        assert m["v_lift"] == pytest.approx(expect, rel=2e-3), mass
+        assert m["p_pump_lift"] - m["p_ls_lift"] == pytest.approx(20.0, abs=0.1)     # bar
+        assert m["p_ls_lift"] > mass * G / a_p / 1e5                                  # the load's pressure and more
+
+
+def test_sizing_rules_of_the_supply_parts(tmp_path):
+    """Relief ≥ p_S + margin; pump D ≥ Q/(η_v n) with Q = v_max A_p (eq. 20); motor D ≥ T/(η_hm Δp)
+    with T = m g r of the drum; accumulator V0 from the polytropic law, all computed here."""
+    from hydrolib.circuit import load_circuit, loads_circuit
+    from hydrolib.sizing import size_circuit
+    results = size_circuit(load_circuit(CIRCUITS / "ls_lift.yaml"))[0]
+    assert results["relief_setting_min"].value == pytest.approx(230e5)
+    q = 0.1 * math.pi / 4 * 0.063 ** 2
+    assert results["pump_displacement_min"].value == pytest.approx(q / (0.95 * 1500 * 2 * math.pi / 60))
+    assert results["pump_displacement_min"].ok and results["relief_setting_min"].ok
+    winch = (CIRCUITS / "winch_lowering.yaml").read_text()
+    assert "load: {value: 1000 kg" in winch and "radius: 0.2 m" in winch
+    r = size_circuit(loads_circuit(winch + "sizing: {inlet_pressure: 200 bar, return_pressure: 10 bar}\n"))[0]
+    assert r["motor_displacement_min"].value == pytest.approx(1000 * G * 0.2 / (0.95 * 190e5))
+    press = (CIRCUITS / "press.yaml").read_text() + ("sizing: {accumulator_pressures: [100 bar, 150 bar], "
+                                                      "accumulator_oil_volume: 0.5 l}\n")
+    r = size_circuit(loads_circuit(press))[0]["accumulator_volume_min"]
+    p0, p1, p2 = 61e5, 101e5, 151e5           # absolute
+    assert r.value == pytest.approx(0.5e-3 / ((p0 / p1) ** (1 / 1.4) - (p0 / p2) ** (1 / 1.4)))
+    assert r.ok is (2e-3 >= r.value)

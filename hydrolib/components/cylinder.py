@@ -174,7 +174,9 @@ class Cylinder(Component):
 
     def _required_flow(self, ctx):
         from ..sizing import Result, max_flow
-        q = max_flow(ctx.fact("max_velocity"), self._areas()[0])
+        # the velocity reference's peak speed, or the sizing section's where no component gives one
+        v = ctx.input("max_velocity") if "max_velocity" in ctx.raw else ctx.fact("max_velocity")
+        q = max_flow(v, self._areas()[0])
         ctx.add(self, "q_max", Result(q, "flow", "eq. 20", None, None, "required flow"), 4)
         ctx.provide(self, "required_flow", q)
 

@@ -1,7 +1,33 @@
-"""The fluid: bulk modulus (eq. 7), the orifice laminar region, and entrained air."""
+"""The fluid: bulk modulus (eq. 7), the orifice laminar region, entrained air, cavitation and
+the oil's temperature."""
+import math
+
 from ..component import Component, Effect, Param, register
 
 P_ATM = 1e5
+
+
+def walther_viscosity(t, t1, nu1, t2, nu2):
+    """Kinematic viscosity [m²/s] at temperature t [K] by Walther's law (ASTM D341):
+    log10 log10(ν + 0.7) = A - B log10 T, ν in mm²/s, through the datasheet points (t1, ν1), (t2, ν2)."""
+    w1 = math.log10(math.log10(nu1 * 1e6 + 0.7))
+    w2 = math.log10(math.log10(nu2 * 1e6 + 0.7))
+    b = (w1 - w2) / (math.log10(t2) - math.log10(t1))
+    w = w1 - b * (math.log10(t) - math.log10(t1))
+    return (10.0 ** (10.0 ** w) - 0.7) * 1e-6
+
+
+def temperature_factors(on, t, t_ref, c_beta, nu_ref, nu_100):
+    """(β factor, Δp_t factor) of oil at t instead of t_ref (both 1 when the effect is off).
+
+    β falls linearly with temperature, β(t) = β_ref (1 - c_β (t - t_ref)). The orifice law's laminar
+    region ends at a fixed Reynolds number, Re = v d / ν with Δp ∝ ρ v², so its transition
+    pressure Δp_t scales with ν²: a cold, thick oil meters laminar up to a higher pressure drop.
+    """
+    if on < 0.5:
+        return 1.0, 1.0
+    ratio = walther_viscosity(t, t_ref, nu_ref, 373.15, nu_100) / nu_ref
+    return max(0.05, 1.0 - c_beta * (t - t_ref)), ratio * ratio
 
 
 def effective_bulk_modulus(p, beta, air_on, x0, kappa, cav_on, p_vap, width):
@@ -43,7 +69,28 @@ class Fluid(Component):
                   "absolute, a mineral oil with dissolved air)", -1e5, 0.0, fit=False),
             Param("width", "pressure", 0.2e5, "transition above it over which the oil gives way (chosen: 0.2 bar)",
                   1e3, 1e6, fit=False),
+        )),
+        Effect("temperature", "oil at another temperature than the one its β and Δp_t were given at", (
+            Param("temperature", "temperature", 313.15, "oil temperature", 223.15, 423.15, fit=False),
+            Param("reference_temperature", "temperature", 313.15, "temperature at which bulk_modulus and "
+                  "laminar_pressure_drop hold (chosen: 40 °C, where ISO VG grades are rated)", 223.15, 423.15,
+                  fit=False),
+            Param("bulk_modulus_coefficient", "per_temperature", 0.004, "relative fall of β per kelvin (chosen: "
+                  "0.4 %/K, mineral oil, 1.7 GPa at 20 °C to 1.3 GPa at 80 °C)", 0.0, 0.02, fit=False),
+            Param("viscosity", "kinematic_viscosity", 46e-6, "ν at the reference temperature (chosen: ISO VG 46)",
+                  1e-6, 1e-2, fit=False),
+            Param("viscosity_100", "kinematic_viscosity", 6.8e-6, "ν at 100 °C (chosen: ISO VG 46, VI ≈ 100)",
+                  1e-7, 1e-3, fit=False),
         )),)
-    kernels = (effective_bulk_modulus,)
+    kernels = (effective_bulk_modulus, temperature_factors, walther_viscosity)
     assumptions = ("Constant effective bulk modulus unless the fluid's entrained_air effect is on; no cavitation "
-                   "model (pressures may go below zero, as in the paper's Fig. 12).",)
+                   "unless its cavitation effect is on (pressures may go below zero, as in the paper's Fig. 12); "
+                   "the oil at the temperature its properties were given at unless its temperature effect is on "
+                   "(then β and the laminar region follow the temperature; friction coefficients do not).",)
+
+    def validate(self):
+        if "temperature" in self.effects_on and self.values.get("temperature.viscosity_100", 0) >= \
+                self.values.get("temperature.viscosity", 1):
+            return [("temperature.viscosity_100", "the oil's viscosity at 100 °C must be below its viscosity at the "
+                     "reference temperature")]
+        return []

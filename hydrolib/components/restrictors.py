@@ -1,6 +1,9 @@
-"""Capacitance and resistance: the volume of eq. 7, a line between two nets, the orifice of eq. 4-6."""
-from ..component import HYDRAULIC, Component, Effect, Param, Port, register, state
-from ..regularize import signed_sqrt
+"""Capacitance and resistance: the volume of eq. 7, a line between two nets, the orifice of eq. 4-6,
+and the pressure-compensated flow-control valve."""
+import math
+
+from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, register, state
+from ..regularize import clip01, signed_sqrt
 
 
 def orifice_flow(p_a, p_b, cv, dp_t):
@@ -70,4 +73,40 @@ class Orifice(Component):
         q = e.call(orifice_flow, e.p("a"), e.p("b"), e.th("flow_coefficient"), e.dp_t())
         e.flow("a", f"-{q}")
         e.flow("b", q)
+        e.record("flow", q, "flow")
+
+
+def flow_control_flow(p_in, p_out, setting, q_set, dp_c, dp_t):
+    """Q in→out [m³/s] of a 2-way pressure-compensated flow-control valve.
+
+    The metering orifice is sized so that Q_set passes at the compensator's Δp_c; the compensator
+    (a spring-loaded spool in series) throttles whatever pressure drop is above Δp_c, so from
+    Δp_c on the flow is the setting whatever the load: Q = x Q_set sqrt(min(Δp, Δp_c)/Δp_c). Below
+    Δp_c the compensator is wide open and the valve is the orifice alone; reverse flow meets the
+    orifice uncompensated (no bypass check valve).
+    """
+    dp = p_in - p_out
+    cv = q_set / math.sqrt(dp_c)
+    return clip01(setting) * cv * signed_sqrt(min(dp, dp_c), dp_t)
+
+
+@register
+class FlowControlValve(Component):
+    type = "flow_control_valve"
+    doc = "2-way pressure-compensated flow-control valve: Q_set in→out whatever the load, from Δp_c on."
+    ports = (Port("inlet", HYDRAULIC, "inlet"), Port("outlet", HYDRAULIC, "outlet"),
+             Port("command", SIGNAL, "setting fraction in [0, 1] (optional; else 1)", role="in", optional=True))
+    params = (
+        Param("flow_setting", "flow", None, "the flow it holds, Q_set (at a full command)", 0, 10.0, "sizing"),
+        Param("compensator_pressure", "pressure", 5e5, "Δp_c the compensator holds across the metering orifice "
+              "(chosen: 5 bar, a typical spring)", 1e3, 1e8),
+    )
+    kernels = (flow_control_flow,)
+    assumptions = ("A flow-control valve's compensator settles at once (no spool dynamics, no flow jump at start).",)
+
+    def emit(self, e):
+        q = e.call(flow_control_flow, e.p("inlet"), e.p("outlet"), e.sig_in("command") or "1.0",
+                   e.th("flow_setting"), e.th("compensator_pressure"), e.dp_t())
+        e.flow("inlet", f"-{q}")
+        e.flow("outlet", q)
         e.record("flow", q, "flow")

@@ -1,10 +1,10 @@
-"""The rotary domain: a shaft's inertia, torque sources, a hydraulic motor and a pump.
+"""The rotary domain: a shaft's inertia, torque sources, a hydraulic motor, fixed and variable pumps.
 
 A rotary net carries angle, speed and torque as a mechanical net carries s, v and force: one
 component (an inertia) owns the rotation, the others add torques to it.
 """
 from ..component import HYDRAULIC, ROTARY, SIGNAL, Component, Param, Port, register, state
-from ..regularize import sat
+from ..regularize import clip01, sat
 from .mechanics import emit_effort
 
 
@@ -91,6 +91,18 @@ class HydraulicMotor(Component):
         e.record("flow", q, "flow")
         e.record("torque", torque, "torque")
 
+    def sizing_rules(self):
+        return [self._displacement]
+
+    def _displacement(self, ctx):
+        from ..design_rules import motor_displacement_min
+        from ..sizing import Result
+        dp = ctx.input("inlet_pressure") - ctx.input("return_pressure")
+        ctx.add(self, "motor_displacement_min", Result(
+            motor_displacement_min(ctx.fact("load_torque"), dp, self.values["hydromechanical_efficiency"]),
+            "displacement", "T / (η_hm Δp)", self.values["displacement"], None,
+            "motor displacement that holds the load torque at p_S - p_R", "min"), 13)
+
 
 @register
 class Pump(Component):
@@ -108,17 +120,133 @@ class Pump(Component):
         Param("hydromechanical_efficiency", "dimensionless", 0.9, "η_hm: D·Δp per torque drawn", 0.01, 1.0),
     )
     def emit(self, e):
-        if e.sig_in("speed") is None and "speed" not in self.given:
-            from ..errors import HydroError
-            raise HydroError(f"pump '{self.name}' has no speed source: give 'speed' (e.g. 1500 rpm) or connect "
-                             "its speed port to a signal", e.spec.source.where(("components", self.name)))
-        n = e.sig_in("speed") or e.th("speed")
+        n = pump_speed(e, self)
         q = e.local("q", f"{e.th('volumetric_efficiency')} * {e.th('displacement')} * {n}")
         e.flow("inlet", f"-{q}")
         e.flow("outlet", q)
         e.record("flow", q, "flow")
         e.record("torque", f"{e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
                  f"{e.th('hydromechanical_efficiency')}", "torque")
+
+    def sizing_rules(self):
+        return [lambda ctx: pump_displacement_rule(self, ctx, self.values["displacement"])]
+
+
+def pump_displacement_rule(comp, ctx, displacement) -> None:
+    """The pump (its largest displacement) delivers the actuator's required flow at its speed."""
+    from ..design_rules import pump_displacement_min
+    from ..sizing import Missing, Result
+    if "speed" not in comp.given:
+        raise Missing(f"'{comp.name}.speed' (the shaft speed is a signal here)")
+    ctx.add(comp, "pump_displacement_min", Result(
+        pump_displacement_min(ctx.fact("required_flow"), comp.values["speed"], comp.values["volumetric_efficiency"]),
+        "displacement", "Q / (η_v n)", displacement, None, "pump displacement for the required flow", "min"), 14)
+
+
+def pump_speed(e, comp) -> str:
+    """The shaft speed of a pump: its speed signal, else its parameter; neither is an error."""
+    if e.sig_in("speed") is None and "speed" not in comp.given:
+        from ..errors import HydroError
+        raise HydroError(f"pump '{comp.name}' has no speed source: give 'speed' (e.g. 1500 rpm) or connect "
+                         "its speed port to a signal", e.spec.source.where(("components", comp.name)))
+    return e.sig_in("speed") or e.th("speed")
+
+
+def swash_rate(control, eps, cmd, p_out, p_ls, margin, p_max, band, tau):
+    """dε/dt [1/s] of a variable pump's displacement fraction ε ∈ [0, 1].
+
+    control 0 (signal): ε follows the command with the time constant τ.
+    control 1 (load sensing) and 2 (pressure compensator): the controller spool compares the outlet
+    with p_LS + margin (or with the setting) and strokes the swash plate at a rate proportional to
+    its error, full rate 1/τ beyond `band`; a pressure cut-off at p_max overrides both. The rate is
+    the integral action that holds p_out - p_LS at the margin whatever the flow (Manring ch. 8).
+    """
+    if control < 0.5:
+        rate = (clip01(cmd) - eps) / tau
+    else:
+        target = p_ls + margin if control < 1.5 else p_max
+        err = min(target, p_max) - p_out
+        rate = max(-1.0, min(1.0, err / band)) / tau
+    if (eps >= 1.0 and rate > 0.0) or (eps <= 0.0 and rate < 0.0):   # the swash plate's stops
+        return 0.0
+    return rate
+
+
+CONTROLS = ("signal", "load_sensing", "pressure")
+
+
+@register
+class VariablePump(Component):
+    """A variable-displacement (swash-plate) pump at a shaft speed: Q = η_v ε D_max n, with ε set by
+    a command, by a load-sensing controller (outlet held a margin above the LS signal) or by a
+    pressure compensator (outlet held at a setting); every control has a pressure cut-off."""
+    type = "variable_pump"
+    doc = "Variable pump: displacement by a signal, a load-sensing controller (margin) or a pressure compensator."
+    ports = (Port("inlet", HYDRAULIC, "suction (tank)"), Port("outlet", HYDRAULIC, "pressure port"),
+             Port("load_sense", HYDRAULIC, "LS signal line (no flow; control load_sensing)", optional=True),
+             Port("command", SIGNAL, "displacement fraction ε in [0, 1] (control signal)", role="in", optional=True),
+             Port("speed", SIGNAL, "shaft speed [rad/s] (optional; else the parameter)", role="in", optional=True))
+    params = (
+        Param("displacement", "displacement", None, "largest displacement D_max per radian (cm³/rev)", 1e-12, 1e-1,
+              "sizing"),
+        Param("speed", "shaft_speed", 0.0, "shaft speed n when no signal drives it", 0.0, 1e4),
+        Param("volumetric_efficiency", "dimensionless", 0.95, "η_v: flow delivered per ε D n", 0.01, 1.0),
+        Param("hydromechanical_efficiency", "dimensionless", 0.9, "η_hm: ε D Δp per torque drawn", 0.01, 1.0),
+        Param("margin_pressure", "pressure", 20e5, "LS margin Δp_LS held between outlet and LS line", 0, 1e8),
+        Param("pressure_setting", "pressure", 350e5, "compensator setting / cut-off p_max (chosen: 350 bar)",
+              1e5, 1e9),
+        Param("control_band", "pressure", 20e5, "pressure error that strokes the plate at full rate (chosen: "
+              "20 bar; a tighter band is a higher loop gain, and 5 bar sets examples/ls_lift's load oscillating)",
+              1.0, 1e8),
+        Param("stroke_time", "time", 0.05, "time constant τ, zero to full displacement (chosen: 50 ms)",
+              1e-4, 10.0),
+        Param("leakage_coefficient", "flow_per_pressure", 0.0, "internal leakage outlet→inlet, C_l Δp: at zero "
+              "stroke the controller holds the ε that makes it up", 0.0, 1e-6),
+        Param("initial_fraction", "dimensionless", 1.0, "ε at t = 0", 0.0, 1.0, "initial"),
+    )
+    choices = {"control": CONTROLS}
+    states = (state("fraction", "dimensionless", "displacement fraction ε"),)
+    kernels = (swash_rate,)
+    dynamics_inputs = ("command",)
+    figure_signals = (("fraction", "pump ε", "openings"),)
+    assumptions = ("A variable pump's controller is a rate-limited integrator on its pressure error (no "
+                   "controller spool dynamics, no swash-plate torque).",)
+
+    def validate(self):
+        control = self.choice.get("control", "signal")
+        if control == "load_sensing" and not self.values.get("margin_pressure"):
+            return [("margin_pressure", "a load-sensing pump needs its margin pressure")]
+        return []
+
+    def required_ports(self):
+        control = self.choice.get("control", "signal")
+        need = {"signal": "command", "load_sensing": "load_sense"}.get(control)
+        return {need: f"control '{control}' reads it"} if need else {}
+
+    def emit(self, e):
+        n = pump_speed(e, self)
+        eps = e.state("fraction")
+        q = e.local("q", f"{e.th('volumetric_efficiency')} * {eps} * {e.th('displacement')} * {n} - "
+                         f"{e.th('leakage_coefficient')} * ({e.p('outlet')} - {e.p('inlet')})")
+        e.flow("inlet", f"-{q}")
+        e.flow("outlet", q)
+        e.record("flow", q, "flow")
+        e.record("torque", f"{eps} * {e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
+                 f"{e.th('hydromechanical_efficiency')}", "torque")
+
+    def emit_dynamics(self, e):
+        control = float(CONTROLS.index(self.choice.get("control", "signal")))
+        cmd = e.sig_in("command") or "0.0"
+        p_ls = e.p("load_sense") if e.connected("load_sense") else "0.0"
+        e.deriv("fraction", e.call(swash_rate, f"{control:.1f}", e.state("fraction"), cmd, e.p("outlet"), p_ls,
+                                   e.th("margin_pressure"), e.th("pressure_setting"), e.th("control_band"),
+                                   e.th("stroke_time")))
+
+    def initial(self, value):
+        return {"fraction": value("initial_fraction")}
+
+    def sizing_rules(self):
+        return [lambda ctx: pump_displacement_rule(self, ctx, self.values["displacement"])]
 
 
 def drum_acceleration(torque, omega, j, m, r, g, b):
@@ -148,6 +276,13 @@ class WinchDrum(Component):
     def emit(self, e):
         e.set_motion("shaft", e.state("angle"), e.state("speed"))
         e.record("rope_position", f"{e.th('radius')} * {e.state('angle')}", "length")
+
+    def sizing_rules(self):
+        return [self._load_torque]
+
+    def _load_torque(self, ctx):
+        v = self.values
+        ctx.provide(self, "load_torque", v["load_mass"] * v["gravity"] * v["radius"])
 
     def emit_dynamics(self, e):
         e.deriv("angle", e.state("speed"))

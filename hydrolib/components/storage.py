@@ -1,7 +1,14 @@
-"""Pressure relief, storage and switching: the relief valve, the gas-charged accumulator, the on-off valve."""
+"""Pressure relief, storage and switching: the direct-acting and pilot-operated relief valves, the
+gas-charged accumulator, the on-off valve."""
 from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register, state
 from ..regularize import clip01, signed_sqrt
 from .valves import check_valve_flow, emit_spring_valve
+
+
+def pilot_relief_demand(p_p, p_t, p_cr, k_s):
+    """Main-stage opening the pilot stage asks for, in [0, 1]: the pilot poppet cracks at p_cr and the
+    main spool, balanced by the pilot flow's pressure drop, opens fully within the small override k_s."""
+    return clip01((p_p - p_t - p_cr) / k_s)
 
 
 def accumulator_compliance(p, v0, p0, n, width):
@@ -38,6 +45,56 @@ class ReliefValve(Component):
     def emit(self, e):
         emit_spring_valve(e, "P", "T")
 
+    def sizing_rules(self):
+        return [lambda ctx: relief_setting_rule(self, ctx)]
+
+
+def relief_setting_rule(comp, ctx) -> None:
+    """A relief valve's setting above the working pressure (any relief valve: direct or pilot-operated)."""
+    from ..design_rules import relief_setting_min
+    from ..sizing import Result
+    ctx.add(comp, "relief_setting_min", Result(
+        relief_setting_min(ctx.input("inlet_pressure"), ctx.input("relief_margin")), "pressure",
+        "p_S + margin", comp.values["crack_pressure"], None, "relief setting above the working pressure", "min"), 11)
+
+
+@register
+class PilotReliefValve(Component):
+    """Pilot-operated (two-stage) relief valve: a small pilot poppet sets the pressure, and the main
+    spool, held shut by a light spring and the pilot chamber, follows the pilot's demand with the time
+    constant of its control orifice. Its pressure override is a few bar where a direct-acting valve of
+    the same size needs tens (Merritt ch. 9; Jelali & Kroll ch. 3): a flat pressure-flow curve."""
+    type = "pilot_relief_valve"
+    doc = "Pilot-operated relief valve P→T: a flat characteristic (override k_s), main stage lag τ."
+    ports = ReliefValve.ports
+    params = (
+        Param("crack_pressure", "pressure", None, "setting: the pilot stage's cracking pressure p_cr", 0, 1e9,
+              "sizing"),
+        Param("spring_stiffness", "pressure", 3e5, "pressure override from cracking to fully open, k_s (chosen: "
+              "3 bar, a typical two-stage valve)", 1.0, 1e9),
+        Param("flow_coefficient", "flow_coefficient", None, "Cv of the main stage fully open (eq. 4-6)", 0, 1e-2,
+              "sizing"),
+        Param("main_stage_time", "time", 5e-3, "time constant of the main spool following the pilot (chosen: 5 ms)",
+              1e-5, 1.0),
+    )
+    datasheet = ReliefValve.datasheet
+    states = (state("opening", "dimensionless", "main-stage opening x in [0, 1]"),)
+    kernels = (pilot_relief_demand,)
+    assumptions = ("A pilot-operated relief valve's main stage follows its pilot with a first-order lag (no "
+                   "pilot flow to tank, no overshoot of the main spool).",)
+
+    def emit(self, e):
+        x = e.state("opening")
+        q = e.local("q", f"{x} * {e.th('flow_coefficient')} * signed_sqrt({e.p('P')} - {e.p('T')}, {e.dp_t()})")
+        e.flow("P", f"-{q}")
+        e.flow("T", q)
+        e.record("flow", q, "flow")
+        demand = e.call(pilot_relief_demand, e.p("P"), e.p("T"), e.th("crack_pressure"), e.th("spring_stiffness"))
+        e.deriv("opening", f"({demand} - {x}) / {e.th('main_stage_time')}")
+
+    def sizing_rules(self):
+        return [lambda ctx: relief_setting_rule(self, ctx)]
+
 
 @register
 class Accumulator(Component):
@@ -63,6 +120,26 @@ class Accumulator(Component):
                                    e.th("precharge_pressure"), e.th("polytropic_exponent"), e.th("edge_width"), n=2)
         e.volume("a", f"{e.th('port_volume')} + {e.fluid('bulk_modulus')} * {compliance}")
         e.record("oil_volume", v_oil, "volume")
+
+    def sizing_rules(self):
+        return [self._gas_volume]
+
+    def _gas_volume(self, ctx):
+        from ..design_rules import accumulator_volume_min
+        from ..sizing import Result
+        pressures, dv = ctx.input("accumulator_pressures"), ctx.input("accumulator_oil_volume")
+        if len(pressures) != 2:
+            raise ctx.spec.source.error(("sizing", "accumulator_pressures"), "'accumulator_pressures' is two "
+                                        "pressures: [lowest, highest] working pressure")
+        p0, (p1, p2), n = self.values["precharge_pressure"], sorted(pressures), self.values["polytropic_exponent"]
+        if not p0 < p1:
+            ctx.notes.append(f"{self.name}: the precharge ({p0 / 1e5:g} bar) must lie below the lowest working "
+                             f"pressure ({p1 / 1e5:g} bar), else the accumulator is empty there")
+            return
+        v0 = accumulator_volume_min(dv, p0 + 1e5, p1 + 1e5, p2 + 1e5, n)
+        ctx.add(self, "accumulator_volume_min", Result(v0, "volume", "ΔV / ((p0/p1)^(1/n) - (p0/p2)^(1/n))",
+                                                       self.values["gas_volume"], None,
+                                                       "gas volume that delivers ΔV between p1 and p2", "min"), 12)
 
 
 def on_off_flow(p_a, p_b, x, cv, dp_t):
