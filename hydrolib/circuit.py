@@ -109,6 +109,7 @@ def did_you_mean(word: str, options) -> str:
 class _Builder:
     def __init__(self, src: Source):
         self.src, self.errors, self.broken = src, [], set()
+        self.bad_choice = set()   # components with a misspelt choice: rules that read it would cascade
 
     def err(self, path, message):
         self.errors.append(self.src.error(tuple(path), message))
@@ -262,6 +263,7 @@ class _Builder:
                 if value not in cls.choices[key]:
                     self.err(kpath, f"'{cls.type}' has no {key} {value!r}{did_you_mean(value, cls.choices[key])}; "
                              f"choose from {', '.join(cls.choices[key])}")
+                    self.bad_choice.add(name)
                 else:
                     comp.choice[key] = value
             elif key not in known:
@@ -290,7 +292,7 @@ class _Builder:
         if tables:
             self.tables(comp, body.get(table_key), path + (table_key,))
         self.effects(comp, body.get("effects"), params, path + ("effects",))
-        for key, message in comp.validate():
+        for key, message in ([] if name in self.bad_choice else comp.validate()):
             self.err(path + (key,), message)
         return comp
 
@@ -426,7 +428,7 @@ class _Builder:
             for port in comp.ports:
                 if not port.optional and (name, port.name) not in seen:
                     self.err(("components", name), f"port '{name}.{port.name}' ({port.doc}) is in no net")
-            for port, why in comp.required_ports().items():
+            for port, why in ({} if name in self.bad_choice else comp.required_ports()).items():
                 if (name, port) not in seen:
                     self.err(("components", name), f"port '{name}.{port}' is in no net, and {why}")
         return nets

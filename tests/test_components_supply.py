@@ -198,3 +198,29 @@ def test_walther_viscosity_passes_its_datasheet_points_and_an_iso_vg_46_at_0_c()
     nu0 = walther_viscosity(273.15, 313.15, 46e-6, 373.15, 6.8e-6)
     assert dpt == pytest.approx((nu0 / 46e-6) ** 2) and beta == pytest.approx(1.16)
     assert temperature_factors(0.0, 273.15, 313.15, 0.004, 46e-6, 6.8e-6) == (1.0, 1.0)
+
+
+STOP = """
+name: stop_test
+fluid: {bulk_modulus: 1.0e9 Pa}
+components:
+  body: {type: mass, mass: 10 kg, incline: 90 deg, initial_position: 0.05 m}
+  push: {type: force_source, force: PUSH N}
+  damper: {type: damper, damping: 50 N*s/m}
+  stops: {type: end_stop, lower: 0 m, upper: 0.1 m, stiffness: 1.0e6 N/m, damping: 2000 N*s/m}
+connections:
+  m: [body.mech, push.mech, damper.mech, stops.mech]
+outputs:
+  s: {signal: m.s, unit: m}
+metrics: {t_end: 3 s}
+"""
+
+
+@pytest.mark.parametrize("push, s_end", [(200.0, 0.1 + (200 - 98.1) / 1e6), (0.0, -98.1 / 1e6)])
+def test_end_stops_hold_a_pushed_mass_at_the_penetration_its_net_force_gives(push, s_end):
+    """Upward push 200 N against 10 kg: rests on the upper stop compressed by (F - m g)/k; no push:
+    falls onto the lower stop, compressed by m g / k. The stops never pull (bounce-free rest)."""
+    sol = simulate(compile_circuit(loads_circuit(STOP.replace("PUSH", str(push)))))
+    assert sol["s"][-1] == pytest.approx(s_end, abs=1e-7)
+    force = sol["stops.force"]
+    assert (force <= 1e-9).all() if push else (force >= -1e-9).all()

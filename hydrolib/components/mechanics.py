@@ -218,3 +218,36 @@ class Damper(Component):
         f = e.local("force", f"-{e.th('damping')} * {v}")
         e.force("mech", f)
         e.record("force", f, "force")
+
+
+def stop_force(s, v, lo, hi, k, c):
+    """Force [N] of a pair of end stops on a moving body: a stiff spring-damper past `lo` or `hi`
+    that only pushes (a contact cannot pull the body back, so a damper that would is cut to 0)."""
+    if s > hi:
+        return min(0.0, -k * (s - hi) - c * v)
+    if s < lo:
+        return max(0.0, k * (lo - s) - c * v)
+    return 0.0
+
+
+@register
+class EndStop(Component):
+    type = "end_stop"
+    doc = "End stops at s_min and s_max on a mechanical net: a stiff spring-damper that only pushes."
+    ports = (Port("mech", MECHANICAL, "the moving body", role="force"),)
+    params = (Param("lower", "length", None, "lower stop s_min", -100, 100),
+              Param("upper", "length", None, "upper stop s_max", -100, 100),
+              Param("stiffness", "stiffness", 1e8, "contact stiffness (as the cylinder's, reference page)", 0, 1e12),
+              Param("damping", "damping", 3e6, "contact damping (as the cylinder's, reference page)", 0, 1e10))
+    kernels = (stop_force,)
+
+    def validate(self):
+        if self.values.get("lower", 0) >= self.values.get("upper", 1):
+            return [("upper", "the upper stop must lie above the lower one")]
+        return []
+
+    def emit(self, e):
+        s, v = e.motion("mech")
+        f = e.call(stop_force, s, v, e.th("lower"), e.th("upper"), e.th("stiffness"), e.th("damping"))
+        e.force("mech", f)
+        e.record("force", f, "force")

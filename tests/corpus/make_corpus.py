@@ -337,6 +337,26 @@ case("report", "html_in_description", ["report", "m.yaml", "--out", "rep"],
      {"m.yaml": swap(METER, "description: A load lowered", "description: <b>bold</b> <script>x</script> A load lowered")})
 
 
+# --- the component library (issue 14): bad choices and bad wiring --------------------------------
+LS = (CIRCUITS / "ls_lift.yaml").read_text()
+WINCH = (CIRCUITS / "winch_lowering.yaml").read_text()
+PRESS = (CIRCUITS / "press.yaml").read_text()
+for name, text in {
+    "centre_unknown": swap(LS, "centre: closed", "centre: tandom"),
+    "centre_not_a_word": swap(LS, "centre: closed", "centre: [closed]"),
+    "control_unknown": swap(LS, "control: load_sensing", "control: load_sense"),
+    "ls_pump_without_ls_line": swap(LS, "ls_line.a, pump.load_sense]", "ls_line.a]"),
+    "pump_without_speed": swap(PRESS, " speed: 1500 rpm,", ""),
+    "rotary_port_on_hydraulic_net": swap(swap(WINCH, "motor.A, load_line.a]", "motor.A]"),
+                                         "shaft: [motor.shaft, drum.shaft]", "shaft: [motor.shaft, drum.shaft, load_line.a]"),
+    "temperature_out_of_range": swap(PRESS, "fluid: {bulk_modulus: 1.0e9 Pa,",
+                                     "fluid: {effects: {temperature: {temperature: 900 degC}}, bulk_modulus: 1.0e9 Pa,"),
+    "temperature_no_unit": swap(PRESS, "fluid: {bulk_modulus: 1.0e9 Pa,",
+                                "fluid: {effects: {temperature: {temperature: 60}}, bulk_modulus: 1.0e9 Pa,"),
+    "flow_control_without_setting": swap(METER, "type: orifice", "type: flow_control_valve"),
+}.items():
+    case("components", name, ["simulate", "c.yaml", "--t-end", "0.2", "--out", "out"], {"c.yaml": text})
+
 # the cases that are valid input: exit 0 with finite results (a warning at most); all others exit 2
 VALID = {"crane_with_bom_runs", "parameter_unused", "description_html", "unit_ok", "bare_si", "component_param",
          "effect_param", "zero_psi", "spaces", "percent", "t_end_short", "out_markup", "resume_empty_folder",
