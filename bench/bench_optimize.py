@@ -35,19 +35,20 @@ def reliability(seeds=20, min_load=3000.0):
     ev = Evaluator(model, values, tuple(v.name for v in ospec.variables), ospec.load, None)
     o_nom = nominal_metrics(ev, ospec)
     print(f"\nreliability over {seeds} seeds (min load {min_load:.0f} kg): a hit beats all but <= 2 of the grid cells")
-    print(f"  {'concept':9s} {'method':13s} {'hits':>6s} {'median evals':>13s} {'best e':>9s} {'worst e':>9s}")
+    print(f"  {'concept':9s} {'method':15s} {'hits':>6s} {'median evals':>13s} {'best e':>9s} {'worst e':>9s}")
     for concept in ("cbv+dcv", "dcv"):
         gm = grid_map(ev, concept, ospec, min_load, o_nom)
-        for method, restarts in (("complex", 1), ("complex-rf", 1), ("complex", 3)):
+        for start, method, restarts in (("scan", "complex", 1), ("random", "complex", 1),
+                                        ("random", "complex-rf", 1), ("random", "complex", 3)):
             es, evals = [], []
             for seed in range(seeds):
-                opt = optimize(ev, concept, ospec.with_(restarts=restarts), min_load, o_nom, method,
+                opt = optimize(ev, concept, ospec.with_(restarts=restarts, start=start), min_load, o_nom, method,
                                seed=seed * restarts)  # disjoint seeds per run
                 es.append(opt.e)
                 evals.append(opt.evaluations)
             hits = sum(int((gm.e < e).sum()) <= 2 for e in es)
-            label = method + (f" x{restarts}" if restarts > 1 else "")
-            print(f"  {concept:9s} {label:13s} {hits:3d}/{seeds} {sorted(evals)[seeds // 2]:13d} "
+            label = ("default (scan)" if start == "scan" else method + (f" x{restarts}" if restarts > 1 else ""))
+            print(f"  {concept:9s} {label:15s} {hits:3d}/{seeds} {sorted(evals)[seeds // 2]:13d} "
                   f"{min(es):9.4g} {max(es):9.4g}")
 
 

@@ -25,6 +25,7 @@ def optimize(
     seed: Optional[int] = typer.Option(None, "--seed", help="random seed of the starting complex"),
     restarts: Optional[int] = typer.Option(None, "--restarts", help="independent complexes per optimisation (best kept)"),
     method: str = typer.Option("complex", "--method", help="complex (Box) | complex-rf (Krus & Andersson)"),
+    start: Optional[str] = typer.Option(None, "--start", help="scan (default: a coarse scan, then a Complex at each of the best discrete settings) | random (the paper's single random complex)"),
     workers: Optional[int] = typer.Option(None, "--workers", help="threads for the simulations (default: all cores)"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs hydro[dask])"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter"),
@@ -46,7 +47,7 @@ def optimize(
         task = bar.add_task("optimising", total=None)
         payload = run_optimization(
             circuit, parse_sets(set_), concept, lambda name: out_dir(out_, name, "optimize"),
-            min_load=min_load, search=search, grid=grid, seed=seed, restarts=restarts, variables=variable, workers=workers, resume=resume,
+            min_load=min_load, search=search, grid=grid, seed=seed, restarts=restarts, start=start, variables=variable, workers=workers, resume=resume,
             method=method, scheduler=scheduler, progress=lambda k: bar.advance(task, k),
             stage=lambda text: bar.update(task, description=text))
     out.print(_table3(payload))

@@ -45,3 +45,24 @@ def test_seed_reproducible_and_rf_option_runs():
     assert a.f == b.f and len(a.history) == len(b.history)
     rf = Complex([(0, 1), (-1, 1)], seed=5, randomization=0.3, forgetting=0.3, tol=1e-8, max_evaluations=500).minimize(f)
     assert rf.f < 1e-2
+
+
+def test_scan_then_complex_per_discrete_setting_finds_a_shallow_valley_at_a_cliff():
+    """A discrete ψ whose values differ by a few thousandths along a valley that ends at a cliff in
+    the continuous c (the crane's shape, eq. 34): the default search finds ψ = 2.5 and c at the
+    cliff for every seed, where one random complex often settles on another ψ."""
+    from types import SimpleNamespace
+
+    from hydrolib.optimize.study import refine_from_scan
+
+    allowed = [1, 1.5, 2, 2.5, 3, 4, 5]
+    free = [SimpleNamespace(values=allowed, lo=1, hi=5), SimpleNamespace(values=None, lo=0.0, hi=1.0)]
+
+    def e(x):
+        psi, c = x
+        return 1.0 if c < 0.13 else 0.002 + 0.001 * (psi - 2.5) ** 2 + 0.3 * (c - 0.13)
+
+    for seed in range(10):
+        runs, scanned = refine_from_scan(free, lambda xs: [e(x) for x in xs], dict(tol=1e-6, max_evaluations=200), seed)
+        x, f = min([(r.x, r.f) for r in runs] + scanned, key=lambda xf: xf[1])
+        assert x[0] == 2.5 and 0.13 <= x[1] < 0.135, (seed, x, f)

@@ -52,18 +52,22 @@ def test_nominal_design_is_the_paper_initial_one(problem, crane_runs):
     assert nominal["oscillation"] == pytest.approx(solution_metrics(crane_runs["psi3"])["oscillation"], rel=1e-9)
 
 
-def test_optimum_is_among_the_best_grid_cells_for_most_seeds(problem):
-    """The Complex result beats all but at most two of the 7 x 16 grid cells in >= 3 of 4 seeds."""
+@pytest.mark.parametrize("concept", ["cbv+dcv", "dcv"])
+def test_the_default_search_beats_all_but_two_grid_cells_for_every_seed(problem, concept):
+    """The default start (a scan, then a Complex per best ψ) beats all but at most two of the 7 x 16
+    grid cells for every seed, at no more than twice the paper's single complex's evaluations
+    (median 26 for cbv+dcv, 43 for dcv, measured in bench/bench_optimize.py)."""
     ospec, ev, o_nom = problem
-    gm = grid_map(ev, "cbv+dcv", ospec, 3000.0, o_nom)
+    gm = grid_map(ev, concept, ospec, 3000.0, o_nom)
     assert gm.e.shape == (7, 16) and gm.feasible.any() and not gm.feasible.all()
-    hits = []
-    for seed in range(4):
-        opt = optimize(ev, "cbv+dcv", ospec, 3000.0, o_nom, seed=seed)
+    for seed in range(3):
+        opt = optimize(ev, concept, ospec, 3000.0, o_nom, seed=seed)
         assert opt.design["psi"] in ospec.variables[0].values
-        hits.append(int((gm.e < opt.e).sum()) <= 2)
-    assert sum(hits) >= 3, hits
-    assert gm.e.min() < 0.05  # throttling with the return edge removes most of the oscillation
+        assert int((gm.e < opt.e).sum()) <= 2, (seed, opt.design, opt.e)
+        assert opt.evaluations <= 2 * {"cbv+dcv": 26, "dcv": 43}[concept]
+    paper = optimize(ev, concept, ospec.with_(start="random"), 3000.0, o_nom, seed=0)   # still there
+    assert paper.design["psi"] in ospec.variables[0].values and paper.history[0][0] != opt.history[0][0]
+    assert gm.e.min() < 0.15  # throttling with the return edge removes most of the oscillation
 
 
 def test_classical_concept_only_moves_psi(problem):

@@ -18,7 +18,8 @@ from ..errors import HydroError
 
 NON_NEGATIVE = ("peak", "oscillation", "overshoot", "settling_time")
 SETTINGS = {"variables", "load", "max_load", "min_load", "load_step", "objective", "constraints",
-            "concepts", "penalty", "tolerance", "max_evaluations", "seed", "restarts"}
+            "concepts", "penalty", "tolerance", "max_evaluations", "seed", "restarts", "start"}
+STARTS = ("scan", "random")   # the first complex: from a coarse scan (default), or the paper's random one
 
 
 @dataclass(frozen=True)
@@ -86,6 +87,7 @@ class OptimizeSpec:
     restarts: int = 1               # independent complexes per optimisation; the paper runs one
     initial: dict = field(default_factory=dict)   # the initial design (circuit values): nominal
     units: dict = field(default_factory=dict)     # metric -> reported unit
+    start: str = "scan"             # the first complex: from a coarse scan, or "random" (the paper's)
 
     def with_(self, **kw) -> "OptimizeSpec":
         return replace(self, **{k: v for k, v in kw.items() if v is not None})
@@ -129,7 +131,14 @@ def read_optimize_spec(spec, metrics: dict | None = None, units: dict | None = N
         tuple(variables), concepts, constraints, load, *loads, load_unit,
         _number(src, sec, "penalty", 1.0), _number(src, sec, "tolerance", 1e-3),
         _count(src, sec, "max_evaluations", 120), _count(src, sec, "seed", 1, low=0), _count(src, sec, "restarts", 1),
-        {n: p.value for n, p in spec.parameters.items()}, dict(units))
+        {n: p.value for n, p in spec.parameters.items()}, dict(units), _start(src, sec))
+
+
+def _start(src, sec) -> str:
+    value = sec.get("start", "scan")
+    if value not in STARTS:
+        raise src.error(("optimize", "start"), f"start is one of {', '.join(STARTS)}, got {value!r}")
+    return value
 
 
 def _mapping(src, sec, key) -> dict:

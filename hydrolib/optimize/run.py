@@ -6,17 +6,17 @@ from pathlib import Path
 
 from ..errors import HydroError
 from .evaluate import DaskBackend, Evaluator, LocalBackend
-from .problem import conditions, override_variables, read_optimize_spec
+from .problem import STARTS, conditions, override_variables, read_optimize_spec
 from .study import grid_map, load_range, load_range_search, nominal_metrics, optimize, rank_in_grid
 
 
-def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=False, grid=False, seed=None, restarts=None,
+def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=False, grid=False, seed=None, restarts=None, start=None,
                      workers=None, resume=False, method="complex", scheduler=None, progress=None,
                      stage=None, variables=None) -> dict:
     """Optimise each concept; returns the JSON payload (one concept: its own object)."""
     from ..api import load_model
     model, values = load_model(path, sets)
-    ospec = _problem(model, min_load, seed, restarts, variables)
+    ospec = _problem(model, min_load, seed, restarts, variables, start)
     concepts = _concepts(ospec, concepts)
     out = out_dir(model.spec.name)
     backend = DaskBackend(scheduler, path, sets) if scheduler else LocalBackend(model, workers)
@@ -42,14 +42,16 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     return payload
 
 
-def _problem(model, min_load, seed, restarts, variables):
+def _problem(model, min_load, seed, restarts, variables, start=None):
     """The circuit's optimize: section with the command line's overrides, checked."""
     from ..metrics import read_metrics
     metrics = read_metrics(model)
     ospec = read_optimize_spec(model.spec, metrics, {m.name: m.reported_unit for m in metrics.values()})
     if min_load is not None and ospec.load is None:
         raise HydroError("--min-load needs optimize.load in the circuit (the parameter that carries the load)")
-    ospec = ospec.with_(min_load=min_load, seed=seed, restarts=restarts)
+    ospec = ospec.with_(min_load=min_load, seed=seed, restarts=restarts, start=start)
+    if ospec.start not in STARTS:
+        raise HydroError(f"--start must be one of {', '.join(STARTS)}, got '{ospec.start}'")
     ospec = override_variables(model.spec, ospec, variables)
     if ospec.restarts < 1:
         raise HydroError("--restarts must be at least 1")
@@ -118,6 +120,7 @@ def _entry(model, concept, best, stages, ospec, nominal, rng, lo_constraints) ->
         return None if x is None else x / k
     return {
         "concept": concept, "description": ospec.concepts[concept].doc, "method_seed": ospec.seed,
+        "start": ospec.start,
         "best": {**best.design, "objective": best.e, "min_load_kg": kg(best.min_load),
                  "works": best.works, "converged": best.converged},
         "load": ospec.load, "load_unit": ospec.load_unit[0] or None,

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .complex import Complex
+from .complex import Complex, ComplexResult
 from .evaluate import Evaluator
 from .problem import OptimizeSpec, design_error, works
 
@@ -49,9 +49,66 @@ def nominal_metrics(ev: Evaluator, ospec: OptimizeSpec) -> dict[str, float]:
     return {name: m[name] for name in ospec.nominal_metrics}
 
 
+def scan_points(free) -> np.ndarray:
+    """A coarse factorial scan of the design space: each discrete variable at up to 7 of its values,
+    each continuous one at 1/6, 1/2 and 5/6 of its range (at most 3^4 designs; beyond, 48 of them
+    evenly spread by a fixed-seed draw, so that a run stays reproducible)."""
+    levels = []
+    for v in free:
+        if v.values:
+            vals = np.asarray(v.values, float)
+            levels.append(vals if vals.size <= 7 else vals[np.linspace(0, vals.size - 1, 7).round().astype(int)])
+        else:
+            levels.append(v.lo + (v.hi - v.lo) * np.array([1 / 6, 1 / 2, 5 / 6]))
+    if np.prod([lv.size for lv in levels]) <= 81:
+        return np.array(np.meshgrid(*levels, indexing="ij")).reshape(len(levels), -1).T
+    rng = np.random.default_rng(12345)
+    return np.array([[rng.choice(lv) for lv in levels] for _ in range(48)])
+
+
+def refine_from_scan(free, errors, cx_args, seed, combos=2):
+    """The default search: a coarse scan, then a Complex over the continuous variables at each of the
+    `combos` best settings of the discrete ones (a Complex that moves a discrete variable settles on
+    one value early: on the crane, ψ = 1.5 to 4 differ by a few thousandths of e along the Cv_BT
+    valley). Each Complex starts from its setting's scanned points, best first (already simulated, so
+    free), topped up with random points (Box's spread). Returns the runs and the scan's (x, e)."""
+    pts = scan_points(free)
+    es = errors(list(pts))
+    scanned = list(zip(pts, es))
+    disc = [i for i, v in enumerate(free) if v.values]
+    cont = [i for i, v in enumerate(free) if not v.values]
+    order = np.argsort(es, kind="stable")
+    settings = list(dict.fromkeys(tuple(pts[i][disc]) for i in order))[:combos]
+    runs, rng = [], np.random.default_rng(seed)
+    if not cont:
+        return runs, scanned
+    lo, hi = np.array([free[i].lo for i in cont]), np.array([free[i].hi for i in cont])
+    for j, setting in enumerate(settings):
+        mine = [pts[i][cont] for i in order if tuple(pts[i][disc]) == setting]
+
+        def full(xc, setting=setting):
+            x = np.empty(len(free))
+            x[disc], x[cont] = setting, xc
+            return x
+
+        def part(xs, full=full):
+            return errors([full(x) for x in xs])
+
+        k = max(2 * len(cont), 3)
+        x0 = (mine + [lo + rng.random(lo.size) * (hi - lo) for _ in range(k)])[:k]
+        cx = Complex(bounds=list(zip(lo, hi)), seed=seed + j, **cx_args)
+        r = cx.minimize(lambda x: part([x])[0], x0=x0, f_many=part)
+        r.x, r.history = full(r.x), [(full(x), e) for x, e in r.history]
+        runs.append(r)
+    return runs, scanned
+
+
 def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float | None, nominal: dict,
              method: str = "complex", seed: int | None = None) -> Optimum:
-    """One Complex optimisation of e (eq. 34) over the operating cases (max_load, min_load)."""
+    """One Complex optimisation of e (eq. 34) over the operating cases (max_load, min_load).
+
+    start "scan" (the default) begins from the best design of a coarse scan; "random" is the
+    paper's random initial complex."""
     free = ospec.for_concept(concept)
     fixed = {v.name: ospec.initial[v.name] for v in ospec.variables}
     cases = ospec.cases(min_load)
@@ -67,18 +124,25 @@ def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float |
 
     rand, forget = METHODS[method]
     seed = ospec.seed if seed is None else seed
-    runs = []
-    for k in range(ospec.restarts):   # independent complexes (seed, seed+1, ...): the best one counts
-        cx = Complex(bounds=[(v.lo, v.hi) for v in free], discrete=[v.values for v in free],
-                     tol=ospec.tolerance, max_evaluations=ospec.max_evaluations, randomization=rand,
-                     forgetting=forget, seed=seed + k)
+    cx_args = dict(tol=ospec.tolerance, max_evaluations=ospec.max_evaluations, randomization=rand,
+                   forgetting=forget)
+    runs, scanned = [], []
+    if ospec.start == "scan":
+        runs, scanned = refine_from_scan(free, errors, cx_args, seed)
+    # independent random complexes (seed, seed+1, ...), the paper's way; with a scan, restarts beyond it
+    for k in range(ospec.restarts if ospec.start == "random" else ospec.restarts - 1):
+        cx = Complex(bounds=[(v.lo, v.hi) for v in free], discrete=[v.values for v in free], seed=seed + k, **cx_args)
         runs.append(cx.minimize(lambda x: errors([x])[0], f_many=errors))
-    res = min(runs, key=lambda r: r.f)
+    candidates = [(r.x, r.f) for r in runs] + scanned
+    x_best, f_best = min(candidates, key=lambda xe: xe[1])
+    res = ComplexResult(x_best, f_best, 0, all(r.converged for r in runs), [])
     best = designs([res.x])[0]
     ms = ev.metrics([(best, ld) for ld in cases])
-    history = [(designs([x])[0], e) for r in runs for x, e in r.history]
+    history = [(designs([x])[0], e) for x, e in scanned] + \
+        [(designs([x])[0], e) for r in runs for x, e in r.history]
+    simulated = len({tuple(sorted(d.items())) for d, _ in history})   # designs run, repeats cached
     return Optimum(concept, min_load, best, res.f, ms, works(concept, ms, ospec),
-                   works(concept, ms, ospec, own_condition=False), len(history),
+                   works(concept, ms, ospec, own_condition=False), simulated,
                    all(r.converged for r in runs), history)
 
 
