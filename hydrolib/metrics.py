@@ -154,11 +154,15 @@ def check_windows(metrics: dict[str, Metric], t_end: float, explicit: bool = Fal
     return keep
 
 
+def signals_of(metrics: dict) -> list[str]:
+    """The signals the metrics read (a batch keeps only these)."""
+    return list(dict.fromkeys([m.signal for m in metrics.values()] + [m.flow for m in metrics.values() if m.flow]))
+
+
 def low_pass(t: np.ndarray, x: np.ndarray, cutoff: float) -> np.ndarray:
-    """Zero-phase 2nd-order Butterworth (forward-backward), on a uniform grid."""
-    from scipy.signal import butter, sosfiltfilt   # here: importing scipy.signal costs 0.6 s
-    fs = 1.0 / (t[1] - t[0])
-    return sosfiltfilt(butter(2, cutoff, fs=fs, output="sos"), x)
+    """Zero-phase 2nd-order Butterworth (forward-backward), on a uniform grid (eq. 30)."""
+    from .filters import lowpass_filtfilt
+    return lowpass_filtfilt(x, cutoff, 1.0 / (t[1] - t[0]))
 
 
 class _Signals:

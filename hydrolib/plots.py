@@ -3,16 +3,21 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+
+def subplots(*args, figsize=(8, 4), layout=None, **kwargs):
+    """(figure, axes) drawn by the non-interactive Agg canvas: no pyplot, no GUI backend, no global
+    figure registry (pyplot costs a quarter of a second to import and keeps figures alive)."""
+    fig = Figure(figsize=figsize, layout=layout)
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(*args, **kwargs)
 
 
 def _save(fig, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -67,7 +72,7 @@ def _component_series(model) -> dict[str, list[tuple[str, str]]]:
 
 
 def _group_plot(t, series, ylabel, title, path) -> Path:
-    fig, ax = plt.subplots(figsize=(9, 4.2))
+    fig, ax = subplots(figsize=(9, 4.2))
     for y, label in series:
         ax.plot(t, y, label=label, lw=0.9)
     ax.set_xlabel("time [s]")
@@ -101,7 +106,7 @@ def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
 
 def natural_frequency_figure(fig9: dict, out: Path) -> Path:
     """Fig. 9: ω_sys over the stroke for each load case, with the valve bandwidth drawn in."""
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    fig, ax = subplots(figsize=(7, 4.2))
     for m, w in sorted(fig9["curves"].items(), reverse=True):
         ax.plot(fig9["stroke"], w, label=f"{m:g} kg")
     if "bandwidth" in fig9:

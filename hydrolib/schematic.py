@@ -11,10 +11,11 @@ from collections import deque
 from pathlib import Path
 
 import numpy as np
+from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Ellipse, FancyBboxPatch, Polygon, Rectangle
 
 from .component import HYDRAULIC, MECHANICAL, ROTARY, SIGNAL
-from .plots import plt
+from .plots import subplots
 
 STYLE = {HYDRAULIC: dict(color="tab:blue", lw=1.3, ls="-"), MECHANICAL: dict(color="0.45", lw=2.6, ls="-"),
          ROTARY: dict(color="tab:brown", lw=2.6, ls="-"),
@@ -111,7 +112,7 @@ def schematic_figure(spec, path: Path) -> Path:
         if net in spec.nets:
             labels[net] = name
     xs, ys = zip(*pos.values())
-    fig, ax = plt.subplots(figsize=(max(6.0, 1.15 * (max(xs) - min(xs) + 3)), max(4.0, 1.0 * (max(ys) - min(ys) + 3))))
+    fig, ax = subplots(figsize=(max(6.0, 1.15 * (max(xs) - min(xs) + 3)), max(4.0, 1.0 * (max(ys) - min(ys) + 3))))
     seen: dict[frozenset, int] = {}
     for net, ports in spec.nets.items():
         comps = [c for c, _ in ports]
@@ -134,9 +135,8 @@ def schematic_figure(spec, path: Path) -> Path:
     ax.set_ylim(min(ys) - 1.2, max(ys) + 1.2)
     ax.set_aspect("equal")
     ax.axis("off")
-    handles = [plt.Line2D([], [], **STYLE[d], label=d) for d in (HYDRAULIC, MECHANICAL, SIGNAL)]
+    handles = [Line2D([], [], **STYLE[d], label=d) for d in (HYDRAULIC, MECHANICAL, SIGNAL)]
     ax.legend(handles=handles, loc="lower right", fontsize=7, frameon=False)
     ax.set_title(f"{spec.name}: generated from the netlist", fontsize=10)
     fig.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(fig)
     return path

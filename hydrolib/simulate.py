@@ -33,6 +33,7 @@ class Solution:
     rec: np.ndarray
     theta: np.ndarray
     stats: dict = field(default_factory=dict)
+    kept: dict | None = None    # only these signals (simulate_batch's keep); y and rec are then None
 
     def __getitem__(self, name: str) -> np.ndarray:
         lay = self.model.layout
@@ -41,6 +42,10 @@ class Solution:
             name = spec.outputs[name].ref
         elif name in spec.inputs:
             name = spec.inputs[name].ref
+        if self.kept is not None:
+            if name not in self.kept:
+                raise KeyError(f"signal '{name}' was not kept in this batch result")
+            return self.kept[name]
         if name in lay.state_index:
             return self.y[:, lay.state_index[name]]
         if name in lay.records:
@@ -48,6 +53,8 @@ class Solution:
         raise KeyError(f"no signal '{name}' in the results")
 
     def names(self) -> list[str]:
+        if self.kept is not None:
+            return list(self.kept)
         return list(self.model.layout.states) + list(self.model.layout.records)
 
 
@@ -244,10 +251,13 @@ def _lanes(b: int) -> int:
 
 def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, t_end: float | None = None,
                    options: SolverOptions | None = None, thetas: np.ndarray | None = None,
-                   data: dict | None = None, t_out=None) -> list[Solution]:
+                   data: dict | None = None, t_out=None, keep=None, chunk: int = 16) -> list[Solution]:
     """Many parameter sets (values, or whole thetas) at once, in parallel on all cores (numba
-    prange, one compiled call), all driven by the same `data`.
+    prange, one compiled call per chunk of runs), all driven by the same `data`.
 
+    `keep` (signal names) keeps only those columns of each result: the 112 crane designs of a grid
+    map hold 25 001 samples of 60 signals each, 1.3 GB in full, a few MB kept. Runs go in chunks of
+    `chunk`, so the full arrays of one chunk at a time are ever alive.
     A set whose integration fails gives None in its place (the caller decides what that costs).
     """
     opt = options or SolverOptions()
@@ -258,8 +268,28 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
     tab = input_table(model, th0, data)                 # sets the input flags of the data given
     flags = [f for _, f in model.layout.inputs.values()]
     thetas[:, flags] = th0[flags]
-    y0s = np.array([initial_state(model, th, tab, mod) for th in thetas])
     t_out, atol, typ = _grid(model, t_end, opt, t_out)
+    columns = None if keep is None else _columns(model, keep)
+    sols = []
+    for a in range(0, len(thetas), max(1, chunk)):
+        sols += _batch_chunk(model, mod, thetas[a:a + chunk], tab, t_out, atol, typ, opt, t_end, columns)
+    return sols
+
+
+def _columns(model, keep) -> tuple[list[int], list[int], list[str], list[str]]:
+    """(state indices, record indices, state names, record names) of the signals to keep."""
+    lay, spec = model.layout, model.spec
+    refs = [spec.outputs[k].ref if k in spec.outputs else spec.inputs[k].ref if k in spec.inputs else k for k in keep]
+    states = [r for r in dict.fromkeys(refs) if r in lay.state_index]
+    records = [r for r in dict.fromkeys(refs) if r not in lay.state_index and r in lay.records]
+    missing = [k for k, r in zip(keep, refs) if r not in lay.state_index and r not in lay.records]
+    if missing:
+        raise KeyError(f"no signal {missing[0]!r} in the results")
+    return [lay.state_index[r] for r in states], [lay.records.index(r) for r in records], states, records
+
+
+def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns) -> list:
+    y0s = np.array([initial_state(model, th, tab, mod) for th in thetas])
     n, b = model.n_states, len(thetas)
     y_outs, stats, y_lasts = np.zeros((b, t_out.size, n)), np.zeros((b, 6)), np.zeros((b, n))
     status = np.zeros(b, np.int64)
@@ -277,5 +307,10 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
             continue
         info = {"method": "RODAS4 (numba, batch)", "rhs_evals": int(stats[i, 0]), "steps": int(stats[i, 2]),
                 "rejected": int(stats[i, 3]), "wall_s": wall / b, "batch_wall_s": wall, "success": True}
-        sols.append(Solution(model, t_out, y_outs[i], recs[i], thetas[i], info))
+        if columns is None:
+            sols.append(Solution(model, t_out, y_outs[i], recs[i], thetas[i], info))
+        else:
+            si, ri, sn, rn = columns
+            kept = {**dict(zip(sn, y_outs[i][:, si].T.copy())), **dict(zip(rn, recs[i][:, ri].T.copy()))}
+            sols.append(Solution(model, t_out, None, None, thetas[i], info, kept))
     return sols

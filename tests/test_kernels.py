@@ -153,3 +153,17 @@ def test_entrained_air_softens_only_at_low_pressure():
     low = effective_bulk_modulus(1e5, beta, 1.0, 0.01, 1.4, 0.0, -0.97e5, 0.2e5)
     high = effective_bulk_modulus(200e5, beta, 1.0, 0.01, 1.4, 0.0, -0.97e5, 0.2e5)
     assert low < 0.2 * beta and high > 0.9 * beta
+
+
+def test_a_batch_that_keeps_some_signals_gives_the_same_numbers_and_only_those():
+    from hydrolib.simulate import simulate_batch
+    from .conftest import model_of
+    model = model_of("meter_out")
+    values = [{"cv": 2e-7}, {"cv": 3e-7}, {"cv": 4e-7}]
+    full = simulate_batch(model, values, chunk=2)
+    kept = simulate_batch(model, values, keep=["v", "p"], chunk=2)
+    for f, k in zip(full, kept):
+        assert np.array_equal(f["v"], k["v"]) and np.array_equal(f["p"], k["p"])
+        assert sorted(k.names()) == sorted({model.spec.outputs["v"].ref, model.spec.outputs["p"].ref})
+    with pytest.raises(KeyError, match="not kept"):
+        kept[0]["s"]

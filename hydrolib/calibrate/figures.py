@@ -5,14 +5,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plots import _save, plt
+from ..plots import _save, subplots
 from .compare import signal_unit
 
 
 def overlay_figure(model, exp, curves: dict, path: Path, title: str) -> Path:
     """Measured vs model (one curve per label, e.g. before/after), and the residuals below."""
     names = list(exp.outputs)
-    fig, axes = plt.subplots(len(names), 2, figsize=(12, 2.6 * len(names)), squeeze=False, sharex=True)
+    fig, axes = subplots(len(names), 2, figsize=(12, 2.6 * len(names)), squeeze=False, sharex=True)
     step = max(1, exp.t.size // 4000)
     for row, name in enumerate(names):
         unit, k = signal_unit(model, name)
@@ -46,7 +46,7 @@ def ranking_figure(trials, path: Path, threshold: float) -> Path:
     labels = [f"r{t.round}: {t.candidate.component}.{t.candidate.effect}" for t in trials]
     delta = np.array([t.delta_bic for t in trials])
     shown = np.sign(delta) * np.log10(1 + np.abs(delta))
-    fig, ax = plt.subplots(figsize=(8, 0.32 * len(trials) + 1.6))
+    fig, ax = subplots(figsize=(8, 0.32 * len(trials) + 1.6))
     colors = ["tab:red" if t.accepted else "tab:gray" for t in trials]
     ax.barh(range(len(trials)), shown, color=colors)
     ax.axvline(-np.log10(1 + threshold), color="k", ls="--", lw=0.8, label=f"ΔBIC = −{threshold:g} (accept below)")

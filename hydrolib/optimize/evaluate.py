@@ -19,10 +19,11 @@ from ..errors import HydroError
 
 def run_metrics(model, values_list: list[dict], metrics=None) -> list[dict | None]:
     """The declared metrics of each parameter set, simulated in parallel; None if it failed."""
-    from ..metrics import evaluate, read_metrics
+    from ..metrics import evaluate, read_metrics, signals_of
     from ..simulate import simulate_batch
     metrics = read_metrics(model) if metrics is None else metrics
-    return [None if s is None else _or_none(evaluate, s, metrics) for s in simulate_batch(model, values_list)]
+    sols = simulate_batch(model, values_list, keep=signals_of(metrics))   # only what the metrics read
+    return [None if s is None else _or_none(evaluate, s, metrics) for s in sols]
 
 
 def _or_none(fn, *args):

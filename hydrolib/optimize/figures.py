@@ -5,7 +5,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plots import _save, plt
+import matplotlib
+
+from ..plots import _save, subplots
 
 
 def _axis_label(model, name) -> tuple[str, float]:
@@ -19,7 +21,7 @@ def _axis_label(model, name) -> tuple[str, float]:
 def convergence_figure(runs: list, path: Path, ospec) -> Path:
     """e of every evaluation and the best so far, one line per optimisation (concept, min load)."""
     unit, k = ospec.load_unit
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = subplots(figsize=(8, 4))
     for opt in runs:
         e = np.array([h[1] for h in opt.history])
         case = "" if opt.min_load is None else f", min load {opt.min_load / k:.0f} {unit}"
@@ -41,7 +43,7 @@ def grid_figure(model, gm, best: dict | None, concept: str, ospec, path: Path) -
     names = list(gm.axes)[:2]
     unit, k = ospec.load_unit
     two_cases = ospec.load is not None
-    fig, axes = plt.subplots(1, 3 if two_cases else 1, figsize=(13 if two_cases else 5.5, 4.2), sharey=True,
+    fig, axes = subplots(1, 3 if two_cases else 1, figsize=(13 if two_cases else 5.5, 4.2), sharey=True,
                              layout="constrained", squeeze=False)
     axes = axes[0]
     panels = ((gm.e_max, f"e at max load {ospec.max_load / k:.0f} {unit}", ~gm.ok_max),
@@ -58,7 +60,7 @@ def grid_figure(model, gm, best: dict | None, concept: str, ospec, path: Path) -
         ylabel, ky = _axis_label(model, names[1])
         ys = gm.axes[names[1]] * ky
     xs = gm.axes[names[0]] * kx
-    cmap = plt.get_cmap("viridis").copy()
+    cmap = matplotlib.colormaps["viridis"].copy()
     cmap.set_bad("0.75")
     for ax, (val, title, violated) in zip(axes, panels):
         shown = np.ma.masked_where(violated.T, np.log10(np.clip(val.T, 1e-2, 1.0)))
@@ -82,14 +84,13 @@ def grid_figure(model, gm, best: dict | None, concept: str, ospec, path: Path) -
     fig.colorbar(im, ax=list(axes), label="log10 e [-] (grey: infeasible)", shrink=0.9)
     fig.suptitle(f"concept {concept}: the design space", fontsize=11)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
 def optimum_figure(sols: list, labels: list[str], title: str, path: Path) -> Path:
     """The declared pressure outputs of the optimum at each case, as the paper's Fig. 15-18."""
     from ..plots import output_label, outputs_of
-    fig, axes = plt.subplots(len(sols), 1, figsize=(8, 3.2 * len(sols)), sharex=True, squeeze=False)
+    fig, axes = subplots(len(sols), 1, figsize=(8, 3.2 * len(sols)), sharex=True, squeeze=False)
     for ax, sol, label in zip(axes[:, 0], sols, labels):
         (quantity, names), = list(outputs_of(sol.model, "pressure").items())[:1] or [("pressure", [])]
         for name in names:

@@ -1,0 +1,65 @@
+"""The zero-phase 2nd-order Butterworth low-pass of eq. 30, in two small functions.
+
+scipy.signal's `butter(2, fc, fs=fs, output="sos")` and `sosfiltfilt` do this, but importing
+scipy.signal costs 0.6-1.4 s (it pulls scipy.stats), longer than a whole crane simulation; a
+command that only needs this filter should not pay it. The same steps, written out: the bilinear
+transform with pre-warping, and a forward-backward pass of one direct-form-II-transposed biquad,
+odd-extended by 9 samples and started from the step's steady state (sosfiltfilt's defaults).
+tests/test_filters.py checks both against scipy.signal to rounding.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+try:
+    from numba import njit
+except ImportError:  # pragma: no cover - numba is a dependency
+    def njit(*args, **kwargs):
+        return (lambda f: f) if not args or not callable(args[0]) else args[0]
+
+PAD = 9   # sosfiltfilt's padlen for one biquad: 3 (2 sections + 1)
+
+
+def butter2(cutoff: float, fs: float) -> np.ndarray:
+    """(b0, b1, b2, a1, a2) of the 2nd-order Butterworth low-pass at `cutoff` Hz, sampled at `fs` Hz."""
+    k = math.tan(math.pi * cutoff / fs)
+    norm = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
+    b0 = k * k * norm
+    return np.array([b0, 2.0 * b0, b0, 2.0 * (k * k - 1.0) * norm, (1.0 - math.sqrt(2.0) * k + k * k) * norm])
+
+
+def steady_state(c: np.ndarray) -> tuple[float, float]:
+    """The biquad's two delay states for a unit input held forever (scipy.signal.lfilter_zi)."""
+    b0, b1, b2, a1, a2 = c
+    r1, r2 = b1 - a1 * b0, b2 - a2 * b0
+    # (I - A) z = r with I - A = [[1 + a1, -1], [a2, 1]]
+    z0 = (r1 + r2) / (1.0 + a1 + a2)
+    return z0, r2 - a2 * z0
+
+
+@njit(cache=True)
+def _biquad(x, c, z0, z1):
+    b0, b1, b2, a1, a2 = c[0], c[1], c[2], c[3], c[4]
+    y = np.empty_like(x)
+    for i in range(x.size):
+        xi = x[i]
+        yi = b0 * xi + z0
+        z0 = b1 * xi - a1 * yi + z1
+        z1 = b2 * xi - a2 * yi
+        y[i] = yi
+    return y
+
+
+def lowpass_filtfilt(x: np.ndarray, cutoff: float, fs: float) -> np.ndarray:
+    """Zero-phase 2nd-order Butterworth low-pass of x (sosfiltfilt(butter(2, ...)), padtype odd)."""
+    x = np.ascontiguousarray(x, dtype=float)
+    if x.size <= PAD:
+        raise ValueError(f"a signal of {x.size} samples is too short for the filter (needs more than {PAD})")
+    c = butter2(cutoff, fs)
+    s0, s1 = steady_state(c)
+    ext = np.concatenate((2 * x[0] - x[PAD:0:-1], x, 2 * x[-1] - x[-2:-PAD - 2:-1]))
+    y = _biquad(ext, c, s0 * ext[0], s1 * ext[0])
+    y = _biquad(np.ascontiguousarray(y[::-1]), c, s0 * y[-1], s1 * y[-1])[::-1]
+    return y[PAD:-PAD]
