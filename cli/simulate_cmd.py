@@ -22,6 +22,7 @@ def simulate(
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write the summary as JSON here"),
     plain: bool = typer.Option(False, "--plain-python", help="run the plain-Python right-hand side (debugging)"),
+    fmt: str = typer.Option("csv", "--format", help="results file: csv | mat (scipy.io) | h5 (h5py) | parquet (pyarrow); units and the circuit's hash as metadata"),
 ):
     """Simulate; write results.csv, figures of the declared outputs and summary.json with the declared metrics."""
     from hydrolib.api import run_simulation
@@ -30,7 +31,7 @@ def simulate(
                   TimeElapsedColumn(), console=console, transient=True) as bar:
         task = bar.add_task("sim", total=1.0, t=0.0)
         result = run_simulation(circuit, parse_sets(set_), t_end, lambda d: out_dir(out_, d),
-                                compiled=not plain,
+                                compiled=not plain, fmt=fmt,
                                 progress=lambda t, te: bar.update(task, completed=t / te, t=t))
     table = Table(title=f"{result['circuit']}: simulation summary")
     table.add_column("quantity")
@@ -40,5 +41,6 @@ def simulate(
     out.print(table)
     for w in result["warnings"]:
         out.print(f"[yellow]warning:[/yellow] {escape(w)}")
-    out.print(escape(f"results in {result['out']}/ (results.csv, {', '.join(Path(f).name for f in result['figures'])})"))
+    out.print(escape(f"results in {result['out']}/ ({Path(result['summary']['results']).name}, "
+                     f"{', '.join(Path(f).name for f in result['figures'])})"))
     write_json(json_, result["summary"])

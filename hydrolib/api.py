@@ -17,14 +17,16 @@ def load_model(path, sets: dict[str, str] | None = None):
     return model, values
 
 
-def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None) -> dict:
+def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv") -> dict:
     from .metrics import check_windows, evaluate, read_metrics
     from .plots import simulation_figures
-    from .results import write_results
+    from .results import FORMATS, write_results
     from .validity import validity_warnings
 
     model, values = load_model(path, sets)
     metrics = read_metrics(model)
+    if fmt not in FORMATS:
+        raise HydroError(f"--format must be one of {', '.join(FORMATS)}, got '{fmt}'")
     explicit = t_end is not None
     t_end = default_t_end(model) if t_end is None else t_end
     if not 0 < t_end <= 1e5:
@@ -33,8 +35,9 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None) -> 
     sol = simulate(model, t_end, values, options=SolverOptions(compiled=compiled),
                    progress=(lambda t: progress(t, t_end)) if progress else None)
     out = out_dir(model.spec.name)
-    write_results(sol, out / "results.csv")
-    summary = {"circuit": model.spec.name, "t_end": t_end,
+    results = out / f"results.{fmt}"
+    write_results(sol, results, fmt)
+    summary = {"circuit": model.spec.name, "t_end": t_end, "results": str(results),
                "parameters": {n: v for n, v in values.items()}, "solver": sol.stats}
     found = evaluate(sol, metrics)
     summary.update(found)

@@ -30,8 +30,11 @@ def signal_quantity(model, ref: str) -> str:
     return "any"
 
 
-def write_results(sol, path: Path) -> list[str]:
-    """time, every declared input and output, every state; returns the header."""
+FORMATS = ("csv", "mat", "h5", "parquet")   # `--format`; h5 and parquet need the `formats` extra
+
+
+def result_columns(sol) -> list[tuple[str, str, np.ndarray]]:
+    """(name, unit, values in that unit): time, every declared input and output, every state."""
     model = sol.model
     cols = [("time", "s", 1.0, sol.t)]
     for sig in [*model.spec.inputs.values(), *model.spec.outputs.values()]:
@@ -40,14 +43,75 @@ def write_results(sol, path: Path) -> list[str]:
     for i, name in enumerate(model.layout.states):
         unit, k = _unit(model.layout.state_quantity[i])
         cols.append((name, unit or "-", k, sol.y[:, i]))
-    header = [f"{n} [{u}]" for n, u, _, _ in cols]
-    data = np.column_stack([k * v for _, _, k, v in cols])
-    tmp = path.with_suffix(".tmp")
-    with tmp.open("w", newline="") as fh:
-        fh.write(",".join(header) + "\n")
-        np.savetxt(fh, data, delimiter=",", fmt="%.8g")
+    return [(n, u, k * v) for n, u, k, v in cols]
+
+
+def circuit_hash(sol) -> str:
+    """sha256 of the circuit file and the parameter values it ran with: which run made these numbers."""
+    import hashlib
+    h = hashlib.sha256()
+    try:
+        h.update(Path(sol.model.spec.source.filename).read_bytes())
+    except OSError:   # a circuit given as text
+        h.update(sol.model.spec.name.encode())
+    h.update(np.asarray(sol.theta, float).tobytes())
+    return h.hexdigest()
+
+
+def write_results(sol, path: Path, fmt: str = "csv") -> list[str]:
+    """The result columns in one of FORMATS, written atomically; returns the CSV-style header.
+    Every format carries each column's unit and the circuit's hash (CSV: in a trailing comment-free
+    header, `name [unit]`; the others: as metadata)."""
+    cols = result_columns(sol)
+    meta = {"circuit": sol.model.spec.name, "circuit_hash": circuit_hash(sol)}
+    tmp = path.with_name(path.name + ".tmp")
+    {"csv": _csv, "mat": _mat, "h5": _h5, "parquet": _parquet}[fmt](tmp, cols, meta)
     tmp.replace(path)
-    return header
+    return [f"{n} [{u}]" for n, u, _ in cols]
+
+
+def _csv(path, cols, meta) -> None:
+    with path.open("w", newline="") as fh:
+        fh.write(",".join(f"{n} [{u}]" for n, u, _ in cols) + "\n")
+        np.savetxt(fh, np.column_stack([v for _, _, v in cols]), delimiter=",", fmt="%.8g")
+
+
+def mat_name(name: str) -> str:
+    """A MATLAB variable name for a signal: piston_side.p -> piston_side_p (names are identifiers)."""
+    return name.replace(".", "_")[:63]
+
+
+def _mat(path, cols, meta) -> None:
+    from scipy.io import savemat
+    data = {mat_name(n): v for n, _, v in cols}
+    data["units"] = {mat_name(n): u for n, u, _ in cols}
+    data["names"] = np.array([n for n, _, _ in cols], dtype=object)   # the signals' own names
+    data.update(meta)
+    with path.open("wb") as fh:
+        savemat(fh, data, do_compression=True)
+
+
+def _optional(module: str, fmt: str):
+    import importlib
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise HydroError(f"--format {fmt} needs {module}: pip install 'hydro[formats]'") from None
+
+
+def _h5(path, cols, meta) -> None:
+    h5py = _optional("h5py", "h5")
+    with h5py.File(path, "w") as f:
+        f.attrs.update(meta)
+        for n, u, v in cols:
+            f.create_dataset(n, data=v).attrs["unit"] = u
+
+
+def _parquet(path, cols, meta) -> None:
+    pa, pq = _optional("pyarrow", "parquet"), _optional("pyarrow.parquet", "parquet")
+    fields = [pa.field(n, pa.float64(), metadata={"unit": u}) for n, u, _ in cols]
+    table = pa.Table.from_arrays([pa.array(v) for _, _, v in cols], schema=pa.schema(fields, metadata=meta))
+    pq.write_table(table, path)
 
 
 MIN_ROWS = 3   # a data file is a time series: fewer samples cannot be compared with a simulation
