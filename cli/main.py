@@ -8,7 +8,8 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_
 
 from . import components_cmd, simulate_cmd  # noqa: E402,F401
 
-for optional in ("size_cmd", "optimize_cmd", "calibrate_cmd", "report_cmd", "show_code_cmd"):
+for optional in ("size_cmd", "optimize_cmd", "calibrate_cmd", "report_cmd", "show_code_cmd", "linearize_cmd",
+                 "robustness_cmd", "export_cmd"):
     try:
         __import__(f"cli.{optional}")
     except ModuleNotFoundError as exc:  # a command not written yet

@@ -1,6 +1,7 @@
 """The library calls behind each command: load, compile, run, write. The CLI only formats."""
 from __future__ import annotations
 
+import numpy as np
 
 from .circuit import load_circuit
 from .errors import HydroError
@@ -81,3 +82,29 @@ def run_sizing(path, out_dir) -> dict:
     write_json(out / "sizing.json", payload)
     return {"circuit": spec.name, "results": table, "notes": notes, "warnings": warnings, "missing": missing,
             "figures": [str(f) for f in drawn], "figure": str(drawn[0]) if drawn else None, "payload": payload}
+
+
+def run_linearization(path, sets, at, out_dir, param=None, output=None) -> dict:
+    """`hydro linearize`: the modes at a time of a simulation from rest, and a Bode plot from a
+    parameter to a declared output if both are named. Writes linearize.json (and bode.png)."""
+    from .linearize import frequency_response, linearize
+    from .plots import bode_figure
+    model, values = load_model(path, sets)
+    lin = linearize(model, values, at)
+    out = out_dir(model.spec.name)
+    payload = {"circuit": model.spec.name, "at": at, "parameters": values, "modes": lin.modes(),
+               "states": lin.states}
+    if (param is None) != (output is None):
+        raise HydroError("a frequency response needs both --input (a parameter) and --output (a declared output)")
+    if param is not None:
+        lam = np.abs(np.linalg.eigvals(lin.a))
+        lam = lam[lam > 1e-9 * lam.max()]   # not the zero modes of positions and integrators
+        w = np.logspace(np.log10(lam.min() / 10), np.log10(lam.max() * 10), 400)
+        g = frequency_response(lin, param, output, w)
+        payload["frequency_response"] = {"input": param, "output": output, "omega": w.tolist(),
+                                         "magnitude": np.abs(g).tolist(), "phase_deg": np.degrees(np.unwrap(
+                                             np.angle(g))).tolist()}
+        payload["figures"] = [str(bode_figure(w, g, param, output, out / "bode.png"))]
+    write_json(out / "linearize.json", payload)
+    payload["out"] = str(out)
+    return payload

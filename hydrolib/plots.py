@@ -117,3 +117,18 @@ def natural_frequency_figure(fig9: dict, out: Path) -> Path:
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     ax.grid(alpha=0.3)
     return _save(fig, out / "natural_frequency.png")
+
+
+def bode_figure(omega, g, param: str, output: str, path: Path) -> Path:
+    """Bode plot of G(jω) from a parameter to an output: magnitude (dB of SI per SI) and phase."""
+    import numpy as np
+    fig, (ax1, ax2) = subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    ax1.semilogx(omega, 20 * np.log10(np.maximum(np.abs(g), 1e-300)), lw=1.0)
+    ax1.set_ylabel("|G| [dB, SI]")
+    ax1.set_title(f"frequency response {param} → {output}")
+    ax2.semilogx(omega, np.degrees(np.unwrap(np.angle(g))), lw=1.0)
+    ax2.set_ylabel("phase [deg]")
+    ax2.set_xlabel("ω [rad/s]")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3, which="both")
+    return _save(fig, path)

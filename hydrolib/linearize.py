@@ -1,0 +1,120 @@
+"""Linearisation: the Jacobian at a state, its modes (natural frequency, damping ratio, the states
+that move), and the frequency response from a parameter input to a declared output.
+
+The state is a simulation's at a time (t = 0 is the circuit at rest, held as its `initial:` says).
+Derivatives are central differences of the compiled right-hand side, each state stepped by a
+millionth of its size or its typical value. Regularised non-smooth laws (Coulomb friction through
+tanh(v/v0), the orifice's laminar region) linearise to their slopes at the point: at rest, static
+friction acts as a viscous damper F_s/v0, which is what a small oscillation about rest meets.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import HydroError
+from .simulate import default_t_end, initial_state, input_table, simulate
+
+
+@dataclass
+class Linearisation:
+    t: float
+    y: np.ndarray
+    a: np.ndarray                 # ∂f/∂y
+    states: list[str]
+    theta: np.ndarray
+    model: object
+
+    def modes(self, top: int = 3) -> list[dict]:
+        """Each eigenvalue (one of each complex pair): ω_n = |λ| [rad/s], ζ = -Re λ / |λ|, and the
+        states with the largest share of its eigenvector (scaled by their typical size)."""
+        lam, vec = np.linalg.eig(self.a)
+        typ = np.array(self.model.layout.typical)
+        out = []
+        for k in np.argsort(np.abs(lam)):
+            if lam[k].imag < -1e-12:
+                continue
+            w = abs(lam[k])
+            share = np.abs(vec[:, k]) / typ
+            names = [self.states[i] for i in np.argsort(-share)[:top] if share[i] > 1e-3 * share.max()]
+            out.append({"natural_frequency": float(w), "damping_ratio": float(-lam[k].real / w) if w > 0 else 1.0,
+                        "eigenvalue": [float(lam[k].real), float(lam[k].imag)], "oscillatory": bool(lam[k].imag > 1e-9),
+                        "states": names})
+        return out
+
+
+def _deriv(mod, t, th, tab, n):
+    def f(y):
+        dy = np.zeros(n)
+        mod.deriv(t, y, th, tab, dy)
+        return dy
+    return f
+
+
+def linearize(model, values: dict, at: float = 0.0) -> Linearisation:
+    """The Jacobian of the circuit at time `at` of a simulation from rest (0: the rest state)."""
+    th = model.theta(values)
+    tab = input_table(model, th, None)
+    mod = model.module(True)
+    t_end = default_t_end(model)
+    if not 0.0 <= at <= t_end:
+        raise HydroError(f"--at {at:g} s lies outside the simulated time 0 ... {t_end:g} s (metrics.t_end)",
+                         model.spec.source.where(("metrics", "t_end")))
+    if at == 0.0:
+        y = initial_state(model, th, tab, mod)
+    else:
+        sol = simulate(model, at, values)
+        y = sol.y[-1].copy()
+    return Linearisation(at, y, jacobian(_deriv(mod, at, th, tab, model.n_states), y, model.layout.typical),
+                         list(model.layout.states), th, model)
+
+
+def jacobian(f, y, typical) -> np.ndarray:
+    n = y.size
+    a = np.zeros((n, n))
+    for i in range(n):
+        h = 1e-6 * max(abs(y[i]), typical[i])
+        yp, ym = y.copy(), y.copy()
+        yp[i] += h
+        ym[i] -= h
+        a[:, i] = (f(yp) - f(ym)) / (2 * h)
+    return a
+
+
+def frequency_response(lin: Linearisation, param: str, output: str, omegas: np.ndarray) -> np.ndarray:
+    """G(jω) = C (jωI - A)⁻¹ B + D from a circuit parameter (a source's value, a command) to a
+    declared output, in the output's SI unit per the parameter's SI unit."""
+    model = lin.model
+    lay, spec = model.layout, model.spec
+    targets = lay.bindings.get(param, [param] if param in lay.param_index else [])
+    if not targets:
+        raise HydroError(f"--input {param!r} is not a parameter of the circuit (a source's value, e.g. "
+                         f"'load.force', or a $parameter)", spec.source.filename)
+    if output not in spec.outputs:
+        raise HydroError(f"--output {output!r} is not a declared output ({', '.join(spec.outputs)})",
+                         spec.source.where(("outputs",)))
+    mod, n = model.module(True), model.n_states
+    tab = input_table(model, lin.theta, None)
+    ref = spec.outputs[output].ref
+
+    def run(y, th):
+        dy, rec = np.zeros(n), np.zeros(max(1, len(lay.records)))
+        mod.rhs(lin.t, y, th, tab, dy, rec)
+        out = y[lay.state_index[ref]] if ref in lay.state_index else rec[lay.records.index(ref)]
+        return dy, out
+
+    v = lin.theta[lay.param_index[targets[0]]]
+    h = 1e-6 * max(abs(v), 1e-9)
+    tp, tm = model.theta({param: v + h}, base=lin.theta), model.theta({param: v - h}, base=lin.theta)
+    (fp, op), (fm, om) = run(lin.y, tp), run(lin.y, tm)
+    b, d = (fp - fm) / (2 * h), (op - om) / (2 * h)
+    c = np.zeros(n)
+    for i in range(n):
+        hy = 1e-6 * max(abs(lin.y[i]), lay.typical[i])
+        yp, ym = lin.y.copy(), lin.y.copy()
+        yp[i] += hy
+        ym[i] -= hy
+        c[i] = (run(yp, lin.theta)[1] - run(ym, lin.theta)[1]) / (2 * hy)
+    eye = np.eye(n)
+    return np.array([c @ np.linalg.solve(1j * w * eye - lin.a, b) + d for w in omegas])

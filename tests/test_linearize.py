@@ -1,0 +1,74 @@
+"""hydro linearize: modes and frequency response against analytic answers, and the crane's
+hydraulic natural frequency against the sizing rule of Fig. 9 (issue 16)."""
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+from hydrolib.api import load_model
+from hydrolib.circuit import load_circuit, loads_circuit
+from hydrolib.compiler import compile_circuit
+from hydrolib.linearize import frequency_response, linearize
+from hydrolib.sizing import size_circuit
+
+from .conftest import CIRCUITS
+
+MSD = """
+name: msd
+fluid: {bulk_modulus: 1.0e9 Pa}
+components:
+  body: {type: mass, mass: 10 kg, incline: 0 deg, initial_position: 0.1 m}
+  spring: {type: spring, stiffness: 4000 N/m, free_position: 0.1 m}
+  damper: {type: damper, damping: 20 N*s/m}
+  push: {type: force_source, force: 0 N}
+connections:
+  m: [body.mech, spring.mech, damper.mech, push.mech]
+outputs:
+  s: {signal: m.s, unit: m}
+metrics: {t_end: 2 s}
+"""
+
+
+def test_a_mass_spring_damper_has_its_textbook_mode_and_frequency_response():
+    """ω_n = √(k/m) = 20 rad/s, ζ = c / (2√(km)) = 0.05; G(s) = 1/(m s² + c s + k) from force to s."""
+    model = compile_circuit(loads_circuit(MSD))
+    lin = linearize(model, {}, 0.0)
+    (mode,) = [m for m in lin.modes() if m["oscillatory"]]
+    assert mode["natural_frequency"] == pytest.approx(20.0, rel=1e-6)
+    assert mode["damping_ratio"] == pytest.approx(0.05, rel=1e-6)
+    w = np.array([0.1, 5.0, 20.0, 80.0])
+    g = frequency_response(lin, "push.force", "s", w)
+    np.testing.assert_allclose(g, 1 / (10 * (1j * w) ** 2 + 20 * 1j * w + 4000), rtol=1e-5)
+
+
+def test_the_crane_at_rest_at_half_stroke_rings_at_the_sizing_rules_frequency():
+    """CBV and DCV closed: the boom on the oil springs of both chambers, ω_sys of Fig. 9 (eq. 26-29
+    section) at s = 0.5 m for the 5000 kg load; linearised within 10 % (measured: 1 %)."""
+    nf = size_circuit(load_circuit(CIRCUITS / "crane.yaml"))[2]["natural_frequency"]
+    expect = float(np.interp(0.5, nf["stroke"], nf["curves"][5000.0]))
+    model, values = load_model(CIRCUITS / "crane.yaml", {"boom.initial_stroke": "0.5 m",
+                                                         "reference.initial_position": "0.5 m"})
+    modes = [m for m in linearize(model, values, 0.0).modes() if m["oscillatory"] and "piston_side.p" in m["states"]]
+    assert modes[0]["natural_frequency"] == pytest.approx(expect, rel=0.10)
+    assert 0 < modes[0]["damping_ratio"] < 1
+
+
+def test_the_command_writes_the_modes_and_a_bode_plot_and_refuses_a_time_outside(tmp_path):
+    r = CliRunner().invoke(app, ["linearize", str(CIRCUITS / "meter_out.yaml"), "--at", "1.0", "--input", "cv",
+                                 "--output", "v", "--out", str(tmp_path), "--json", str(tmp_path / "l.json")])
+    assert r.exit_code == 0, r.output
+    payload = json.loads((tmp_path / "l.json").read_text())
+    assert {"natural_frequency", "damping_ratio", "states"} <= set(payload["modes"][0])
+    assert (tmp_path / "bode.png").stat().st_size > 10_000
+    # lowering at the orifice speed v = -Cv sqrt(m g / A_p) / A_p: between the slow volume mode and
+    # the 61 rad/s hydraulic one the response is that slope, ∂v/∂Cv = -sqrt(m g / A_p) / A_p (phase 180°)
+    fr = payload["frequency_response"]
+    i = int(np.argmin(np.abs(np.array(fr["omega"]) - 3.0)))
+    a_p = math.pi / 4 * 0.08 ** 2
+    assert fr["magnitude"][i] == pytest.approx(math.sqrt(2000 * 9.81 / a_p) / a_p, rel=0.02)
+    assert math.cos(math.radians(fr["phase_deg"][i])) < -0.99
+    r = CliRunner().invoke(app, ["linearize", str(CIRCUITS / "meter_out.yaml"), "--at", "99"])
+    assert r.exit_code == 2 and "meter_out.yaml:" in r.output and "outside the simulated time" in r.output
