@@ -156,6 +156,18 @@ optimize:                          # section 5: the design problem (defaults; th
   max_evaluations: 120             # (chosen) per optimisation
   seed: 1
   restarts: 1                      # (paper) one complex; 3 makes a local optimum unlikely (bench/)
+  start: scan                      # (chosen) a coarse scan first; random: the paper's random complex
+
+robustness:                        # hydro robustness: operational reliability (the paper's title)
+  seed: 1
+  tolerances:                      # all (chosen): what differs on a rig from the design values
+    mass: {distribution: uniform, min: 1000 kg, max: 5000 kg}                 # the payloads of a 5 t crane
+    fluid.bulk_modulus: {distribution: normal, mean: 1.0e9 Pa, sd: 0.15e9 Pa}  # air, hoses, temperature
+    cylinder.static_friction: {distribution: uniform, min: 290 N, max: 870 N}  # ±50 % of Ottestad's 580 N
+    cbv.crack_pressure: {distribution: normal, mean: 235 bar, sd: 5 bar}      # the valve's setting
+  limits:
+    oscillation: {max: 6700}       # (chosen) O above 5 % of the initial design's O_nom (bar²·s): it oscillates
+    p3_ss_max: {max: 180 bar}      # the implicit constraint of section 5.3
 
 calibration:                       # hydro calibrate: what is uncertain for a system engineer
   fit:

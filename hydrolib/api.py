@@ -108,3 +108,35 @@ def run_linearization(path, sets, at, out_dir, param=None, output=None) -> dict:
     write_json(out / "linearize.json", payload)
     payload["out"] = str(out)
     return payload
+
+
+def run_robustness(path, sets, samples, out_dir, *, workers=None, scheduler=None, resume=False,
+                   progress=None) -> dict:
+    """`hydro robustness`: the declared tolerances drawn by quasi-Monte Carlo, each sample simulated
+    and logged as it finishes, then the probability of leaving each limit and the sensitivities."""
+    from .metrics import read_metrics
+    from .optimize.evaluate import DaskBackend, Evaluator, LocalBackend
+    from .robustness import draw, read_robustness_spec, summarise
+    if samples < 1:
+        raise HydroError(f"--samples must be at least 1, got {samples}")
+    model, values = load_model(path, sets)
+    metrics = read_metrics(model)
+    rspec = read_robustness_spec(model, metrics)
+    draws = draw(rspec, samples)
+    out = out_dir(model.spec.name)
+    backend = DaskBackend(scheduler, path, sets) if scheduler else LocalBackend(model, workers)
+    names = tuple(t.name for t in rspec.tolerances)
+    ev = Evaluator(model, values, names, None, out / "evaluations.csv", resume=resume, backend=backend,
+                   progress=progress)
+    try:
+        results = []
+        for a in range(0, samples, 64):   # in blocks, so that an interruption loses one block at most
+            results += ev.metrics([(d, None) for d in draws[a:a + 64]])
+    finally:
+        ev.close()
+    units = {n: m.reported_unit for n, m in metrics.items()}
+    payload = {"circuit": model.spec.name, "parameters": values, "seed": rspec.seed,
+               **summarise(rspec, draws, results, units), "simulations": ev.simulated,
+               "evaluations_csv": str(out / "evaluations.csv")}
+    write_json(out / "robustness.json", payload)
+    return payload

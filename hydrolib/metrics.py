@@ -154,6 +154,14 @@ def check_windows(metrics: dict[str, Metric], t_end: float, explicit: bool = Fal
     return keep
 
 
+def bound_quantity(m: Metric) -> tuple[str, float]:
+    """The quantity a bound on metric m is written in, and SI per reported unit. Metrics reported
+    in their signal's unit (steady_max, mean, ...) take that unit ('180 bar'); others bare numbers."""
+    if m.kind in ("steady_max", "steady_min", "mean", "min", "max", "peak", "final"):
+        return m.quantity, m.scale
+    return "dimensionless", 1.0
+
+
 def signals_of(metrics: dict) -> list[str]:
     """The signals the metrics read (a batch keeps only these)."""
     return list(dict.fromkeys([m.signal for m in metrics.values()] + [m.flow for m in metrics.values() if m.flow]))

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field, replace
 
 from ..circuit import did_you_mean, si_at
 from ..errors import HydroError
+from ..metrics import bound_quantity
 
 NON_NEGATIVE = ("peak", "oscillation", "overshoot", "settling_time")
 SETTINGS = {"variables", "load", "max_load", "min_load", "load_step", "objective", "constraints",
@@ -221,7 +222,7 @@ def _bound(spec, src, path, name, body, metrics) -> Bound:
     if metric not in metrics:
         raise src.error(path, f"no metric '{metric}'{did_you_mean(metric, metrics)} (declared: "
                         f"{', '.join(metrics) or 'none'}; add it under metrics:)")
-    q, scale = _metric_quantity(metrics[metric])
+    q, scale = bound_quantity(metrics[metric])
     lo = si_at(src, path + ("min",), body["min"], q) if "min" in body else -math.inf
     hi = si_at(src, path + ("max",), body["max"], q) if "max" in body else math.inf
     if not lo <= hi:
@@ -230,14 +231,6 @@ def _bound(spec, src, path, name, body, metrics) -> Bound:
         raise src.error(path + ("max",), f"'{metric}' ({metrics[metric].kind}) is never negative: "
                         "no design could meet this bound")
     return Bound(name, metric, lo, hi, scale, str(body.get("doc", "")))
-
-
-def _metric_quantity(m) -> tuple[str, float]:
-    """The quantity a bound on metric m is written in, and SI per reported unit. Metrics reported
-    in their signal's unit (steady_max, mean, ...) take that unit ('180 bar'); others bare numbers."""
-    if m.kind in ("steady_max", "steady_min", "mean", "min", "max", "peak", "final"):
-        return m.quantity, m.scale
-    return "dimensionless", 1.0
 
 
 def _objective(src, path, body, metrics) -> tuple[Term, ...] | None:
