@@ -52,6 +52,17 @@ class Solution:
             return self.rec[:, lay.records.index(name)]
         raise KeyError(f"no signal '{name}' in the results")
 
+    def as_records(self) -> np.ndarray:
+        """Time, the declared outputs and every state (or what a batch kept) as one numpy structured
+        array in SI, fields named by signal: `rec["p2"]`, `rec["piston_side.p"]`."""
+        names = list(self.kept) if self.kept is not None else \
+            [*self.model.spec.outputs, *self.model.layout.states]
+        names = list(dict.fromkeys(["time", *names]))
+        out = np.zeros(self.t.size, dtype=[(n, float) for n in names])
+        for n in names:
+            out[n] = self.t if n == "time" else self[n]
+        return out
+
     def names(self) -> list[str]:
         if self.kept is not None:
             return list(self.kept)
