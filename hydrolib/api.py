@@ -140,3 +140,15 @@ def run_robustness(path, sets, samples, out_dir, *, workers=None, scheduler=None
                "evaluations_csv": str(out / "evaluations.csv")}
     write_json(out / "robustness.json", payload)
     return payload
+
+
+def run_export(path, sets, fmu_path) -> dict:
+    """`hydro export --fmu`: the circuit, at the given parameter values, as an FMU."""
+    from pathlib import Path
+
+    from .fmu import export_fmu
+    model, values = load_model(path, sets)
+    fmu_path = Path(fmu_path)
+    if fmu_path.suffix != ".fmu":
+        raise HydroError(f"--fmu names a .fmu file, got '{fmu_path}'")
+    return export_fmu(model, values, fmu_path)

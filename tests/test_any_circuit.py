@@ -1,6 +1,7 @@
 """Every command on every bundled circuit; two cranes in one file; effect parameters as parameters."""
 import json
 import math
+import shutil
 
 import numpy as np
 import pytest
@@ -35,7 +36,8 @@ def _ok_or_one_line_reason(code, stdout, stderr):
 
 @pytest.mark.parametrize("name", BUNDLED)
 def test_every_command_on_every_bundled_circuit(tmp_path, name):
-    """size, simulate, optimize, compare, calibrate, report: results or a one-line reason."""
+    """size, simulate, optimize, compare, calibrate, report, linearize, robustness, export: results
+    or a one-line reason (robustness without a robustness: section says so)."""
     circuit = CIRCUITS / f"{name}.yaml"
     code, out, err = _run("simulate", circuit, "--out", tmp_path / "sim", "--json", tmp_path / "sim.json")
     assert code == 0, err
@@ -47,8 +49,18 @@ def test_every_command_on_every_bundled_circuit(tmp_path, name):
                  ("optimize", circuit, "--out", tmp_path / "opt", *_small_design_space(name)),
                  ("compare", circuit, data, "--out", tmp_path / "cmp"),
                  ("calibrate", circuit, data, "--effects", "none", "--out", tmp_path / "cal"),
-                 ("report", circuit, "--out", tmp_path / "rep")):
+                 ("report", circuit, "--out", tmp_path / "rep"),
+                 ("robustness", circuit, "--samples", "16", "--out", tmp_path / "rob")):
         _ok_or_one_line_reason(*_run(*args))
+    code, out, err = _run("linearize", circuit, "--out", tmp_path / "lin", "--json", tmp_path / "lin.json")
+    assert code == 0, err
+    lin = json.loads((tmp_path / "lin.json").read_text())
+    modes = lin["modes"]
+    assert len(modes) <= len(lin["states"]) and (modes or not lin["states"])   # one per state (a pair once)
+    assert all(math.isfinite(m["natural_frequency"]) and math.isfinite(m["damping_ratio"]) for m in modes)
+    if shutil.which("cc"):
+        code, out, err = _run("export", circuit, "--fmu", tmp_path / f"{name}.fmu")
+        assert code == 0, err
 
 
 def _small_design_space(name) -> list[str]:

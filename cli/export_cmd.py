@@ -1,0 +1,28 @@
+"""hydro export CIRCUIT --fmu FILE: the compiled circuit as a self-contained FMI 2.0 FMU."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.markup import escape
+
+from .common import out, parse_sets, user_errors, write_json
+from .main import app
+
+
+@app.command()
+@user_errors
+def export(
+    circuit: Path = typer.Argument(..., help="circuit YAML file"),
+    fmu: Path = typer.Option(..., "--fmu", help="the FMU file to write (FMI 2.0 model exchange)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter (the exported design)"),
+    json_: Optional[Path] = typer.Option(None, "--json", help="write what the FMU holds as JSON here"),
+):
+    """Translate the right-hand side to C, compile it with the FMI wrapper, and zip it as an FMU."""
+    from hydrolib.api import run_export
+
+    r = run_export(circuit, parse_sets(set_), fmu)
+    out.print(escape(f"{r['fmu']}: {r['kind']}; {r['states']} states, {len(r['parameters'])} parameters, "
+                     f"inputs: {', '.join(r['inputs']) or 'none'}; outputs: {', '.join(r['outputs']) or 'none'}"))
+    write_json(json_, r)

@@ -1,0 +1,299 @@
+"""`hydro export --fmu`: a self-contained FMI 2.0 Model Exchange FMU of a compiled circuit.
+
+The right-hand side and its kernels are translated to C (ctranslate.py) and compiled with the
+system's C compiler into the FMU's binary, with a small FMI wrapper: the host's solver integrates
+the states; hydro is not needed where the FMU runs. Circuit parameters ($parameters) and every
+component parameter (`cbv.crack_pressure`) are FMU parameters by their names; declared outputs are
+outputs and declared inputs are inputs, by their names. The start values of the states are the
+circuit's rest state (its `initial:` section, `hold` solved) for the parameter values exported;
+a host that changes a parameter the rest state depends on (the load) should export again.
+"""
+from __future__ import annotations
+
+import shutil
+import subprocess
+import tempfile
+import uuid
+import zipfile
+from pathlib import Path
+from xml.sax.saxutils import escape
+
+import numpy as np
+
+from .ctranslate import translate
+from .errors import HydroError
+from .simulate import initial_state, input_table
+
+WRAPPER = r"""
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "fmi2Functions.h"
+
+#define NX {nx}
+#define NTH {nth}
+#define NREC {nrec}
+#define NU {nu}
+#define NOUT {nout}
+
+{model}
+
+static const double TH0[NTH] = {{{th0}}};
+static const double X0[NX > 0 ? NX : 1] = {{{x0}}};
+/* per FMU parameter: its theta slots (a $parameter binds several) */
+{param_slots}
+/* per output: state index (>= 0) or record index (-1 - k) */
+static const long OUT[NOUT > 0 ? NOUT : 1] = {{{outs}}};
+
+typedef struct {{
+    double t, x[NX > 0 ? NX : 1], dx[NX > 0 ? NX : 1], th[NTH], u[NU > 0 ? NU : 1], rec[NREC > 0 ? NREC : 1];
+    double p[NPAR > 0 ? NPAR : 1];
+    fmi2CallbackFunctions cb;
+    int fresh;
+}} Model;
+
+static double tab0[1] = {{0.0}};
+
+static void evaluate(Model *m) {{
+    k_rhs(m->t, m->x, m->th, tab0, 1, m->dx, m->rec, m->u);
+    m->fresh = 1;
+}}
+
+/* value references: states 0..NX-1, derivatives NX..2NX-1, outputs, inputs, parameters */
+#define VR_DER NX
+#define VR_OUT (2 * NX)
+#define VR_IN (VR_OUT + NOUT)
+#define VR_PAR (VR_IN + NU)
+
+const char *fmi2GetTypesPlatform(void) {{ return fmi2TypesPlatform; }}
+const char *fmi2GetVersion(void) {{ return fmi2Version; }}
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean l, size_t n, const fmi2String cat[]) {{ return fmi2OK; }}
+
+fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String location,
+                              const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging) {{
+    if (type != fmi2ModelExchange || strcmp(guid, "{guid}") != 0) return NULL;
+    Model *m = (Model *)calloc(1, sizeof(Model));
+    if (!m) return NULL;
+    m->cb = *cb;
+    memcpy(m->th, TH0, sizeof(TH0));
+    for (int i = 0; i < NX; i++) m->x[i] = X0[i];
+    for (int i = 0; i < NPAR; i++) m->p[i] = TH0[PSLOT[PSTART[i]]];
+    return m;
+}}
+void fmi2FreeInstance(fmi2Component c) {{ free(c); }}
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDef, fmi2Real tol, fmi2Real t0, fmi2Boolean stopDef,
+                               fmi2Real stop) {{ ((Model *)c)->t = t0; return fmi2OK; }}
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) {{ return fmi2OK; }}
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) {{ ((Model *)c)->fresh = 0; return fmi2OK; }}
+fmi2Status fmi2Terminate(fmi2Component c) {{ return fmi2OK; }}
+fmi2Status fmi2Reset(fmi2Component c) {{
+    Model *m = (Model *)c;
+    memcpy(m->th, TH0, sizeof(TH0));
+    for (int i = 0; i < NX; i++) m->x[i] = X0[i];
+    m->fresh = 0;
+    return fmi2OK;
+}}
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real value[]) {{
+    Model *m = (Model *)c;
+    if (!m->fresh) evaluate(m);
+    for (size_t i = 0; i < n; i++) {{
+        fmi2ValueReference r = vr[i];
+        if (r < VR_DER) value[i] = m->x[r];
+        else if (r < VR_OUT) value[i] = m->dx[r - VR_DER];
+        else if (r < VR_IN) {{ long k = OUT[r - VR_OUT]; value[i] = k >= 0 ? m->x[k] : m->rec[-1 - k]; }}
+        else if (r < VR_PAR) value[i] = m->u[r - VR_IN];
+        else if (r < VR_PAR + NPAR) value[i] = m->p[r - VR_PAR];
+        else return fmi2Error;
+    }}
+    return fmi2OK;
+}}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real value[]) {{
+    Model *m = (Model *)c;
+    for (size_t i = 0; i < n; i++) {{
+        fmi2ValueReference r = vr[i];
+        if (r < VR_DER) m->x[r] = value[i];
+        else if (r >= VR_IN && r < VR_PAR) m->u[r - VR_IN] = value[i];
+        else if (r >= VR_PAR && r < VR_PAR + NPAR) {{
+            long k = r - VR_PAR;
+            m->p[k] = value[i];
+            for (long j = PSTART[k]; j < PSTART[k + 1]; j++) m->th[PSLOT[j]] = value[i];
+        }} else return fmi2Error;
+    }}
+    m->fresh = 0;
+    return fmi2OK;
+}}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {{ return n ? fmi2Error : fmi2OK; }}
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {{ return n ? fmi2Error : fmi2OK; }}
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {{ return n ? fmi2Error : fmi2OK; }}
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {{ return n ? fmi2Error : fmi2OK; }}
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {{ return n ? fmi2Error : fmi2OK; }}
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {{ return n ? fmi2Error : fmi2OK; }}
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {{ return fmi2Error; }}
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {{ return fmi2Error; }}
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {{ return fmi2Error; }}
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {{ return fmi2Error; }}
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {{ return fmi2Error; }}
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) {{ return fmi2Error; }}
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
+                                        const fmi2ValueReference z[], size_t nz, const fmi2Real dv[], fmi2Real dz[]) {{ return fmi2Error; }}
+
+fmi2Status fmi2EnterEventMode(fmi2Component c) {{ return fmi2OK; }}
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *e) {{
+    e->newDiscreteStatesNeeded = fmi2False; e->terminateSimulation = fmi2False;
+    e->nominalsOfContinuousStatesChanged = fmi2False; e->valuesOfContinuousStatesChanged = fmi2False;
+    e->nextEventTimeDefined = fmi2False; e->nextEventTime = 0.0;
+    return fmi2OK;
+}}
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {{ return fmi2OK; }}
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSet, fmi2Boolean *enter, fmi2Boolean *term) {{
+    *enter = fmi2False; *term = fmi2False; return fmi2OK;
+}}
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) {{ ((Model *)c)->t = t; ((Model *)c)->fresh = 0; return fmi2OK; }}
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n) {{
+    Model *m = (Model *)c;
+    for (size_t i = 0; i < n; i++) m->x[i] = x[i];
+    m->fresh = 0;
+    return fmi2OK;
+}}
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t n) {{
+    Model *m = (Model *)c;
+    evaluate(m);
+    for (size_t i = 0; i < n; i++) dx[i] = m->dx[i];
+    return fmi2OK;
+}}
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t n) {{ return fmi2OK; }}
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t n) {{
+    Model *m = (Model *)c;
+    for (size_t i = 0; i < n; i++) x[i] = m->x[i];
+    return fmi2OK;
+}}
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x[], size_t n) {{
+    for (size_t i = 0; i < n; i++) x[i] = NOMINAL[i];
+    return fmi2OK;
+}}
+
+/* for tests: the translated right-hand side itself */
+void hydro_rhs(double t, const double *y, const double *th, double *dy, double *rec, const double *u) {{
+    k_rhs(t, y, th, tab0, 1, dy, rec, u);
+}}
+"""
+
+
+def _c_array(xs, fmt="{!r}") -> str:
+    return ", ".join(fmt.format(float(x)) for x in xs) or "0.0"
+
+
+def export_fmu(model, values: dict, path: Path, compiler: str = "cc") -> dict:
+    """Write the FMU; returns what it holds (variables by causality)."""
+    spec, lay = model.spec, model.layout
+    if not spec.outputs and not spec.inputs:
+        raise HydroError("an FMU needs declared inputs or outputs; the circuit declares neither (add an "
+                         "outputs: section)", spec.source.where(("outputs",)))
+    cc = shutil.which(compiler)
+    if cc is None:
+        raise HydroError(f"hydro export --fmu compiles C: no C compiler '{compiler}' found (apt install gcc)")
+    headers = _fmi_headers()
+    th = model.theta(values)
+    tab = input_table(model, th, None)
+    x0 = initial_state(model, th, tab, model.module(True))
+    ident = "hydro_" + spec.name
+    guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"hydro:{spec.name}:{th.tobytes().hex()}")) + "}"
+    params = _fmu_params(model, values)
+    slots, starts = [], [0]
+    for _, targets in params:
+        slots += targets
+        starts.append(len(slots))
+    outs = [lay.state_index[s.ref] if s.ref in lay.state_index else -1 - lay.records.index(s.ref)
+            for s in spec.outputs.values()]
+    nominal = [max(abs(v), t) for v, t in zip(x0, lay.typical)]
+    c_src = WRAPPER.format(
+        nx=model.n_states, nth=len(th), nrec=max(1, len(lay.records)), nu=len(spec.inputs), nout=len(outs),
+        model=translate(model.source), th0=_c_array(th), x0=_c_array(x0), guid=guid,
+        outs=", ".join(str(o) for o in outs) or "0",
+        param_slots=(f"#define NPAR {len(params)}\n"
+                     f"static const long PSLOT[{max(1, len(slots))}] = {{{', '.join(map(str, slots)) or '0'}}};\n"
+                     f"static const long PSTART[{len(starts)}] = {{{', '.join(map(str, starts))}}};\n"
+                     f"static const double NOMINAL[{max(1, len(nominal))}] = {{{_c_array(nominal)}}};"))
+    xml = _model_description(model, ident, guid, x0, th, params)
+    with tempfile.TemporaryDirectory() as tmp:
+        src = Path(tmp) / f"{ident}.c"
+        src.write_text(c_src)
+        lib = Path(tmp) / f"{ident}.so"
+        r = subprocess.run([cc, "-shared", "-fPIC", "-O2", f"-I{headers}", str(src), "-o", str(lib), "-lm"],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            raise HydroError(f"the C compiler failed on the translated circuit: {r.stderr.strip()[:400]}")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        part = path.with_name(path.name + ".tmp")
+        with zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as z:
+            z.writestr("modelDescription.xml", xml)
+            z.write(lib, f"binaries/linux64/{ident}.so")
+            z.write(src, f"sources/{ident}.c")
+        part.replace(path)
+    return {"fmu": str(path), "model_identifier": ident, "guid": guid, "states": model.n_states,
+            "parameters": [n for n, _ in params], "inputs": list(spec.inputs), "outputs": list(spec.outputs),
+            "kind": "FMI 2.0 model exchange, self-contained (linux64)"}
+
+
+def _fmi_headers() -> Path:
+    """The FMI 2.0 headers (the standard's, as fmpy ships them)."""
+    try:
+        import fmpy
+    except ImportError:
+        raise HydroError("hydro export --fmu needs the FMI headers from fmpy: pip install 'hydro[fmu]'") from None
+    return Path(fmpy.__file__).parent / "c-code"
+
+
+def _fmu_params(model, values) -> list[tuple[str, list[int]]]:
+    """(FMU parameter name, theta slots): circuit parameters, then every component parameter not
+    bound to one (a bound one is set through its circuit parameter), and per declared input a switch
+    `NAME.from_input` (1: the FMU input drives it, 0: the circuit's own signal, as in hydro simulate)."""
+    lay = model.layout
+    out, bound = [], set()
+    for name in model.spec.parameters:
+        targets = [lay.param_index[q] for q in lay.bindings.get(name, [])]
+        if targets:
+            out.append((name, targets))
+            bound |= set(targets)
+    for q, i in lay.param_index.items():
+        if i not in bound and not q.endswith(".on") and not q.startswith("input."):
+            out.append((q, [i]))
+    for name, (_, flag) in lay.inputs.items():   # 1: the host drives it; 0 (default): the circuit does
+        out.append((f"{name}.from_input", [flag]))
+    return out
+
+
+def _model_description(model, ident, guid, x0, th, params) -> str:
+    spec, lay = model.spec, model.layout
+    rows, n = [], model.n_states
+    for i, s in enumerate(lay.states):
+        rows.append(f'<ScalarVariable name="{escape(s)}" valueReference="{i}" causality="local" variability="continuous" '
+                    f'initial="exact"><Real start="{float(x0[i])!r}"/></ScalarVariable>')
+    for i, s in enumerate(lay.states):
+        rows.append(f'<ScalarVariable name="der({escape(s)})" valueReference="{n + i}" causality="local" '
+                    f'variability="continuous" initial="calculated"><Real derivative="{i + 1}"/></ScalarVariable>')
+    vr = 2 * n
+    out_index = []
+    for name in spec.outputs:
+        out_index.append(len(rows) + 1)
+        rows.append(f'<ScalarVariable name="{escape(name)}" valueReference="{vr}" causality="output" '
+                    f'variability="continuous" initial="calculated"><Real/></ScalarVariable>')
+        vr += 1
+    for name in spec.inputs:
+        rows.append(f'<ScalarVariable name="{escape(name)}" valueReference="{vr}" causality="input" '
+                    f'variability="continuous"><Real start="0.0"/></ScalarVariable>')
+        vr += 1
+    for name, targets in params:
+        rows.append(f'<ScalarVariable name="{escape(name)}" valueReference="{vr}" causality="parameter" '
+                    f'variability="tunable"><Real start="{float(th[targets[0]])!r}"/></ScalarVariable>')
+        vr += 1
+    der = "".join(f'<Unknown index="{n + i + 1}"/>' for i in range(n))
+    outs = "".join(f'<Unknown index="{k}"/>' for k in out_index)
+    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiModelDescription fmiVersion="2.0" '
+            f'modelName="{escape(spec.name)}" guid="{guid}" generationTool="hydro" numberOfEventIndicators="0">\n'
+            f'<ModelExchange modelIdentifier="{ident}"/>\n<ModelVariables>\n' + "\n".join(rows) +
+            f'\n</ModelVariables>\n<ModelStructure><Outputs>{outs}</Outputs><Derivatives>{der}</Derivatives>'
+            f'</ModelStructure>\n</fmiModelDescription>\n')

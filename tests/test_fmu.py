@@ -1,0 +1,50 @@
+"""hydro export --fmu: the crane's self-contained FMU simulated by fmpy against hydro simulate
+(issue 16), its variables by name, and the refusals."""
+import json
+import shutil
+import zipfile
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+from hydrolib.api import load_model
+from hydrolib.simulate import simulate
+
+from .conftest import CIRCUITS
+
+pytestmark = pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler (apt install gcc)")
+
+
+def test_the_crane_fmu_simulated_by_fmpy_gives_hydros_p2_within_half_a_bar(tmp_path):
+    from fmpy import read_model_description, simulate_fmu
+    fmu = tmp_path / "crane.fmu"
+    r = CliRunner().invoke(app, ["export", str(CIRCUITS / "crane.yaml"), "--fmu", str(fmu), "--set", "psi=5",
+                                 "--set", "cv_bt=0.7e-6", "--json", str(tmp_path / "e.json")])
+    assert r.exit_code == 0, r.output
+    names = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    assert names["psi"].causality == "parameter" and float(names["psi"].start) == 5.0
+    assert names["p2"].causality == "output" and names["u_ref"].causality == "input"
+    assert "cbv.crack_pressure" in names and "sources/hydro_crane.c" in zipfile.ZipFile(fmu).namelist()
+    res = simulate_fmu(str(fmu), stop_time=25.0, output_interval=0.01, relative_tolerance=1e-7, output=["p2"])
+    model, values = load_model(CIRCUITS / "crane.yaml", {"psi": "5", "cv_bt": "0.7e-6"})
+    sol = simulate(model, 25.0, values)
+    p2 = np.interp(res["time"], sol.t, sol["p2"])
+    assert np.max(np.abs(res["p2"] - p2)) < 0.5e5                   # measured: 0.02 bar
+    assert res["p2"].max() > 200e5                                   # it really lowered the load
+    # a parameter set in the host acts: the paper's ψ = 3 oscillates where ψ = 5 did not
+    res3 = simulate_fmu(str(fmu), stop_time=25.0, output_interval=0.01, relative_tolerance=1e-7, output=["p2"],
+                        start_values={"psi": 3.0, "cv_bt": 2e-6})
+    assert np.ptp(res3["p2"][res3["time"] > 14]) > 2 * np.ptp(res["p2"][res["time"] > 14])
+    assert json.loads((tmp_path / "e.json").read_text())["outputs"] == list(model.spec.outputs)
+
+
+def test_a_circuit_without_inputs_or_outputs_and_a_wrong_file_name_are_refused(tmp_path):
+    text = (CIRCUITS / "volume_charge.yaml").read_text()
+    body = text.split("\noutputs:")[0] + "\nmetrics:" + text.split("\nmetrics:")[1]
+    (tmp_path / "c.yaml").write_text(body)
+    r = CliRunner().invoke(app, ["export", str(tmp_path / "c.yaml"), "--fmu", str(tmp_path / "c.fmu")])
+    assert r.exit_code == 2 and "declares neither" in r.output and "c.yaml" in r.output, r.output
+    r = CliRunner().invoke(app, ["export", str(CIRCUITS / "meter_out.yaml"), "--fmu", str(tmp_path / "c.zip")])
+    assert r.exit_code == 2 and ".fmu file" in r.output
