@@ -68,7 +68,8 @@ def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, 
 def _numbered(ctx) -> dict[str, str]:
     """Section numbers for the sections that have content, in order (1, 2, 3 ... without gaps)."""
     present = ["circuit", *(k for k in ("sizing", "simulation") if ctx.get(k)),
-               *(k for k in ("optimisations", "calibrations") if ctx.get(k)), "assumptions"]
+               *(k for k in ("optimisations", "calibrations", "linearisations", "robustness") if ctx.get(k)),
+               "assumptions"]
     return {k: str(i) for i, k in enumerate(present, 1)}
 
 
@@ -101,16 +102,40 @@ def _data_driven(spec) -> bool:
 
 def _results(model, with_dirs, out: Path) -> dict:
     """Optimisation and calibration result folders, their figures copied beside the report."""
-    ctx = {"optimisations": [], "calibrations": []}
+    ctx = {"optimisations": [], "calibrations": [], "linearisations": [], "robustness": []}
     for k, folder in enumerate(map(Path, with_dirs)):
         _same_circuit(folder, model.spec.name)
         if (folder / "optimize.json").exists():
             ctx["optimisations"].append(_optimisation(folder, out / f"with{k}"))
         elif (folder / "calibration.json").exists():
             ctx["calibrations"].append(_calibration(folder, out / f"with{k}"))
+        elif (folder / "linearize.json").exists():
+            ctx["linearisations"].append(_linearisation(folder, out / f"with{k}"))
+        elif (folder / "robustness.json").exists():
+            ctx["robustness"].append(_robustness(folder, out / f"with{k}"))
         else:
-            raise HydroError(f"--with {folder}: no optimize.json or calibration.json in it")
+            raise HydroError(f"--with {folder}: no {', '.join(RESULTS)} in it")
     return ctx
+
+
+RESULTS = ("optimize.json", "calibration.json", "linearize.json", "robustness.json")
+
+
+def _linearisation(folder: Path, dest: Path) -> dict:
+    payload = _load(folder / "linearize.json")
+    if not isinstance(payload.get("modes"), list):
+        raise HydroError("--with: a linearisation result without modes (cut short?)", str(folder / "linearize.json"))
+    top = max((m["natural_frequency"] for m in payload["modes"]), default=0.0)
+    modes = [m for m in payload["modes"] if m["natural_frequency"] > 1e-9 * top]
+    return {"folder": str(folder), "at": payload.get("at", 0.0), "modes": modes,
+            "figures": _copy_figures(folder, dest)}
+
+
+def _robustness(folder: Path, dest: Path) -> dict:
+    payload = _load(folder / "robustness.json")
+    if not isinstance(payload.get("metrics"), dict) or "samples" not in payload:
+        raise HydroError("--with: a robustness result without metrics (cut short?)", str(folder / "robustness.json"))
+    return {"folder": str(folder), **payload, "figures": _copy_figures(folder, dest)}
 
 
 def _load(path: Path) -> dict:
@@ -126,8 +151,8 @@ def _load(path: Path) -> dict:
 
 def _same_circuit(folder: Path, name: str) -> None:
     if not folder.is_dir():
-        raise HydroError("--with takes a result folder (holding optimize.json or calibration.json)", str(folder))
-    for f in ("optimize.json", "calibration.json"):
+        raise HydroError(f"--with takes a result folder (holding {' or '.join(RESULTS)})", str(folder))
+    for f in RESULTS:
         if (folder / f).exists():
             other = _load(folder / f).get("circuit", name)
             if other != name:

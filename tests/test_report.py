@@ -135,3 +135,20 @@ def test_schematic_draws_every_component(crane, tmp_path):
     assert set(pos) == set(crane.spec.components)
     assert len(set(pos.values())) == len(pos)                             # no two symbols on one spot
     assert schematic_figure(crane.spec, tmp_path / "s.png").stat().st_size > 20_000
+
+
+def test_a_linearisation_folder_puts_its_modes_and_bode_plot_in_the_report(tmp_path):
+    from typer.testing import CliRunner
+
+    from cli.main import app
+    from .conftest import CIRCUITS
+    lin = tmp_path / "lin"
+    r = CliRunner().invoke(app, ["linearize", str(CIRCUITS / "meter_out.yaml"), "--at", "1", "--input", "cv",
+                                 "--output", "v", "--out", str(lin)])
+    assert r.exit_code == 0, r.output
+    r = CliRunner().invoke(app, ["report", str(CIRCUITS / "meter_out.yaml"), "--with", str(lin), "--out",
+                                 str(tmp_path / "rep")])
+    assert r.exit_code == 0, r.output
+    html = (tmp_path / "rep" / "index.html").read_text()
+    assert 'id="linearisation"' in html and "bode.png" in html and (tmp_path / "rep" / "with0" / "bode.png").exists()
+    assert "60.8" in html        # the 61 rad/s hydraulic mode of the meter-out circuit, in the table
