@@ -357,6 +357,31 @@ for name, text in {
 }.items():
     case("components", name, ["simulate", "c.yaml", "--t-end", "0.2", "--out", "out"], {"c.yaml": text})
 
+# --- the toolchain commands (issue 16) and the optimiser's start (issue 15) ------------------------
+VOLUME = (CIRCUITS / "volume_charge.yaml").read_text()
+ROB = METER + ("robustness:\n  tolerances:\n    mass: {distribution: uniform, min: 1000 kg, max: 3000 kg}\n"
+               "  limits:\n    v_lower: {min: -0.08 m/s}\n")
+for name, args, files in [
+    ("linearize_at_outside", ["linearize", "m.yaml", "--at", "99"], {"m.yaml": METER}),
+    ("linearize_at_negative", ["linearize", "m.yaml", "--at", "-1"], {"m.yaml": METER}),
+    ("linearize_input_unknown", ["linearize", "m.yaml", "--input", "nope", "--output", "v"], {"m.yaml": METER}),
+    ("linearize_input_without_output", ["linearize", "m.yaml", "--input", "cv"], {"m.yaml": METER}),
+    ("robustness_no_section", ["robustness", "m.yaml", "--samples", "4"], {"m.yaml": METER}),
+    ("robustness_no_distribution", ["robustness", "m.yaml", "--samples", "4"],
+     {"m.yaml": swap(ROB, "{distribution: uniform, min: 1000 kg", "{min: 1000 kg")}),
+    ("robustness_unit_wrong", ["robustness", "m.yaml", "--samples", "4"],
+     {"m.yaml": swap(ROB, "min: 1000 kg", "min: 1000 bar")}),
+    ("robustness_zero_samples", ["robustness", "m.yaml", "--samples", "0"], {"m.yaml": ROB}),
+    ("robustness_limit_not_a_metric", ["robustness", "m.yaml", "--samples", "4"],
+     {"m.yaml": swap(ROB, "v_lower: {min", "v_low: {min")}),
+    ("export_no_outputs", ["export", "c.yaml", "--fmu", "c.fmu"],
+     {"c.yaml": VOLUME.split("\noutputs:")[0] + "\nmetrics:" + VOLUME.split("\nmetrics:")[1]}),
+    ("export_not_fmu_suffix", ["export", "m.yaml", "--fmu", "m.zip"], {"m.yaml": METER}),
+    ("simulate_format_unknown", ["simulate", "m.yaml", "--format", "xlsx", "--out", "out"], {"m.yaml": METER}),
+    ("optimize_start_unknown", ["optimize", "m.yaml", "--start", "sideways", "--out", "out"], {"m.yaml": METER}),
+]:
+    case("toolchain", name, args, files)
+
 # the cases that are valid input: exit 0 with finite results (a warning at most); all others exit 2
 VALID = {"crane_with_bom_runs", "parameter_unused", "description_html", "unit_ok", "bare_si", "component_param",
          "effect_param", "zero_psi", "spaces", "percent", "t_end_short", "out_markup", "resume_empty_folder",
