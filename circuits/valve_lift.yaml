@@ -42,6 +42,9 @@ connections:
   u: [command.out, valve.command]
 initial:
   piston_side: hold
+ratings:                           # (chosen) a 210 bar cylinder and hoses: warned above it
+  piston_side: 210 bar
+  rod_side: 210 bar
 outputs:
   p_piston: {signal: piston_side.p, unit: bar}
   p_rod: {signal: rod_side.p, unit: bar}

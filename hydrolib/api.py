@@ -22,7 +22,7 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
     from .metrics import check_windows, evaluate, read_metrics
     from .plots import simulation_figures
     from .results import FORMATS, write_results
-    from .validity import validity_warnings
+    from .validity import read_ratings, validity_warnings
 
     model, values = load_model(path, sets)
     metrics = read_metrics(model)
@@ -33,6 +33,7 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
     if not 0 < t_end <= 1e5:
         raise HydroError(f"--t-end must be a positive time in seconds up to 1e5, got {t_end:g}")
     metrics = check_windows(metrics, t_end, explicit)
+    read_ratings(model)   # a bad rating is an error before the run, not after it
     sol = simulate(model, t_end, values, options=SolverOptions(compiled=compiled),
                    progress=(lambda t: progress(t, t_end)) if progress else None)
     out = out_dir(model.spec.name)

@@ -25,7 +25,7 @@ NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
 def is_name(x) -> bool:
     return isinstance(x, str) and NAME.fullmatch(x) is not None
 SECTIONS = ("name", "description", "fluid", "parameters", "components", "connections", "inputs",
-            "outputs", "initial", "metrics", "sizing", "optimize", "calibration", "robustness", "export")
+            "outputs", "initial", "metrics", "sizing", "optimize", "calibration", "robustness", "ratings")
 
 
 class CircuitErrors(HydroError):
@@ -153,7 +153,7 @@ class _Builder:
             self.unused(params)
         inputs = self.signals("inputs", "net")
         outputs = self.signals("outputs", "signal")
-        sections = {k: data[k] for k in ("initial", "metrics", "sizing", "optimize", "calibration", "robustness", "export") if k in data}
+        sections = {k: data[k] for k in ("initial", "metrics", "sizing", "optimize", "calibration", "robustness", "ratings") if k in data}
         name = data.get("name", "circuit")
         if not is_name(name):
             self.err(("name",), "the circuit name is a plain identifier of at most 64 letters, digits and _")

@@ -317,7 +317,7 @@ class Emitter:
         args = ", ".join([self.fluid("bulk_modulus")] + [self._fluid_th(n) for n in
                          ("entrained_air.on", "entrained_air.air_fraction",
                           "entrained_air.polytropic_exponent", "cavitation.on", "cavitation.vapour_pressure",
-                          "cavitation.width")])
+                          "cavitation.width", "cavitation.saturation_pressure", "cavitation.released_fraction")])
         return f"effective_bulk_modulus({p}, {args})"
 
     def finish_nets(self) -> None:

@@ -17,9 +17,31 @@ def spans(t: np.ndarray, bad: np.ndarray) -> tuple[float, float]:
     return float(t[i[0]]), float(t[i[-1]])
 
 
+def read_ratings(model) -> dict[str, float]:
+    """The circuit's `ratings: {NET: pressure}`: the rated pressure of what is on each net [Pa]."""
+    from .circuit import si_at
+    spec = model.spec
+    src, sec = spec.source, spec.sections.get("ratings")
+    if sec is None:
+        return {}
+    if not isinstance(sec, dict):
+        raise src.error(("ratings",), "ratings is a mapping NET: pressure (e.g. piston_side: 250 bar)")
+    out = {}
+    for net, value in sec.items():
+        if f"{net}.p" not in model.layout.records:
+            nets = sorted(r[:-2] for r in model.layout.records if r.endswith(".p"))
+            raise src.error(("ratings", net), f"no hydraulic net '{net}' (nets: {', '.join(nets)})")
+        p = si_at(src, ("ratings", net), value, "pressure")
+        if not p > 0:
+            raise src.error(("ratings", net), f"a rating is a positive pressure, got {value!r}")
+        out[net] = p
+    return out
+
+
 def validity_warnings(sol) -> list[str]:
     model = sol.model
     out = []
+    ratings = read_ratings(model)
     aliases = {sig.ref: name for name, sig in model.spec.outputs.items()}
     for i, name in enumerate(model.layout.records):
         if not (name.endswith(".p") and model.layout.record_quantity[i] == "pressure"):
@@ -32,6 +54,11 @@ def validity_warnings(sol) -> list[str]:
             out.append(f"{label} below -1 bar from {t0:.1f} s to {t1:.1f} s, minimum {p.min() / 1e5:.0f} bar: "
                        "the fluid cannot hold tension; the model has no cavitation, as in the paper: switch on "
                        "the fluid's cavitation effect")
+        rated = ratings.get(name[:-2])
+        if rated is not None and (p > rated).any():
+            t0, t1 = spans(sol.t, p > rated)
+            out.append(f"{label} above its rating of {rated / 1e5:g} bar from {t0:.1f} s to {t1:.1f} s, maximum "
+                       f"{p.max() / 1e5:.4g} bar: what is on that net is overloaded (ratings: in the circuit)")
         high = p > BURST
         if high.any():
             t0, t1 = spans(sol.t, high)

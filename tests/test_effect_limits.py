@@ -175,8 +175,8 @@ def test_deadband_closes_an_underlapped_return_edge_at_neutral():
 
 def test_entrained_air_vanishes_at_high_pressure_and_zero_fraction():
     beta = 1e9
-    assert effective_bulk_modulus(50e5, beta, 1.0, 0.0, 1.4, 0.0, -0.97e5, 0.2e5) == pytest.approx(beta)
-    low, mid, high = (effective_bulk_modulus(p, beta, 1.0, 0.015, 1.4, 0.0, -0.97e5, 0.2e5) for p in (5e5, 200e5, 2000e5))
+    assert effective_bulk_modulus(50e5, beta, 1.0, 0.0, 1.4, 0.0, -0.97e5, 0.2e5, 0.0, 0.01) == pytest.approx(beta)
+    low, mid, high = (effective_bulk_modulus(p, beta, 1.0, 0.015, 1.4, 0.0, -0.97e5, 0.2e5, 0.0, 0.01) for p in (5e5, 200e5, 2000e5))
     assert low < 0.2 * beta < mid            # air dominates near atmospheric pressure
     assert mid == pytest.approx(beta, rel=0.03) and high == pytest.approx(beta, rel=2e-3)
 
@@ -219,3 +219,21 @@ def test_leakage_and_line_resistance_vanish_without_a_pressure_difference():
     assert sol["pa"][-1] == pytest.approx(100e5, abs=1.0)        # late: no drop along the line
     assert sol["pb"][-1] == pytest.approx(100e5, abs=1.0)        # no difference across the piston
     assert abs(sol["line.flow"][-1]) < 1e-12
+
+
+def test_cavitation_releases_dissolved_air_below_saturation_and_none_above():
+    """Above the saturation pressure the cavitation effect changes nothing; between it and the vapour
+    pressure a growing free-air fraction softens the oil (the air law of the entrained_air effect
+    with x0 = α (p_sat - p)/(p_sat - p_vap)), and at the vapour pressure the oil gives way."""
+    from hydrolib.components.fluid import effective_bulk_modulus
+    beta = 1.0e9
+    assert effective_bulk_modulus(5e5, beta, 0.0, 0.0, 1.4, 1.0, -0.97e5, 0.2e5, 0.0, 0.01) == beta
+    p = -0.5e5                                     # halfway: x0 = 0.01 · 0.5 / 0.97
+    x0 = 0.01 * 0.5e5 / 0.97e5
+    p_abs = p + 1e5
+    va = x0 * (1e5 / p_abs) ** (1 / 1.4)
+    x = va / (1 - x0 + va)
+    expect = 1 / ((1 - x) / beta + x / (1.4 * p_abs)) * min(1.0, (p + 0.97e5) / 0.2e5)
+    assert effective_bulk_modulus(p, beta, 0.0, 0.0, 1.4, 1.0, -0.97e5, 0.2e5, 0.0, 0.01) == pytest.approx(expect)
+    assert expect < 0.05 * beta                    # an air-softened oil at 0.5 bar absolute
+    assert effective_bulk_modulus(-0.97e5, beta, 0.0, 0.0, 1.4, 1.0, -0.97e5, 0.2e5, 0.0, 0.01) < 1e-5 * beta

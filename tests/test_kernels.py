@@ -149,9 +149,9 @@ def test_static_force_checkpoints():
 
 def test_entrained_air_softens_only_at_low_pressure():
     beta = 1e9
-    assert effective_bulk_modulus(10e5, beta, 0.0, 0.01, 1.4, 0.0, -0.97e5, 0.2e5) == beta
-    low = effective_bulk_modulus(1e5, beta, 1.0, 0.01, 1.4, 0.0, -0.97e5, 0.2e5)
-    high = effective_bulk_modulus(200e5, beta, 1.0, 0.01, 1.4, 0.0, -0.97e5, 0.2e5)
+    assert effective_bulk_modulus(10e5, beta, 0.0, 0.01, 1.4, 0.0, -0.97e5, 0.2e5, 0.0, 0.01) == beta
+    low = effective_bulk_modulus(1e5, beta, 1.0, 0.01, 1.4, 0.0, -0.97e5, 0.2e5, 0.0, 0.01)
+    high = effective_bulk_modulus(200e5, beta, 1.0, 0.01, 1.4, 0.0, -0.97e5, 0.2e5, 0.0, 0.01)
     assert low < 0.2 * beta and high > 0.9 * beta
 
 

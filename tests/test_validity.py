@@ -41,3 +41,25 @@ def test_a_cylinder_driven_to_its_stroke_end_is_held_by_the_stop_and_warned(tmp_
     assert sol["s"].max() < 0.5 + 1e-3
     assert sol["p_piston"].max() < 161e5                      # the supply bounds it, no 28 000 bar
     assert any("past its stroke of 500 mm" in w and "end stop holds" in w for w in r["warnings"]), r["warnings"]
+
+
+def test_a_pressure_above_a_declared_rating_is_warned_with_the_net_and_the_rating(tmp_path):
+    """valve_lift declares 210 bar ratings; on a 250 bar supply, held open against the end stop, the
+    piston side reaches the supply: above its rating, warned with the net, the rating and the peak."""
+    text = (CIRCUITS / "valve_lift.yaml").read_text().replace("pressure: 160 bar", "pressure: 250 bar") \
+        .replace("[2.5 s, 0.6], [2.7 s, 0]", "[5.5 s, 0.6], [5.7 s, 0]").replace("  t_end: 4 s", "  t_end: 6 s")
+    f = tmp_path / "lift.yaml"
+    f.write_text(text)
+    r = run_simulation(f, {}, None, lambda name: tmp_path)
+    rated = [w for w in r["warnings"] if "above its rating of 210 bar" in w]
+    assert rated and rated[0].startswith("piston_side (p_piston)") and "maximum 2" in rated[0], r["warnings"]
+    assert not [w for w in run_simulation(CIRCUITS / "valve_lift.yaml", {}, None, lambda name: tmp_path)["warnings"]
+                if "rating" in w]
+
+
+def test_a_rating_on_a_net_that_does_not_exist_is_one_error_at_its_line(tmp_path):
+    from hydrolib.errors import HydroError
+    f = tmp_path / "lift.yaml"
+    f.write_text((CIRCUITS / "valve_lift.yaml").read_text().replace("  rod_side: 210 bar", "  rod_sid: 210 bar"))
+    with pytest.raises(HydroError, match=r"lift.yaml:\d+:\d+: ratings.rod_sid: no hydraulic net 'rod_sid'"):
+        run_simulation(f, {}, None, lambda name: tmp_path)

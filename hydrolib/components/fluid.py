@@ -30,20 +30,26 @@ def temperature_factors(on, t, t_ref, c_beta, nu_ref, nu_100):
     return max(0.05, 1.0 - c_beta * (t - t_ref)), ratio * ratio
 
 
-def effective_bulk_modulus(p, beta, air_on, x0, kappa, cav_on, p_vap, width):
+def effective_bulk_modulus(p, beta, air_on, x0, kappa, cav_on, p_vap, width, p_sat, alpha):
     """β_eff [Pa] of oil with free air: x0 is the air volume fraction at atmospheric pressure.
 
     Air compressed polytropically, V_air ∝ (p_atm/p_abs)^(1/κ); its compliance x/(κ p_abs) adds
     to the oil's (1-x)/β. p_abs is floored at 0.1 bar.
-    cavitation: within `width` above the vapour pressure the oil gives way (vapour forms), so
-    β_eff falls to a millionth and an emptying volume's pressure stops at p_vap instead of going
-    to -190 bar (the oil cannot hold tension); refilled, it recovers as the vapour collapses.
+    cavitation: below the saturation pressure p_sat the dissolved air comes out: a free fraction
+    α (p_sat - p)/(p_sat - p_vap), at most α at the vapour pressure, joins the entrained air (in
+    equilibrium: release is taken as fast as the pressure falls, and it redissolves as it rises).
+    Within `width` above the vapour pressure the oil itself gives way (vapour forms), so β_eff falls
+    to a millionth and an emptying volume's pressure stops at p_vap instead of going to -190 bar (the
+    oil cannot hold tension); refilled, it recovers as the vapour collapses.
     """
     b = beta
-    if air_on > 0.5:
+    free = x0 if air_on > 0.5 else 0.0
+    if cav_on > 0.5 and p < p_sat:
+        free += alpha * min(1.0, (p_sat - p) / (p_sat - p_vap))
+    if free > 0.0:
         p_abs = max(p + P_ATM, 1e4)
-        va = x0 * (P_ATM / p_abs) ** (1.0 / kappa)
-        x = va / (1.0 - x0 + va)
+        va = free * (P_ATM / p_abs) ** (1.0 / kappa)
+        x = va / (1.0 - free + va)
         b = 1.0 / ((1.0 - x) / beta + x / (kappa * p_abs))
     if cav_on > 0.5:
         b = b * max(1e-6, min(1.0, (p - p_vap) / width))
@@ -69,6 +75,11 @@ class Fluid(Component):
                   "absolute, a mineral oil with dissolved air)", -1e5, 0.0, fit=False),
             Param("width", "pressure", 0.2e5, "transition above it over which the oil gives way (chosen: 0.2 bar)",
                   1e3, 1e6, fit=False),
+            Param("saturation_pressure", "pressure", 0.0, "below it dissolved air comes out (chosen: 0 bar gauge, "
+                  "oil saturated at the tank's atmospheric pressure)", -0.9e5, 1e6, fit=False),
+            Param("released_fraction", "dimensionless", 0.01, "free air fraction released at the vapour pressure "
+                  "(chosen: 0.01; mineral oil dissolves about 9 % air by volume, but releases it slowly)",
+                  0.0, 0.1, fit=False),
         )),
         Effect("temperature", "oil at another temperature than the one its β and Δp_t were given at", (
             Param("temperature", "temperature", 313.15, "oil temperature", 223.15, 423.15, fit=False),
