@@ -12,22 +12,10 @@ from hydrolib.compiler import compile_circuit
 from hydrolib.errors import HydroError
 from hydrolib.simulate import simulate
 
-RELIEF = """
-name: relief_test
-fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
-components:
-  pump: {type: flow_source, flow: FLOW l/min}
-  hose: {type: volume, volume: 0.5 l}
-  relief: {type: TYPE, crack_pressure: 150 bar, spring_stiffness: KS bar, nominal_flow: 60 l/min,
-           nominal_pressure_drop: 170 bar}
-  tank: {type: tank}
-connections:
-  line: [pump.out, hose.a, relief.P]
-  drain: [relief.T, tank.t]
-outputs:
-  p: {signal: line.p, unit: bar}
-metrics: {t_end: 1 s}
-"""
+from . import test_components as TC
+
+RELIEF = (TC.RELIEF.replace("flow: 30 l/min", "flow: FLOW l/min").replace("type: relief_valve", "type: TYPE")
+          .replace("spring_stiffness: 20 bar", "spring_stiffness: KS bar"))   # the direct-acting test's circuit
 
 
 def _relief(kind, ks, flow):

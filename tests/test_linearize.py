@@ -14,22 +14,10 @@ from hydrolib.compiler import compile_circuit
 from hydrolib.linearize import frequency_response, linearize
 from hydrolib.sizing import size_circuit
 
+from . import test_components as TC
 from .conftest import CIRCUITS
 
-MSD = """
-name: msd
-fluid: {bulk_modulus: 1.0e9 Pa}
-components:
-  body: {type: mass, mass: 10 kg, incline: 0 deg, initial_position: 0.1 m}
-  spring: {type: spring, stiffness: 4000 N/m, free_position: 0.1 m}
-  damper: {type: damper, damping: 20 N*s/m}
-  push: {type: force_source, force: 0 N}
-connections:
-  m: [body.mech, spring.mech, damper.mech, push.mech]
-outputs:
-  s: {signal: m.s, unit: m}
-metrics: {t_end: 2 s}
-"""
+MSD = TC.MSD.replace("stiffness: 4000 N/m}", "stiffness: 4000 N/m, free_position: 0.1 m}")   # at rest at 0.1 m
 
 
 def test_a_mass_spring_damper_has_its_textbook_mode_and_frequency_response():

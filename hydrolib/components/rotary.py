@@ -104,21 +104,28 @@ class HydraulicMotor(Component):
             "motor displacement that holds the load torque at p_S - p_R", "min"), 13)
 
 
+def pump_basics(what: str) -> tuple:
+    """The ports and parameters every pump has: suction, outlet, a speed; D, n, η_v, η_hm."""
+    ports = (Port("inlet", HYDRAULIC, "suction (tank)"), Port("outlet", HYDRAULIC, "pressure port"),
+             Port("speed", SIGNAL, "shaft speed [rad/s] (optional; else the parameter)", role="in", optional=True))
+    params = (
+        Param("displacement", "displacement", None, f"{what} per radian (datasheets: cm³/rev)", 1e-12, 1e-1,
+              "sizing"),
+        Param("speed", "shaft_speed", 0.0, "shaft speed n when no signal drives it", 0.0, 1e4),
+        Param("volumetric_efficiency", "dimensionless", 0.95, "η_v: flow delivered per displaced volume", 0.01, 1.0),
+        Param("hydromechanical_efficiency", "dimensionless", 0.9, "η_hm: displacement·Δp per torque drawn", 0.01, 1.0),
+    )
+    return ports, params
+
+
 @register
 class Pump(Component):
     """A fixed-displacement pump driven at a shaft speed (an electric motor or a diesel at its
     governed speed): Q = η_v D n into its outlet; the drive must supply T = D Δp / η_hm."""
     type = "pump"
     doc = "Fixed-displacement pump at a shaft speed (parameter or signal), with volumetric and hydro-mechanical efficiency."
-    ports = (Port("inlet", HYDRAULIC, "suction (tank)"), Port("outlet", HYDRAULIC, "pressure port"),
-             Port("speed", SIGNAL, "shaft speed [rad/s] (optional; else the parameter)", role="in", optional=True))
-    params = (
-        Param("displacement", "displacement", None, "displacement D per radian (datasheets: cm³/rev)", 1e-12, 1e-1,
-              "sizing"),
-        Param("speed", "shaft_speed", 0.0, "shaft speed n when no signal drives it", 0.0, 1e4),
-        Param("volumetric_efficiency", "dimensionless", 0.95, "η_v: flow delivered per D·n", 0.01, 1.0),
-        Param("hydromechanical_efficiency", "dimensionless", 0.9, "η_hm: D·Δp per torque drawn", 0.01, 1.0),
-    )
+    ports, params = pump_basics("displacement D")
+
     def emit(self, e):
         n = pump_speed(e, self)
         q = e.local("q", f"{e.th('volumetric_efficiency')} * {e.th('displacement')} * {n}")
@@ -182,16 +189,10 @@ class VariablePump(Component):
     pressure compensator (outlet held at a setting); every control has a pressure cut-off."""
     type = "variable_pump"
     doc = "Variable pump: displacement by a signal, a load-sensing controller (margin) or a pressure compensator."
-    ports = (Port("inlet", HYDRAULIC, "suction (tank)"), Port("outlet", HYDRAULIC, "pressure port"),
-             Port("load_sense", HYDRAULIC, "LS signal line (no flow; control load_sensing)", optional=True),
-             Port("command", SIGNAL, "displacement fraction ε in [0, 1] (control signal)", role="in", optional=True),
-             Port("speed", SIGNAL, "shaft speed [rad/s] (optional; else the parameter)", role="in", optional=True))
-    params = (
-        Param("displacement", "displacement", None, "largest displacement D_max per radian (cm³/rev)", 1e-12, 1e-1,
-              "sizing"),
-        Param("speed", "shaft_speed", 0.0, "shaft speed n when no signal drives it", 0.0, 1e4),
-        Param("volumetric_efficiency", "dimensionless", 0.95, "η_v: flow delivered per ε D n", 0.01, 1.0),
-        Param("hydromechanical_efficiency", "dimensionless", 0.9, "η_hm: ε D Δp per torque drawn", 0.01, 1.0),
+    ports = pump_basics("")[0] + (
+        Port("load_sense", HYDRAULIC, "LS signal line (no flow; control load_sensing)", optional=True),
+        Port("command", SIGNAL, "displacement fraction ε in [0, 1] (control signal)", role="in", optional=True))
+    params = pump_basics("largest displacement D_max")[1] + (
         Param("margin_pressure", "pressure", 20e5, "LS margin Δp_LS held between outlet and LS line", 0, 1e8),
         Param("pressure_setting", "pressure", 350e5, "compensator setting / cut-off p_max (chosen: 350 bar)",
               1e5, 1e9),
