@@ -1,6 +1,8 @@
 """The component library described for people (`hydro components`), from the declarations."""
 from __future__ import annotations
 
+import inspect
+
 from .circuit import did_you_mean
 from .component import REGISTRY
 from .errors import HydroError
@@ -33,4 +35,9 @@ def describe(type_: str) -> dict:
     if effects:
         sections.append(("effects (switch on with effects: [name] or {name: {param: value}})",
                          ("effect", "parameters", "what it adds"), effects))
+    equations = [(fn.__name__, " ".join(inspect.getdoc(fn).split())) for fn in cls.kernels if inspect.getdoc(fn)]
+    if cls.__doc__:
+        equations.insert(0, ("model", " ".join(inspect.getdoc(cls).split())))
+    if equations:
+        sections.append(("equations (the model and its kernels)", ("", "what it computes"), equations))
     return {"type": type_, "doc": cls.doc, "sections": sections}
