@@ -43,19 +43,34 @@ def noise_level(x: np.ndarray) -> float:
     return float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / np.sqrt(6.0))
 
 
+BLOCKS = 8   # held-out check: each record cut into 8 time blocks, fitted on 4 and judged on the others
+
+
+def block_rows(size: int, which: str | None) -> np.ndarray:
+    """Rows of one record in the fitted ("fit": blocks 0, 2, 4, 6) or the held-out ("test": 1, 3, 5,
+    7) time blocks; all rows for None. Interleaved, so both halves see every part of the cycle."""
+    if which is None:
+        return np.ones(size, bool)
+    block = (np.arange(size) * BLOCKS) // max(size, 1)
+    return (block % 2 == 0) if which == "fit" else (block % 2 == 1)
+
+
 @dataclass
 class Residuals:
-    """The weighted residual vector of a parameter set, over every experiment and signal."""
+    """The weighted residual vector of a parameter set, over every experiment and signal (or over
+    the fitted or held-out time blocks only: `rows`)."""
     model: object
     experiments: list
     params: list[FitParam]
     theta0: np.ndarray
     sigma: dict[str, float]
+    rows: str | None = None
 
     def __post_init__(self):
         lay = self.model.layout
         self.index = [[lay.param_index[q] for q in lay.bindings.get(p.name, [p.name])] for p in self.params]
-        self.masks = [{n: np.isfinite(v) for n, v in e.outputs.items()} for e in self.experiments]
+        self.masks = [{n: np.isfinite(v) & block_rows(v.size, self.rows) for n, v in e.outputs.items()}
+                      for e in self.experiments]
         self.n = int(sum(m.sum() for ms in self.masks for m in ms.values()))
 
     def theta(self, values) -> np.ndarray:

@@ -149,7 +149,8 @@ def _trial_json(model, t, exps) -> dict:
             "params": {p.name: _param_json(t.result, p.name) for p in c.params},
             "total_nrmse": error_summary(model, exps, t.result.preds)["total_nrmse"],
             "bic": t.bic, "delta_bic": t.delta_bic, "accepted": t.accepted,
-            "at_bound": t.at_bound or None}
+            "at_bound": t.at_bound or None,
+            "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]}}
 
 
 def _paper_estimate(model, exps) -> dict | None:
@@ -202,9 +203,14 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
     gap = (f" It does not reach the data: {worst[0]} is still {worst[1]['rms']:.3g} {worst[1]['unit']} RMS, more "
            "than twice the noise; the model lacks something the catalogue does not have, or the fit stalled."
            if not reaches_noise else "")
+    held = [t for t in sel.trials_ if t.held_out is not None and not t.accepted]
+    held_txt = "".join(f" {t.candidate.component}.{t.candidate.effect} lowered the BIC but, refitted on half the "
+                       f"time blocks, not the error on the other half ({t.held_out[1]:.4g} against "
+                       f"{t.held_out[0]:.4g}): it fits these samples, not the process, and is not added."
+                       for t in held)
     if not sel.selected_:
         head = (f"The declared model, fitted, leaves total NRMSE {b:.3g}{written}; no catalogue effect lowers "
-                f"the BIC by more than the threshold, so none is added.")
+                f"the BIC by more than the threshold and the error on held-out data, so none is added.{held_txt}")
         return head + (gap or " The fit reaches the noise: the declared model explains the data.")
     names = ", ".join(f"{c.component}.{c.effect}" for c in sel.selected_)
     alike = [(t.candidate, r.candidate) for t in sel.trials_ if t.accepted for r in t.rivals]
@@ -212,4 +218,4 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
                    f"equally well; to tell them apart: {' / '.join(x for x in (a.reveal, b.reveal) if x) or 'vary the conditions'}."
                    for a, b in alike)
     return (f"The declared model, fitted, leaves a structured residual (total NRMSE {b:.3g}{written}); adding "
-            f"{names} lowers it to {a:.3g}.{gap}{tell}")
+            f"{names} lowers it to {a:.3g}.{gap}{tell}{held_txt}")

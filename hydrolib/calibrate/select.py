@@ -5,7 +5,8 @@ has it), with the candidate's parameters added to the fit. Candidates are ranked
 BIC = n_eff·ln(RSS/n) + k·ln(n_eff), where n_eff corrects the sample count for the autocorrelation
 of the current model's residual (a structured residual carries far fewer independent samples than
 it has rows). The best is accepted only if it lowers the BIC by more than `threshold` (10: "very
-strong" evidence, Kass & Raftery 1995); rounds repeat until none does. Data the declared model
+strong" evidence, Kass & Raftery 1995) and, refitted on half the time blocks of every record, also
+lowers the error on the other half (data it was not fitted on); rounds repeat until none does. Data the declared model
 already explains leave a white residual, where no extra parameter can pay its ln(n) price.
 """
 from __future__ import annotations
@@ -68,6 +69,7 @@ class Trial:
     round: int
     accepted: bool = False
     at_bound: str = ""      # the parameter whose fit ended at a bound of its range ("" if none)
+    held_out: tuple | None = None   # (RSS before, RSS after) on the held-out time blocks, when checked
     rivals: list = field(default_factory=list)   # Trials within RIVAL of this one, when accepted
 
 
@@ -152,6 +154,9 @@ class EffectSelection:
             best, best_res = min(usable, key=lambda tr: tr[0].bic)
             if best.delta_bic >= -self.threshold:
                 break
+            best.held_out = self._held_out(best, best_res, current_res)
+            if best.held_out[1] >= best.held_out[0]:   # it only fits the data it was fitted on
+                break
             best.accepted = True
             # explanations the data cannot tell from the one taken: reported beside it, with the
             # experiment that would separate them (the effects' own `reveal`)
@@ -181,6 +186,19 @@ class EffectSelection:
         trial = Trial(c, r, b, b - current_bic, rnd)
         trial.at_bound = at_bound(r, len(base))
         return trial, res
+
+    def _held_out(self, best: Trial, res, current_res) -> tuple[float, float]:
+        """(RSS without, RSS with the effect) on the held-out time blocks, each model refitted on
+        the other blocks from its fit on all the data."""
+        out = []
+        for r, values in ((current_res, self.after_.values), (res, best.result.values)):
+            params = with_values(r, values)
+            half = Residuals(self.model, self.experiments, params, r.theta0, self.sigma, rows="fit")
+            got = fit(half, starts=1, seed=self.seed)
+            test = Residuals(self.model, self.experiments, params, r.theta0, self.sigma, rows="test")
+            v = test.vector(test.predictions(got.values))
+            out.append(float(v @ v))
+        return out[0], out[1]
 
     def _polish(self, best: Trial, res, n_eff, current_bic) -> None:
         """Refit the leader also from the declared values: the current fit may have bent a
