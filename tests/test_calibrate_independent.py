@@ -37,6 +37,9 @@ def _check(r, effect, name, truth):
     assert r["reaches_noise"]
     assert all(isinstance(s["indistinguishable_from"], list) for s in r["selected"])
     assert all(math.isfinite(v["value"]) for v in r["fit"].values())
+    for c in r["candidates"]:   # what was taken also predicts the time blocks it was not refitted on
+        if c["accepted"]:
+            assert c["held_out_rss"]["with"] < c["held_out_rss"]["without"], c
 
 
 @pytest.mark.parametrize("seed", [0, 1])
