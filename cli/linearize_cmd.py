@@ -19,6 +19,7 @@ def linearize(
     at: float = typer.Option(0.0, "--at", help="time [s] of the state, in a simulation from rest (0: at rest)"),
     input_: Optional[str] = typer.Option(None, "--input", help="a parameter to drive (a source's value, a $parameter) for the frequency response"),
     output: Optional[str] = typer.Option(None, "--output", help="a declared output for the frequency response"),
+    grid: bool = typer.Option(False, "--grid", help="also map the least damping ratio at the operating point near --at over the optimize: variables"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter (e.g. boom.initial_stroke=0.5m)"),
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/linearize/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write the modes as JSON here"),
@@ -27,7 +28,7 @@ def linearize(
     from hydrolib.api import run_linearization
 
     r = run_linearization(circuit, parse_sets(set_), at, lambda name: out_dir(out_, name, "linearize"),
-                          input_, output)
+                          input_, output, grid)
     table = Table(title=f"{r['circuit']}: modes at t = {at:g} s")
     for c in ("ω_n [rad/s]", "f [Hz]", "ζ", "states that move most"):
         table.add_column(escape(c), justify="right" if c != "states that move most" else "left")
@@ -41,5 +42,6 @@ def linearize(
     unstable = [m for m in r["modes"] if m["damping_ratio"] < 0]
     if unstable:
         out.print(f"[yellow]warning:[/yellow] {len(unstable)} mode(s) with negative damping: the state is unstable")
-    out.print(escape(f"results in {r['out']}/ (linearize.json{', bode.png' if 'figures' in r else ''})"))
+    figures = ", ".join(Path(f).name for f in r.get("figures", []))
+    out.print(escape(f"results in {r['out']}/ (linearize.json{', ' + figures if figures else ''})"))
     write_json(json_, {k: v for k, v in r.items() if k != "out"})

@@ -85,7 +85,7 @@ def run_sizing(path, out_dir) -> dict:
             "figures": [str(f) for f in drawn], "figure": str(drawn[0]) if drawn else None, "payload": payload}
 
 
-def run_linearization(path, sets, at, out_dir, param=None, output=None) -> dict:
+def run_linearization(path, sets, at, out_dir, param=None, output=None, grid=False) -> dict:
     """`hydro linearize`: the modes at a time of a simulation from rest, and a Bode plot from a
     parameter to a declared output if both are named. Writes linearize.json (and bode.png)."""
     from .linearize import frequency_response, linearize
@@ -106,6 +106,9 @@ def run_linearization(path, sets, at, out_dir, param=None, output=None) -> dict:
                                          "magnitude": np.abs(g).tolist(), "phase_deg": np.degrees(np.unwrap(
                                              np.angle(g))).tolist()}
         payload["figures"] = [str(bode_figure(w, g, param, output, out / "bode.png"))]
+    if grid:
+        payload["damping_map"] = _damping_map(model, values, at, out)
+        payload.setdefault("figures", []).append(str(out / "damping_map.png"))
     write_json(out / "linearize.json", payload)
     payload["out"] = str(out)
     return payload
@@ -141,6 +144,19 @@ def run_robustness(path, sets, samples, out_dir, *, workers=None, scheduler=None
                "evaluations_csv": str(out / "evaluations.csv")}
     write_json(out / "robustness.json", payload)
     return payload
+
+
+def _damping_map(model, values, at, out) -> dict:
+    """The least damping ratio at the operating point over the first two optimize: variables."""
+    from .linearize import damping_map
+    from .metrics import read_metrics
+    from .optimize.problem import read_optimize_spec
+    from .plots import damping_map_figure
+    ospec = read_optimize_spec(model.spec, read_metrics(model))
+    axes = {v.name: np.array(v.values) if v.values else np.linspace(v.lo, v.hi, 16) for v in ospec.variables[:2]}
+    dm = damping_map(model, values, at, axes)
+    damping_map_figure(dm, out / "damping_map.png")
+    return dm
 
 
 def run_export(path, sets, fmu_path) -> dict:

@@ -118,3 +118,68 @@ def frequency_response(lin: Linearisation, param: str, output: str, omegas: np.n
         c[i] = (run(yp, lin.theta)[1] - run(ym, lin.theta)[1]) / (2 * hy)
     eye = np.eye(n)
     return np.array([c @ np.linalg.solve(1j * w * eye - lin.a, b) + d for w in omegas])
+
+
+DRIFTING = ("angle", "length", "integral", "position_integral")   # states that move on at an operating point
+
+
+def operating_point(model, values: dict, at: float) -> tuple[np.ndarray, list[int], bool]:
+    """The state at which everything but the drifting states (positions, angles, integrals) is
+    stationary, near time `at` of a simulation from rest: the constant-speed lowering of a crane,
+    with its geometry frozen where it is at `at`. A design that oscillates has one too (unstable,
+    the centre of its limit cycle): found from the mean state over the last second by Powell's
+    hybrid root finder. Returns (state, the stationary states' indices, converged)."""
+    from scipy.optimize import root
+    lay = model.layout
+    th = model.theta(values)
+    tab = input_table(model, th, None)
+    sol = simulate(model, at, values)
+    keep = [i for i, q in enumerate(lay.state_quantity) if q not in DRIFTING]
+    typ = np.array(lay.typical)
+    y_end = sol.y[-1].copy()
+    start = sol.y[sol.t >= at - 1.0].mean(axis=0)
+    f = _deriv(model.module(True), at, th, tab, model.n_states)
+
+    def g(z):
+        y = y_end.copy()
+        y[keep] = z * typ[keep]
+        return f(y)[keep] / typ[keep]
+
+    r = root(g, start[keep] / typ[keep], method="hybr")
+    y = y_end.copy()
+    y[keep] = r.x * typ[keep]
+    ok = bool(r.success) and float(np.abs(g(r.x)).max()) < 1e-6
+    return y, keep, ok
+
+
+def least_damping(model, values: dict, at: float) -> float:
+    """The least damping ratio of the oscillatory modes at the operating point near `at` (NaN if
+    no operating point is found; 1 if no mode oscillates). Below zero the design oscillates by itself."""
+    y, keep, ok = operating_point(model, values, at)
+    if not ok:
+        return float("nan")
+    th = model.theta(values)
+    tab = input_table(model, th, None)
+    a = jacobian(_deriv(model.module(True), at, th, tab, model.n_states), y, model.layout.typical)
+    lam = np.linalg.eigvals(a[np.ix_(keep, keep)])
+    osc = lam[lam.imag > 1e-9]
+    return float(np.min(-osc.real / np.abs(osc))) if osc.size else 1.0
+
+
+def damping_map(model, values: dict, at: float, axes: dict[str, np.ndarray], progress=None) -> dict:
+    """The least damping ratio at the operating point over a grid of design variables: a screen
+    beside O (eq. 31) that needs no filter, window or threshold, and says why (ζ < 0: the
+    operating point itself is unstable)."""
+    t_end = default_t_end(model)
+    if not 0.0 < at <= t_end:
+        raise HydroError(f"--at {at:g} s lies outside the simulated time 0 ... {t_end:g} s (metrics.t_end)",
+                         model.spec.source.where(("metrics", "t_end")))
+    mesh = np.meshgrid(*axes.values(), indexing="ij")
+    zeta = np.full(mesh[0].size, np.nan)
+    for i in range(mesh[0].size):
+        zeta[i] = least_damping(model, {**values, **{n: float(m.flat[i]) for n, m in zip(axes, mesh)}}, at)
+        if progress:
+            progress(1)
+    return {"at": at, "axes": {n: v.tolist() for n, v in axes.items()},
+            "least_damping_ratio": [None if not np.isfinite(z) else float(z) for z in zeta.reshape(-1)],
+            "shape": list(mesh[0].shape)}

@@ -132,3 +132,28 @@ def bode_figure(omega, g, param: str, output: str, path: Path) -> Path:
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3, which="both")
     return _save(fig, path)
+
+
+def damping_map_figure(dm: dict, path: Path) -> Path:
+    """Least damping ratio at the operating point over two design variables; ζ < 0 crossed."""
+    import numpy as np
+    names = list(dm["axes"])
+    z = np.array([np.nan if v is None else v for v in dm["least_damping_ratio"]], float).reshape(dm["shape"])
+    if z.ndim == 1:
+        z = z[:, None]
+    rows, cols = dm["axes"][names[0]], dm["axes"][names[1]] if len(names) > 1 else [0.0]
+    fig, ax = subplots(figsize=(7.5, 4.5))
+    im = ax.pcolormesh(np.arange(len(cols)), np.arange(len(rows)), z, shading="nearest", cmap="RdYlGn",
+                       vmin=-0.1, vmax=0.1)
+    bad = np.argwhere(z < 0)
+    ax.plot(bad[:, 1], bad[:, 0], "kx", ms=5, lw=0.8, label="ζ < 0: oscillates by itself")
+    ax.set_yticks(np.arange(len(rows)), [f"{v:g}" for v in rows])
+    ticks = np.linspace(0, len(cols) - 1, min(6, len(cols))).round().astype(int)
+    ax.set_xticks(ticks, [f"{cols[i]:.3g}" for i in ticks])
+    ax.set_ylabel(names[0])
+    if len(names) > 1:
+        ax.set_xlabel(names[1])
+    ax.set_title(f"least damping ratio ζ at the operating point near t = {dm['at']:g} s")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.25, 1.0), fontsize=8, frameon=False)
+    fig.colorbar(im, ax=ax, label="ζ")
+    return _save(fig, path)

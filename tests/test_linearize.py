@@ -60,3 +60,19 @@ def test_the_command_writes_the_modes_and_a_bode_plot_and_refuses_a_time_outside
     assert math.cos(math.radians(fr["phase_deg"][i])) < -0.99
     r = CliRunner().invoke(app, ["linearize", str(CIRCUITS / "meter_out.yaml"), "--at", "99"])
     assert r.exit_code == 2 and "meter_out.yaml:" in r.output and "outside the simulated time" in r.output
+
+
+def test_the_damping_screen_says_which_crane_designs_oscillate_by_themselves():
+    """At the constant-speed lowering's operating point (t = 18 s, geometry frozen), the paper's
+    initial design ψ = 3, Cv_BT = 2e-6 is unstable (ζ < 0: a limit cycle, O = 133 864 bar²·s), a
+    narrow return edge or ψ = 1 is stable (ζ > 0) and oscillates several times less (eq. 31)."""
+    from hydrolib.linearize import least_damping
+    from hydrolib.metrics import solution_metrics
+    from hydrolib.simulate import simulate as run
+    model, values = load_model(CIRCUITS / "crane.yaml")
+    designs = {"paper": {"psi": 3.0, "cv_bt": 2e-6}, "dcv": {"psi": 5.0, "cv_bt": 0.7e-6},
+               "classical": {"psi": 1.0, "cv_bt": 2e-6}}
+    zeta = {k: least_damping(model, {**values, **d}, 18.0) for k, d in designs.items()}
+    o = {k: solution_metrics(run(model, values={**values, **d}))["oscillation"] for k, d in designs.items()}
+    assert zeta["paper"] < 0 < min(zeta["dcv"], zeta["classical"]), zeta
+    assert o["paper"] > 5 * max(o["dcv"], o["classical"]), o
