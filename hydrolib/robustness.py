@@ -187,9 +187,13 @@ def sensitivities(rspec: RobustnessSpec, samples: list[dict], results: list[dict
         if np.ptp(y) == 0:
             out[name] = {t.name: 0.0 for t in rspec.tolerances}
             continue
+        # its bin-merge notices are not the user's: SALib resets the warning filters inside (to
+        # "once") and replaces the formatter for good, so both are put back and nothing is shown
+        fmt = warnings.formatwarning
         with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
-            warnings.simplefilter("ignore")   # its bin-merge notices are not the user's
+            warnings.showwarning = lambda *args, **kwargs: None
             s1 = delta.analyze(problem, x, y, num_resamples=10, seed=rspec.seed)["S1"]
+        warnings.formatwarning = fmt
         out[name] = {t.name: float(max(0.0, v)) for t, v in zip(rspec.tolerances, s1)}
     return out
 
