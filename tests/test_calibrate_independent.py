@@ -37,6 +37,8 @@ def _check(r, effect, name, truth):
     assert r["reaches_noise"]
     assert all(isinstance(s["indistinguishable_from"], list) for s in r["selected"])
     assert all(math.isfinite(v["value"]) for v in r["fit"].values())
+    for s in r["selected"]:     # the true effect's evidence does not hang on a few parts of the record
+        assert s["inclusion_probability"] >= 0.9, s
     for c in r["candidates"]:   # what was taken also predicts the time blocks it was not refitted on
         if c["accepted"]:
             assert c["held_out_rss"]["with"] < c["held_out_rss"]["without"], c

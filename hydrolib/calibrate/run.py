@@ -101,7 +101,9 @@ def _results(model, sel, exps, sigma) -> dict:
         "candidates": [_trial_json(model, t, exps) for t in sel.trials_],
         "selected": [{"component": c.component, "type": c.type, "effect": c.effect,
                       "params": {p.name: _param_json(after, p.name) for p in c.params},
-                      "indistinguishable_from": _rivals(sel, c)} for c in sel.selected_],
+                      "indistinguishable_from": _rivals(sel, c),
+                      "inclusion_probability": next(t.inclusion for t in sel.trials_ if t.accepted and t.candidate == c)}
+                     for c in sel.selected_],
         "error_after": error_summary(model, exps, after.preds),
         "residual_after": analyse(model, after, exps, sols_a),
         "bic_before": sel.bic_before_, "n_samples": before.n, "n_effective": sel.n_eff_before_,

@@ -70,6 +70,7 @@ class Trial:
     accepted: bool = False
     at_bound: str = ""      # the parameter whose fit ended at a bound of its range ("" if none)
     held_out: tuple | None = None   # (RSS before, RSS after) on the held-out time blocks, when checked
+    inclusion: float | None = None  # bootstrap share of resampled records on which it is still taken
     rivals: list = field(default_factory=list)   # Trials within RIVAL of this one, when accepted
 
 
@@ -158,6 +159,8 @@ class EffectSelection:
             if best.held_out[1] >= best.held_out[0]:   # it only fits the data it was fitted on
                 break
             best.accepted = True
+            best.inclusion = inclusion_probability(self.after_.segments, best.result.segments, n_eff,
+                                                   len(best.candidate.params), self.threshold, self.seed)
             # explanations the data cannot tell from the one taken: reported beside it, with the
             # experiment that would separate them (the effects' own `reveal`)
             best.rivals = [t for t, _ in usable if t is not best and t.bic - best.bic < RIVAL
@@ -211,6 +214,25 @@ class EffectSelection:
             best.result = polished
             best.bic = bic(polished.rss, polished.n, n_eff, len(res.params))
             best.delta_bic = best.bic - current_bic
+
+
+BOOT_BLOCKS, BOOT_DRAWS = 20, 400   # blocks per record and signal; bootstrap resamples
+
+
+def inclusion_probability(before, after, n_eff, k, threshold, seed) -> float:
+    """Share of block-bootstrap resamples of the records on which the effect still lowers the BIC by
+    more than the threshold: each record and signal cut into 20 time blocks (a block keeps the
+    residual's autocorrelation), blocks drawn with replacement, the two fits' residuals compared on
+    the same draw. The fits are not repeated (the fitted values held), so this measures how much
+    the evidence hangs on a few parts of the data, not the fit's own variability."""
+    def blocks(segments):
+        return np.concatenate([[float(b @ b) for b in np.array_split(r, BOOT_BLOCKS)] for _, _, r in segments])
+    rb, ra = blocks(before), blocks(after)
+    rng = np.random.default_rng(seed)
+    draws = rng.integers(0, rb.size, (BOOT_DRAWS, rb.size))
+    delta = n_eff * np.log(np.maximum(ra[draws].sum(1), 1e-300) / np.maximum(rb[draws].sum(1), 1e-300)) \
+        + k * math.log(n_eff)
+    return float(np.mean(delta < -threshold))
 
 
 def _wanted(c: Candidate, effects) -> bool:
