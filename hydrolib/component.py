@@ -66,6 +66,7 @@ class Effect:
     doc: str
     params: tuple[Param, ...] = ()
     reveal: str = ""
+    candidate: bool = True   # False: an operating condition the user declares, never a calibration guess
 
 
 @dataclass

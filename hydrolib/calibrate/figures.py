@@ -43,7 +43,8 @@ def overlay_figure(model, exp, curves: dict, path: Path, title: str) -> Path:
 
 def ranking_figure(trials, path: Path, threshold: float) -> Path:
     """ΔBIC of every candidate in each round; accepted ones in red; the acceptance line."""
-    labels = [f"r{t.round}: {t.candidate.component}.{t.candidate.effect}" for t in trials]
+    labels = [f"r{t.round}: {t.candidate.component}.{t.candidate.effect}"
+              + (f" + {t.partner.component}.{t.partner.effect}" if t.partner else "") for t in trials]
     delta = np.array([t.delta_bic for t in trials])
     shown = np.sign(delta) * np.log10(1 + np.abs(delta))
     fig, ax = subplots(figsize=(8, 0.32 * len(trials) + 1.6))

@@ -102,7 +102,7 @@ def _results(model, sel, exps, sigma) -> dict:
         "selected": [{"component": c.component, "type": c.type, "effect": c.effect,
                       "params": {p.name: _param_json(after, p.name) for p in c.params},
                       "indistinguishable_from": _rivals(sel, c),
-                      "inclusion_probability": next(t.inclusion for t in sel.trials_ if t.accepted and t.candidate == c)}
+                      "inclusion_probability": _trial_of(sel, c).inclusion}
                      for c in sel.selected_],
         "error_after": error_summary(model, exps, after.preds),
         "residual_after": analyse(model, after, exps, sols_a),
@@ -110,9 +110,14 @@ def _results(model, sel, exps, sigma) -> dict:
     }
 
 
+def _trial_of(sel, c):
+    """The accepted trial that took c (alone, or as one of a pair)."""
+    return next(t for t in sel.trials_ if t.accepted and c in (t.candidate, t.partner))
+
+
 def _rivals(sel, c) -> list[dict]:
     """Other effects that explain these data about as well as c (ΔBIC < RIVAL), and what would tell."""
-    trial = next(t for t in sel.trials_ if t.accepted and t.candidate == c)
+    trial = _trial_of(sel, c)
     return [{"effect": f"{r.candidate.component}.{r.candidate.effect}", "bic_above": r.bic - trial.bic,
              "experiment": " / ".join(x for x in (c.reveal, r.candidate.reveal) if x) or None} for r in trial.rivals]
 
@@ -148,10 +153,11 @@ def _fit_json(result) -> dict:
 def _trial_json(model, t, exps) -> dict:
     c = t.candidate
     return {"component": c.component, "type": c.type, "effect": c.effect, "round": t.round,
-            "params": {p.name: _param_json(t.result, p.name) for p in c.params},
+            "params": {p.name: _param_json(t.result, p.name) for p in c.params + (t.partner.params if t.partner else ())},
             "total_nrmse": error_summary(model, exps, t.result.preds)["total_nrmse"],
             "bic": t.bic, "delta_bic": t.delta_bic, "accepted": t.accepted,
             "at_bound": t.at_bound or None,
+            "with": None if t.partner is None else f"{t.partner.component}.{t.partner.effect}",
             "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]}}
 
 

@@ -44,6 +44,8 @@ def candidates(model, theta) -> list[Candidate]:
     spec, lay, out = model.spec, model.layout, []
     for comp in [spec.fluid, *spec.components.values()]:
         for eff in comp.effects:
+            if not eff.candidate:
+                continue
             switch = f"{comp.name}.{eff.name}.on"
             if switch not in lay.param_index or theta[lay.param_index[switch]] > 0.5:
                 continue
@@ -71,6 +73,7 @@ class Trial:
     at_bound: str = ""      # the parameter whose fit ended at a bound of its range ("" if none)
     held_out: tuple | None = None   # (RSS before, RSS after) on the held-out time blocks, when checked
     inclusion: float | None = None  # bootstrap share of resampled records on which it is still taken
+    partner: Candidate | None = None   # a pair: the second effect, switched on with `candidate`
     rivals: list = field(default_factory=list)   # Trials within RIVAL of this one, when accepted
 
 
@@ -154,19 +157,28 @@ class EffectSelection:
                 break
             best, best_res = min(usable, key=lambda tr: tr[0].bic)
             if best.delta_bic >= -self.threshold:
-                break
+                # no effect pays alone: two together may (a pair of the three best singles)
+                pairs = [self._try_pair(a, b, current_res, n_eff, current_bic, rnd)
+                         for (a, _), (b, _) in itertools.combinations(sorted(usable, key=lambda tr: tr[0].bic)[:3], 2)]
+                self.trials_ += [t for t, _ in pairs]
+                pairs = [(t, r) for t, r in pairs if not t.at_bound and t.delta_bic < -self.threshold]
+                if not pairs:
+                    break
+                best, best_res = min(pairs, key=lambda tr: tr[0].bic)
             best.held_out = self._held_out(best, best_res, current_res)
             if best.held_out[1] >= best.held_out[0]:   # it only fits the data it was fitted on
                 break
             best.accepted = True
             best.inclusion = inclusion_probability(self.after_.segments, best.result.segments, n_eff,
-                                                   len(best.candidate.params), self.threshold, self.seed)
+                                                   len(best_res.params) - len(current_res.params), self.threshold,
+                                                   self.seed)
             # explanations the data cannot tell from the one taken: reported beside it, with the
             # experiment that would separate them (the effects' own `reveal`)
             best.rivals = [t for t, _ in usable if t is not best and t.bic - best.bic < RIVAL
                            and t.delta_bic < -self.threshold]
-            self._first.update({p.name: p.start for p in best.candidate.params})
-            self.selected_.append(best.candidate)
+            taken = [best.candidate] + ([best.partner] if best.partner else [])
+            self._first.update({p.name: p.start for c in taken for p in c.params})
+            self.selected_ += taken
             current_res, self.after_ = best_res, best.result
             self.theta_after_ = best_res.theta(best.result.values)
             n_eff = n_effective(best.result.segments)     # the next round is judged on the new residual
@@ -187,6 +199,26 @@ class EffectSelection:
         if self.progress:
             self.progress(f"round {rnd}: {c.component}.{c.effect}")
         trial = Trial(c, r, b, b - current_bic, rnd)
+        trial.at_bound = at_bound(r, len(base))
+        return trial, res
+
+    def _try_pair(self, a: Trial, b: Trial, current_res, n_eff, current_bic, rnd):
+        """Refit with two candidates on, from each one's own fitted values (no scan: their singles
+        already found their basins)."""
+        th = self.theta_after_.copy()
+        for c in (a.candidate, b.candidate):
+            th[self.model.layout.param_index[c.switch]] = 1.0
+        base = with_values(current_res, self.after_.values)
+        k_a = len(a.candidate.params)
+        extra = [FitParam(p.name, p.quantity, p.lo, p.hi, float(v)) for p, v in
+                 zip(a.candidate.params + b.candidate.params,
+                     list(a.result.values[len(base):len(base) + k_a]) + list(b.result.values[len(base):]))]
+        res = Residuals(self.model, self.experiments, base + extra, th, self.sigma)
+        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff)
+        bic_ = bic(r.rss, r.n, n_eff, len(res.params))
+        if self.progress:
+            self.progress(f"round {rnd}: {a.candidate.effect} with {b.candidate.effect}")
+        trial = Trial(a.candidate, r, bic_, bic_ - current_bic, rnd, partner=b.candidate)
         trial.at_bound = at_bound(r, len(base))
         return trial, res
 

@@ -92,7 +92,7 @@ class Fluid(Component):
                   1e-6, 1e-2, fit=False),
             Param("viscosity_100", "kinematic_viscosity", 6.8e-6, "ν at 100 °C (chosen: ISO VG 46, VI ≈ 100)",
                   1e-7, 1e-3, fit=False),
-        )),)
+        ), candidate=False),)
     kernels = (effective_bulk_modulus, temperature_factors, walther_viscosity)
     assumptions = ("Constant effective bulk modulus unless the fluid's entrained_air effect is on; no cavitation "
                    "unless its cavitation effect is on (pressures may go below zero, as in the paper's Fig. 12); "
