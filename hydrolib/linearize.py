@@ -52,15 +52,20 @@ def _deriv(mod, t, th, tab, n):
     return f
 
 
+def check_at(model, at: float, allow_rest: bool) -> None:
+    """--at within the simulated time (0, the rest state, only where a rest state is meant)."""
+    t_end = default_t_end(model)
+    if not (0.0 <= at if allow_rest else 0.0 < at) or at > t_end:
+        raise HydroError(f"--at {at:g} s lies outside the simulated time 0 ... {t_end:g} s (metrics.t_end)",
+                         model.spec.source.where(("metrics", "t_end")))
+
+
 def linearize(model, values: dict, at: float = 0.0) -> Linearisation:
     """The Jacobian of the circuit at time `at` of a simulation from rest (0: the rest state)."""
     th = model.theta(values)
     tab = input_table(model, th, None)
     mod = model.module(True)
-    t_end = default_t_end(model)
-    if not 0.0 <= at <= t_end:
-        raise HydroError(f"--at {at:g} s lies outside the simulated time 0 ... {t_end:g} s (metrics.t_end)",
-                         model.spec.source.where(("metrics", "t_end")))
+    check_at(model, at, allow_rest=True)
     if at == 0.0:
         y = initial_state(model, th, tab, mod)
     else:
@@ -87,7 +92,7 @@ def frequency_response(lin: Linearisation, param: str, output: str, omegas: np.n
     declared output, in the output's SI unit per the parameter's SI unit."""
     model = lin.model
     lay, spec = model.layout, model.spec
-    targets = lay.bindings.get(param, [param] if param in lay.param_index else [])
+    targets = lay.targets(param)
     if not targets:
         raise HydroError(f"--input {param!r} is not a parameter of the circuit (a source's value, e.g. "
                          f"'load.force', or a $parameter)", spec.source.filename)
@@ -109,13 +114,7 @@ def frequency_response(lin: Linearisation, param: str, output: str, omegas: np.n
     tp, tm = model.theta({param: v + h}, base=lin.theta), model.theta({param: v - h}, base=lin.theta)
     (fp, op), (fm, om) = run(lin.y, tp), run(lin.y, tm)
     b, d = (fp - fm) / (2 * h), (op - om) / (2 * h)
-    c = np.zeros(n)
-    for i in range(n):
-        hy = 1e-6 * max(abs(lin.y[i]), lay.typical[i])
-        yp, ym = lin.y.copy(), lin.y.copy()
-        yp[i] += hy
-        ym[i] -= hy
-        c[i] = (run(yp, lin.theta)[1] - run(ym, lin.theta)[1]) / (2 * hy)
+    c = jacobian(lambda y: np.array([run(y, lin.theta)[1]]), lin.y, lay.typical)[0]   # ∂output/∂y
     eye = np.eye(n)
     return np.array([c @ np.linalg.solve(1j * w * eye - lin.a, b) + d for w in omegas])
 
@@ -123,12 +122,12 @@ def frequency_response(lin: Linearisation, param: str, output: str, omegas: np.n
 DRIFTING = ("angle", "length", "integral", "position_integral")   # states that move on at an operating point
 
 
-def operating_point(model, values: dict, at: float) -> tuple[np.ndarray, list[int], bool]:
+def operating_point(model, values: dict, at: float):
     """The state at which everything but the drifting states (positions, angles, integrals) is
     stationary, near time `at` of a simulation from rest: the constant-speed lowering of a crane,
     with its geometry frozen where it is at `at`. A design that oscillates has one too (unstable,
     the centre of its limit cycle): found from the mean state over the last second by Powell's
-    hybrid root finder. Returns (state, the stationary states' indices, converged)."""
+    hybrid root finder. Returns (state, the stationary states' indices, converged, the rhs y -> dy/dt)."""
     from scipy.optimize import root
     lay = model.layout
     th = model.theta(values)
@@ -149,18 +148,16 @@ def operating_point(model, values: dict, at: float) -> tuple[np.ndarray, list[in
     y = y_end.copy()
     y[keep] = r.x * typ[keep]
     ok = bool(r.success) and float(np.abs(g(r.x)).max()) < 1e-6
-    return y, keep, ok
+    return y, keep, ok, f
 
 
 def least_damping(model, values: dict, at: float) -> float:
     """The least damping ratio of the oscillatory modes at the operating point near `at` (NaN if
     no operating point is found; 1 if no mode oscillates). Below zero the design oscillates by itself."""
-    y, keep, ok = operating_point(model, values, at)
+    y, keep, ok, f = operating_point(model, values, at)
     if not ok:
         return float("nan")
-    th = model.theta(values)
-    tab = input_table(model, th, None)
-    a = jacobian(_deriv(model.module(True), at, th, tab, model.n_states), y, model.layout.typical)
+    a = jacobian(f, y, model.layout.typical)
     lam = np.linalg.eigvals(a[np.ix_(keep, keep)])
     osc = lam[lam.imag > 1e-9]
     return float(np.min(-osc.real / np.abs(osc))) if osc.size else 1.0
@@ -170,10 +167,7 @@ def damping_map(model, values: dict, at: float, axes: dict[str, np.ndarray], pro
     """The least damping ratio at the operating point over a grid of design variables: a screen
     beside O (eq. 31) that needs no filter, window or threshold, and says why (ζ < 0: the
     operating point itself is unstable)."""
-    t_end = default_t_end(model)
-    if not 0.0 < at <= t_end:
-        raise HydroError(f"--at {at:g} s lies outside the simulated time 0 ... {t_end:g} s (metrics.t_end)",
-                         model.spec.source.where(("metrics", "t_end")))
+    check_at(model, at, allow_rest=False)
     mesh = np.meshgrid(*axes.values(), indexing="ij")
     zeta = np.full(mesh[0].size, np.nan)
     for i in range(mesh[0].size):

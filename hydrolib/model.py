@@ -58,6 +58,10 @@ class Layout:
     def bind(self, cparam, qualified):
         self.bindings.setdefault(cparam, []).append(qualified)
 
+    def targets(self, name) -> list[str]:
+        """The qualified parameters a name sets: a circuit parameter's bindings, or itself ([] if neither)."""
+        return self.bindings.get(name, [name] if name in self.param_index else [])
+
     def add_input(self, name):
         self.inputs[name] = (len(self.inputs) + 1, self._slot(f"input.{name}.on", 0.0))
 
@@ -91,7 +95,7 @@ class CompiledModel:
         """theta with circuit parameters (`psi`) or qualified names (`cbv.pilot_ratio`) set, in SI."""
         th = np.array(self.layout.theta0 if base is None else base, dtype=float)
         for name, v in (values or {}).items():
-            for q in self.layout.bindings.get(name, [name] if name in self.layout.param_index else []):
+            for q in self.layout.targets(name):
                 th[self.layout.param_index[q]] = v
             if name not in self.layout.bindings and name not in self.layout.param_index \
                     and name not in self.spec.parameters:   # a declared parameter no component uses: no-op

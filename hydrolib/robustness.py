@@ -98,8 +98,8 @@ def read_robustness_spec(model, metrics: dict) -> RobustnessSpec:
 
 def _param(model, name):
     """(quantity, lo, hi) of a circuit parameter or component.param."""
-    spec, lay = model.spec, model.layout
-    targets = lay.bindings.get(name, [name] if name in lay.param_index else [])
+    lay = model.layout
+    targets = lay.targets(name)
     if not targets:
         return None
     p = lay.params[targets[0]]
