@@ -11,11 +11,8 @@ import os
 import sys
 from pathlib import Path
 
-try:
-    import numba  # noqa: F401
-    HAVE_NUMBA = os.environ.get("HYDRO_NO_NUMBA", "") == ""
-except ImportError:  # pragma: no cover - numba is a dependency; this keeps debugging possible
-    HAVE_NUMBA = False
+# looked up, not imported: numba costs 0.2 s to import and the C library (csolver.py) may do without it
+HAVE_NUMBA = importlib.util.find_spec("numba") is not None and os.environ.get("HYDRO_NO_NUMBA", "") == ""
 
 _TEMPLATE = Path(__file__).parent / "solver" / "rodas.py"
 

@@ -63,7 +63,7 @@ class Translator:
                 args.append(f"double {a.arg}")
         if self.n_out > 1:
             args += [f"double *out_{i}" for i in range(self.n_out)]
-        ret = "double" if self.n_out == 1 and self.name not in ("rhs",) else "void"
+        ret = "double" if self.n_out == 1 and self.name not in ("rhs", "deriv") else "void"
         return f"static {ret} k_{self.name}({', '.join(args) or 'void'})"
 
     def function(self) -> str:
@@ -276,20 +276,30 @@ def _is_docstring(s) -> bool:
     return isinstance(s, ast.Expr) and isinstance(s.value, ast.Constant) and isinstance(s.value.value, str)
 
 
-def translate(source: str) -> str:
-    """C source of every kernel of a generated module and of its rhs(t, y, th, tab, dy, rec, u),
-    prototypes first (`source` is CompiledModel.source: the kernels, rhs and deriv)."""
-    defs = [n for n in ast.parse(source).body if isinstance(n, ast.FunctionDef)]
+def translate(source: str, host_inputs: bool = True) -> str:
+    """C source of every kernel of a generated module and of its rhs, prototypes first (`source` is
+    CompiledModel.source: the kernels, rhs and deriv).
+
+    host_inputs (the FMU): rhs(t, y, th, tab, tab_cols, dy, rec, u) takes each input's value from
+    the host's u. Otherwise (the simulation library, csolver.py) inputs come from the table as in
+    Python, and deriv(t, y, th, tab, tab_cols, dy), rhs without the records, is translated too.
+    """
+    tree = ast.parse(source)
+    defs = [n for n in tree.body if isinstance(n, ast.FunctionDef)]
     trees = [n for n in defs if n.name not in ("rhs", "deriv")]
-    rhs = next(n for n in defs if n.name == "rhs")
+    tops = [next(n for n in defs if n.name == "rhs")] + ([] if host_inputs else [next(n for n in defs if n.name == "deriv")])
     arities = {t.name: returns_of(t) for t in trees}
-    arities["rhs"] = 1
+    arities.update({t.name: 1 for t in tops})
     arrays = _propagate(trees, {t.name: arrays_of(t) for t in trees})
-    arrays["rhs"] = {"y", "th", "tab", "dy", "rec"}
-    consts = [f"static const double {n.targets[0].id} = {float(n.value.value)!r};" for n in ast.parse(source).body
+    arrays.update(rhs={"y", "th", "tab", "dy", "rec"}, deriv={"y", "th", "tab", "dy"})
+    consts = [f"static const double {n.targets[0].id} = {float(n.value.value)!r};" for n in tree.body
               if isinstance(n, ast.Assign) and len(n.targets) == 1 and isinstance(n.targets[0], ast.Name)
               and isinstance(n.value, ast.Constant) and isinstance(n.value.value, (int, float))]
-    units = [Translator(t, arities, arrays) for t in trees] + [Translator(rhs, arities, arrays, table_inputs=True)]
+    units = [Translator(t, arities, arrays) for t in trees] + \
+        [Translator(t, arities, arrays, table_inputs=host_inputs) for t in tops]
+    if not host_inputs:
+        return "\n".join(consts + [u.signature() + ";" for u in units]) + "\n\n" + \
+            "\n\n".join(u.function() for u in units) + "\n"
     rhs_unit = units[-1]
     rhs_sig = rhs_unit.signature()[:-1] + ", const double *u)"   # the host's input values
     protos = [u.signature() + ";" for u in units[:-1]] + [rhs_sig + ";"]

@@ -9,16 +9,22 @@ tests/test_filters.py checks both against scipy.signal to rounding.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
-try:
-    from numba import njit
-except ImportError:  # pragma: no cover - numba is a dependency
-    def njit(*args, **kwargs):
-        return (lambda f: f) if not args or not callable(args[0]) else args[0]
-
+BIQUAD_C = """
+void biquad(const double *x, double *y, long n, const double *c, double z0, double z1) {
+    const double b0 = c[0], b1 = c[1], b2 = c[2], a1 = c[3], a2 = c[4];
+    for (long i = 0; i < n; i++) {
+        const double xi = x[i], yi = b0 * xi + z0;
+        z0 = b1 * xi - a1 * yi + z1;
+        z1 = b2 * xi - a2 * yi;
+        y[i] = yi;
+    }
+}
+"""
 PAD = 9   # sosfiltfilt's padlen for one biquad: 3 (2 sections + 1)
 
 
@@ -39,8 +45,8 @@ def steady_state(c: np.ndarray) -> tuple[float, float]:
     return z0, r2 - a2 * z0
 
 
-@njit(cache=True)
-def _biquad(x, c, z0, z1):
+def _biquad_py(x, c, z0, z1):
+    """One direct-form-II-transposed biquad over x from the delay states (z0, z1)."""
     b0, b1, b2, a1, a2 = c[0], c[1], c[2], c[3], c[4]
     y = np.empty_like(x)
     for i in range(x.size):
@@ -50,6 +56,35 @@ def _biquad(x, c, z0, z1):
         z1 = b2 * xi - a2 * yi
         y[i] = yi
     return y
+
+
+@functools.cache
+def _kernel():
+    """The biquad compiled: C through ctypes where a compiler is (once per machine, no numba
+    import: 0.6 s of a simulate command), else numba, else the Python loop."""
+    from . import csolver
+    cc = csolver.compiler()
+    if cc is not None:
+        import ctypes
+        fn = ctypes.CDLL(str(csolver.build(BIQUAD_C, cc, "hydro_biquad"))).biquad
+        d = ctypes.POINTER(ctypes.c_double)
+        fn.argtypes = [d, d, ctypes.c_long, d, ctypes.c_double, ctypes.c_double]
+        fn.restype = None
+
+        def run(x, c, z0, z1):
+            y = np.empty_like(x)
+            fn(x.ctypes.data_as(d), y.ctypes.data_as(d), x.size, c.ctypes.data_as(d), z0, z1)
+            return y
+        return run
+    try:
+        from numba import njit
+        return njit(cache=True)(_biquad_py)
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return _biquad_py
+
+
+def _biquad(x, c, z0, z1):
+    return _kernel()(np.ascontiguousarray(x, float), np.ascontiguousarray(c, float), float(z0), float(z1))
 
 
 def lowpass_filtfilt(x: np.ndarray, cutoff: float, fs: float) -> np.ndarray:

@@ -64,7 +64,7 @@ def linearize(model, values: dict, at: float = 0.0) -> Linearisation:
     """The Jacobian of the circuit at time `at` of a simulation from rest (0: the rest state)."""
     th = model.theta(values)
     tab = input_table(model, th, None)
-    mod = model.module(True)
+    mod = model.integrator(True)
     check_at(model, at, allow_rest=True)
     if at == 0.0:
         y = initial_state(model, th, tab, mod)
@@ -99,7 +99,7 @@ def frequency_response(lin: Linearisation, param: str, output: str, omegas: np.n
     if output not in spec.outputs:
         raise HydroError(f"--output {output!r} is not a declared output ({', '.join(spec.outputs)})",
                          spec.source.where(("outputs",)))
-    mod, n = model.module(True), model.n_states
+    mod, n = model.integrator(True), model.n_states
     tab = input_table(model, lin.theta, None)
     ref = spec.outputs[output].ref
 
@@ -137,7 +137,7 @@ def operating_point(model, values: dict, at: float):
     typ = np.array(lay.typical)
     y_end = sol.y[-1].copy()
     start = sol.y[sol.t >= at - 1.0].mean(axis=0)
-    f = _deriv(model.module(True), at, th, tab, model.n_states)
+    f = _deriv(model.integrator(True), at, th, tab, model.n_states)
 
     def g(z):
         y = y_end.copy()

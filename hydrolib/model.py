@@ -91,6 +91,14 @@ class CompiledModel:
             self._modules[key] = codegen.load(self.source, compiled=key)
         return self._modules[key]
 
+    def integrator(self, compiled: bool = True):
+        """What integrates: the circuit's C library where a C compiler is (csolver.py, the same
+        numbers without numba's per-circuit compile), else module(compiled)."""
+        if compiled and "c" not in self._modules:
+            from . import csolver
+            self._modules["c"] = csolver.load(self.source, self.n_states, len(self.layout.records))
+        return (compiled and self._modules["c"]) or self.module(compiled)
+
     def theta(self, values: dict[str, float] | None = None, base=None) -> np.ndarray:
         """theta with circuit parameters (`psi`) or qualified names (`cbv.pilot_ratio`) set, in SI."""
         th = np.array(self.layout.theta0 if base is None else base, dtype=float)

@@ -1,6 +1,7 @@
 """Running a compiled circuit: initial state, inputs from data, the integrator, named results."""
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -198,7 +199,7 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     check_theta(model, th)
     tab = input_table(model, th, data)
     t_end = default_t_end(model) if t_end is None else t_end
-    mod = model.module(opt.compiled)
+    mod = model.integrator(opt.compiled)
     y0 = initial_state(model, th, tab, mod)
     t_out, atol, typ = _grid(model, t_end, opt, t_out)
     max_steps = step_limit(opt, t_end)
@@ -223,11 +224,15 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     stats = totals
     rec = np.zeros((t_out.size, max(1, len(model.layout.records))))
     mod.observe(t_out, y_out, th, tab, rec)
-    info = {"method": "RODAS4 (numba)" if opt.compiled and mod.__name__.endswith("nb") else "RODAS4 (python)",
+    info = {"method": f"RODAS4 ({_backend(mod)})",
             "rhs_evals": int(stats[0]), "jacobians": int(stats[1]), "steps": int(stats[2]),
             "rejected": int(stats[3]), "wall_s": wall, "load_s": load_s,
             "success": True, "rtol": opt.rtol}
     return Solution(model, t_out, y_out, rec, th, info)
+
+
+def _backend(mod) -> str:
+    return "C" if mod.__name__ == "hydro_c" else "numba" if mod.__name__.endswith("nb") else "python"
 
 
 def warm_up(mod, y0, th, tab, atol, typ, opt) -> float:
@@ -251,13 +256,24 @@ def failure_message(model, status, t, y, th, tab, mod) -> str:
     return f"solver failed at t = {t:.6g} s: {STATUS.get(status, 'unknown failure')}; fastest-changing states: {state}"
 
 
-def _lanes(b: int) -> int:
-    """Parallel lanes for a batch of b runs: the numba threads in use (1 without numba)."""
-    try:
-        import numba
-        return max(1, min(b, numba.get_num_threads()))
-    except ImportError:  # pragma: no cover
+_WORKERS: list[int | None] = [None]
+
+
+def set_workers(n: int | None) -> None:
+    """At most n parallel lanes in a batch (None: every core); a prange over n lanes keeps numba
+    to n threads as well."""
+    _WORKERS[0] = n
+
+
+def _lanes(b: int, mod) -> int:
+    """Parallel lanes for a batch of b runs: the cores (or set_workers) for the C library, the numba
+    threads in use for numba (1 for plain Python)."""
+    if mod.__name__ == "hydro_c":
+        return max(1, min(b, _WORKERS[0] or os.cpu_count() or 1))
+    if not mod.__name__.endswith("nb"):
         return 1
+    import numba
+    return max(1, min(b, _WORKERS[0] or numba.get_num_threads(), numba.get_num_threads()))
 
 
 def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, t_end: float | None = None,
@@ -272,7 +288,7 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
     A set whose integration fails gives None in its place (the caller decides what that costs).
     """
     opt = options or SolverOptions()
-    mod = model.module(True)
+    mod = model.integrator(True)
     t_end = default_t_end(model) if t_end is None else t_end
     thetas = np.array([model.theta(v) for v in values_list]) if thetas is None else np.array(thetas, float)
     th0 = thetas[0].copy()
@@ -305,7 +321,7 @@ def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns)
     y_outs, stats, y_lasts = np.zeros((b, t_out.size, n)), np.zeros((b, 6)), np.zeros((b, n))
     status = np.zeros(b, np.int64)
     t0 = time.perf_counter()
-    lanes = _lanes(b)
+    lanes = _lanes(b, mod)
     mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, step_limit(opt, t_end),
                         y_outs, stats, y_lasts, status, lanes)
     recs = np.zeros((b, t_out.size, max(1, len(model.layout.records))))
@@ -316,7 +332,7 @@ def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns)
         if status[i] != 0:
             sols.append(None)
             continue
-        info = {"method": "RODAS4 (numba, batch)", "rhs_evals": int(stats[i, 0]), "steps": int(stats[i, 2]),
+        info = {"method": f"RODAS4 ({_backend(mod)}, batch)", "rhs_evals": int(stats[i, 0]), "steps": int(stats[i, 2]),
                 "rejected": int(stats[i, 3]), "wall_s": wall / b, "batch_wall_s": wall, "success": True}
         if columns is None:
             sols.append(Solution(model, t_out, y_outs[i], recs[i], thetas[i], info))

@@ -35,12 +35,11 @@ def _or_none(fn, *args):
 
 
 class LocalBackend:
-    """All cores of this machine: numba threads over one batch."""
+    """All cores of this machine (or `workers` of them) over one batch."""
 
     def __init__(self, model, workers: int | None = None, chunk: int = 8):
-        import numba
-        if workers:
-            numba.set_num_threads(max(1, min(workers, numba.config.NUMBA_NUM_THREADS)))
+        from ..simulate import set_workers
+        set_workers(workers)
         self.model, self.chunk = model, chunk
         from ..metrics import read_metrics
         self.metrics = read_metrics(model)

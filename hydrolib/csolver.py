@@ -1,0 +1,184 @@
+"""The circuit and its integrator as one C library: what `simulate` runs when a C compiler is here.
+
+Why: numba compiles the integrator anew with every circuit's right-hand side (about 13 s of CPU
+for the crane, on every structural edit) and costs about 0.4 s to import. The same generated
+source, translated to C (ctranslate.py) and put before the C twin of the integrator
+(solver/rodas.c), compiles with cc in a fraction of a second and loads through ctypes, with no
+import cost. The numbers are the numba module's to the last bit (tests/test_csolver.py); without
+a compiler, or with HYDRO_BACKEND=numba, the numba module runs as before.
+
+The library is cached beside the numba cache under the hash of its C text and the compiler line,
+written under a temporary name and renamed, so parallel runs never load half a file.
+"""
+from __future__ import annotations
+
+import ast
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from .codegen import cache_dir
+from .ctranslate import Refused, translate
+from .errors import HydroError
+
+_TEMPLATE = Path(__file__).parent / "solver" / "rodas.c"
+_TABLEAU = Path(__file__).parent / "solver" / "rodas.py"
+FLAGS = ["-O2", "-shared", "-fPIC", "-std=c99"]   # no -march, no -ffast-math: the numba module's arithmetic
+
+_D = ctypes.POINTER(ctypes.c_double)
+_L, _F = ctypes.c_long, ctypes.c_double
+
+
+def compiler() -> str | None:
+    """The C compiler to use, or None (HYDRO_BACKEND=numba asks for none)."""
+    if os.environ.get("HYDRO_BACKEND", "").lower() == "numba":
+        return None
+    return shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
+
+
+def _c_array(name: str, a: np.ndarray, ctype: str) -> str:
+    flat = np.asarray(a).ravel()
+    body = ", ".join(str(int(x)) if ctype != "double" else repr(float(x)) for x in flat) or "0"
+    dims = "".join(f"[{max(1, d)}]" for d in np.shape(a))
+    return f"static const {ctype} {name}{dims or '[1]'} = {{{body}}};"
+
+
+def _tableau() -> dict[str, np.ndarray]:
+    """RO_* from rodas.py, the one place the RODAS4 coefficients are written."""
+    head = _TABLEAU.read_text().split("# --- template begins ---", 1)[1].split("@jit", 1)[0]
+    ns = {"np": np}
+    exec(compile(head, str(_TABLEAU), "exec"), ns)   # noqa: S102 - our own constant table
+    return {k: v for k, v in ns.items() if k.startswith("RO_")}
+
+
+def _pattern(source: str) -> dict[str, np.ndarray]:
+    """The generated module's Jacobian pattern arrays (numbers only: written by the compiler)."""
+    out = {}
+    for node in ast.parse(source).body:
+        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name) \
+                and node.targets[0].id.startswith("JAC_"):
+            out[node.targets[0].id] = eval(compile(ast.Expression(node.value), "<pattern>", "eval"), {"np": np})  # noqa: S307
+    return out
+
+
+def c_source(source: str, n_states: int, n_rec: int) -> str:
+    """The whole C text of one circuit's simulation library."""
+    jac = _pattern(source)
+    n_gate = int(jac["JAC_GATE_INDEX"].size)
+    extra = jac["JAC_GATE_EXTRA"].reshape(n_gate, -1) if n_gate else np.zeros((1, 1))
+    tab = _tableau()
+    lines = ["#include <math.h>", f"#define NS {n_states}", f"#define NR {max(1, n_rec)}", f"#define NG {n_gate}",
+             _c_array("JAC_BASE", jac["JAC_BASE"].astype(int).ravel(), "unsigned char"),
+             _c_array("JAC_GATE_INDEX", jac["JAC_GATE_INDEX"], "long"),
+             _c_array("JAC_GATE_ON", jac["JAC_GATE_ON"].astype(int), "unsigned char"),
+             _c_array("JAC_GATE_EXTRA", extra.astype(int), "unsigned char"),
+             f"#define RO_GAMMA {float(tab.pop('RO_GAMMA'))!r}"]
+    lines += [_c_array(k, v, "double") for k, v in tab.items()]
+    return "\n".join(lines) + "\n\n" + translate(source, host_inputs=False) + "\n" + _TEMPLATE.read_text()
+
+
+def build(text: str, cc: str, stem: str = "hydro_c") -> Path:
+    """Compile C text into a shared library, or find it in the cache; its path."""
+    digest = hashlib.sha256((text + " ".join([cc, *FLAGS])).encode()).hexdigest()[:16]
+    folder = cache_dir()
+    folder.mkdir(parents=True, exist_ok=True)
+    lib = folder / f"{stem}_{digest}.so"
+    if lib.exists():
+        return lib
+    src = folder / f"{stem}_{digest}.{os.getpid()}.c"
+    tmp = folder / f"{stem}_{digest}.{os.getpid()}.so.tmp"
+    src.write_text(text)
+    try:
+        r = subprocess.run([cc, *FLAGS, str(src), "-o", str(tmp), "-lm"], capture_output=True, text=True)
+        if r.returncode != 0:
+            raise HydroError(f"the C compiler ({cc}) failed on generated code: {r.stderr.strip()[:400]}")
+        os.replace(tmp, lib)
+    finally:
+        src.unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
+    return lib
+
+
+def _ptr(a: np.ndarray):
+    if a.dtype != np.float64 or not a.flags.c_contiguous:
+        raise ValueError("the C solver takes C-contiguous float64 arrays")
+    return a.ctypes.data_as(_D)
+
+
+class CModule:
+    """The numba module's calls (integrate, observe, rhs, deriv, and their batch forms) on the C
+    library, so that simulate.py and its callers need not know which one runs."""
+
+    __name__ = "hydro_c"
+
+    def __init__(self, path: Path, n_states: int, n_rec: int):
+        self.path, self.N_STATES, self.N_REC = path, n_states, max(1, n_rec)
+        lib = ctypes.CDLL(str(path))
+        self._integrate = lib.hydro_integrate
+        self._integrate.restype = _L
+        self._integrate.argtypes = [_D, _D, _D, _L, _D, _L, _F, _D, _D, _F, _L, _D, _D, _D]
+        self._observe = lib.hydro_observe
+        self._observe.restype = None
+        self._observe.argtypes = [_D, _L, _D, _D, _D, _L, _D]
+        self._rhs = lib.hydro_rhs
+        self._rhs.argtypes = [_F, _D, _D, _D, _L, _D, _D]
+        self._deriv = lib.hydro_deriv
+        self._deriv.argtypes = [_F, _D, _D, _D, _L, _D]
+
+    def integrate(self, y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stats, y_last) -> int:
+        y0, th, tab, t_out = (np.ascontiguousarray(a, float) for a in (y0, th, tab, t_out))
+        atol, typ = np.ascontiguousarray(atol, float), np.ascontiguousarray(typ, float)
+        return int(self._integrate(_ptr(y0), _ptr(th), _ptr(tab), tab.shape[1], _ptr(t_out), t_out.size,
+                                   float(rtol), _ptr(atol), _ptr(typ), float(h_max), int(max_steps),
+                                   _ptr(y_out), _ptr(stats), _ptr(y_last)))
+
+    def observe(self, t_out, y_out, th, tab, rec_out) -> None:
+        t_out, th, tab = (np.ascontiguousarray(a, float) for a in (t_out, th, tab))
+        self._observe(_ptr(t_out), t_out.size, _ptr(np.ascontiguousarray(y_out, float)), _ptr(th), _ptr(tab),
+                      tab.shape[1], _ptr(rec_out))
+
+    def rhs(self, t, y, th, tab, dy, rec) -> None:
+        y, th, tab = (np.ascontiguousarray(a, float) for a in (y, th, tab))
+        self._rhs(float(t), _ptr(y), _ptr(th), _ptr(tab), tab.shape[1], _ptr(dy), _ptr(rec))
+
+    def deriv(self, t, y, th, tab, dy) -> None:
+        y, th, tab = (np.ascontiguousarray(a, float) for a in (y, th, tab))
+        self._deriv(float(t), _ptr(y), _ptr(th), _ptr(tab), tab.shape[1], _ptr(dy))
+
+    def integrate_batch(self, y0s, ths, tab, t_out, rtol, atol, typ, h_max, max_steps, y_outs, stats, y_lasts,
+                        status, lanes) -> None:
+        """Every theta, `lanes` at a time: ctypes lets go of the GIL during each call."""
+        def one(b):
+            status[b] = self.integrate(y0s[b], ths[b], tab, t_out, rtol, atol, typ, h_max, max_steps,
+                                       y_outs[b], stats[b], y_lasts[b])
+        _each(one, len(ths), lanes)
+
+    def observe_batch(self, t_out, y_outs, ths, tab, rec_outs, lanes) -> None:
+        _each(lambda b: self.observe(t_out, y_outs[b], ths[b], tab, rec_outs[b]), len(ths), lanes)
+
+
+def _each(fn, n: int, lanes: int) -> None:
+    if lanes <= 1 or n <= 1:
+        for b in range(n):
+            fn(b)
+        return
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(max_workers=lanes) as pool:
+        list(pool.map(fn, range(n)))
+
+
+def load(source: str, n_states: int, n_rec: int) -> CModule | None:
+    """The C module of a generated source, or None where there is no compiler or the source holds
+    something the translator refuses (the numba module then runs)."""
+    cc = compiler()
+    if cc is None:
+        return None
+    try:
+        return CModule(build(c_source(source, n_states, n_rec), cc), n_states, n_rec)
+    except Refused:
+        return None

@@ -1,0 +1,77 @@
+"""The C library (csolver.py, solver/rodas.c) is the same integrator as the numba and the plain-Python
+modules: the same numbers to the last bit, the same step counts, the same failures."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hydrolib import csolver
+from hydrolib.api import load_model
+from hydrolib.errors import SolverError
+from hydrolib.simulate import SolverOptions, simulate
+
+ROOT = Path(__file__).resolve().parents[1]
+BUNDLED = sorted((ROOT / "circuits").glob("*.yaml"))
+needs_cc = pytest.mark.skipif(csolver.compiler() is None, reason="no C compiler: the numba module runs instead")
+
+
+@needs_cc
+def test_crane_cycle_in_c_is_the_numba_cycle_bit_for_bit(crane):
+    """The whole 25 s cycle at ψ = 3, the README's numbers: every state, record and counter."""
+    c = simulate(crane, values={"psi": 3.0})
+    assert c.stats["method"] == "RODAS4 (C)"
+    numba_mod = crane.module(True)
+    saved = crane._modules["c"]
+    crane._modules["c"] = None          # the numba module, as without a compiler
+    try:
+        nb = simulate(crane, values={"psi": 3.0})
+    finally:
+        crane._modules["c"] = saved
+    assert nb.stats["method"] == "RODAS4 (numba)" and numba_mod.__name__.endswith("nb")
+    assert np.array_equal(c.y, nb.y) and np.array_equal(c.rec, nb.rec)
+    for k in ("rhs_evals", "jacobians", "steps", "rejected"):
+        assert c.stats[k] == nb.stats[k]
+
+
+@needs_cc
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.stem)
+def test_every_bundled_circuit_in_c_is_its_python_twin(path):
+    """The first 2 s of each bundled circuit: C and the plain-Python module (the same source run
+    by the interpreter) agree exactly, so the translation and the integrator's C twin hold."""
+    model, values = load_model(path)
+    c = simulate(model, values=values, t_end=2.0)
+    py = simulate(model, values=values, t_end=2.0, options=SolverOptions(compiled=False))
+    assert c.stats["method"] == "RODAS4 (C)" and py.stats["method"] == "RODAS4 (python)"
+    assert np.array_equal(c.y, py.y) and np.array_equal(c.rec, py.rec)
+    assert c.stats["steps"] == py.stats["steps"]
+
+
+@needs_cc
+def test_a_failure_in_c_is_the_same_failure(crane):
+    """A step limit hit in C stops where the Python integrator stops, with the same message."""
+    opt = SolverOptions(max_steps=50)
+    with pytest.raises(SolverError) as c_err:
+        simulate(crane, values={"psi": 3.0}, t_end=5.0, options=opt)
+    with pytest.raises(SolverError) as py_err:
+        simulate(crane, values={"psi": 3.0}, t_end=5.0, options=SolverOptions(max_steps=50, compiled=False))
+    assert "step limit" in str(c_err.value) and str(c_err.value) == str(py_err.value)
+
+
+def test_without_a_compiler_numba_runs(monkeypatch):
+    """HYDRO_BACKEND=numba (or no cc on the PATH) gives the numba module, with the same API."""
+    monkeypatch.setenv("HYDRO_BACKEND", "numba")
+    assert csolver.compiler() is None
+    model, values = load_model(ROOT / "circuits" / "orifice_volume.yaml")
+    assert model.integrator(True) is model.module(True)
+
+
+@needs_cc
+def test_the_library_is_built_once_and_shared(tmp_path, monkeypatch):
+    """The cache holds one library per C text; a second build finds it and compiles nothing."""
+    monkeypatch.setenv("HYDRO_CACHE_DIR", str(tmp_path))
+    text = "double twice(double x) { return 2.0 * x; }\n"
+    a = csolver.build(text, csolver.compiler(), "probe")
+    mtime = a.stat().st_mtime_ns
+    b = csolver.build(text, csolver.compiler(), "probe")
+    assert a == b and b.stat().st_mtime_ns == mtime
+    assert [p.name for p in tmp_path.iterdir()] == [a.name]   # no source or temporary file left behind
