@@ -15,7 +15,7 @@ from . import components  # noqa: F401  (fills the registry)
 from .component import REGISTRY, Component, Param
 from .components.dcv import EDGE_POINTS, overlap_table
 from .errors import HydroError, HydroWarning
-from .units import QUANTITIES, _dims, describe_dims, registry, to_si
+from .units import QUANTITIES, _dims, base_si, describe_dims, text_dims, to_si
 from .yamlsrc import Source, load, loads
 
 # names reach file names, CSV headers and generated code: identifiers only, and not too long
@@ -219,15 +219,15 @@ class _Builder:
             return "dimensionless"
         if isinstance(value, str):
             try:
-                q = registry().Quantity(value)
+                dims = text_dims(value)
             except Exception:
                 self.err(path, f"cannot read '{value}' as a quantity")
                 return None
-            desc = describe_dims(q)
+            desc = describe_dims(dims)
             for name in QUANTITIES:
                 if desc == f"a {name.replace('_', ' ')}":
                     return name
-            if q.dimensionless:
+            if dims == "":
                 return "dimensionless"
             self.err(path, f"'{value}' is {desc}, not a quantity hydro knows")
             return None
@@ -495,7 +495,7 @@ def _base_si(value) -> float:
         return float(value)
     if isinstance(value, str):
         try:
-            return float(registry().Quantity(value).to_base_units().magnitude)
+            return base_si(value)
         except Exception:
             pass
     raise ValueError(f"cannot read {value!r} as a value with a unit")

@@ -82,9 +82,11 @@ def c_source(source: str, n_states: int, n_rec: int) -> str:
     return "\n".join(lines) + "\n\n" + translate(source, host_inputs=False) + "\n" + _TEMPLATE.read_text()
 
 
-def build(text: str, cc: str, stem: str = "hydro_c") -> Path:
-    """Compile C text into a shared library, or find it in the cache; its path."""
-    digest = hashlib.sha256((text + " ".join([cc, *FLAGS])).encode()).hexdigest()[:16]
+def build(text, cc: str, stem: str = "hydro_c", key: str | None = None) -> Path:
+    """Compile C text into a shared library, or find it in the cache; its path. `text` may be a
+    callable that makes the text, and `key` what names it instead: a cached library then costs no
+    translation at all."""
+    digest = hashlib.sha256(((key if key is not None else text) + " ".join([cc, *FLAGS])).encode()).hexdigest()[:16]
     folder = cache_dir()
     folder.mkdir(parents=True, exist_ok=True)
     lib = folder / f"{stem}_{digest}.so"
@@ -92,7 +94,7 @@ def build(text: str, cc: str, stem: str = "hydro_c") -> Path:
         return lib
     src = folder / f"{stem}_{digest}.{os.getpid()}.c"
     tmp = folder / f"{stem}_{digest}.{os.getpid()}.so.tmp"
-    src.write_text(text)
+    src.write_text(text() if callable(text) else text)
     try:
         r = subprocess.run([cc, *FLAGS, str(src), "-o", str(tmp), "-lm"], capture_output=True, text=True)
         if r.returncode != 0:
@@ -179,6 +181,10 @@ def load(source: str, n_states: int, n_rec: int) -> CModule | None:
     if cc is None:
         return None
     try:
-        return CModule(build(c_source(source, n_states, n_rec), cc), n_states, n_rec)
+        # named by what makes the C text: the generated source and both solver files
+        key = "\n".join([source, str(n_states), str(n_rec), _TEMPLATE.read_text(), _TABLEAU.read_text(),
+                         Path(__file__).with_name("ctranslate.py").read_text(), Path(__file__).read_text()])
+        lib = build(lambda: c_source(source, n_states, n_rec), cc, key=key)
+        return CModule(lib, n_states, n_rec)
     except Refused:
         return None

@@ -15,8 +15,10 @@ def subplots(*args, figsize=(8, 4), layout=None, **kwargs):
     return fig, fig.subplots(*args, **kwargs)
 
 
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
+def _save(fig, path: Path, margins: dict | None = None) -> Path:
+    """Save at 110 dpi. Given margins, the axes are placed by them: tight_layout draws the figure
+    once more only to measure it, a third of a figure's cost."""
+    fig.subplots_adjust(**margins) if margins else fig.tight_layout()
     fig.savefig(path, dpi=110)
     return path
 
@@ -80,7 +82,10 @@ def _group_plot(t, series, ylabel, title, path) -> Path:
     ax.set_title(title.strip())
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)  # off the data
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    # room for the legend from its longest label (8 pt text: about 4.6 pt a character, plus the line)
+    legend_in = (4.6 * max(len(label) for _, label in series) + 40) / 72
+    return _save(fig, path, {"left": 0.08, "bottom": 0.12, "top": 0.92,
+                             "right": max(0.45, 1 - 0.015 - legend_in / fig.get_figwidth())})
 
 
 def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:

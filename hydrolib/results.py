@@ -209,9 +209,9 @@ def _check_time(t, path) -> None:
 
 
 def _si_factor(unit: str) -> float:
-    from .units import registry
+    from .units import unit_factor
     try:
-        k = float(registry().Quantity(1.0, unit).to_base_units().magnitude)
+        k = unit_factor(unit)
     except Exception as exc:  # pint raises its own errors for unknown or malformed units
         raise ValueError(unit) from exc
     if not math.isfinite(k):

@@ -63,9 +63,85 @@ def registry():
     return reg
 
 
-@lru_cache(maxsize=None)
-def _dims(unit: str):
-    return registry().Quantity(1, unit).dimensionality
+MEMO_SIZE = 4000   # answers kept: a few hundred circuits' units; beyond, pint answers as before
+
+
+@lru_cache(maxsize=1)
+def _memo() -> dict:
+    """pint's answers remembered in a file beside the compile cache, for this pint install.
+
+    Why: pint costs about 0.3 s to import and build its registry, more than a warm crane
+    simulation, and a circuit's unit strings are the same on every run. Only answers are kept,
+    never errors (an error always asks pint again, for its own message)."""
+    import importlib.util
+    import json
+    import os
+    from .codegen import cache_dir
+    spec = importlib.util.find_spec("pint")
+    origin = spec.origin if spec and spec.origin else ""
+    memo = {"pint": f"{origin}:{os.stat(origin).st_mtime_ns if origin else 0}", "answers": {}, "new": False}
+    path = cache_dir() / "units-memo.json"
+    try:
+        disk = json.loads(path.read_text())
+        if disk.get("pint") == memo["pint"] and isinstance(disk.get("answers"), dict):
+            memo["answers"] = disk["answers"]
+    except (OSError, ValueError):
+        pass
+    import atexit
+    atexit.register(_save_memo, path, memo)
+    return memo
+
+
+def _save_memo(path, memo) -> None:
+    if not memo["new"]:
+        return
+    import json
+    import os
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({"pint": memo["pint"], "answers": memo["answers"]}))
+        os.replace(tmp, path)   # atomic: a parallel run reads the old file or this one, never half
+    except OSError:
+        pass                    # a cache that cannot be written must not stop a run
+
+
+def _remembered(kind: str, text: str, ask):
+    """pint's answer `ask()` for (kind, text), from the memo when known."""
+    memo = _memo()
+    key = f"{kind}|{text}"
+    if key in memo["answers"]:
+        return memo["answers"][key]
+    value = ask()
+    if len(memo["answers"]) < MEMO_SIZE:
+        memo["answers"][key] = value
+        memo["new"] = True
+    return value
+
+
+def _key(dimensionality) -> str:
+    """A dimension as comparable text: '[length]^1;[time]^-1' ('' for dimensionless)."""
+    return ";".join(f"{k}^{float(v):g}" for k, v in sorted(dict(dimensionality).items()))
+
+
+def _dims(unit: str) -> str:
+    """The dimension of a unit ('bar', 'l/min'), as _key text."""
+    return _remembered("dims", unit, lambda: _key(registry().Quantity(1, unit).dimensionality))
+
+
+def text_dims(text: str) -> str:
+    """The dimension of a value with its unit ('210 bar'), as _key text; pint's error if unreadable."""
+    return _remembered("text_dims", text, lambda: _key(registry().Quantity(text).dimensionality))
+
+
+def base_si(text: str) -> float:
+    """A value with a unit in SI base units ('100 l/min' -> 0.001667)."""
+    return _remembered("base", text, lambda: float(registry().Quantity(text).to_base_units().magnitude))
+
+
+def unit_factor(unit: str) -> float:
+    """SI per unit ('bar' -> 1e5)."""
+    return _remembered("factor", unit, lambda: float(registry().Quantity(1.0, unit).to_base_units().magnitude))
 
 
 def to_si(value, quantity: str, *, allow_bare: bool = False) -> float:
@@ -95,13 +171,12 @@ def to_si(value, quantity: str, *, allow_bare: bool = False) -> float:
     if not _NUMBER_FIRST.match(text):   # 'kg' alone would read as 1 kg: a value needs its number
         raise ValueError(f"'{value}' has no number; expected something like '{example}'")
     try:
-        q = registry().Quantity(text)
+        dims = text_dims(text)
     except Exception:
         raise ValueError(f"cannot read '{value}' as a quantity; expected something like '{example}'") from None
-    if q.dimensionality != _dims(si or "dimensionless"):
-        got = describe_dims(q)
-        raise ValueError(f"'{value}' is {got}; expected a {_name(quantity)} like '{example}'")
-    mag = float(q.to(si or "dimensionless").magnitude)
+    if dims != _dims(si or "dimensionless"):
+        raise ValueError(f"'{value}' is {describe_dims(dims)}; expected a {_name(quantity)} like '{example}'")
+    mag = _remembered(f"to {si}", text, lambda: float(registry().Quantity(text).to(si or "dimensionless").magnitude))
     if not math.isfinite(mag):
         raise ValueError(f"'{value}' is not a finite number")
     return mag
@@ -113,7 +188,7 @@ def _any_to_si(value) -> float:
     if not isinstance(value, str) or not _NUMBER_FIRST.match(value):
         raise ValueError(f"expected a number or a value with a unit, got {value!r}")
     try:
-        mag = float(registry().Quantity(value.strip()).to_base_units().magnitude)
+        mag = base_si(value.strip())
     except Exception:
         raise ValueError(f"cannot read '{value}' as a value with a unit") from None
     if not math.isfinite(mag):
@@ -121,11 +196,12 @@ def _any_to_si(value) -> float:
     return mag
 
 
-def describe_dims(q) -> str:
+def describe_dims(dims: str) -> str:
+    """'a pressure', 'dimensionless', or the dimension itself, for a _key text."""
     for name, (si, _, _) in QUANTITIES.items():
-        if si and q.dimensionality == _dims(si):
+        if si and dims == _dims(si):
             return f"a {_name(name)}"
-    return "dimensionless" if q.dimensionless else f"of dimension {q.dimensionality}"
+    return "dimensionless" if dims == "" else f"of dimension {dims.replace(';', ' ')}"
 
 
 def _name(quantity: str) -> str:
