@@ -20,10 +20,18 @@ CRANE = ROOT / "circuits" / "crane.yaml"
 HYDRO = [sys.executable, "-c", "import sys; from cli.main import main; sys.argv[0] = 'hydro'; main()"]
 
 
+def child_env(extra=None) -> dict:
+    """The environment a user's shell gives: Python's default bytecode cache on (a machine that sets
+    PYTHONDONTWRITEBYTECODE recompiles hydro's 9 000 lines on every run, 0.05-0.08 s, which no
+    installed copy does: pip writes the .pyc files at install)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    return {**env, **(extra or {})}
+
+
 def cpu_seconds(cmd, env=None) -> float:
     """User + system CPU seconds of one child process, run to its end."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT, env={**os.environ, **(env or {})})
+    subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT, env=child_env(env))
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 

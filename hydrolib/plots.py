@@ -16,10 +16,11 @@ def subplots(*args, figsize=(8, 4), layout=None, **kwargs):
 
 
 def _save(fig, path: Path, margins: dict | None = None) -> Path:
-    """Save at 110 dpi. Given margins, the axes are placed by them: tight_layout draws the figure
+    """Save as PNG at 110 dpi. Given margins, the axes are placed by them: tight_layout draws the figure
     once more only to measure it, a third of a figure's cost."""
     fig.subplots_adjust(**margins) if margins else fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    # zlib level 1: a sixth of the PNG encoding time of the default 6, for files ~20 % larger
+    fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})
     return path
 
 

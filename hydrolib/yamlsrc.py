@@ -72,13 +72,25 @@ def decode(raw: bytes, filename: str) -> str:
     return text
 
 
+# libyaml's parser where PyYAML has it (5x faster; a tenth of a second on the crane); a file it
+# refuses is read again by the pure-Python parser, whose messages and marks the errors quote
+FAST = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def _screen(text: str, filename: str) -> None:
     """Refuse, before building anything, what safe loading would still expand or recurse on:
     anchors and aliases (a self-reference recurses, an alias bomb grows to gigabytes), merge keys,
     and nesting deeper than MAX_DEPTH. The parser's events come one by one, without recursion."""
+    try:
+        _scan(text, filename, FAST)
+    except yaml.YAMLError:
+        _scan(text, filename, yaml.SafeLoader)
+
+
+def _scan(text: str, filename: str, loader) -> None:
     depth = 0
     try:
-        for ev in yaml.parse(text, Loader=yaml.SafeLoader):
+        for ev in yaml.parse(text, Loader=loader):
             where = f"{filename}:{ev.start_mark.line + 1}:{ev.start_mark.column + 1}"
             if isinstance(ev, yaml.AliasEvent) or getattr(ev, "anchor", None):
                 raise HydroError("YAML anchors and aliases (&name, *name, <<: *name) are not supported: "
@@ -92,6 +104,8 @@ def _screen(text: str, filename: str) -> None:
             elif isinstance(ev, yaml.ScalarEvent) and ev.value == "<<" and ev.style is None:
                 raise HydroError("YAML merge keys (<<) are not supported: write the values out", where)
     except yaml.MarkedYAMLError as exc:
+        if loader is not yaml.SafeLoader:
+            raise
         raise _syntax(exc, filename) from None
 
 
@@ -104,7 +118,10 @@ def _syntax(exc, filename) -> HydroError:
 def loads(text: str, filename: str = "<string>") -> Source:
     _screen(text, filename)
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        try:
+            root = yaml.compose(text, Loader=FAST)
+        except yaml.YAMLError:
+            root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as exc:
         raise _syntax(exc, filename) from None
     positions: dict[Path_, tuple[int, int]] = {}
