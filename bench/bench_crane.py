@@ -4,6 +4,7 @@ Run:  python bench/bench_crane.py        (prints a table; public tools only: tim
 """
 from __future__ import annotations
 
+import copy
 import statistics
 import sys
 import time
@@ -71,7 +72,7 @@ def multi_crane(n: int) -> str:
     for k in range(n):
         ren = lambda s: f"c{k}_{s}"  # noqa: E731
         for name, body in src["components"].items():
-            comps[ren(name)] = body
+            comps[ren(name)] = copy.deepcopy(body)   # shared objects would be dumped as YAML aliases
         for net, ports in src["connections"].items():
             conns[ren(net)] = [ren(p) for p in ports]
         init[ren("piston_side")] = "hold"
@@ -91,8 +92,14 @@ def main():
         print(f"{label}  (reference: RODAS4 rtol 1e-9, {ref.stats['rhs_evals']} rhs calls)")
         w_sp, c_sp, p2_sp, m_sp = scipy_lsoda(model, vals)
         w_nb, s_nb = median_wall(lambda: simulate(model, values=vals))
-        row("hydro RODAS4, numba (median of 7)", w_nb, s_nb.stats["rhs_evals"], s_nb["p2"], ref["p2"],
+        row(f"hydro {s_nb.stats['method']} (median of 7)", w_nb, s_nb.stats["rhs_evals"], s_nb["p2"], ref["p2"],
             solution_metrics(s_nb), mref, w_sp)
+        if s_nb.stats["method"] == "RODAS4 (C)":   # the same integrator compiled by numba, for comparison
+            numba_model, _ = load_model(ROOT / "circuits" / "crane.yaml")
+            numba_model._modules["c"] = None
+            w_n, s_n = median_wall(lambda: simulate(numba_model, values=vals))
+            row(f"hydro {s_n.stats['method']} (median of 7)", w_n, s_n.stats["rhs_evals"], s_n["p2"], ref["p2"],
+                solution_metrics(s_n), mref, w_sp)
         sweep = [simulate(model, values=vals, options=SolverOptions(rtol=SolverOptions().rtol * f))
                  for f in (0.9, 0.95, 1.05, 1.1)]
         worst_p2 = max(np.abs(s["p2"] - ref["p2"]).max() for s in [s_nb, *sweep]) / 1e5

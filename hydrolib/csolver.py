@@ -28,7 +28,10 @@ from .errors import HydroError
 
 _TEMPLATE = Path(__file__).parent / "solver" / "rodas.c"
 _TABLEAU = Path(__file__).parent / "solver" / "rodas.py"
-FLAGS = ["-O2", "-shared", "-fPIC", "-std=c99"]   # no -march, no -ffast-math: the numba module's arithmetic
+# -O3: 10.7 ms a crane cycle against 12.6 at -O2 (vectorised stage sums; bench/bench_crane.py).
+# -fno-math-errno lets sqrt inline (it changes errno only, never a value). No -march, no -ffast-math,
+# no contraction into FMA: the numba module's arithmetic, bit for bit (tests/test_csolver.py).
+FLAGS = ["-O3", "-fno-math-errno", "-ffp-contract=off", "-shared", "-fPIC", "-std=c99"]
 
 _D = ctypes.POINTER(ctypes.c_double)
 _L, _F = ctypes.c_long, ctypes.c_double
