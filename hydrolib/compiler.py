@@ -23,10 +23,13 @@ from .sparsity import jacobian_pattern
 SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, table_at, follow_band, effective_bulk_modulus)
 
 
-def compile_circuit(spec: CircuitSpec) -> CompiledModel:
+def compile_circuit(spec: CircuitSpec, emit: frozenset[str] = frozenset()) -> CompiledModel:
+    """The circuit's one ODE. `emit` ("component.effect") are effects whose code is generated
+    although the file does not switch them on (the calibration's sparse terms): the theta layout
+    is the same either way, so the two models' thetas are interchangeable."""
     nets = check_structure(spec)
     layout = lay_out(spec, nets)
-    e = Emitter(spec, nets, layout)
+    e = Emitter(spec, nets, layout, emit=frozenset(emit))
     for comp in order(spec, nets):
         e.begin(comp)
         comp.emit(e)
@@ -177,6 +180,7 @@ class Emitter:
     forces: dict[str, list[str]] = field(default_factory=dict)
     kernels: list = field(default_factory=list)
     counter: int = 0
+    emit: frozenset = frozenset()
 
     def __post_init__(self):
         self.port_net = {cp: n for n in self.nets.values() for cp in n.ports}
@@ -220,6 +224,14 @@ class Emitter:
 
     def on(self, effect) -> str:
         return f"th[{self.layout.param_index[f'{self.comp.name}.{effect}.on']}]"
+
+    def index(self, param) -> str:
+        """A parameter's theta index, for a kernel that reads several in a row from th."""
+        return str(self.layout.param_index[f"{self.comp.name}.{param}"])
+
+    def emits(self, effect) -> bool:
+        """Whether an effect that costs time when off generates code: switched on in the file, or asked for."""
+        return effect in self.comp.effects_on or f"{self.comp.name}.{effect}" in self.emit
 
     def table(self, name) -> tuple[str, str, str]:
         """A table as the kernel arguments (vector, offset, size): see regularize.pwl."""

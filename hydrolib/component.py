@@ -67,6 +67,7 @@ class Effect:
     params: tuple[Param, ...] = ()
     reveal: str = ""
     candidate: bool = True   # False: an operating condition the user declares, never a calibration guess
+    sparse: bool = False     # a dictionary of shapes, fitted as a sparse sum when the catalogue runs out
 
 
 @dataclass

@@ -63,12 +63,14 @@ def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seed=0, nois
     return path
 
 
-def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=0.0, seed=0,
-                     noise=(0.5, 0.5)):
+def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=0.0, drag=0.0, breakaway=(0.0, 1.0),
+                     seed=0, noise=(0.5, 0.5)):
     """tests/circuits/orifice_lift.yaml from its description: a 1000 kg load on a 63/36 mm cylinder
     fed through an orifice from a supply that steps 31.4 → 60 bar at 0.5 s, to 45 bar at 2 s and
     back to 60 bar at 3 s. Effects: viscous friction b·v, leakage C_l·p to the rod side (tank),
-    free air (fraction at 1 bar, κ = 1.4), friction C_p·|F_h|. Noise σ = (bar, mm)."""
+    free air (fraction at 1 bar, κ = 1.4), friction C_p·|F_h|; and two laws no catalogue effect
+    has: a drag k·v·|v| (a seal's friction growing with the square of speed) and a Stribeck-like
+    breakaway (F_b, v_b) = F_b·exp(−|v|/v_b), decaying exponentially, not as a Gaussian. Noise σ = (bar, mm)."""
     m, g, beta, a = 1000.0, 9.81, 1e9, math.pi / 4 * 0.063 ** 2
     v_dead, v0, p_atm = 0.5e-3, 5e-3, 1e5
     p_hold = m * g / a
@@ -91,7 +93,9 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
         p, s, v = y
         q = _orifice(1.0, cv, ps(t) - p)
         f_h = p * a
-        f = f_h - c_p * abs(f_h) * math.tanh(2 * v / v0) - viscous * v
+        direction = math.tanh(2 * v / v0)
+        f = f_h - c_p * abs(f_h) * direction - viscous * v - drag * v * abs(v) \
+            - breakaway[0] * math.exp(-abs(v) / breakaway[1]) * direction
         return [beta_eff(p) / (v_dead + a * (s - 0.0)) * (q - a * v - leakage * p), v, f / m - g]
 
     t = np.arange(0.0, 4.0, 0.002)

@@ -60,3 +60,35 @@ def test_independent_loaded_cylinder_with_an_orifice(tmp_path, effect, kw, name,
     r = run_calibration(ROOT / "tests" / "circuits" / "orifice_lift.yaml", [data], {}, lambda n: tmp_path / "out")
     _check(r, effect, name, truth)
     assert r["fit"]["feed.flow_coefficient"]["value"] == pytest.approx(1.2e-7, rel=0.02)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_stribeck_like_friction_is_traced_to_the_cylinder(tmp_path, seed):
+    """Extra friction decaying exponentially with speed (not the catalogue's Gaussian): what is
+    taken is the cylinder's friction, never air or a valve effect, and the error falls to the noise."""
+    data = orifice_lift_run(tmp_path / "lift.csv", seed=seed, breakaway=(3000.0, 0.02))
+    r = run_calibration(ROOT / "tests" / "circuits" / "orifice_lift.yaml", [data], {}, lambda n: tmp_path / "out")
+    assert r["selected"] and all(s["component"] == "cylinder" for s in r["selected"]), r["verdict"]
+    assert r["reaches_noise"], r["error_after"]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_friction_law_outside_the_catalogue_becomes_a_sparse_term(tmp_path, seed):
+    """A drag k·v·|v| (k = 5e5 N·s²/m²) that no catalogue effect has, offered only the cylinder's
+    dictionary of shapes: the sum taken is led by the square-of-speed shape at k·(0.1 m/s)² = 5 kN
+    (within 20 %), it predicts the held-out time blocks, the error falls to the noise, the verdict
+    says it is outside the catalogue, and the calibrated circuit runs as is to the same error."""
+    from hydrolib.calibrate.run import run_compare
+    data = orifice_lift_run(tmp_path / "lift.csv", seed=seed, drag=5e5)
+    r = run_calibration(ROOT / "tests" / "circuits" / "orifice_lift.yaml", [data], {}, lambda n: tmp_path / "out",
+                        effects=["friction_terms"])
+    term = r["new_term"]
+    assert term["accepted"] and [s["effect"] for s in r["selected"]] == ["friction_terms"], r["verdict"]
+    sizes = {k: abs(v["value"]) for k, v in term["terms"].items()}
+    assert max(sizes, key=sizes.get) == "quadratic"
+    assert term["terms"]["quadratic"]["value"] == pytest.approx(5.0, rel=0.2)          # kN at 0.1 m/s
+    assert term["held_out_rss"]["with"] < term["held_out_rss"]["without"]
+    assert r["reaches_noise"] and "no catalogue effect describes" in r["verdict"]
+    assert any(f.endswith("new_term.png") for f in r["figures"])
+    again = run_compare(r["calibrated_circuit"], [data], {}, lambda n: tmp_path / "compare")
+    assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)

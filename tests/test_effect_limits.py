@@ -237,3 +237,24 @@ def test_cavitation_releases_dissolved_air_below_saturation_and_none_above():
     assert effective_bulk_modulus(p, beta, 0.0, 0.0, 1.4, 1.0, -0.97e5, 0.2e5, 0.0, 0.01) == pytest.approx(expect)
     assert expect < 0.05 * beta                    # an air-softened oil at 0.5 bar absolute
     assert effective_bulk_modulus(-0.97e5, beta, 0.0, 0.0, 1.4, 1.0, -0.97e5, 0.2e5, 0.0, 0.01) < 1e-5 * beta
+
+
+def test_friction_terms_vanish_at_rest_and_the_symmetric_shapes_turn_with_the_motion():
+    """The dictionary's sum is friction: nothing at standstill whatever the coefficients; the
+    symmetric shapes flip with v, the two direction shapes do not; each reads its own coefficient."""
+    import numpy as np
+
+    from hydrolib.components.cylinder import FRICTION_TERMS, friction_terms
+    rng = np.random.default_rng(3)
+    th = np.concatenate([[7.0, 7.0], rng.normal(0, 100, len(FRICTION_TERMS))])   # read from offset 2
+    for p in (0.0, 50e5, 200e5):
+        assert friction_terms(0.0, 0.005, p, p, th, 2) == 0.0
+    sym, direction = th.copy(), th.copy()
+    sym[2 + 8:] = 0.0                 # all but the two direction shapes
+    direction[2:2 + 8] = 0.0
+    for v in (1e-4, 3e-3, 0.05, 0.3):
+        assert friction_terms(-v, 0.005, 80e5, 10e5, sym, 2) == pytest.approx(-friction_terms(v, 0.005, 80e5, 10e5, sym, 2))
+        assert friction_terms(-v, 0.005, 80e5, 10e5, direction, 2) == pytest.approx(friction_terms(v, 0.005, 80e5, 10e5, direction, 2))
+    one = np.zeros(len(FRICTION_TERMS))
+    one[2] = 1000.0                   # quadratic alone: 1 kN at 0.1 m/s
+    assert friction_terms(0.1, 0.005, 0.0, 0.0, one, 0) == pytest.approx(1000.0)

@@ -58,3 +58,47 @@ def ranking_figure(trials, path: Path, threshold: float) -> Path:
     ax.legend(loc="lower right", fontsize=8)
     ax.grid(alpha=0.3, axis="x")
     return _save(fig, path)
+
+
+def term_figure(sel, trial, exps, path: Path) -> Path:
+    """The sum of shapes over the rod speed (at the data's median chamber pressure), beside the
+    binned residual force where a measured output is that cylinder's force: the two should agree
+    where the term explains what was left."""
+    from ..components.cylinder import friction_terms
+    from .compare import predict
+    comp = trial.candidate.component
+    preds_before, th_before, th = trial.before
+    model = sel.model if trial.accepted else _with_term_code(sel.model, trial)
+    lay = model.layout
+    k0 = lay.param_index[f"{comp}.{trial.candidate.effect}.coulomb"]
+    v0 = th[lay.param_index[f"{comp}.friction_velocity"]]
+    sols = [predict(model, x, th)[1] for x in exps]
+    vs = np.concatenate([s[f"{comp}.velocity"] for s in sols if s is not None])
+    chambers = [f"{net}.p" for net, ports in model.spec.nets.items() if (comp, "piston") in ports or (comp, "rod") in ports]
+    pm = float(np.median(np.concatenate([np.mean([s[c] for c in chambers], axis=0) for s in sols if s is not None])))
+    v = np.linspace(np.min(vs), np.max(vs), 401)   # over the speeds the data visited
+    g = np.array([friction_terms(x, v0, pm, pm, th, k0) for x in v])
+    fig, ax = subplots(figsize=(8, 4.2))
+    ax.plot(v * 1e3, g, lw=1.5, color="tab:red", label="fitted sum of shapes")
+    for name, x, pred in ((n, x, p) for x, p in zip(exps, preds_before) if p is not None for n in x.outputs):
+        if model.spec.outputs.get(name) is not None and model.spec.outputs[name].ref == f"{comp}.force":
+            sol = predict(model, x, th_before)[1]
+            vel = np.interp(x.t, sol.t, sol[f"{comp}.velocity"])
+            miss = pred[name] - x.outputs[name]   # friction the model before the term lacks (it subtracts)
+            edges = np.linspace(v[0], v[-1], 41)
+            idx = np.digitize(vel, edges)
+            centre = [0.5 * (edges[i - 1] + edges[i]) for i in range(1, edges.size) if np.any(idx == i)]
+            mean = [float(np.nanmean(miss[idx == i])) for i in range(1, edges.size) if np.any(idx == i)]
+            ax.plot(np.array(centre) * 1e3, mean, "o", ms=3, label=f"friction the model lacked, binned ({x.name})")
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_xlabel(f"{comp} speed v [mm/s]")
+    ax.set_ylabel("friction beyond the catalogue [N]")
+    ax.set_title(f"{comp}.{trial.candidate.effect}: {'accepted' if trial.accepted else 'not taken'}")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def _with_term_code(model, trial):
+    from ..compiler import compile_circuit
+    return compile_circuit(model.spec, emit=frozenset({f"{trial.candidate.component}.{trial.candidate.effect}"}))

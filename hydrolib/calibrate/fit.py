@@ -124,9 +124,10 @@ class FitResult:
 
 
 def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = None,
-        also_from: list | None = None) -> FitResult:
+        also_from: list | None = None, loss: str = "soft_l1") -> FitResult:
     """Best of `starts` robust fits: the declared values first, then random points in the bounds,
-    then any parameter sets in `also_from` (SI)."""
+    then any parameter sets in `also_from` (SI). loss="linear": plain least squares, the estimator
+    the BIC's RSS judges (the sparse term uses it: a robust loss may trade RSS for its own cost)."""
     if not res.params:
         preds = res.predictions([])
         r = res.vector(preds)
@@ -152,7 +153,7 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
 
     best, nfev = None, 0
     for x0 in x0s:
-        r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss="soft_l1", f_scale=3.0,
+        r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=loss, f_scale=3.0,
                           x_scale="jac", xtol=1e-8, ftol=1e-8, gtol=1e-8, max_nfev=60)
         raw = fun(r.x)
         rss = float(raw @ raw)

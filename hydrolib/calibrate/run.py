@@ -10,7 +10,7 @@ from ..jsonio import write_json
 from ..units import display_unit
 from .compare import error_summary, predict
 from .data import load_experiments
-from .figures import overlay_figure, ranking_figure
+from .figures import overlay_figure, ranking_figure, term_figure
 from .fit import noise_level
 from .residual import analyse
 from .select import EffectSelection
@@ -92,7 +92,7 @@ def _results(model, sel, exps, sigma) -> dict:
     """The JSON of issue 6: fits, errors E before/after, residual evidence, candidates, selection."""
     before, after = sel.before_, sel.after_
     sols_b = [predict(model, x, sel.theta_before_)[1] for x in exps]
-    sols_a = [predict(model, x, sel.theta_after_)[1] for x in exps]
+    sols_a = [predict(sel.model, x, sel.theta_after_)[1] for x in exps]   # with a new term's code
     return {
         "fit": _fit_json(after), "fit_before": _fit_json(before),
         "noise": {n: _in_unit(model, n, s) for n, s in sigma.items()},
@@ -107,7 +107,34 @@ def _results(model, sel, exps, sigma) -> dict:
         "error_after": error_summary(model, exps, after.preds),
         "residual_after": analyse(model, after, exps, sols_a),
         "bic_before": sel.bic_before_, "n_samples": before.n, "n_effective": sel.n_eff_before_,
+        "new_term": _term_json(sel),
     }
+
+
+def _term_json(sel) -> dict | None:
+    """The sum of shapes tried when the catalogue ran out (None if the residual was white by then)."""
+    t = next((t for t in sel.trials_ if t.sparse), None)
+    if t is None:
+        return None
+    c = t.candidate
+    return {"component": c.component, "effect": c.effect, "accepted": t.accepted,
+            "terms": {p.name.rsplit(".", 1)[1]: _param_json(t.result, p.name) for p in c.params},
+            "delta_bic": t.delta_bic, "at_bound": t.at_bound or None,
+            "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]},
+            "description": describe_term(sel.model, t), "inclusion_probability": t.inclusion}
+
+
+def describe_term(model, trial) -> str:
+    """The term in an engineer's words: which component, which shapes, how large."""
+    comp = model.spec.components[trial.candidate.component]
+    docs = {p.name: p.doc for e in comp.effects if e.name == trial.candidate.effect for p in e.params}
+    parts = []
+    k = len(trial.candidate.params)
+    for p, v in zip(trial.result.params[-k:], trial.result.values[-k:]):
+        short = p.name.rsplit(".", 1)[1]
+        formula, _, words = docs.get(short, short).partition(": ")
+        parts.append(f"{words or short}, {v:+.3g} N·{formula.removeprefix('c·')}")
+    return f"{comp.name} friction follows a law no catalogue effect describes: " + "; ".join(parts)
 
 
 def _trial_of(sel, c):
@@ -128,6 +155,9 @@ def _figures(model, sel, exps, out: Path, threshold) -> list[str]:
                for x, pb, pa in zip(exps, sel.before_.preds, sel.after_.preds)]
     if sel.trials_:
         figures.append(str(ranking_figure(sel.trials_, out / "candidates.png", threshold)))
+    term = next((t for t in sel.trials_ if t.sparse), None)
+    if term is not None:
+        figures.append(str(term_figure(sel, term, exps, out / "new_term.png")))
     return figures
 
 
@@ -188,10 +218,10 @@ def _informative(exps) -> None:
 def _check_effects(model, effects) -> None:
     """--effects names catalogue effects of this circuit (component.effect or effect)."""
     from ..circuit import did_you_mean
-    from .select import candidates
+    from .select import candidates, sparse_effects
     if effects in ("auto", "none"):
         return
-    known = {f"{c.component}.{c.effect}" for c in candidates(model, model.theta())}
+    known = {f"{c.component}.{c.effect}" for c in candidates(model, model.theta())} | set(sparse_effects(model))
     short = {k.split(".", 1)[1] for k in known}
     for name in effects:
         if name not in known and name not in short:
@@ -220,10 +250,13 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
         head = (f"The declared model, fitted, leaves total NRMSE {b:.3g}{written}; no catalogue effect lowers "
                 f"the BIC by more than the threshold and the error on held-out data, so none is added.{held_txt}")
         return head + (gap or " The fit reaches the noise: the declared model explains the data.")
+    term = next((t for t in sel.trials_ if t.sparse and t.accepted), None)
+    outside = (f" Outside the catalogue: {describe_term(sel.model, term)} (a sum of shapes fitted to the "
+               f"residual, ΔBIC {term.delta_bic:.0f}, and lower error on held-out time blocks).") if term else ""
     names = ", ".join(f"{c.component}.{c.effect}" for c in sel.selected_)
     alike = [(t.candidate, r.candidate) for t in sel.trials_ if t.accepted for r in t.rivals]
     tell = "".join(f" On these data {a.component}.{a.effect} and {b.component}.{b.effect} explain it about "
                    f"equally well; to tell them apart: {' / '.join(x for x in (a.reveal, b.reveal) if x) or 'vary the conditions'}."
                    for a, b in alike)
     return (f"The declared model, fitted, leaves a structured residual (total NRMSE {b:.3g}{written}); adding "
-            f"{names} lowers it to {a:.3g}.{gap}{tell}{held_txt}")
+            f"{names} lowers it to {a:.3g}.{outside}{gap}{tell}{held_txt}")

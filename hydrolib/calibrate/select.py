@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .fit import FitParam, Residuals, fit
-from .residual import n_effective
+from .residual import lag1, n_effective
 
 THRESHOLD = 10.0
 
@@ -37,6 +37,11 @@ class Candidate:
     @property
     def switch(self) -> str:
         return f"{self.component}.{self.effect}.on"
+
+
+def sparse_effects(model) -> list[str]:
+    """'component.effect' of every dictionary effect (fitted when the catalogue runs out)."""
+    return [f"{c.name}.{e.name}" for c in model.spec.components.values() for e in c.effects if e.sparse]
 
 
 def candidates(model, theta) -> list[Candidate]:
@@ -75,6 +80,8 @@ class Trial:
     inclusion: float | None = None  # bootstrap share of resampled records on which it is still taken
     partner: Candidate | None = None   # a pair: the second effect, switched on with `candidate`
     rivals: list = field(default_factory=list)   # Trials within RIVAL of this one, when accepted
+    sparse: bool = False    # a sum of dictionary shapes outside the catalogue (EffectSelection._sparse)
+    before: tuple | None = None   # sparse: (predictions, theta) of the model it was fitted to, its own theta
 
 
 SCAN_POINTS = 9   # per parameter: a log grid two decades either side of the declared typical value
@@ -183,6 +190,9 @@ class EffectSelection:
             self.theta_after_ = best_res.theta(best.result.values)
             n_eff = n_effective(best.result.segments)     # the next round is judged on the new residual
             current_bic = bic(best.result.rss, best.result.n, n_eff, len(best_res.params))
+        self.term_ = None
+        if self.effects != "none" and structured(self.after_.segments):
+            self._sparse(current_res, n_eff, current_bic, rnd)
         return self
 
     def _try(self, c: Candidate, current_res, n_eff, current_bic, rnd):
@@ -228,9 +238,9 @@ class EffectSelection:
         out = []
         for r, values in ((current_res, self.after_.values), (res, best.result.values)):
             params = with_values(r, values)
-            half = Residuals(self.model, self.experiments, params, r.theta0, self.sigma, rows="fit")
+            half = Residuals(r.model, self.experiments, params, r.theta0, self.sigma, rows="fit")
             got = fit(half, starts=1, seed=self.seed)
-            test = Residuals(self.model, self.experiments, params, r.theta0, self.sigma, rows="test")
+            test = Residuals(r.model, self.experiments, params, r.theta0, self.sigma, rows="test")
             v = test.vector(test.predictions(got.values))
             out.append(float(v @ v))
         return out[0], out[1]
@@ -246,6 +256,109 @@ class EffectSelection:
             best.result = polished
             best.bic = bic(polished.rss, polished.n, n_eff, len(res.params))
             best.delta_bic = best.bic - current_bic
+
+
+    def _sparse(self, current_res, n_eff, current_bic, rnd) -> None:
+        """When the catalogue runs out and the residual is still structured: a sparse sum of a
+        component's dictionary of shapes (an effect with `sparse`, e.g. the cylinder's
+        friction_terms). Each coefficient's effect on the weighted residual is measured once (one
+        batch), the best subset of at most MAX_TERMS by the BIC of that linear problem is refitted
+        with the simulation in the loop, and judged by the same BIC, bound and held-out rules as
+        a catalogue effect. The model gains the term's code only here (compile_circuit's emit)."""
+        from ..compiler import compile_circuit
+        best = None
+        for comp in self.model.spec.components.values():
+            for eff in (e for e in comp.effects if e.sparse and _wanted(Candidate(comp.name, comp.type, e.name, ()),
+                                                                          self.effects)):
+                switch = f"{comp.name}.{eff.name}.on"
+                if self.theta_after_[self.model.layout.param_index[switch]] > 0.5:
+                    continue
+                model = compile_circuit(self.model.spec, emit=frozenset({f"{comp.name}.{eff.name}"}))
+                th = self.theta_after_.copy()
+                th[model.layout.param_index[switch]] = 1.0
+                base = with_values(current_res, self.after_.values)
+                size = _force_scale(comp)
+                terms = [FitParam(f"{comp.name}.{eff.name}.{p.name}", p.quantity, -1e3 * size, 1e3 * size, 0.0)
+                         for p in eff.params]
+                subset, lin_bic, coef = _best_subset(Residuals(model, self.experiments, base + terms, th, self.sigma),
+                                                     [p.start for p in base], size, n_eff, current_bic, len(base))
+                if subset and (best is None or lin_bic < best[0]):
+                    chosen = [FitParam(terms[i].name, terms[i].quantity, terms[i].lo, terms[i].hi,
+                                       float(np.clip(c, terms[i].lo, terms[i].hi))) for i, c in zip(subset, coef)]
+                    best = (lin_bic, comp, eff, model, th, base, chosen)
+        if best is None:
+            return
+        _, comp, eff, model, th, base, chosen = best
+        res = Residuals(model, self.experiments, base + chosen, th, self.sigma)
+        # from the linear solution, and from zero (the model as it stands)
+        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, loss="linear",
+                also_from=[[p.start for p in base] + [0.0] * len(chosen)])
+        b = bic(r.rss, r.n, n_eff, len(res.params))
+        cand = Candidate(comp.name, comp.type, eff.name, tuple(chosen), eff.reveal)
+        trial = Trial(cand, r, b, b - current_bic, rnd + 1)
+        trial.at_bound = at_bound(r, len(base))
+        trial.sparse = True
+        trial.before = (self.after_.preds, self.theta_after_.copy(), res.theta(r.values))   # for its figure
+        self.trials_.append(trial)
+        if self.progress:
+            self.progress(f"outside the catalogue: {comp.name}.{eff.name}")
+        if trial.at_bound or trial.delta_bic >= -self.threshold:
+            return
+        trial.held_out = self._held_out(trial, res, current_res)
+        if trial.held_out[1] >= trial.held_out[0]:
+            return
+        trial.accepted = True
+        trial.inclusion = inclusion_probability(self.after_.segments, r.segments, n_eff, len(chosen),
+                                                self.threshold, self.seed)
+        self.selected_.append(cand)
+        self.model, self.after_, self.theta_after_ = model, r, res.theta(r.values)
+        self.term_ = trial
+
+
+STRUCTURED = 0.5   # lag-1 autocorrelation above which a signal's residual is still structured
+
+
+def structured(segments) -> bool:
+    """Some signal's residual in some record is not white: what a missing law leaves."""
+    return any(lag1(r) > STRUCTURED for _, _, r in segments if r.size > 10)
+MAX_TERMS = 3      # shapes in a sparse sum at most: more would be a curve fit, not an explanation
+COLLINEAR = 100.0  # condition number of a subset's unit columns above which its shapes are one
+
+
+def _force_scale(comp) -> float:
+    """A force [N] to size a friction sum's coefficients by: the declared static friction, or the
+    hydraulic force of 1 bar on the piston, whichever is larger."""
+    area = 0.25 * math.pi * comp.values.get("piston_diameter", 0.0) ** 2
+    return max(comp.values.get("static_friction", 0.0), 1e5 * area, 1.0)
+
+
+def _best_subset(res, current, size, n_eff, current_bic, n_base):
+    """(indices, BIC, coefficients) of the best subset of at most MAX_TERMS dictionary shapes for the
+    linearised problem r + J c ≈ 0, J measured by one batch of simulations at coefficient
+    `size`·1e-2; ((), inf, None) if none lowers the BIC. Exhaustive: ten shapes give 175 subsets of
+    small least squares."""
+    k = len(res.params) - n_base
+    step = 1e-2 * size
+    points = [list(current) + [0.0] * k] + [list(current) + [step if j == i else 0.0 for j in range(k)]
+                                              for i in range(k)]
+    cols = res.batch(points)
+    r0 = cols[0]
+    jac = np.column_stack([(c - r0) / step for c in cols[1:]])
+    usable = [i for i in range(k) if np.all(np.isfinite(jac[:, i])) and np.any(jac[:, i] != 0)]
+    best, best_bic, best_c = (), math.inf, None
+    for m in range(1, MAX_TERMS + 1):
+        for subset in itertools.combinations(usable, m):
+            a = jac[:, subset]
+            # shapes the data cannot tell apart (sat(v) and |sat(v)| on a one-way stroke) would fit
+            # as a huge pair that cancels: such a subset explains nothing
+            if m > 1 and np.linalg.cond(a / np.linalg.norm(a, axis=0)) > COLLINEAR:
+                continue
+            c, *_ = np.linalg.lstsq(a, -r0, rcond=None)
+            rss = float(np.sum((r0 + a @ c) ** 2))
+            b = bic(rss, r0.size, n_eff, n_base + m)
+            if b < best_bic and b < current_bic:
+                best, best_bic, best_c = subset, b, c
+    return best, best_bic, best_c
 
 
 BOOT_BLOCKS, BOOT_DRAWS = 20, 400   # blocks per record and signal; bootstrap resamples

@@ -42,6 +42,35 @@ def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end,
     return f
 
 
+# friction_terms: each coefficient in N at the scales 0.1 m/s and 100 bar; the names are what the
+# verdict and the calibrated YAML say
+FRICTION_TERMS = (
+    ("coulomb", "c·sat(v): more constant friction"),
+    ("viscous", "c·v/0.1 m/s: friction growing with speed"),
+    ("quadratic", "c·sat(v)·(v/0.1 m/s)²: drag growing with the square of speed"),
+    ("root_speed", "c·sat(v)·√(|v|/0.1 m/s): friction growing with the root of speed (a lubricated seal)"),
+    ("breakaway_1mm", "c·sat(v)·exp(−(v/1 mm/s)²): extra friction below about 1 mm/s"),
+    ("breakaway_10mm", "c·sat(v)·exp(−(v/10 mm/s)²): extra friction below about 10 mm/s"),
+    ("decay_3mm", "c·sat(v)·exp(−|v|/3 mm/s): extra friction decaying with speed"),
+    ("pressure", "c·sat(v)·p̄/100 bar: friction growing with the mean chamber pressure p̄"),
+    ("direction", "c·|sat(v)|: friction larger extending than retracting by c"),
+    ("direction_pressure", "c·|sat(v)|·p̄/100 bar: a direction difference growing with pressure"),
+)
+
+
+def friction_terms(v, v0, p_a, p_b, c, k):
+    """The friction_terms effect: Σ c_k·shape_k(v, p̄) [N] along the motion (subtracted from the rod
+    force like any friction); c[k:k+10] are the coefficients in FRICTION_TERMS order."""
+    d = sat(v, v0)
+    x = v / 0.1                      # speed at the 0.1 m/s scale
+    pm = 0.5 * (p_a + p_b) / 1e7     # mean chamber pressure at the 100 bar scale
+    a1 = v / 0.001
+    a10 = v / 0.01
+    return (d * (c[k] + c[k + 2] * x * x + c[k + 3] * math.sqrt(abs(x)) + c[k + 4] * math.exp(-a1 * a1)
+                 + c[k + 5] * math.exp(-a10 * a10) + c[k + 6] * math.exp(-abs(v) / 0.003) + c[k + 7] * pm)
+            + c[k + 1] * x + abs(d) * (c[k + 8] + c[k + 9] * pm))
+
+
 @register
 class Cylinder(Component):
     type = "cylinder"
@@ -81,8 +110,12 @@ class Cylinder(Component):
         Effect("direction_friction", "friction that differs by direction: larger by Δ extending than retracting",
                (Param("difference", "force", 1.0, "Δ = F_extending − F_retracting (negative: the other way)",
                       -1e6, 1e6),)),
+        Effect("friction_terms", "friction outside the catalogue: a sparse sum of shapes of v and p̄ "
+               "(calibration fits it when the catalogue runs out)",
+               tuple(Param(n, "force", 0.0, doc, -1e6, 1e6) for n, doc in FRICTION_TERMS),
+               reveal="move at many speeds in both directions", candidate=False, sparse=True),
     )
-    kernels = (cylinder_chambers, cylinder_force)
+    kernels = (cylinder_chambers, cylinder_force, friction_terms)
     assumptions = ("Cylinder friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck "
                    "effect. End stops are a stiff spring-damper (reference page).",)
 
@@ -102,6 +135,10 @@ class Cylinder(Component):
                    e.on("pressure_friction"), e.th("pressure_friction.coefficient"), e.on("stribeck"),
                    e.th("stribeck.breakaway"), e.th("stribeck.speed"), e.on("direction_friction"),
                    e.th("direction_friction.difference"))
+        if e.emits("friction_terms"):   # only a circuit that uses the sum carries its code
+            terms = e.call(friction_terms, v, e.th("friction_velocity"), p_a, p_b, "th",
+                           e.index("friction_terms.coulomb"))
+            f = e.local("f_terms", f"{f} - {e.on('friction_terms')} * {terms}")
         e.force("mech", f)
         e.sig_out("position", s)
         e.sig_out("force", f)
