@@ -120,6 +120,11 @@ class Component:
         """Warnings where this component's results leave its validity (sentences)."""
         return []
 
+    def implausible(self, effect: str, value, sol) -> str:
+        """Why a fitted effect is not physical on this run ("" if it is); value(name) reads the
+        effect's fitted parameter. Calibration refuses such a fit, as it refuses one at a bound."""
+        return ""
+
     def initial(self, value) -> dict[str, float]:
         """Initial values of the internal states, given `value(name)` of this component's params."""
         return {s.name: 0.0 for s in self.states}

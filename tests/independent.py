@@ -108,3 +108,109 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
     rows = ["time [s],ps [bar],p [bar],s [mm]"] + [f"{a_:.4f},{b:.5f},{c:.4f},{d:.4f}" for a_, b, c, d in zip(t, supply, p, s)]
     path.write_text("\n".join(rows) + "\n")
     return path
+
+
+def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0, seed=0, noise=(0.5, 0.5),
+              rate=200):
+    """The crane of ../shared/reference/crane.md from its description: boom, cylinder, CBV with its
+    check valve, the 1.5 l line, the compensated 4-edge DCV with its 2nd-order spool, fed forward
+    from the velocity trapezoid. Effects: free air (fraction at 1 bar, κ = 1.4) in every volume, a
+    leak C_l·(p2 − p3) across the piston, viscous friction b·v. Writes u_ref and p1-p3 [bar] ±
+    noise[0], s [mm] ± noise[1], at `rate` Hz."""
+    beta, dp_t, p_s, p0 = 1e9, 0.2 * BAR, 210 * BAR, 7 * BAR
+    cv, cv_cbv, cv_cv = 2e-6, 1.58e-6, 1.58e-6
+    a_p = math.pi / 4 * 0.125 ** 2
+    phi = 1 - (0.080 / 0.125) ** 2
+    m, g, r_g, k_g, l_min, h = 5000.0, 9.81, 4.0, 1.5, 1.536, 1.0
+    bx, by, rc = 0.70, -0.98, 2.0
+    inertia = m * (r_g ** 2 + k_g ** 2)
+
+    def q(xi, c, dp):    # the reference page's orifice law, with its laminar region
+        return xi * c * dp / (dp * dp + dp_t * dp_t) ** 0.25
+
+    def clip(x, lo=0.0, hi=1.0):
+        return min(hi, max(lo, x))
+
+    def xi_at(y):
+        if y <= -0.02:
+            return 0.0
+        if y <= 0.10:
+            return 0.03 * (y + 0.02) / 0.12
+        return min(1.0, 0.03 + 0.97 * (y - 0.10) / 0.90)
+
+    def geometry(th):
+        cx, cy = rc * math.cos(th), rc * math.sin(th)
+        dx, dy = cx - bx, cy - by
+        length = math.hypot(dx, dy)
+        arm = (dx * -rc * math.sin(th) + dy * rc * math.cos(th)) / length
+        return length - l_min, arm
+
+    def v_ref(t):
+        v_max, t_r = 1.0 / (10.0 - 1.5), 1.5
+
+        def trap(tau):
+            if tau <= 0 or tau >= 10.0:
+                return 0.0
+            return v_max * min(1.0, tau / t_r, (10.0 - tau) / t_r)
+        return trap(t - 1.0) - trap(t - 13.0)
+
+    def u_ref(t):
+        v = v_ref(t)
+        return clip((7.4 if v >= 0 else 4.3) * v, -1.0, 1.0)
+
+    def stiffness(p):
+        if air <= 0:
+            return beta
+        p_abs = max(p + 1e5, 1e4)
+        v_air = air * (1e5 / p_abs) ** (1 / 1.4)
+        x = v_air / (1 - air + v_air)
+        return 1 / ((1 - x) / beta + x / (1.4 * p_abs))
+
+    def rhs(t, z):
+        p1, p2, p3, th, om, y, yd = z
+        s, arm = geometry(th)
+        v = arm * om
+        ls = p1 if y > 0 else p3 if y < 0 else 0.0
+        p_c = ls + min(p0, max(p_s - ls, 0.0))
+        q_pb = q(clip((y - 0.1) / 0.9), cv, p_c - p1)
+        q_pa = q(clip((-y - 0.1) / 0.9), cv, p_c - p3)
+        q_bt = q(xi_at(-y), cv_bt, p1)
+        q_at = q(xi_at(y), cv, p3)
+        q_cbv = q(clip((p2 + psi * p3 - 235 * BAR) / (300 * BAR)), cv_cbv, p2 - p1)
+        q_cv = q(clip((p1 - p2 - 2 * BAR) / BAR), cv_cv, p1 - p2)
+        v1 = max(0.5e-3 + a_p * s, 0.1e-3)
+        v2 = max(1.8e-3 + phi * a_p * (h - s), 0.36e-3)
+        f_h = (p2 - phi * p3) * a_p
+        f = f_h - (580.0 + 0.02 * abs(f_h)) * clip(v / 0.005, -1.0, 1.0) - viscous * v
+        q_l = leakage * (p2 - p3)
+        if s < 0:
+            f += max(0.0, -1e8 * s - 3e6 * v)
+        elif s > h:
+            f += min(0.0, -1e8 * (s - h) - 3e6 * v)
+        return [stiffness(p1) / 1.5e-3 * (q_pb - q_bt - q_cv + q_cbv),
+                stiffness(p2) / v1 * (q_cv - q_cbv - a_p * v - q_l),
+                stiffness(p3) / v2 * (phi * a_p * v + q_pa - q_at + q_l),
+                om, (f * arm - m * g * r_g * math.cos(th)) / inertia,
+                yd, 30.0 ** 2 * (u_ref(t) - y) - 2 * 0.8 * 30.0 * yd]
+
+    # at rest at s = 0, held by the closed CBV: the angle where l = l_min, p2 carrying the load
+    lo, hi = -0.5, 0.5
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if geometry(mid)[0] < 0 else (lo, mid)
+    th0 = 0.5 * (lo + hi)
+    p2_0 = m * g * r_g * math.cos(th0) / (geometry(th0)[1] * a_p)
+    t = np.arange(0.0, 25.0, 1.0 / rate)
+    sol = solve_ivp(rhs, (0, 25.0), [0.0, p2_0, 0.0, th0, 0.0, 0.0, 0.0], method="LSODA", t_eval=t,
+                    rtol=1e-8, atol=[1.0, 1.0, 1.0, 1e-10, 1e-10, 1e-9, 1e-9], max_step=0.002)
+    if not sol.success:
+        raise RuntimeError(sol.message)
+    rng = np.random.default_rng(seed)
+    s = np.array([geometry(x)[0] for x in sol.y[3]])
+    cols = {"time [s]": t, "u_ref [-]": np.array([u_ref(x) for x in t])}
+    for k, name in enumerate(("p1", "p2", "p3")):
+        cols[f"{name} [bar]"] = sol.y[k] / BAR + rng.normal(0, noise[0], t.size)
+    cols["s [mm]"] = s * 1e3 + rng.normal(0, noise[1], t.size)
+    rows = [",".join(cols)] + [",".join(f"{c[i]:.6g}" for c in cols.values()) for i in range(t.size)]
+    path.write_text("\n".join(rows) + "\n")
+    return path

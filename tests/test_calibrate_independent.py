@@ -9,7 +9,7 @@ import pytest
 from hydrolib.calibrate.run import run_calibration
 
 from .conftest import CIRCUITS, ROOT
-from .independent import BAR, cbv_bench_run, orifice_lift_run
+from .independent import BAR, cbv_bench_run, crane_run, orifice_lift_run
 
 BENCH = [  # (effect, kwargs of the independent model, qualified parameter, its true value in the JSON unit)
     (None, {}, None, None),
@@ -92,3 +92,33 @@ def test_a_friction_law_outside_the_catalogue_becomes_a_sparse_term(tmp_path, se
     assert any(f.endswith("new_term.png") for f in r["figures"])
     again = run_compare(r["calibrated_circuit"], [data], {}, lambda n: tmp_path / "compare")
     assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)
+
+
+def test_the_independent_crane_is_hydros_crane(tmp_path):
+    """The crane of the reference page written again in tests/independent.py (own formulas, LSODA)
+    and hydro's circuits/crane.yaml agree to a twentieth of the sensor noise, damped and oscillating."""
+    import numpy as np
+
+    from hydrolib.api import load_model
+    from hydrolib.simulate import simulate
+    for psi, cv in ((1.5, 0.85e-6), (3.0, 2e-6)):
+        path = crane_run(tmp_path / f"crane_{psi}.csv", psi=psi, cv_bt=cv, noise=(0.0, 0.0))
+        d = np.genfromtxt(path, delimiter=",", names=True)
+        model, values = load_model(CIRCUITS / "crane.yaml", {"psi": str(psi), "cv_bt": str(cv)})
+        sol = simulate(model, values=values)
+        for name in ("p1", "p2", "p3"):
+            assert np.abs(np.interp(d["time_s"], sol.t, sol[name]) / 1e5 - d[f"{name}_bar"]).max() < 0.1, (psi, name)
+        assert np.abs(np.interp(d["time_s"], sol.t, sol["s"]) * 1e3 - d["s_mm"]).max() < 0.05
+
+
+@pytest.mark.parametrize("effect, kw, name, truth", [
+    (None, {}, None, None),
+    ("entrained_air", {"air": 0.015}, "fluid.entrained_air.air_fraction", 0.015),
+], ids=["no_effect", "entrained_air"])
+def test_independent_crane_cycle_at_the_issue_design(tmp_path, effect, kw, name, truth):
+    """The issue's case: the crane at ψ = 1.5, Cv_BT = 0.85e-6 (O ≈ 12 000 bar²·s: it oscillates
+    while lowering) from the independent model, 0.5 bar and 0.5 mm noise. With 1.5 % free air the
+    air is found alone and recovered within 20 % (the scan before the local fit); without, nothing."""
+    data = crane_run(tmp_path / "crane.csv", **kw)
+    r = run_calibration(CIRCUITS / "crane.yaml", [data], {"psi": "1.5", "cv_bt": "0.85e-6"}, lambda n: tmp_path / "out")
+    _check(r, effect, name, truth)

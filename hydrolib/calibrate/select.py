@@ -84,14 +84,18 @@ class Trial:
     before: tuple | None = None   # sparse: (predictions, theta) of the model it was fitted to, its own theta
 
 
-SCAN_POINTS = 9   # per parameter: a log grid two decades either side of the declared typical value
+# points of the log grid, two decades either side of the declared typical value: per parameter of a
+# two-parameter effect; for a one-parameter effect ten a decade (steps of 26 %), since an effect that
+# shifts the phase of an oscillation (entrained air) has basins narrower than a factor of 2: on the
+# independent crane at ψ = 5, 1.5 % air fitted worse from 1 % and from 3.2 % than no air at all
+SCAN_POINTS, SCAN_POINTS_ALONE = 9, 41
 
 
-def scan_grid(p) -> np.ndarray:
+def scan_grid(p, points: int = SCAN_POINTS) -> np.ndarray:
     """Values of one effect parameter to try: logarithmic around its typical value (its start
     ×10), both signs where the range allows, clipped to the range."""
     typical = abs(p.start) * 10 if p.start else max(abs(p.lo), abs(p.hi), 1.0) * 1e-2
-    mags = np.geomspace(typical * 1e-2, typical * 1e2, SCAN_POINTS)
+    mags = np.geomspace(typical * 1e-2, typical * 1e2, points)
     vals = np.concatenate([mags, -mags]) if p.lo < 0 else mags
     return np.unique(np.clip(vals, p.lo, p.hi))
 
@@ -99,7 +103,7 @@ def scan_grid(p) -> np.ndarray:
 def scan(res, c: Candidate, current: list[float]):
     """The best point of a grid over c's parameters (the others at their current fit), in SI;
     None if the grid is empty. One parallel batch of simulations."""
-    grids = [scan_grid(p) for p in c.params]
+    grids = [scan_grid(p, SCAN_POINTS_ALONE if len(c.params) == 1 else SCAN_POINTS) for p in c.params]
     if not grids:
         return None
     points = [list(current) + list(v) for v in itertools.product(*grids)]
@@ -154,7 +158,7 @@ class EffectSelection:
             pool = [c for c in candidates(self.model, self.theta_after_) if _wanted(c, self.effects)]
             if not pool:
                 break
-            trials = [self._try(c, current_res, n_eff, current_bic, rnd) for c in pool]
+            trials = _each(lambda c: self._try(c, current_res, n_eff, current_bic, rnd), pool)
             leader, leader_res = min(trials, key=lambda tr: tr[0].bic)
             self._polish(leader, leader_res, n_eff, current_bic)
             self.trials_ += [t for t, _ in trials]
@@ -165,8 +169,9 @@ class EffectSelection:
             best, best_res = min(usable, key=lambda tr: tr[0].bic)
             if best.delta_bic >= -self.threshold:
                 # no effect pays alone: two together may (a pair of the three best singles)
-                pairs = [self._try_pair(a, b, current_res, n_eff, current_bic, rnd)
-                         for (a, _), (b, _) in itertools.combinations(sorted(usable, key=lambda tr: tr[0].bic)[:3], 2)]
+                duos = itertools.combinations(sorted(usable, key=lambda tr: tr[0].bic)[:3], 2)
+                pairs = _each(lambda ab: self._try_pair(ab[0][0], ab[1][0], current_res, n_eff, current_bic, rnd),
+                              list(duos))
                 self.trials_ += [t for t, _ in pairs]
                 pairs = [(t, r) for t, r in pairs if not t.at_bound and t.delta_bic < -self.threshold]
                 if not pairs:
@@ -235,14 +240,15 @@ class EffectSelection:
     def _held_out(self, best: Trial, res, current_res) -> tuple[float, float]:
         """(RSS without, RSS with the effect) on the held-out time blocks, each model refitted on
         the other blocks from its fit on all the data."""
-        out = []
-        for r, values in ((current_res, self.after_.values), (res, best.result.values)):
+        def held_out_rss(rv):
+            r, values = rv
             params = with_values(r, values)
             half = Residuals(r.model, self.experiments, params, r.theta0, self.sigma, rows="fit")
             got = fit(half, starts=1, seed=self.seed)
             test = Residuals(r.model, self.experiments, params, r.theta0, self.sigma, rows="test")
             v = test.vector(test.predictions(got.values))
-            out.append(float(v @ v))
+            return float(v @ v)
+        out = _each(held_out_rss, [(current_res, self.after_.values), (res, best.result.values)])
         return out[0], out[1]
 
     def _polish(self, best: Trial, res, n_eff, current_bic) -> None:
@@ -256,6 +262,7 @@ class EffectSelection:
             best.result = polished
             best.bic = bic(polished.rss, polished.n, n_eff, len(res.params))
             best.delta_bic = best.bic - current_bic
+            best.at_bound = at_bound(polished, len(declared) - k)   # judged on what it now is
 
 
     def _sparse(self, current_res, n_eff, current_bic, rnd) -> None:
@@ -296,7 +303,7 @@ class EffectSelection:
         b = bic(r.rss, r.n, n_eff, len(res.params))
         cand = Candidate(comp.name, comp.type, eff.name, tuple(chosen), eff.reveal)
         trial = Trial(cand, r, b, b - current_bic, rnd + 1)
-        trial.at_bound = at_bound(r, len(base))
+        trial.at_bound = at_bound(r, len(base)) or self._implausible(comp, eff, model, res.theta(r.values))
         trial.sparse = True
         trial.before = (self.after_.preds, self.theta_after_.copy(), res.theta(r.values))   # for its figure
         self.trials_.append(trial)
@@ -313,6 +320,16 @@ class EffectSelection:
         self.selected_.append(cand)
         self.model, self.after_, self.theta_after_ = model, r, res.theta(r.values)
         self.term_ = trial
+
+
+    def _implausible(self, comp, eff, model, th) -> str:
+        """The component's own judgement of a fitted effect on the first record ("" if physical)."""
+        from .compare import predict
+        sol = predict(model, self.experiments[0], th)[1]
+        if sol is None:
+            return "its simulation fails"
+        lay = model.layout
+        return comp.implausible(eff.name, lambda n: float(th[lay.param_index[f"{comp.name}.{eff.name}.{n}"]]), sol)
 
 
 STRUCTURED = 0.5   # lag-1 autocorrelation above which a signal's residual is still structured
@@ -378,6 +395,18 @@ def inclusion_probability(before, after, n_eff, k, threshold, seed) -> float:
     delta = n_eff * np.log(np.maximum(ra[draws].sum(1), 1e-300) / np.maximum(rb[draws].sum(1), 1e-300)) \
         + k * math.log(n_eff)
     return float(np.mean(delta < -threshold))
+
+
+def _each(fn, items: list) -> list:
+    """fn over items on one thread per core, results in order. The simulations inside run in C and
+    let go of the GIL, so candidate fits overlap (each is deterministic: the order cannot matter)."""
+    import os
+    workers = min(len(items), os.cpu_count() or 1)
+    if workers <= 1:
+        return [fn(x) for x in items]
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(fn, items))
 
 
 def _wanted(c: Candidate, effects) -> bool:

@@ -1,6 +1,8 @@
 """The double-acting cylinder: chambers that add volume to their nets, friction, end stops (eq. 8-11)."""
 import math
 
+import numpy as np
+
 from ..component import HYDRAULIC, MECHANICAL, SIGNAL, Component, Effect, Param, Port, register
 from ..regularize import sat
 
@@ -145,6 +147,25 @@ class Cylinder(Component):
         e.record("force", f, "force")
         e.record("position", s, "length")
         e.record("velocity", v, "velocity")
+
+    def implausible(self, effect, value, sol) -> str:
+        """friction_terms: friction that, with the declared static friction, would push the rod along
+        its motion at some speed the run visits."""
+        if effect != "friction_terms":
+            return ""
+        v = sol[f"{self.name}.velocity"]
+        v0 = self.values["friction_velocity"]
+        c = [value(n) for n, _ in FRICTION_TERMS]
+        moving = v[np.abs(v) > v0]
+        if moving.size == 0:
+            return ""
+        p = 0.0   # the pressure shapes at zero pressure: the least friction they give
+        g = np.array([friction_terms(x, v0, p, p, c, 0) for x in moving]) * np.sign(moving)
+        worst = int(np.argmin(g))
+        if self.values["static_friction"] + g[worst] < 0:
+            return (f"the friction would push along the motion at {moving[worst]:.3g} m/s "
+                    f"({self.values['static_friction'] + g[worst]:.3g} N)")
+        return ""
 
     def check(self, sol) -> list[str]:
         """Past the stroke: the end stops hold the rod, but the result then depends on their

@@ -1,0 +1,53 @@
+"""Calibration of the crane on data from the independent model of tests/independent.py (its own
+formulas and LSODA, from ../shared/reference/crane.md), one catalogue effect at a time, two noise
+seeds, at the issue's design (ψ = 1.5, Cv_BT = 0.85e-6) and at the paper's oscillating one (ψ = 3):
+what is selected first and alone, and the parameter recovered. Too slow for the tests (about a
+minute a calibration); tests/test_calibrate_independent.py runs the air and clean cases.
+
+Run:  python bench/bench_calibrate_independent.py [--seeds 2]
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from hydrolib.calibrate.run import run_calibration  # noqa: E402
+from tests.independent import crane_run  # noqa: E402
+
+CASES = [  # (effect, kwargs of the independent model, qualified parameter, true value in the JSON unit)
+    (None, {}, None, None),
+    ("entrained_air", {"air": 0.015}, "fluid.entrained_air.air_fraction", 0.015),
+    ("leakage", {"leakage": 5e-13}, "cylinder.leakage.coefficient", 5e-13 * 6e4 * 1e5),   # l/min/bar
+    ("viscous_friction", {"viscous": 2e5}, "cylinder.viscous_friction.coefficient", 2e5),  # N·s/m
+]
+DESIGNS = {"psi=1.5, cv_bt=0.85e-6": (1.5, 0.85e-6), "psi=3, cv_bt=2e-6": (3.0, 2e-6)}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seeds", type=int, default=2)
+    seeds = range(ap.parse_args().seeds)
+    print(f"{'design':24s} {'effect in the data':18s} {'seed':>4s}  {'selected':40s} {'recovered':>12s} {'wall':>6s}")
+    for label, (psi, cv) in DESIGNS.items():
+        for effect, kw, name, truth in CASES:
+            for seed in seeds:
+                with tempfile.TemporaryDirectory() as tmp:
+                    data = crane_run(Path(tmp) / "crane.csv", psi=psi, cv_bt=cv, seed=seed, **kw)
+                    t0 = time.perf_counter()
+                    r = run_calibration(ROOT / "circuits" / "crane.yaml", [data], {"psi": str(psi), "cv_bt": str(cv)},
+                                        lambda n: Path(tmp) / "out")
+                    wall = time.perf_counter() - t0
+                got = [f"{s['component']}.{s['effect']}" for s in r["selected"]]
+                rec = f"{r['fit'][name]['value'] / truth - 1:+.1%}" if name and name in r["fit"] else "-"
+                print(f"{label:24s} {effect or 'none':18s} {seed:4d}  {', '.join(got) or 'none':40s} {rec:>12s} "
+                      f"{wall:5.0f}s", flush=True)
+
+
+if __name__ == "__main__":
+    main()
