@@ -201,15 +201,19 @@ class EffectSelection:
         return self
 
     def _try(self, c: Candidate, current_res, n_eff, current_bic, rnd):
-        """Refit with candidate c switched on, from c's small start and from the best point of a
-        scan over c's parameters: an effect that shifts the phase of an oscillation (entrained air)
+        """Refit with candidate c switched on, from c's small start and from the best points of two
+        scans over c's parameters: an effect that shifts the phase of an oscillation (entrained air)
         has a multimodal error, which a local fit from a small start cannot cross."""
         th = self.theta_after_.copy()
         th[self.model.layout.param_index[c.switch]] = 1.0
         base = with_values(current_res, self.after_.values)
         res = Residuals(self.model, self.experiments, base + list(c.params), th, self.sigma)
-        scanned = scan(res, c, [p.start for p in base])
-        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=[scanned] if scanned is not None else None)
+        # scanned twice: with the others at their current fit, and at their declared values (the
+        # current fit may have bent β or a friction to mimic the missing effect, which moves the
+        # candidate's basin: 1.5 % air at ψ = 3 scans to 8 % beside a fitted β of 0.4e9)
+        declared = [self._first.get(p.name, p.start) for p in base]
+        starts = [x for x in (scan(res, c, [p.start for p in base]), scan(res, c, declared)) if x is not None]
+        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=starts or None)
         b = bic(r.rss, r.n, n_eff, len(res.params))
         if self.progress:
             self.progress(f"round {rnd}: {c.component}.{c.effect}")
