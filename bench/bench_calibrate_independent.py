@@ -1,6 +1,7 @@
 """Calibration of the crane on data from the independent model of tests/independent.py (its own
 formulas and LSODA, from ../shared/reference/crane.md), one catalogue effect at a time, two noise
-seeds, at the issue's design (ψ = 1.5, Cv_BT = 0.85e-6) and at the paper's oscillating one (ψ = 3):
+seeds, at the issue's design (ψ = 1.5, Cv_BT = 0.85e-6), the paper's oscillating one (ψ = 3) and a damped one
+(ψ = 5, Cv_BT = 0.7e-6):
 what is selected first and alone, and the parameter recovered. Too slow for the tests (about a
 minute a calibration); tests/test_calibrate_independent.py runs the air and clean cases.
 
@@ -26,15 +27,20 @@ CASES = [  # (effect, kwargs of the independent model, qualified parameter, true
     ("leakage", {"leakage": 5e-13}, "cylinder.leakage.coefficient", 5e-13 * 6e4 * 1e5),   # l/min/bar
     ("viscous_friction", {"viscous": 2e5}, "cylinder.viscous_friction.coefficient", 2e5),  # N·s/m
 ]
-DESIGNS = {"psi=1.5, cv_bt=0.85e-6": (1.5, 0.85e-6), "psi=3, cv_bt=2e-6": (3.0, 2e-6)}
+DESIGNS = {"psi=1.5, cv_bt=0.85e-6": (1.5, 0.85e-6), "psi=3, cv_bt=2e-6": (3.0, 2e-6),
+           "psi=5, cv_bt=0.7e-6": (5.0, 0.7e-6)}
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=2)
-    seeds = range(ap.parse_args().seeds)
+    ap.add_argument("--design", choices=list(DESIGNS), action="append", help="only these designs (default: all)")
+    args = ap.parse_args()
+    seeds = range(args.seeds)
     print(f"{'design':24s} {'effect in the data':18s} {'seed':>4s}  {'selected':40s} {'recovered':>12s} {'wall':>6s}")
     for label, (psi, cv) in DESIGNS.items():
+        if args.design and label not in args.design:
+            continue
         for effect, kw, name, truth in CASES:
             for seed in seeds:
                 with tempfile.TemporaryDirectory() as tmp:

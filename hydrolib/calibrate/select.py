@@ -101,14 +101,14 @@ def scan_grid(p, points: int = SCAN_POINTS) -> np.ndarray:
 
 
 def scan(res, c: Candidate, current: list[float]):
-    """The best point of a grid over c's parameters (the others at their current fit), in SI;
+    """(the best point of a grid over c's parameters, the others at `current`, in SI; its RSS),
     None if the grid is empty. One parallel batch of simulations."""
     grids = [scan_grid(p, SCAN_POINTS_ALONE if len(c.params) == 1 else SCAN_POINTS) for p in c.params]
     if not grids:
         return None
     points = [list(current) + list(v) for v in itertools.product(*grids)]
     rss = [float(r @ r) for r in res.batch(points)]
-    return points[int(np.argmin(rss))]
+    return points[int(np.argmin(rss))], min(rss)
 
 
 def at_bound(r, n_base: int) -> str:
@@ -212,8 +212,9 @@ class EffectSelection:
         # current fit may have bent β or a friction to mimic the missing effect, which moves the
         # candidate's basin: 1.5 % air at ψ = 3 scans to 8 % beside a fitted β of 0.4e9)
         declared = [self._first.get(p.name, p.start) for p in base]
-        starts = [x for x in (scan(res, c, [p.start for p in base]), scan(res, c, declared)) if x is not None]
-        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=starts or None)
+        found = [x for x in (scan(res, c, [p.start for p in base]), scan(res, c, declared)) if x is not None]
+        best = min(found, key=lambda x: x[1])[0] if found else None   # one local fit, from the better scan
+        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=[best] if best is not None else None)
         b = bic(r.rss, r.n, n_eff, len(res.params))
         if self.progress:
             self.progress(f"round {rnd}: {c.component}.{c.effect}")
