@@ -120,6 +120,17 @@ class Component:
         """Warnings where this component's results leave its validity (sentences)."""
         return []
 
+    def term_scale(self, effect: str) -> float:
+        """The size [SI] of a sparse effect's coefficients on this component (sets their range and
+        the step that measures each shape's effect)."""
+        return 1.0
+
+    def term_curve(self, effect: str, value, sol):
+        """A sparse effect's fitted sum for its figure: (x record, x values, y values, x label,
+        y label, y record); x and y records are this component's, the y record a measured output
+        may be compared with. None where the component has no figure for it."""
+        return None
+
     def implausible(self, effect: str, value, sol) -> str:
         """Why a fitted effect is not physical on this run ("" if it is); value(name) reads the
         effect's fitted parameter. Calibration refuses such a fit, as it refuses one at a bound."""

@@ -61,40 +61,40 @@ def ranking_figure(trials, path: Path, threshold: float) -> Path:
 
 
 def term_figure(sel, trial, exps, path: Path) -> Path:
-    """The sum of shapes over the rod speed (at the data's median chamber pressure), beside the
-    binned residual force where a measured output is that cylinder's force: the two should agree
-    where the term explains what was left."""
-    from ..components.cylinder import friction_terms
+    """A sparse term's fitted sum over its variable (the component draws it), beside the binned
+    residual where a measured output is the quantity it acts on: the two agree where the term
+    explains what was left."""
     from .compare import predict
-    comp = trial.candidate.component
+    cname, effect = trial.candidate.component, trial.candidate.effect
     preds_before, th_before, th = trial.before
     model = sel.model if trial.accepted else _with_term_code(sel.model, trial)
-    lay = model.layout
-    k0 = lay.param_index[f"{comp}.{trial.candidate.effect}.coulomb"]
-    v0 = th[lay.param_index[f"{comp}.friction_velocity"]]
-    sols = [predict(model, x, th)[1] for x in exps]
-    vs = np.concatenate([s[f"{comp}.velocity"] for s in sols if s is not None])
-    chambers = [f"{net}.p" for net, ports in model.spec.nets.items() if (comp, "piston") in ports or (comp, "rod") in ports]
-    pm = float(np.median(np.concatenate([np.mean([s[c] for c in chambers], axis=0) for s in sols if s is not None])))
-    v = np.linspace(np.min(vs), np.max(vs), 401)   # over the speeds the data visited
-    g = np.array([friction_terms(x, v0, pm, pm, th, k0) for x in v])
+    comp, lay = model.spec.components[cname], model.layout
+    value = lambda n: float(th[lay.param_index[f"{cname}.{effect}.{n}"]])  # noqa: E731
+    sol = predict(model, exps[0], th)[1]
+    curve = comp.term_curve(effect, value, sol) if sol is not None else None
     fig, ax = subplots(figsize=(8, 4.2))
-    ax.plot(v * 1e3, g, lw=1.5, color="tab:red", label="fitted sum of shapes")
-    for name, x, pred in ((n, x, p) for x, p in zip(exps, preds_before) if p is not None for n in x.outputs):
-        if model.spec.outputs.get(name) is not None and model.spec.outputs[name].ref == f"{comp}.force":
-            sol = predict(model, x, th_before)[1]
-            vel = np.interp(x.t, sol.t, sol[f"{comp}.velocity"])
-            miss = pred[name] - x.outputs[name]   # friction the model before the term lacks (it subtracts)
-            edges = np.linspace(v[0], v[-1], 41)
-            idx = np.digitize(vel, edges)
-            centre = [0.5 * (edges[i - 1] + edges[i]) for i in range(1, edges.size) if np.any(idx == i)]
-            mean = [float(np.nanmean(miss[idx == i])) for i in range(1, edges.size) if np.any(idx == i)]
-            ax.plot(np.array(centre) * 1e3, mean, "o", ms=3, label=f"friction the model lacked, binned ({x.name})")
+    if curve is not None:
+        x_rec, x, y, x_label, y_label, y_rec = curve
+        ax.plot(x, y, lw=1.5, color="tab:red", label="fitted sum of shapes")
+        for exp, pred in zip(exps, preds_before):
+            for name in exp.outputs:
+                out = model.spec.outputs.get(name)
+                if pred is None or out is None or out.ref != f"{cname}.{y_rec}":
+                    continue
+                before = predict(model, exp, th_before)[1]
+                xs = np.interp(exp.t, before.t, before[f"{cname}.{x_rec}"])
+                lacking = pred[name] - exp.outputs[name]   # what the model before the term lacks (it subtracts)
+                edges = np.linspace(x[0], x[-1], 41)
+                idx = np.digitize(xs, edges)
+                bins = [i for i in range(1, edges.size) if np.any(idx == i)]
+                ax.plot([0.5 * (edges[i - 1] + edges[i]) for i in bins],
+                        [float(np.nanmean(lacking[idx == i])) for i in bins], "o", ms=3,
+                        label=f"what the model lacked, binned ({exp.name})")
+        ax.set_xlabel(x_label)
+        ax.set_ylabel(y_label)
+        ax.legend(fontsize=8)
     ax.axhline(0, color="k", lw=0.5)
-    ax.set_xlabel(f"{comp} speed v [mm/s]")
-    ax.set_ylabel("friction beyond the catalogue [N]")
-    ax.set_title(f"{comp}.{trial.candidate.effect}: {'accepted' if trial.accepted else 'not taken'}")
-    ax.legend(fontsize=8)
+    ax.set_title(f"{cname}.{effect}: {'accepted' if trial.accepted else 'not taken'}")
     ax.grid(alpha=0.3)
     return _save(fig, path)
 

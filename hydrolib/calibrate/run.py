@@ -127,14 +127,16 @@ def _term_json(sel) -> dict | None:
 def describe_term(model, trial) -> str:
     """The term in an engineer's words: which component, which shapes, how large."""
     comp = model.spec.components[trial.candidate.component]
-    docs = {p.name: p.doc for e in comp.effects if e.name == trial.candidate.effect for p in e.params}
+    eff = next(e for e in comp.effects if e.name == trial.candidate.effect)
+    docs = {p.name: p.doc for p in eff.params}
     parts = []
     k = len(trial.candidate.params)
     for p, v in zip(trial.result.params[-k:], trial.result.values[-k:]):
         short = p.name.rsplit(".", 1)[1]
         formula, _, words = docs.get(short, short).partition(": ")
-        parts.append(f"{words or short}, {v:+.3g} N·{formula.removeprefix('c·')}")
-    return f"{comp.name} friction follows a law no catalogue effect describes: " + "; ".join(parts)
+        unit, factor = display_unit(p.quantity)
+        parts.append(f"{words or short}, {v * factor:+.3g} {unit}·{formula.removeprefix('c·')}")
+    return f"{comp.name} {eff.doc.split(':')[0]}, which no catalogue effect describes: " + "; ".join(parts)
 
 
 def _trial_of(sel, c):
@@ -251,8 +253,8 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
                 f"the BIC by more than the threshold and the error on held-out data, so none is added.{held_txt}")
         return head + (gap or " The fit reaches the noise: the declared model explains the data.")
     term = next((t for t in sel.trials_ if t.sparse and t.accepted), None)
-    outside = (f" Outside the catalogue: {describe_term(sel.model, term)} (a sum of shapes fitted to the "
-               f"residual, ΔBIC {term.delta_bic:.0f}, and lower error on held-out time blocks).") if term else ""
+    outside = (f" That is {describe_term(sel.model, term)} (a sum of shapes fitted to the residual: "
+               f"ΔBIC {term.delta_bic:.0f}, and a lower error on held-out time blocks).") if term else ""
     names = ", ".join(f"{c.component}.{c.effect}" for c in sel.selected_)
     alike = [(t.candidate, r.candidate) for t in sel.trials_ if t.accepted for r in t.rivals]
     tell = "".join(f" On these data {a.component}.{a.effect} and {b.component}.{b.effect} explain it about "

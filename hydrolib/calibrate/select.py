@@ -289,7 +289,7 @@ class EffectSelection:
                 th = self.theta_after_.copy()
                 th[model.layout.param_index[switch]] = 1.0
                 base = with_values(current_res, self.after_.values)
-                size = _force_scale(comp)
+                size = comp.term_scale(eff.name)
                 terms = [FitParam(f"{comp.name}.{eff.name}.{p.name}", p.quantity, -1e3 * size, 1e3 * size, 0.0)
                          for p in eff.params]
                 subset, lin_bic, coef = _best_subset(Residuals(model, self.experiments, base + terms, th, self.sigma),
@@ -345,13 +345,6 @@ def structured(segments) -> bool:
     return any(lag1(r) > STRUCTURED for _, _, r in segments if r.size > 10)
 MAX_TERMS = 3      # shapes in a sparse sum at most: more would be a curve fit, not an explanation
 COLLINEAR = 100.0  # condition number of a subset's unit columns above which its shapes are one
-
-
-def _force_scale(comp) -> float:
-    """A force [N] to size a friction sum's coefficients by: the declared static friction, or the
-    hydraulic force of 1 bar on the piston, whichever is larger."""
-    area = 0.25 * math.pi * comp.values.get("piston_diameter", 0.0) ** 2
-    return max(comp.values.get("static_friction", 0.0), 1e5 * area, 1.0)
 
 
 def _best_subset(res, current, size, n_eff, current_bic, n_base):

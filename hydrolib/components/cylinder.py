@@ -148,6 +148,24 @@ class Cylinder(Component):
         e.record("position", s, "length")
         e.record("velocity", v, "velocity")
 
+    def term_scale(self, effect) -> float:
+        """friction_terms: the declared static friction, or the force of 1 bar on the piston."""
+        area = 0.25 * math.pi * self.values["piston_diameter"] ** 2
+        return max(self.values["static_friction"], 1e5 * area, 1.0)
+
+    def term_curve(self, effect, value, sol):
+        """friction_terms over the speeds the run visits, at its median mean chamber pressure."""
+        if effect != "friction_terms":
+            return None
+        vs = sol[f"{self.name}.velocity"]
+        chambers = [sol[f"{net}.p"] for net, ports in sol.model.spec.nets.items()
+                    if (self.name, "piston") in ports or (self.name, "rod") in ports]
+        pm = float(np.median(np.mean(chambers, axis=0))) if chambers else 0.0
+        c = [value(n) for n, _ in FRICTION_TERMS]
+        v = np.linspace(np.min(vs), np.max(vs), 401)
+        g = np.array([friction_terms(x, self.values["friction_velocity"], pm, pm, c, 0) for x in v])
+        return "velocity", v, g, f"{self.name} speed v [m/s]", "friction beyond the catalogue [N]", "force"
+
     def implausible(self, effect, value, sol) -> str:
         """friction_terms: friction that, with the declared static friction, would push the rod along
         its motion at some speed the run visits."""
