@@ -161,20 +161,21 @@ class CModule:
         def one(b):
             status[b] = self.integrate(y0s[b], ths[b], tab, t_out, rtol, atol, typ, h_max, max_steps,
                                        y_outs[b], stats[b], y_lasts[b])
-        _each(one, len(ths), lanes)
+        map_threads(one, range(len(ths)), lanes)
 
     def observe_batch(self, t_out, y_outs, ths, tab, rec_outs, lanes) -> None:
-        _each(lambda b: self.observe(t_out, y_outs[b], ths[b], tab, rec_outs[b]), len(ths), lanes)
+        map_threads(lambda b: self.observe(t_out, y_outs[b], ths[b], tab, rec_outs[b]), range(len(ths)), lanes)
 
 
-def _each(fn, n: int, lanes: int) -> None:
-    if lanes <= 1 or n <= 1:
-        for b in range(n):
-            fn(b)
-        return
+def map_threads(fn, items, workers: int) -> list:
+    """fn over items on up to `workers` threads, results in order (C calls let go of the GIL)."""
+    items = list(items)
+    workers = min(len(items), workers)
+    if workers <= 1:
+        return [fn(x) for x in items]
     from concurrent.futures import ThreadPoolExecutor
-    with ThreadPoolExecutor(max_workers=lanes) as pool:
-        list(pool.map(fn, range(n)))
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(fn, items))
 
 
 def load(source: str, n_states: int, n_rec: int) -> CModule | None:

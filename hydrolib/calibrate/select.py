@@ -399,12 +399,8 @@ def _each(fn, items: list) -> list:
     """fn over items on one thread per core, results in order. The simulations inside run in C and
     let go of the GIL, so candidate fits overlap (each is deterministic: the order cannot matter)."""
     import os
-    workers = min(len(items), os.cpu_count() or 1)
-    if workers <= 1:
-        return [fn(x) for x in items]
-    from concurrent.futures import ThreadPoolExecutor
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(fn, items))
+    from ..csolver import map_threads
+    return map_threads(fn, items, os.cpu_count() or 1)
 
 
 def _wanted(c: Candidate, effects) -> bool:
