@@ -16,11 +16,12 @@ from .circuit import CircuitSpec
 from .component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, Component
 from .components.fluid import effective_bulk_modulus
 from .errors import HydroError
-from .regularize import clip01, follow_band, pwl, sat, signed_sqrt, table_at
+from .regularize import clip01, follow_band, pwl, sat, signed_sqrt, table_bracket, table_lerp
 from .model import CompiledModel, Layout
 from .sparsity import jacobian_pattern
 
-SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, table_at, follow_band, effective_bulk_modulus)
+SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, table_bracket, table_lerp, follow_band,
+                  effective_bulk_modulus)
 
 
 def compile_circuit(spec: CircuitSpec, emit: frozenset[str] = frozenset()) -> CompiledModel:
@@ -185,6 +186,8 @@ class Emitter:
     def __post_init__(self):
         self.port_net = {cp: n for n in self.nets.values() for cp in n.ports}
         self.ids = {name: name for name in self.nets}   # variables named by their net: p_piston_side
+        if self.layout.inputs:   # where t falls in the data table, once for every input
+            self.lines.append("tab_lo, tab_w = table_bracket(t, tab)")
         self.lines.append("# net pressures (states)")
         for name in self.nets:
             if f"{name}.p" in self.layout.state_index:
@@ -304,7 +307,7 @@ class Emitter:
         if net.input is None:
             return str(expr)
         row, flag = self.layout.inputs[net.input]
-        return f"table_at(t, tab, {row}) if th[{flag}] > 0.5 else {expr}"
+        return f"table_lerp(tab, {row}, tab_lo, tab_w) if th[{flag}] > 0.5 else {expr}"
 
     def motion(self, port) -> tuple[str, str]:
         i = self.ids[self._net(port).name]
@@ -359,7 +362,8 @@ class Emitter:
                                   f"{' + '.join(self.forces.get(net.name, ['0.0']))}")
             else:
                 if net.owner is None:   # driven by data only
-                    self.lines.insert(0, f"sig_{i} = {self._maybe_input(net, '0.0')}")
+                    # first, but after the table bracket that it reads
+                    self.lines.insert(1 if self.layout.inputs else 0, f"sig_{i} = {self._maybe_input(net, '0.0')}")
                 self.lines.append(f"rec[{lay.add_record(net.name, 'any')}] = sig_{i}")
 
 

@@ -134,6 +134,12 @@ class CModule:
         self._rhs.argtypes = [_F, _D, _D, _D, _L, _D, _D]
         self._deriv = lib.hydro_deriv
         self._deriv.argtypes = [_F, _D, _D, _D, _L, _D]
+        self._integrate_lane = lib.hydro_integrate_lane
+        self._integrate_lane.restype = None
+        self._integrate_lane.argtypes = [_L, _L, _L, _D, _D, _L, _D, _L, _D, _L, _F, _D, _D, _F, _L, _D, _D, _D, _D]
+        self._observe_lane = lib.hydro_observe_lane
+        self._observe_lane.restype = None
+        self._observe_lane.argtypes = [_L, _L, _L, _D, _L, _D, _D, _L, _D, _L, _D]
 
     def integrate(self, y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stats, y_last) -> int:
         y0, th, tab, t_out = (np.ascontiguousarray(a, float) for a in (y0, th, tab, t_out))
@@ -157,25 +163,46 @@ class CModule:
 
     def integrate_batch(self, y0s, ths, tab, t_out, rtol, atol, typ, h_max, max_steps, y_outs, stats, y_lasts,
                         status, lanes) -> None:
-        """Every theta, `lanes` at a time: ctypes lets go of the GIL during each call."""
-        def one(b):
-            status[b] = self.integrate(y0s[b], ths[b], tab, t_out, rtol, atol, typ, h_max, max_steps,
-                                       y_outs[b], stats[b], y_lasts[b])
-        map_threads(one, range(len(ths)), lanes)
+        """Every theta on `lanes` threads, lane k taking runs k, k + lanes, ... in one C call (as
+        the numba module's prange); ctypes lets go of the GIL during each. The output arrays must
+        be C-contiguous float64 (simulate.py makes them so); `status` is written in place."""
+        y0s, ths, tab, t_out, atol, typ = (np.ascontiguousarray(a, float) for a in (y0s, ths, tab, t_out, atol, typ))
+        for a in (y_outs, stats, y_lasts):
+            _ptr(a)   # refuses an array the C code could not write in place
+        codes = np.zeros(len(ths))
+        map_threads(lambda k: self._integrate_lane(
+            k, lanes, len(ths), _ptr(y0s), _ptr(ths), ths.shape[1], _ptr(tab), tab.shape[1], _ptr(t_out), t_out.size,
+            float(rtol), _ptr(atol), _ptr(typ), float(h_max), int(max_steps), _ptr(y_outs), _ptr(stats),
+            _ptr(y_lasts), _ptr(codes)), range(lanes), lanes)
+        status[:] = codes
 
     def observe_batch(self, t_out, y_outs, ths, tab, rec_outs, lanes) -> None:
-        map_threads(lambda b: self.observe(t_out, y_outs[b], ths[b], tab, rec_outs[b]), range(len(ths)), lanes)
+        t_out, y_outs, ths, tab = (np.ascontiguousarray(a, float) for a in (t_out, y_outs, ths, tab))
+        _ptr(rec_outs)
+        map_threads(lambda k: self._observe_lane(
+            k, lanes, len(ths), _ptr(t_out), t_out.size, _ptr(y_outs), _ptr(ths), ths.shape[1], _ptr(tab),
+            tab.shape[1], _ptr(rec_outs)), range(lanes), lanes)
 
 
-def map_threads(fn, items, workers: int) -> list:
-    """fn over items on up to `workers` threads, results in order (C calls let go of the GIL)."""
+_POOLS: dict = {}
+
+
+def map_threads(fn, items, workers: int, pool: str = "batch") -> list:
+    """fn over items on up to `workers` threads, results in order (C calls let go of the GIL).
+
+    The threads are kept between calls, one set per `pool` name: starting them anew cost 0.25 ms
+    a simulation where a seal simulation takes 0.2 ms. Work that waits on another pool's work
+    (a candidate fit on its simulations) names its own pool, so the two never wait on each other.
+    """
     items = list(items)
     workers = min(len(items), workers)
     if workers <= 1:
         return [fn(x) for x in items]
-    from concurrent.futures import ThreadPoolExecutor
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(fn, items))
+    key = (pool, workers)
+    if key not in _POOLS:
+        from concurrent.futures import ThreadPoolExecutor
+        _POOLS[key] = ThreadPoolExecutor(max_workers=workers, thread_name_prefix=f"hydro-{pool}")
+    return list(_POOLS[key].map(fn, items))
 
 
 def load(source: str, n_states: int, n_rec: int) -> CModule | None:

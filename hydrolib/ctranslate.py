@@ -236,8 +236,8 @@ class Translator:
             return f"((double)({args[0]}))"
         if f.id == "int":
             return f"((double)(long)({args[0]}))"
-        if f.id == "table_at" and self.table_inputs:   # in the FMU an input is the host's value
-            return f"u[(long)({args[2]}) - 1]"
+        if f.id == "table_lerp" and self.table_inputs:   # in the FMU an input is the host's value
+            return f"u[(long)({args[1]}) - 2]"   # rows 0 and 1: time and its lookup index
         if f.id in self.arities:
             if self.arities[f.id] != 1:
                 self.refuse(e, f"kernel '{f.id}' returns a tuple inside an expression")

@@ -36,24 +36,37 @@ def pwl(x, v, a, n):
     return v[a + 2 * n - 1]
 
 
-def table_at(t, tab, row):
-    """Row `row` of a data table at time t: linear between the samples tab[0] (increasing) and
-    held outside them, as np.interp; by index, since two row slices per call cost more than the
-    binary search."""
+def table_bracket(t, tab):
+    """Where time t falls among a data table's samples tab[0] (increasing): (lo, w) with
+    tab[0, lo] <= t < tab[0, lo + 1] and w the fraction of that interval; (0, 0) before the first
+    sample and (n - 1, 0) after the last, where the inputs are held, as np.interp does.
+
+    Found once per call for every input (table_lerp). Row 1 is the table's lookup index
+    (simulate.lookup_row): for each of n equal cells of the time span, the last sample at or
+    before the cell's start. From there a walk of a sample or two finds the bracket, where a
+    binary search over a data file's 10 000 samples cost most of a static model's call. The walk
+    checks both ways, so a stale index costs time, never a wrong value.
+    """
     n = tab.shape[1]
-    if t <= tab[0, 0]:
-        return tab[row, 0]
+    if n < 2 or t <= tab[0, 0]:
+        return 0, 0.0
     if t >= tab[0, n - 1]:
-        return tab[row, n - 1]
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if tab[0, mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    w = (t - tab[0, lo]) / (tab[0, hi] - tab[0, lo])
-    return tab[row, lo] + w * (tab[row, hi] - tab[row, lo])
+        return n - 1, 0.0
+    c = min(int((t - tab[0, 0]) / (tab[0, n - 1] - tab[0, 0]) * n), n - 1)
+    lo = min(max(int(tab[1, c]), 0), n - 2)
+    while tab[0, lo + 1] <= t:
+        lo += 1
+    while tab[0, lo] > t:
+        lo -= 1
+    return lo, (t - tab[0, lo]) / (tab[0, lo + 1] - tab[0, lo])
+
+
+def table_lerp(tab, row, lo, w):
+    """Row `row` of a data table at the bracket (lo, w) of table_bracket: linear between samples.
+    At w = 0 the sample itself, exactly (also the held last sample, which has no right neighbour)."""
+    if w == 0.0:
+        return tab[row, lo]
+    return tab[row, lo] + w * (tab[row, lo + 1] - tab[row, lo])
 
 
 def follow_band(target, current, band):

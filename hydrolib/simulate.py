@@ -86,20 +86,36 @@ def default_t_end(model: CompiledModel) -> float:
     return t_end
 
 
-def input_table(model: CompiledModel, th: np.ndarray, data: dict | None) -> np.ndarray:
-    """tab[0] = time, tab[row] = each input; sets the input flags in th for the inputs given."""
+def lookup_row(t: np.ndarray) -> np.ndarray:
+    """Row 1 of an input table over the sample times t: for each of n equal cells of the span, the
+    last sample at or before the cell's start, where regularize.table_bracket begins its walk."""
+    n = t.size
+    starts = t[0] + (t[-1] - t[0]) * np.arange(n) / n
+    return np.clip(np.searchsorted(t, starts, side="right") - 1, 0, max(n - 2, 0)).astype(float)
+
+
+def input_table(model: CompiledModel, th: np.ndarray, data: dict | None, table=None) -> np.ndarray:
+    """tab[0] = time, tab[1] its lookup index, tab[row] = each input; sets the input flags in th for
+    the inputs given. `table`: the table these data already made (a calibration's experiments keep
+    theirs: remade for every one of thousands of fits, it cost a tenth of the seal calibration)."""
     inputs = model.layout.inputs
     if not data:
-        return np.zeros((len(inputs) + 1, 2)) + np.array([0.0, 1.0])
+        tab = np.zeros((len(inputs) + 2, 2))
+        tab[0] = [0.0, 1.0]
+        return tab
     names = [n for n in data if n in inputs]
+    for name in names:
+        th[inputs[name][1]] = 1.0
+    if table is not None:
+        return table
     t = np.asarray(data[names[0]][0], float)
-    tab = np.zeros((len(inputs) + 1, t.size))
+    tab = np.zeros((len(inputs) + 2, t.size))
     tab[0] = t
+    tab[1] = lookup_row(t)
     for name in names:
         tn, v = (np.asarray(a, float) for a in data[name])
         ok = np.isfinite(v)
         tab[inputs[name][0]] = np.interp(t, tn[ok], v[ok])
-        th[inputs[name][1]] = 1.0
     return tab
 
 
@@ -190,14 +206,15 @@ def _grid(model: CompiledModel, t_end: float, opt: SolverOptions, t_out=None):
 
 def simulate(model: CompiledModel, t_end: float | None = None, values: dict | None = None,
              theta: np.ndarray | None = None, data: dict | None = None,
-             options: SolverOptions | None = None, progress=None, t_out=None) -> Solution:
+             options: SolverOptions | None = None, progress=None, t_out=None, table=None) -> Solution:
     """Integrate the circuit from rest. `values` sets circuit parameters (SI); `data` maps input
-    names to (t, value) arrays that drive them; `t_out` (optional) are the output times, e.g. a
-    data file's sample times (exact, no interpolation between grids)."""
+    names to (t, value) arrays that drive them (`table`: the input table they made before);
+    `t_out` (optional) are the output times, e.g. a data file's sample times (exact, no
+    interpolation between grids)."""
     opt = options or SolverOptions()
     th = model.theta(values, base=theta)
     check_theta(model, th)
-    tab = input_table(model, th, data)
+    tab = input_table(model, th, data, table)
     t_end = default_t_end(model) if t_end is None else t_end
     mod = model.integrator(opt.compiled)
     y0 = initial_state(model, th, tab, mod)
@@ -278,7 +295,7 @@ def _lanes(b: int, mod) -> int:
 
 def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, t_end: float | None = None,
                    options: SolverOptions | None = None, thetas: np.ndarray | None = None,
-                   data: dict | None = None, t_out=None, keep=None, chunk: int = 16) -> list[Solution]:
+                   data: dict | None = None, t_out=None, keep=None, chunk: int = 16, table=None) -> list[Solution]:
     """Many parameter sets (values, or whole thetas) at once, in parallel on all cores (numba
     prange, one compiled call per chunk of runs), all driven by the same `data`.
 
@@ -292,7 +309,7 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
     t_end = default_t_end(model) if t_end is None else t_end
     thetas = np.array([model.theta(v) for v in values_list]) if thetas is None else np.array(thetas, float)
     th0 = thetas[0].copy()
-    tab = input_table(model, th0, data)                 # sets the input flags of the data given
+    tab = input_table(model, th0, data, table)          # sets the input flags of the data given
     flags = [f for _, f in model.layout.inputs.values()]
     thetas[:, flags] = th0[flags]
     t_out, atol, typ = _grid(model, t_end, opt, t_out)

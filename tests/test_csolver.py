@@ -47,6 +47,24 @@ def test_every_bundled_circuit_in_c_is_its_python_twin(path):
 
 
 @needs_cc
+def test_a_circuit_driven_by_data_in_c_is_its_python_twin_and_reads_the_data():
+    """The seal bench driven by its measured s, v and p (uneven samples, gaps): C, plain Python and
+    a C batch agree exactly, and every input is np.interp of its data at the output times."""
+    from hydrolib.calibrate.data import load_experiments
+    from hydrolib.simulate import simulate_batch
+    model, _ = load_model(ROOT / "circuits" / "seal_friction.yaml")
+    exp = load_experiments(model, [ROOT / "tests" / "data" / "seal_friction" / "oring_1bar.csv"])[0]
+    t_out = np.concatenate([exp.t[:400], [exp.t[400] + 0.003, exp.t[-1] + 1.0]])   # between samples, beyond
+    run = dict(t_end=float(t_out[-1]), data=exp.inputs, t_out=t_out)
+    c = simulate(model, **run)
+    py = simulate(model, **run, options=SolverOptions(compiled=False))
+    batch = simulate_batch(model, thetas=np.array([c.theta, c.theta]), **run)
+    assert np.array_equal(c.rec, py.rec) and np.array_equal(c.rec, batch[1].rec)
+    for name, (t, v) in exp.inputs.items():
+        assert np.allclose(c[name], np.interp(t_out, t, v), rtol=1e-12, atol=1e-12 * np.abs(v).max())
+
+
+@needs_cc
 def test_a_failure_in_c_is_the_same_failure(crane):
     """A step limit hit in C stops where the Python integrator stops, with the same message."""
     opt = SolverOptions(max_steps=50)

@@ -10,7 +10,8 @@ from hydrolib.components.mechanics import boom_angle, boom_kinematics, static_fo
 from hydrolib.components.restrictors import orifice_flow
 from hydrolib.components.signals import lift_pause_lower
 from hydrolib.components.valves import cbv_flow, check_valve_flow
-from hydrolib.regularize import follow_band, pwl, signed_sqrt, table_at
+from hydrolib.regularize import follow_band, pwl, signed_sqrt, table_bracket, table_lerp
+from hydrolib.simulate import lookup_row
 
 CV, DPT = 2e-6, 0.2e5
 
@@ -81,12 +82,26 @@ def test_reference_edges_and_pwl():
     assert pwl(-0.55, *tab) == pytest.approx(0.5) and pwl(0.3, *tab) == 0.0
 
 
-def test_table_at_is_np_interp():
+def test_table_lookup_is_np_interp():
     rng = np.random.default_rng(2)
     t = np.cumsum(rng.uniform(0.001, 0.1, 50))
-    tab = np.vstack([t, rng.normal(size=50), rng.normal(size=50)])
-    for x in np.concatenate([rng.uniform(t[0] - 1, t[-1] + 1, 200), t]):
-        assert table_at(x, tab, 2) == pytest.approx(np.interp(x, t, tab[2]), rel=1e-12, abs=1e-12)
+    for index in (lookup_row(t), np.zeros(50), np.full(50, 48.0), rng.integers(-5, 60, 50).astype(float)):
+        # the lookup index only says where to start looking: a stale or wrong one gives the same values
+        tab = np.vstack([t, index, rng.normal(size=50), rng.normal(size=50)])
+        for x in np.concatenate([rng.uniform(t[0] - 1, t[-1] + 1, 200), t]):
+            lo, w = table_bracket(x, tab)
+            assert table_lerp(tab, 3, lo, w) == pytest.approx(np.interp(x, t, tab[3]), rel=1e-12, abs=1e-12)
+
+
+def test_table_lookup_walks_a_sample_or_two():
+    # on uneven samples with gaps (as the seal data), the index leaves at most a few steps to walk
+    rng = np.random.default_rng(3)
+    t = np.cumsum(np.where(rng.random(5000) < 0.01, 0.265, rng.choice([0.010, 0.011], 5000)))
+    index, n = lookup_row(t), t.size
+    x = rng.uniform(t[0], t[-1], 2000)
+    cell = np.minimum(((x - t[0]) / (t[-1] - t[0]) * n).astype(int), n - 1)
+    walk = np.searchsorted(t, x, side="right") - 1 - index[cell]
+    assert walk.min() >= 0 and walk.max() <= 2
 
 
 def test_compensator_cases_eq18_19():

@@ -14,7 +14,8 @@ FIT_OPTIONS = SolverOptions(rtol=1e-6)
 def predict(model, exp, theta, options=FIT_OPTIONS):
     """The model's outputs at the experiment's sample times, and the solution (None if it failed)."""
     try:
-        sol = simulate(model, exp.t_end, theta=theta, data=exp.inputs, options=options, t_out=exp.t)
+        sol = simulate(model, exp.t_end, theta=theta, data=exp.inputs, options=options, t_out=exp.t,
+                       table=exp.table(model))
     except SolverError:
         return None, None
     return _at_samples(exp, sol), sol
@@ -22,7 +23,8 @@ def predict(model, exp, theta, options=FIT_OPTIONS):
 
 def predict_batch(model, exp, thetas, options=FIT_OPTIONS):
     """Many thetas against one experiment, in parallel; None for a failed run."""
-    sols = simulate_batch(model, thetas=thetas, t_end=exp.t_end, options=options, data=exp.inputs, t_out=exp.t)
+    sols = simulate_batch(model, thetas=thetas, t_end=exp.t_end, options=options, data=exp.inputs, t_out=exp.t,
+                          table=exp.table(model))
     return [None if s is None else _at_samples(exp, s) for s in sols]
 
 

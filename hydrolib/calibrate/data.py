@@ -20,10 +20,20 @@ class Experiment:
     inputs: dict[str, tuple[np.ndarray, np.ndarray]]  # drive the circuit (SI, finite samples)
     outputs: dict[str, np.ndarray]                 # compared (SI at t; NaN = missing)
     ignored: list[str] = field(default_factory=list)
+    _tables: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def t_end(self) -> float:
         return float(self.t[-1])
+
+    def table(self, model) -> np.ndarray:
+        """The input table these data make for `model` (simulate.input_table), made once: the
+        samples never change after loading, and every fit simulates them again."""
+        from ..simulate import input_table
+        key = tuple(model.layout.inputs.items())
+        if key not in self._tables:
+            self._tables[key] = input_table(model, model.theta(), self.inputs)
+        return self._tables[key]
 
 
 def derivative(t: np.ndarray, x: np.ndarray, window_s: float = 0.1) -> np.ndarray:

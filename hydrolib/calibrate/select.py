@@ -143,6 +143,13 @@ class EffectSelection:
         self.effects, self.starts, self.seed, self.threshold, self.progress = effects, starts, seed, threshold, progress
 
     def fit(self, experiments) -> "EffectSelection":
+        # the fits' linear algebra is small (samples × a few parameters): BLAS threads there only
+        # contend with the candidate threads (52 s of CPU for the seal where 19 s do the same work)
+        from threadpoolctl import threadpool_limits
+        with threadpool_limits(1):
+            return self._fit(experiments)
+
+    def _fit(self, experiments) -> "EffectSelection":
         self.experiments = experiments
         res = Residuals(self.model, experiments, self.params, self.theta0.copy(), self.sigma)
         base = fit(res, starts=self.starts, seed=self.seed)
@@ -400,7 +407,7 @@ def _each(fn, items: list) -> list:
     let go of the GIL, so candidate fits overlap (each is deterministic: the order cannot matter)."""
     import os
     from ..csolver import map_threads
-    return map_threads(fn, items, os.cpu_count() or 1)
+    return map_threads(fn, items, os.cpu_count() or 1, pool="fits")
 
 
 def _wanted(c: Candidate, effects) -> bool:

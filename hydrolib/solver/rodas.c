@@ -251,6 +251,23 @@ void hydro_observe(const double *t_out, long n_out, const double *y_out, const d
     }
 }
 
+/* One lane of a batch (rodas.py's integrate_batch and observe_batch): runs lane, lane + lanes, ...
+   in one call, so that a thread costs one hand-over a batch, not one a run. */
+void hydro_integrate_lane(long lane, long lanes, long n_runs, const double *y0s, const double *ths, long n_th,
+                          const double *tab, long cols, const double *t_out, long n_out, double rtol,
+                          const double *atol, const double *typ, double h_max, long max_steps, double *y_outs,
+                          double *stats, double *y_lasts, double *status) {
+    for (long b = lane; b < n_runs; b += lanes)
+        status[b] = (double)hydro_integrate(y0s + b * NS, ths + b * n_th, tab, cols, t_out, n_out, rtol, atol, typ,
+                                            h_max, max_steps, y_outs + b * n_out * NS, stats + b * 6, y_lasts + b * NS);
+}
+
+void hydro_observe_lane(long lane, long lanes, long n_runs, const double *t_out, long n_out, const double *y_outs,
+                        const double *ths, long n_th, const double *tab, long cols, double *rec_outs) {
+    for (long b = lane; b < n_runs; b += lanes)
+        hydro_observe(t_out, n_out, y_outs + b * n_out * NS, ths + b * n_th, tab, cols, rec_outs + b * n_out * NR);
+}
+
 void hydro_rhs(double t, const double *y, const double *th, const double *tab, long cols, double *dy, double *rec) {
     k_rhs(t, y, th, tab, cols, dy, rec);
 }
