@@ -342,7 +342,8 @@ def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns)
     mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, step_limit(opt, t_end),
                         y_outs, stats, y_lasts, status, lanes)
     recs = np.zeros((b, t_out.size, max(1, len(model.layout.records))))
-    mod.observe_batch(t_out, y_outs, thetas, tab, recs, lanes)
+    if columns is None or columns[1]:   # the records pass: only where a record is kept (not the crane's states)
+        mod.observe_batch(t_out, y_outs, thetas, tab, recs, lanes)
     wall = time.perf_counter() - t0
     sols = []
     for i in range(b):

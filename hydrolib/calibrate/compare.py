@@ -24,7 +24,7 @@ def predict(model, exp, theta, options=FIT_OPTIONS):
 def predict_batch(model, exp, thetas, options=FIT_OPTIONS):
     """Many thetas against one experiment, in parallel; None for a failed run."""
     sols = simulate_batch(model, thetas=thetas, t_end=exp.t_end, options=options, data=exp.inputs, t_out=exp.t,
-                          table=exp.table(model))
+                          table=exp.table(model), keep=list(exp.outputs))
     return [None if s is None else _at_samples(exp, s) for s in sols]
 
 

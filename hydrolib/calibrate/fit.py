@@ -13,7 +13,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..errors import HydroError
-from .compare import predict, predict_batch
+from .compare import predict_batch
 
 FAILED = 1e3   # residual (in σ) of every sample of a failed simulation: finite, so the fit backs off
 STEP = 1e-3    # forward-difference step, relative to each parameter's scale
@@ -93,8 +93,9 @@ class Residuals:
         return np.concatenate([r for _, _, r in self.segments(preds)])
 
     def predictions(self, values) -> list:
-        th = self.theta(values)
-        return [predict(self.model, exp, th)[0] for exp in self.experiments]
+        """The outputs only (a batch of one: no records pass where the outputs are states)."""
+        th = self.theta(values)[None, :]
+        return [predict_batch(self.model, exp, th)[0] for exp in self.experiments]
 
     def batch(self, values_list) -> list[np.ndarray]:
         thetas = np.array([self.theta(v) for v in values_list])
