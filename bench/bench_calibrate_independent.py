@@ -26,6 +26,9 @@ CASES = [  # (effect, kwargs of the independent model, qualified parameter, true
     ("entrained_air", {"air": 0.015}, "fluid.entrained_air.air_fraction", 0.015),
     ("leakage", {"leakage": 5e-13}, "cylinder.leakage.coefficient", 5e-13 * 6e4 * 1e5),   # l/min/bar
     ("viscous_friction", {"viscous": 2e5}, "cylinder.viscous_friction.coefficient", 2e5),  # N·s/m
+    ("deadband", {"overlap": 0.04}, "dcv.deadband.extra_overlap", 0.04),                  # 14 % for 10 %
+    ("resistance", {"hose": 4e8}, "line_volume.resistance.coefficient", 4e8),              # Pa·s/m³
+    ("flow_force", {"flow_force": 0.2}, "cbv.flow_force.gain", 0.2),
 ]
 DESIGNS = {"psi=1.5, cv_bt=0.85e-6": (1.5, 0.85e-6), "psi=3, cv_bt=2e-6": (3.0, 2e-6),
            "psi=5, cv_bt=0.7e-6": (5.0, 0.7e-6)}
@@ -35,6 +38,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=2)
     ap.add_argument("--design", choices=list(DESIGNS), action="append", help="only these designs (default: all)")
+    ap.add_argument("--effect", action="append", help="only these effects ('none' for the clean case; default: all)")
     args = ap.parse_args()
     seeds = range(args.seeds)
     print(f"{'design':24s} {'effect in the data':18s} {'seed':>4s}  {'selected':40s} {'recovered':>12s} {'wall':>6s}")
@@ -42,6 +46,8 @@ def main():
         if args.design and label not in args.design:
             continue
         for effect, kw, name, truth in CASES:
+            if args.effect and (effect or "none") not in args.effect:
+                continue
             for seed in seeds:
                 with tempfile.TemporaryDirectory() as tmp:
                     data = crane_run(Path(tmp) / "crane.csv", psi=psi, cv_bt=cv, seed=seed, **kw)

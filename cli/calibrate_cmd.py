@@ -16,17 +16,24 @@ from .main import app
 def _error_table(title, errors: dict[str, dict]) -> Table:
     table = Table(title=title)
     table.add_column("signal")
+    one = len(errors) == 1     # a single model against data: also its offset (mean error)
     for label in errors:
         table.add_column(f"RMS {label}", justify="right")
         table.add_column(f"NRMSE {label}", justify="right")
+    if one:
+        table.add_column("mean error", justify="right")
+        table.add_column("RMS about it", justify="right")
     first = next(iter(errors.values()))
     for name in first["signals"]:
         row = [name]
         for e in errors.values():
             s = e["signals"][name]
             row += [f"{s['rms']:.4g} {s['unit']}", f"{s['nrmse']:.4f}"]
+        if one:
+            row += [f"{s['bias']:+.3g} {s['unit']}", f"{s['rms_about_bias']:.4g} {s['unit']}"]
         table.add_row(*row)
-    table.add_row("total", *sum(([ "", f"{e['total_nrmse']:.4f}"] for e in errors.values()), []))
+    table.add_row("total", *sum(([ "", f"{e['total_nrmse']:.4f}"] for e in errors.values()), []),
+                  *(["", ""] if one else []))
     return table
 
 

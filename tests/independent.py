@@ -110,13 +110,16 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
     return path
 
 
-def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0, seed=0, noise=(0.5, 0.5),
-              rate=200):
+def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0, overlap=0.0, hose=0.0,
+              flow_force=0.0, seed=0, noise=(0.5, 0.5), rate=200):
     """The crane of ../shared/reference/crane.md from its description: boom, cylinder, CBV with its
     check valve, the 1.5 l line, the compensated 4-edge DCV with its 2nd-order spool, fed forward
     from the velocity trapezoid. Effects: free air (fraction at 1 bar, κ = 1.4) in every volume, a
-    leak C_l·(p2 − p3) across the piston, viscous friction b·v. Writes u_ref and p1-p3 [bar] ±
-    noise[0], s [mm] ± noise[1], at `rate` Hz."""
+    leak C_l·(p2 − p3) across the piston, viscous friction b·v; a spool whose every edge overlaps
+    `overlap` more (each still fully open at full stroke); a hose resistance R = Δp/Q [Pa·s/m³]
+    between the line's DCV end (p1, measured) and its CBV end, each with half the line's volume; a
+    CBV flow force K_f·Δp adding to the spring's 300 bar per unit opening. Writes u_ref and p1-p3
+    [bar] ± noise[0], s [mm] ± noise[1], at `rate` Hz."""
     beta, dp_t, p_s, p0 = 1e9, 0.2 * BAR, 210 * BAR, 7 * BAR
     cv, cv_cbv, cv_cv = 2e-6, 1.58e-6, 1.58e-6
     a_p = math.pi / 4 * 0.125 ** 2
@@ -131,7 +134,11 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
     def clip(x, lo=0.0, hi=1.0):
         return min(hi, max(lo, x))
 
+    def late(y, start):   # an edge that starts at `start` opening `overlap` later, fully open at 1 still
+        return start + (y - start - overlap) * (1 - start) / (1 - start - overlap)
+
     def xi_at(y):
+        y = late(y, -0.02)
         if y <= -0.02:
             return 0.0
         if y <= 0.10:
@@ -167,17 +174,21 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
         return 1 / ((1 - x) / beta + x / (1.4 * p_abs))
 
     def rhs(t, z):
-        p1, p2, p3, th, om, y, yd = z
+        p1, p2, p3, th, om, y, yd, p1c = z
+        p1c = p1c if hose > 0 else p1      # the line's CBV end: one node without a resistance
         s, arm = geometry(th)
         v = arm * om
         ls = p1 if y > 0 else p3 if y < 0 else 0.0
         p_c = ls + min(p0, max(p_s - ls, 0.0))
-        q_pb = q(clip((y - 0.1) / 0.9), cv, p_c - p1)
-        q_pa = q(clip((-y - 0.1) / 0.9), cv, p_c - p3)
+        q_pb = q(clip((late(y, 0.1) - 0.1) / 0.9), cv, p_c - p1)
+        q_pa = q(clip((late(-y, 0.1) - 0.1) / 0.9), cv, p_c - p3)
         q_bt = q(xi_at(-y), cv_bt, p1)
         q_at = q(xi_at(y), cv, p3)
-        q_cbv = q(clip((p2 + psi * p3 - 235 * BAR) / (300 * BAR)), cv_cbv, p2 - p1)
-        q_cv = q(clip((p1 - p2 - 2 * BAR) / BAR), cv_cv, p1 - p2)
+        spring = 300 * BAR + flow_force * max(p2 - p1c, 0.0)
+        q_cbv = q(clip((p2 + psi * p3 - 235 * BAR) / spring), cv_cbv, p2 - p1c)
+        q_cv = q(clip((p1c - p2 - 2 * BAR) / BAR), cv_cv, p1c - p2)
+        q_hose = (p1 - p1c) / hose if hose > 0 else q_cv - q_cbv   # towards the CBV end
+        v_line = 0.75e-3 if hose > 0 else 1.5e-3
         v1 = max(0.5e-3 + a_p * s, 0.1e-3)
         v2 = max(1.8e-3 + phi * a_p * (h - s), 0.36e-3)
         f_h = (p2 - phi * p3) * a_p
@@ -187,11 +198,12 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
             f += max(0.0, -1e8 * s - 3e6 * v)
         elif s > h:
             f += min(0.0, -1e8 * (s - h) - 3e6 * v)
-        return [stiffness(p1) / 1.5e-3 * (q_pb - q_bt - q_cv + q_cbv),
+        return [stiffness(p1) / v_line * (q_pb - q_bt - q_hose),
                 stiffness(p2) / v1 * (q_cv - q_cbv - a_p * v - q_l),
                 stiffness(p3) / v2 * (phi * a_p * v + q_pa - q_at + q_l),
                 om, (f * arm - m * g * r_g * math.cos(th)) / inertia,
-                yd, 30.0 ** 2 * (u_ref(t) - y) - 2 * 0.8 * 30.0 * yd]
+                yd, 30.0 ** 2 * (u_ref(t) - y) - 2 * 0.8 * 30.0 * yd,
+                stiffness(p1c) / v_line * (q_hose - q_cv + q_cbv) if hose > 0 else 0.0]
 
     # at rest at s = 0, held by the closed CBV: the angle where l = l_min, p2 carrying the load
     lo, hi = -0.5, 0.5
@@ -201,8 +213,8 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
     th0 = 0.5 * (lo + hi)
     p2_0 = m * g * r_g * math.cos(th0) / (geometry(th0)[1] * a_p)
     t = np.arange(0.0, 25.0, 1.0 / rate)
-    sol = solve_ivp(rhs, (0, 25.0), [0.0, p2_0, 0.0, th0, 0.0, 0.0, 0.0], method="LSODA", t_eval=t,
-                    rtol=1e-8, atol=[1.0, 1.0, 1.0, 1e-10, 1e-10, 1e-9, 1e-9], max_step=0.002)
+    sol = solve_ivp(rhs, (0, 25.0), [0.0, p2_0, 0.0, th0, 0.0, 0.0, 0.0, 0.0], method="LSODA", t_eval=t,
+                    rtol=1e-8, atol=[1.0, 1.0, 1.0, 1e-10, 1e-10, 1e-9, 1e-9, 1.0], max_step=0.002)
     if not sol.success:
         raise RuntimeError(sol.message)
     rng = np.random.default_rng(seed)

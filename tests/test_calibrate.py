@@ -176,3 +176,17 @@ def test_selection_raises_no_error_on_unknown_effect_list(tmp_path):
     assert {c["effect"] for c in r["candidates"]} == {"flow_force"}
     with pytest.raises(HydroError):
         run_calibration(CIRCUITS / "cbv_bench.yaml", [], {}, lambda n: tmp_path)
+
+
+def test_the_error_summary_sets_a_constant_offset_apart():
+    """model − measured = 0.8 N everywhere plus ±0.3 N alternating: bias 0.8 N, RMS about it 0.3 N,
+    RMS sqrt(0.8² + 0.3²) (a sensor's zero is not a dynamic effect: hydro compare shows it apart)."""
+    from hydrolib.calibrate.compare import error_summary
+    from hydrolib.calibrate.data import Experiment
+    model, _ = load_model(CIRCUITS / "seal_friction.yaml")
+    meas = np.linspace(50.0, 150.0, 1000)
+    pred = meas + 0.8 + 0.3 * np.where(np.arange(1000) % 2, 1.0, -1.0)
+    exp = Experiment("x", "x.csv", np.arange(1000) * 0.01, {}, {"F": meas})
+    e = error_summary(model, [exp], [{"F": pred}])["signals"]["F"]
+    assert e["unit"] == "N" and e["bias"] == pytest.approx(0.8) and e["rms_about_bias"] == pytest.approx(0.3)
+    assert e["rms"] == pytest.approx(np.hypot(0.8, 0.3))

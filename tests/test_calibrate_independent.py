@@ -94,18 +94,30 @@ def test_a_friction_law_outside_the_catalogue_becomes_a_sparse_term(tmp_path, se
     assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)
 
 
-def test_the_independent_crane_is_hydros_crane(tmp_path):
+EFFECTS_BOTH_WAYS = {   # the independent model's effect -> hydro's switch and parameter at the same value
+    "none": ({}, {}),
+    "deadband": ({"overlap": 0.04}, {"dcv.deadband.on": 1.0, "dcv.deadband.extra_overlap": 0.04}),
+    "hose resistance": ({"hose": 4e8}, {"line_volume.resistance.on": 1.0, "line_volume.resistance.coefficient": 4e8}),
+    "cbv flow force": ({"flow_force": 0.2}, {"cbv.flow_force.on": 1.0, "cbv.flow_force.gain": 0.2}),
+}
+
+
+@pytest.mark.parametrize("effect", list(EFFECTS_BOTH_WAYS))
+def test_the_independent_crane_is_hydros_crane(tmp_path, effect):
     """The crane of the reference page written again in tests/independent.py (own formulas, LSODA)
-    and hydro's circuits/crane.yaml agree to a twentieth of the sensor noise, damped and oscillating."""
+    and hydro's circuits/crane.yaml agree to a twentieth of the sensor noise, damped and oscillating,
+    also with a 4 % larger spool overlap, a 4e8 Pa·s/m³ hose or a CBV flow force switched on in both
+    (each moves some pressure by 7-220 bar)."""
     import numpy as np
 
     from hydrolib.api import load_model
     from hydrolib.simulate import simulate
-    for psi, cv in ((1.5, 0.85e-6), (3.0, 2e-6)):
-        path = crane_run(tmp_path / f"crane_{psi}.csv", psi=psi, cv_bt=cv, noise=(0.0, 0.0))
+    kw, switched = EFFECTS_BOTH_WAYS[effect]
+    for psi, cv in ((1.5, 0.85e-6), (3.0, 2e-6)) if effect == "none" else ((1.5, 0.85e-6), (5.0, 0.7e-6)):
+        path = crane_run(tmp_path / f"crane_{psi}.csv", psi=psi, cv_bt=cv, noise=(0.0, 0.0), **kw)
         d = np.genfromtxt(path, delimiter=",", names=True)
         model, values = load_model(CIRCUITS / "crane.yaml", {"psi": str(psi), "cv_bt": str(cv)})
-        sol = simulate(model, values=values)
+        sol = simulate(model, values={**values, **switched})
         for name in ("p1", "p2", "p3"):
             assert np.abs(np.interp(d["time_s"], sol.t, sol[name]) / 1e5 - d[f"{name}_bar"]).max() < 0.1, (psi, name)
         assert np.abs(np.interp(d["time_s"], sol.t, sol["s"]) * 1e3 - d["s_mm"]).max() < 0.05
@@ -114,11 +126,16 @@ def test_the_independent_crane_is_hydros_crane(tmp_path):
 @pytest.mark.parametrize("effect, kw, name, truth", [
     (None, {}, None, None),
     ("entrained_air", {"air": 0.015}, "fluid.entrained_air.air_fraction", 0.015),
-], ids=["no_effect", "entrained_air"])
+    ("deadband", {"overlap": 0.04}, "dcv.deadband.extra_overlap", 0.04),
+    ("resistance", {"hose": 4e8}, "line_volume.resistance.coefficient", 4e8),
+    ("flow_force", {"flow_force": 0.2}, "cbv.flow_force.gain", 0.2),
+], ids=["no_effect", "entrained_air", "deadband", "resistance", "flow_force"])
 def test_independent_crane_cycle_at_the_issue_design(tmp_path, effect, kw, name, truth):
     """The issue's case: the crane at ψ = 1.5, Cv_BT = 0.85e-6 (O ≈ 12 000 bar²·s: it oscillates
     while lowering) from the independent model, 0.5 bar and 0.5 mm noise. With 1.5 % free air the
-    air is found alone and recovered within 20 % (the scan before the local fit); without, nothing."""
+    air is found alone and recovered within 20 % (the scan before the local fit); so are a spool
+    whose edges all overlap 14 % where 10 % is declared, a 4e8 Pa·s/m³ hose and a CBV flow force
+    K_f = 0.2; without an effect, nothing."""
     data = crane_run(tmp_path / "crane.csv", **kw)
     r = run_calibration(CIRCUITS / "crane.yaml", [data], {"psi": "1.5", "cv_bt": "0.85e-6"}, lambda n: tmp_path / "out")
     _check(r, effect, name, truth)

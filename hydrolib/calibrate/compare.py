@@ -41,9 +41,11 @@ def signal_unit(model, name) -> tuple[str, float]:
 
 
 def error_summary(model, experiments, predictions) -> dict:
-    """E = {total_nrmse, signals: {name: {rms, unit, nrmse}}}, pooled over the experiments.
+    """E = {total_nrmse, signals: {name: {rms, unit, nrmse, bias, rms_about_bias}}}, pooled over the
+    experiments.
 
-    nrmse is the RMS divided by the range of the measured signal; total_nrmse is their mean.
+    nrmse is the RMS divided by the range of the measured signal; total_nrmse is their mean. bias is
+    the mean of model − measured, rms_about_bias the RMS with it removed (both in the unit).
     """
     pooled: dict[str, tuple[list, list]] = {}
     for exp, pred in zip(experiments, predictions):
@@ -59,6 +61,10 @@ def error_summary(model, experiments, predictions) -> dict:
         unit, k = signal_unit(model, name)
         rms = float(np.sqrt(np.mean(r ** 2)))
         span = float(np.ptp(v)) or 1.0
-        signals[name] = {"rms": rms * k, "unit": unit, "nrmse": rms / span}
+        # the mean error apart: an offset the same in every state of motion is a sensor's zero or a
+        # missing constant force, not a dynamic effect (the seal at 3 bar: 0.83 of its 1.13 N)
+        bias = float(np.mean(r))
+        signals[name] = {"rms": rms * k, "unit": unit, "nrmse": rms / span, "bias": bias * k,
+                         "rms_about_bias": float(np.std(r)) * k}
     total = float(np.mean([s["nrmse"] for s in signals.values()])) if signals else float("nan")
     return {"total_nrmse": total, "signals": signals}
