@@ -1,11 +1,14 @@
-"""The zero-phase 2nd-order Butterworth low-pass of eq. 30, in two small functions.
+"""The zero-phase 2nd-order Butterworth low-pass of eq. 30, in two small functions, and the
+Savitzky-Golay slope that turns a measured position into a velocity.
 
 scipy.signal's `butter(2, fc, fs=fs, output="sos")` and `sosfiltfilt` do this, but importing
 scipy.signal costs 0.6-1.4 s (it pulls scipy.stats), longer than a whole crane simulation; a
 command that only needs this filter should not pay it. The same steps, written out: the bilinear
 transform with pre-warping, and a forward-backward pass of one direct-form-II-transposed biquad,
 odd-extended by 9 samples and started from the step's steady state (sosfiltfilt's defaults).
-tests/test_filters.py checks both against scipy.signal to rounding.
+The slope is savgol_filter(x, n, 2, deriv=1, delta=dt) of the same module, written out for the
+same reason (a calibration of the seal bench paid 0.7-1.2 s of its 10 s for the import).
+tests/test_filters.py checks all three against scipy.signal to rounding.
 """
 from __future__ import annotations
 
@@ -98,3 +101,22 @@ def lowpass_filtfilt(x: np.ndarray, cutoff: float, fs: float) -> np.ndarray:
     y = _biquad(ext, c, s0 * ext[0], s1 * ext[0])
     y = _biquad(np.ascontiguousarray(y[::-1]), c, s0 * y[-1], s1 * y[-1])[::-1]
     return y[PAD:-PAD]
+
+
+def savgol_slope(x: np.ndarray, n: int, dt: float) -> np.ndarray:
+    """dx/dt of evenly sampled x by a quadratic Savitzky-Golay fit over n (odd) samples, as
+    scipy.signal.savgol_filter(x, n, 2, deriv=1, delta=dt) with its default mode "interp".
+
+    Inside, the slope at a window's centre: for a symmetric window the quadratic term does not
+    touch it, so it is the least-squares line's, Σ k·x[i+k] / (dt·Σ k²). In the first and last
+    n // 2 samples, the slope of the quadratic fitted to the first (last) n samples.
+    """
+    m = n // 2
+    k = np.arange(-m, m + 1, dtype=float)
+    out = np.empty(x.size)
+    out[m:x.size - m] = np.correlate(x, k / (dt * float(k @ k)), mode="valid")
+    tau = k * dt                     # the edge windows, timed from their centre
+    for window, rows, at in ((x[:n], slice(0, m), tau[:m]), (x[-n:], slice(x.size - m, x.size), tau[-m:])):
+        c2, c1, _ = np.polyfit(tau, window, 2)
+        out[rows] = 2.0 * c2 * at + c1
+    return out

@@ -5,9 +5,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 from ..errors import HydroError
+from ..filters import savgol_slope
 from ..results import read_data, signal_quantity
 from ..units import QUANTITIES, _dims
 
@@ -46,7 +46,7 @@ def derivative(t: np.ndarray, x: np.ndarray, window_s: float = 0.1) -> np.ndarra
     n = max(5, int(round(window_s / dt)) | 1)
     if grid.size <= n:
         return np.interp(t, t_ok, np.gradient(x_ok, t_ok))
-    d = savgol_filter(np.interp(grid, t_ok, x_ok), n, 2, deriv=1, delta=dt)
+    d = savgol_slope(np.interp(grid, t_ok, x_ok), n, dt)
     return np.interp(t, grid, d)
 
 
