@@ -140,6 +140,9 @@ class CModule:
         self._observe_lane = lib.hydro_observe_lane
         self._observe_lane.restype = None
         self._observe_lane.argtypes = [_L, _L, _L, _D, _L, _D, _D, _L, _D, _L, _D]
+        self._observe_cols_lane = lib.hydro_observe_cols_lane
+        self._observe_cols_lane.restype = None
+        self._observe_cols_lane.argtypes = [_L, _L, _L, _D, _L, _D, _D, _L, _D, _L, _D, _L, _D]
 
     def integrate(self, y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stats, y_last) -> int:
         y0, th, tab, t_out = (np.ascontiguousarray(a, float) for a in (y0, th, tab, t_out))
@@ -182,6 +185,14 @@ class CModule:
         map_threads(lambda k: self._observe_lane(
             k, lanes, len(ths), _ptr(t_out), t_out.size, _ptr(y_outs), _ptr(ths), ths.shape[1], _ptr(tab),
             tab.shape[1], _ptr(rec_outs)), range(lanes), lanes)
+
+    def observe_cols_batch(self, t_out, y_outs, ths, tab, cols, outs, lanes) -> None:
+        """Only the records `cols` (indices as floats) of every run, into outs (runs, times, cols)."""
+        t_out, y_outs, ths, tab, cols = (np.ascontiguousarray(a, float) for a in (t_out, y_outs, ths, tab, cols))
+        _ptr(outs)
+        map_threads(lambda k: self._observe_cols_lane(
+            k, lanes, len(ths), _ptr(t_out), t_out.size, _ptr(y_outs), _ptr(ths), ths.shape[1], _ptr(tab),
+            tab.shape[1], _ptr(cols), cols.size, _ptr(outs)), range(lanes), lanes)
 
 
 _POOLS: dict = {}

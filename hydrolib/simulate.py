@@ -341,9 +341,13 @@ def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns)
     lanes = _lanes(b, mod)
     mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, step_limit(opt, t_end),
                         y_outs, stats, y_lasts, status, lanes)
-    recs = np.zeros((b, t_out.size, max(1, len(model.layout.records))))
-    if columns is None or columns[1]:   # the records pass: only where a record is kept (not the crane's states)
+    if columns is None:
+        recs = np.zeros((b, t_out.size, max(1, len(model.layout.records))))
         mod.observe_batch(t_out, y_outs, thetas, tab, recs, lanes)
+    else:   # only the records kept (none where the kept signals are states)
+        recs = np.zeros((b, t_out.size, len(columns[1])))
+        if columns[1]:
+            mod.observe_cols_batch(t_out, y_outs, thetas, tab, np.array(columns[1], float), recs, lanes)
     wall = time.perf_counter() - t0
     sols = []
     for i in range(b):
@@ -356,6 +360,6 @@ def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns)
             sols.append(Solution(model, t_out, y_outs[i], recs[i], thetas[i], info))
         else:
             si, ri, sn, rn = columns
-            kept = {**dict(zip(sn, y_outs[i][:, si].T.copy())), **dict(zip(rn, recs[i][:, ri].T.copy()))}
+            kept = {**dict(zip(sn, y_outs[i][:, si].T.copy())), **dict(zip(rn, recs[i].T.copy()))}
             sols.append(Solution(model, t_out, None, None, thetas[i], info, kept))
     return sols

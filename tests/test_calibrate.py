@@ -190,3 +190,15 @@ def test_the_error_summary_sets_a_constant_offset_apart():
     e = error_summary(model, [exp], [{"F": pred}])["signals"]["F"]
     assert e["unit"] == "N" and e["bias"] == pytest.approx(0.8) and e["rms_about_bias"] == pytest.approx(0.3)
     assert e["rms"] == pytest.approx(np.hypot(0.8, 0.3))
+
+
+def test_every_candidates_small_start_is_a_point_of_its_scan():
+    """A candidate's local fit runs from its scans' best point only: the small start (a tenth of
+    the typical value) must be on the first scan's grid, so that it is weighed there."""
+    from hydrolib.calibrate.select import SCAN_POINTS, SCAN_POINTS_ALONE, candidates, scan_grid
+    for name in ("crane.yaml", "cbv_bench.yaml", "seal_friction.yaml"):
+        model, _ = load_model(CIRCUITS / name)
+        for c in candidates(model, model.theta()):
+            for p in c.params:
+                grid = scan_grid(p, SCAN_POINTS_ALONE if len(c.params) == 1 else SCAN_POINTS)
+                assert np.min(np.abs(grid - p.start)) <= 1e-12 * max(abs(p.start), 1e-300), (c.effect, p.name)

@@ -59,9 +59,21 @@ def test_a_circuit_driven_by_data_in_c_is_its_python_twin_and_reads_the_data():
     c = simulate(model, **run)
     py = simulate(model, **run, options=SolverOptions(compiled=False))
     batch = simulate_batch(model, thetas=np.array([c.theta, c.theta]), **run)
+    kept = simulate_batch(model, thetas=np.array([c.theta, c.theta]), keep=["F", "v"], **run)
     assert np.array_equal(c.rec, py.rec) and np.array_equal(c.rec, batch[1].rec)
+    assert np.array_equal(kept[1]["F"], c["F"]) and np.array_equal(kept[0]["v"], c["v"])
+    # the records-only pass of the plain-Python module (numba's twin) writes the same columns
+    cols = np.array([model.layout.records.index("cylinder.force"), 0.0])
+    out = np.zeros((t_out.size, 2))
+    model.module(False).observe_cols(t_out, c.y, c.theta, _table(model, c, exp), cols, out)
+    assert np.array_equal(out[:, 0], c["F"]) and np.array_equal(out[:, 1], c.rec[:, 0])
     for name, (t, v) in exp.inputs.items():
         assert np.allclose(c[name], np.interp(t_out, t, v), rtol=1e-12, atol=1e-12 * np.abs(v).max())
+
+
+def _table(model, sol, exp):
+    from hydrolib.simulate import input_table
+    return input_table(model, sol.theta.copy(), exp.inputs)
 
 
 @needs_cc

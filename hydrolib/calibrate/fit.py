@@ -13,7 +13,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..errors import HydroError
-from .compare import predict_batch
+from .compare import FIT_OPTIONS, predict_batch
 
 FAILED = 1e3   # residual (in σ) of every sample of a failed simulation: finite, so the fit backs off
 STEP = 1e-3    # forward-difference step, relative to each parameter's scale
@@ -97,9 +97,9 @@ class Residuals:
         th = self.theta(values)[None, :]
         return [predict_batch(self.model, exp, th)[0] for exp in self.experiments]
 
-    def batch(self, values_list) -> list[np.ndarray]:
+    def batch(self, values_list, options=FIT_OPTIONS) -> list[np.ndarray]:
         thetas = np.array([self.theta(v) for v in values_list])
-        per_exp = [predict_batch(self.model, exp, thetas) for exp in self.experiments]
+        per_exp = [predict_batch(self.model, exp, thetas, options) for exp in self.experiments]
         return [self.vector([per_exp[k][i] for k in range(len(self.experiments))]) for i in range(len(values_list))]
 
 
@@ -170,11 +170,13 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
 
 
 def _starts(params, scale, lo, hi, starts, seed, also_from) -> list[np.ndarray]:
-    """Scaled starting points: the declared values, random points in the bounds, then also_from."""
+    """Scaled starting points: the declared values, random points in the bounds, then also_from
+    (starts=0: also_from alone, where a scan has already weighed the declared values)."""
     rng = np.random.default_rng(seed)
-    x0s = [np.clip(np.array([p.start for p in params]) / scale, lo, hi)]
+    declared = np.clip(np.array([p.start for p in params]) / scale, lo, hi)
+    x0s = [declared] if starts > 0 or not also_from else []
     for _ in range(starts - 1):
-        a, b = np.where(np.isfinite(lo), lo, x0s[0] - 1), np.where(np.isfinite(hi), hi, x0s[0] + 1)
+        a, b = np.where(np.isfinite(lo), lo, declared - 1), np.where(np.isfinite(hi), hi, declared + 1)
         x0s.append(a + rng.random(len(a)) * (b - a))
     return x0s + [np.clip(np.asarray(v, float) / scale, lo, hi) for v in also_from or []]
 

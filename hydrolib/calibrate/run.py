@@ -107,6 +107,8 @@ def _results(model, sel, exps, sigma) -> dict:
         "error_after": error_summary(model, exps, after.preds),
         "residual_after": analyse(model, after, exps, sols_a),
         "bic_before": sel.bic_before_, "n_samples": before.n, "n_effective": sel.n_eff_before_,
+        # rounds after which the residual was white at the noise (None: the rounds ended otherwise)
+        "white_after_rounds": sel.explained_,
         "new_term": _term_json(sel),
     }
 
@@ -248,6 +250,11 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
                        f"time blocks, not the error on the other half ({t.held_out[1]:.4g} against "
                        f"{t.held_out[0]:.4g}): it fits these samples, not the process, and is not added."
                        for t in held)
+    white = getattr(sel, "explained_", None)
+    if not sel.selected_ and white == 0:
+        return (f"The declared model, fitted, leaves total NRMSE {b:.3g}{written} and a residual that is white "
+                "noise at the sensor's level in every signal: nothing is left for an effect to explain, so none "
+                "is tried. The declared model explains the data.")
     if not sel.selected_:
         head = (f"The declared model, fitted, leaves total NRMSE {b:.3g}{written}; no catalogue effect lowers "
                 f"the BIC by more than the threshold and the error on held-out data, so none is added.{held_txt}")
@@ -260,5 +267,7 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
     tell = "".join(f" On these data {a.component}.{a.effect} and {b.component}.{b.effect} explain it about "
                    f"equally well; to tell them apart: {' / '.join(x for x in (a.reveal, b.reveal) if x) or 'vary the conditions'}."
                    for a, b in alike)
+    done = (" The residual is then white noise at the sensor's level in every signal: no further effect is "
+            "tried." if white else "")
     return (f"The declared model, fitted, leaves a structured residual (total NRMSE {b:.3g}{written}); adding "
-            f"{names} lowers it to {a:.3g}.{outside}{gap}{tell}{held_txt}")
+            f"{names} lowers it to {a:.3g}.{done}{outside}{gap}{tell}{held_txt}")

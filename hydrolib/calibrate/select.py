@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..simulate import SolverOptions
 from .fit import FitParam, Residuals, fit
 from .residual import lag1, n_effective
 
@@ -91,6 +92,12 @@ class Trial:
 SCAN_POINTS, SCAN_POINTS_ALONE = 9, 41
 
 
+# a scan only ranks its points, with no difference quotient to protect: the simulation's own
+# tolerance (5e-6: 0.03 bar on the crane, a seventeenth of a typical sensor's noise) is enough, and
+# costs a fifth less than the fits' 1e-6
+SCAN_OPTIONS = SolverOptions()
+
+
 def scan_grid(p, points: int = SCAN_POINTS) -> np.ndarray:
     """Values of one effect parameter to try: logarithmic around its typical value (its start
     ×10), both signs where the range allows, clipped to the range."""
@@ -107,7 +114,7 @@ def scan(res, c: Candidate, current: list[float]):
     if not grids:
         return None
     points = [list(current) + list(v) for v in itertools.product(*grids)]
-    rss = [float(r @ r) for r in res.batch(points)]
+    rss = [float(r @ r) for r in res.batch(points, SCAN_OPTIONS)]
     return points[int(np.argmin(rss))], min(rss)
 
 
@@ -161,7 +168,11 @@ class EffectSelection:
         self.selected_, self.trials_ = [], []
         self._first = {p.name: p.start for p in self.params}   # declared (or small-effect) starts
         current_res, current_bic = res, self.bic_before_
+        self.explained_ = None
         for rnd in range(1, 20):
+            if white_at_noise(self.after_.segments):
+                self.explained_ = rnd - 1     # rounds it took: nothing is left for an effect to explain
+                break
             pool = [c for c in candidates(self.model, self.theta_after_) if _wanted(c, self.effects)]
             if not pool:
                 break
@@ -208,9 +219,12 @@ class EffectSelection:
         return self
 
     def _try(self, c: Candidate, current_res, n_eff, current_bic, rnd):
-        """Refit with candidate c switched on, from c's small start and from the best points of two
-        scans over c's parameters: an effect that shifts the phase of an oscillation (entrained air)
-        has a multimodal error, which a local fit from a small start cannot cross."""
+        """Refit with candidate c switched on, from the best point of two scans over c's
+        parameters: an effect that shifts the phase of an oscillation (entrained air) has a
+        multimodal error, which a local fit from a small start cannot cross. The small start (a
+        tenth of the typical value, the others at their current fit) is a point of the first
+        scan's grid, so it is weighed there; a local fit from it as well cost a fifth of a crane
+        calibration and, where the scan found better, ended worse."""
         th = self.theta_after_.copy()
         th[self.model.layout.param_index[c.switch]] = 1.0
         base = with_values(current_res, self.after_.values)
@@ -221,7 +235,7 @@ class EffectSelection:
         declared = [self._first.get(p.name, p.start) for p in base]
         found = [x for x in (scan(res, c, [p.start for p in base]), scan(res, c, declared)) if x is not None]
         best = min(found, key=lambda x: x[1])[0] if found else None   # one local fit, from the better scan
-        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=[best] if best is not None else None)
+        r = fit(res, starts=0, seed=self.seed, n_eff=n_eff, also_from=[best] if best is not None else None)
         b = bic(r.rss, r.n, n_eff, len(res.params))
         if self.progress:
             self.progress(f"round {rnd}: {c.component}.{c.effect}")
@@ -345,6 +359,17 @@ class EffectSelection:
 
 
 STRUCTURED = 0.5   # lag-1 autocorrelation above which a signal's residual is still structured
+# A residual that is white (|lag-1| below WHITE: 0.1 is seven standard errors of a white series of
+# 5 000 samples) at the sensor's noise (RMS within AT_NOISE σ) holds nothing a physical effect
+# could explain, only noise an extra parameter would fit: the rounds stop there. On the crane with
+# one missing effect this skips the confirming round that cost 40 % of the calibration.
+WHITE, AT_NOISE = 0.1, 1.2
+
+
+def white_at_noise(segments) -> bool:
+    """Every record's every weighted residual (model − data)/σ is white noise of about unit RMS."""
+    return all(abs(lag1(r)) < WHITE and float(np.sqrt(np.mean(r * r))) < AT_NOISE
+               for _, _, r in segments if r.size > 10)
 
 
 def structured(segments) -> bool:

@@ -268,6 +268,21 @@ void hydro_observe_lane(long lane, long lanes, long n_runs, const double *t_out,
         hydro_observe(t_out, n_out, y_outs + b * n_out * NS, ths + b * n_th, tab, cols, rec_outs + b * n_out * NR);
 }
 
+/* rodas.py's observe_cols, one lane of a batch: only the records cols[0..n_cols-1] (as doubles). */
+void hydro_observe_cols_lane(long lane, long lanes, long n_runs, const double *t_out, long n_out,
+                             const double *y_outs, const double *ths, long n_th, const double *tab, long cols,
+                             const double *idx, long n_idx, double *outs) {
+    double dy[NSX], rec[NR];
+    for (long b = lane; b < n_runs; b += lanes) {
+        const double *y_out = y_outs + b * n_out * NS, *th = ths + b * n_th;
+        double *out = outs + b * n_out * n_idx;
+        for (long k = 0; k < n_out; k++) {
+            k_rhs(t_out[k], y_out + k * NS, th, tab, cols, dy, rec);
+            for (long j = 0; j < n_idx; j++) out[k * n_idx + j] = rec[(long)idx[j]];
+        }
+    }
+}
+
 void hydro_rhs(double t, const double *y, const double *th, const double *tab, long cols, double *dy, double *rec) {
     k_rhs(t, y, th, tab, cols, dy, rec);
 }

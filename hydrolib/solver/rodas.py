@@ -316,3 +316,24 @@ def observe_batch(t_out, y_outs, ths, tab, rec_outs, lanes):
     for lane in prange(lanes):
         for b in range(lane, n, lanes):
             observe(t_out, y_outs[b], ths[b], tab, rec_outs[b])
+
+
+@jit
+def observe_cols(t_out, y_out, th, tab, cols, out):
+    """Only the records `cols` (their indices, as floats) at the output times: a fit that reads one
+    of a circuit's records writes one column, not all of them (the seal's 13, the crane's 60)."""
+    y, dy, rec = np.empty(N_STATES), np.empty(N_STATES), np.empty(N_REC)
+    for k in range(t_out.shape[0]):
+        for i in range(N_STATES):
+            y[i] = y_out[k, i]
+        rhs(t_out[k], y, th, tab, dy, rec)
+        for j in range(cols.shape[0]):
+            out[k, j] = rec[int(cols[j])]
+
+
+@jit_parallel
+def observe_cols_batch(t_out, y_outs, ths, tab, cols, outs, lanes):
+    n = ths.shape[0]
+    for lane in prange(lanes):
+        for b in range(lane, n, lanes):
+            observe_cols(t_out, y_outs[b], ths[b], tab, cols, outs[b])
