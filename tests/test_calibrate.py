@@ -59,7 +59,7 @@ def test_the_missing_effect_is_found_and_the_error_falls_to_the_noise(tmp_path, 
         assert not r["residual_before"][next(iter(r["residual_before"]))]["white"]
     else:
         assert r["error_after"] == r["error_before"]
-        assert "none is added" in r["verdict"]
+        assert "the declared model explains the data" in r["verdict"].lower()
 
 
 def _in(unit, si):
@@ -171,7 +171,10 @@ def test_noise_level_estimate_on_a_smooth_signal():
 
 
 def test_selection_raises_no_error_on_unknown_effect_list(tmp_path):
-    path = cbv_bench_data(tmp_path / "b.csv", {"spring_stiffness": 260e5})
+    # spool friction in the data, so that the declared fit leaves a structured residual and the
+    # rounds run: only the effect asked for is tried
+    path = cbv_bench_data(tmp_path / "b.csv", {"spring_stiffness": 260e5, "cbv.hysteresis.on": 1.0,
+                                               "cbv.hysteresis.band": 10e5})
     r = run_calibration(CIRCUITS / "cbv_bench.yaml", [path], {}, lambda n: tmp_path, effects=["cbv.flow_force"])
     assert {c["effect"] for c in r["candidates"]} == {"flow_force"}
     with pytest.raises(HydroError):
@@ -202,3 +205,20 @@ def test_every_candidates_small_start_is_a_point_of_its_scan():
             for p in c.params:
                 grid = scan_grid(p, SCAN_POINTS_ALONE if len(c.params) == 1 else SCAN_POINTS)
                 assert np.min(np.abs(grid - p.start)) <= 1e-12 * max(abs(p.start), 1e-300), (c.effect, p.name)
+
+
+def test_the_rounds_stop_only_on_a_residual_that_is_white_at_the_noise():
+    """White unit-variance noise: nothing to explain. A faint AR(1) (lag-1 0.08-0.09 over 2 000
+    samples, what 2 % air absorbed by the declared fit left on the loaded cylinder) or noise 1.2 σ
+    wide is not."""
+    from hydrolib.calibrate.residual import lag1
+    from hydrolib.calibrate.select import white_at_noise
+    rng = np.random.default_rng(4)
+    white = rng.normal(size=2000)
+    faint = np.zeros(2000)
+    for i in range(1, 2000):
+        faint[i] = 0.11 * faint[i - 1] + white[i]
+    assert 0.08 < lag1(faint) < 0.09
+    assert white_at_noise([(0, "p", white), (0, "s", rng.normal(size=5000))])
+    assert not white_at_noise([(0, "p", faint / faint.std()), (0, "s", rng.normal(size=5000))])
+    assert not white_at_noise([(0, "p", 1.2 * white)])

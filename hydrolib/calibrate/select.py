@@ -359,16 +359,18 @@ class EffectSelection:
 
 
 STRUCTURED = 0.5   # lag-1 autocorrelation above which a signal's residual is still structured
-# A residual that is white (|lag-1| below WHITE: 0.1 is seven standard errors of a white series of
-# 5 000 samples) at the sensor's noise (RMS within AT_NOISE σ) holds nothing a physical effect
-# could explain, only noise an extra parameter would fit: the rounds stop there. On the crane with
-# one missing effect this skips the confirming round that cost 40 % of the calibration.
-WHITE, AT_NOISE = 0.1, 1.2
+# A residual that is white (|lag-1| within WHITE standard errors 1/√n of a white series) at the
+# sensor's noise (RMS within AT_NOISE σ) holds nothing a physical effect could explain, only noise
+# an extra parameter would fit: the rounds stop there. On the crane with one missing effect this
+# skips the confirming round that cost 40 % of the calibration. A fixed lag-1 of 0.1 was too
+# lax: 2 % air in the loaded cylinder, absorbed by the declared fit, left lag-1 0.083 over 2 000
+# samples (3.7 standard errors) and was not looked for.
+WHITE, AT_NOISE = 3.0, 1.1
 
 
 def white_at_noise(segments) -> bool:
     """Every record's every weighted residual (model − data)/σ is white noise of about unit RMS."""
-    return all(abs(lag1(r)) < WHITE and float(np.sqrt(np.mean(r * r))) < AT_NOISE
+    return all(abs(lag1(r)) < WHITE / math.sqrt(r.size) and float(np.sqrt(np.mean(r * r))) < AT_NOISE
                for _, _, r in segments if r.size > 10)
 
 
