@@ -64,13 +64,14 @@ def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seed=0, nois
 
 
 def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=0.0, drag=0.0, breakaway=(0.0, 1.0),
-                     seed=0, noise=(0.5, 0.5)):
+                     gaussian=(0.0, 1.0), seed=0, noise=(0.5, 0.5)):
     """tests/circuits/orifice_lift.yaml from its description: a 1000 kg load on a 63/36 mm cylinder
     fed through an orifice from a supply that steps 31.4 → 60 bar at 0.5 s, to 45 bar at 2 s and
     back to 60 bar at 3 s. Effects: viscous friction b·v, leakage C_l·p to the rod side (tank),
     free air (fraction at 1 bar, κ = 1.4), friction C_p·|F_h|; and two laws no catalogue effect
     has: a drag k·v·|v| (a seal's friction growing with the square of speed) and a Stribeck-like
-    breakaway (F_b, v_b) = F_b·exp(−|v|/v_b), decaying exponentially, not as a Gaussian. Noise σ = (bar, mm)."""
+    breakaway (F_b, v_b) = F_b·exp(−|v|/v_b), decaying exponentially, not as a Gaussian; and the
+    catalogue's own Stribeck law, `gaussian` (F_s, v_s) = F_s·exp(−(v/v_s)²). Noise σ = (bar, mm)."""
     m, g, beta, a = 1000.0, 9.81, 1e9, math.pi / 4 * 0.063 ** 2
     v_dead, v0, p_atm = 0.5e-3, 5e-3, 1e5
     p_hold = m * g / a
@@ -95,7 +96,8 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
         f_h = p * a
         direction = math.tanh(2 * v / v0)
         f = f_h - c_p * abs(f_h) * direction - viscous * v - drag * v * abs(v) \
-            - breakaway[0] * math.exp(-abs(v) / breakaway[1]) * direction
+            - breakaway[0] * math.exp(-abs(v) / breakaway[1]) * direction \
+            - gaussian[0] * math.exp(-(v / gaussian[1]) ** 2) * direction
         return [beta_eff(p) / (v_dead + a * (s - 0.0)) * (q - a * v - leakage * p), v, f / m - g]
 
     t = np.arange(0.0, 4.0, 0.002)
@@ -111,15 +113,17 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
 
 
 def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0, overlap=0.0, hose=0.0,
-              flow_force=0.0, seed=0, noise=(0.5, 0.5), rate=200):
+              flow_force=0.0, band=0.0, seed=0, noise=(0.5, 0.5), rate=200):
     """The crane of ../shared/reference/crane.md from its description: boom, cylinder, CBV with its
     check valve, the 1.5 l line, the compensated 4-edge DCV with its 2nd-order spool, fed forward
     from the velocity trapezoid. Effects: free air (fraction at 1 bar, κ = 1.4) in every volume, a
     leak C_l·(p2 − p3) across the piston, viscous friction b·v; a spool whose every edge overlaps
     `overlap` more (each still fully open at full stroke); a hose resistance R = Δp/Q [Pa·s/m³]
     between the line's DCV end (p1, measured) and its CBV end, each with half the line's volume; a
-    CBV flow force K_f·Δp adding to the spring's 300 bar per unit opening. Writes u_ref and p1-p3
-    [bar] ± noise[0], s [mm] ± noise[1], at `rate` Hz."""
+    CBV flow force K_f·Δp adding to the spring's 300 bar per unit opening; CBV spool friction, a
+    play of `band` [Pa] on the pilot balance with a 5 ms lag of the freed spool, its memory held in
+    [0, 1] by the seat and the stop. Writes u_ref and p1-p3 [bar] ± noise[0], s [mm] ± noise[1],
+    at `rate` Hz."""
     beta, dp_t, p_s, p0 = 1e9, 0.2 * BAR, 210 * BAR, 7 * BAR
     cv, cv_cbv, cv_cv = 2e-6, 1.58e-6, 1.58e-6
     a_p = math.pi / 4 * 0.125 ** 2
@@ -174,7 +178,7 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
         return 1 / ((1 - x) / beta + x / (1.4 * p_abs))
 
     def rhs(t, z):
-        p1, p2, p3, th, om, y, yd, p1c = z
+        p1, p2, p3, th, om, y, yd, p1c, x_mem = z
         p1c = p1c if hose > 0 else p1      # the line's CBV end: one node without a resistance
         s, arm = geometry(th)
         v = arm * om
@@ -185,7 +189,14 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
         q_bt = q(xi_at(-y), cv_bt, p1)
         q_at = q(xi_at(y), cv, p3)
         spring = 300 * BAR + flow_force * max(p2 - p1c, 0.0)
-        q_cbv = q(clip((p2 + psi * p3 - 235 * BAR) / spring), cv_cbv, p2 - p1c)
+        balance = (p2 + psi * p3 - 235 * BAR) / spring
+        if band > 0:     # the spool moves only once the balance leaves ±band/2 around where it is
+            half = 0.5 * band / spring
+            target = balance - half if balance > x_mem + half else balance + half if balance < x_mem - half else x_mem
+            dx_mem, xi_cbv = (clip(target) - x_mem) / 0.005, clip(x_mem)
+        else:
+            dx_mem, xi_cbv = 0.0, clip(balance)
+        q_cbv = q(xi_cbv, cv_cbv, p2 - p1c)
         q_cv = q(clip((p1c - p2 - 2 * BAR) / BAR), cv_cv, p1c - p2)
         q_hose = (p1 - p1c) / hose if hose > 0 else q_cv - q_cbv   # towards the CBV end
         v_line = 0.75e-3 if hose > 0 else 1.5e-3
@@ -203,7 +214,7 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
                 stiffness(p3) / v2 * (phi * a_p * v + q_pa - q_at + q_l),
                 om, (f * arm - m * g * r_g * math.cos(th)) / inertia,
                 yd, 30.0 ** 2 * (u_ref(t) - y) - 2 * 0.8 * 30.0 * yd,
-                stiffness(p1c) / v_line * (q_hose - q_cv + q_cbv) if hose > 0 else 0.0]
+                stiffness(p1c) / v_line * (q_hose - q_cv + q_cbv) if hose > 0 else 0.0, dx_mem]
 
     # at rest at s = 0, held by the closed CBV: the angle where l = l_min, p2 carrying the load
     lo, hi = -0.5, 0.5
@@ -213,8 +224,8 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
     th0 = 0.5 * (lo + hi)
     p2_0 = m * g * r_g * math.cos(th0) / (geometry(th0)[1] * a_p)
     t = np.arange(0.0, 25.0, 1.0 / rate)
-    sol = solve_ivp(rhs, (0, 25.0), [0.0, p2_0, 0.0, th0, 0.0, 0.0, 0.0, 0.0], method="LSODA", t_eval=t,
-                    rtol=1e-8, atol=[1.0, 1.0, 1.0, 1e-10, 1e-10, 1e-9, 1e-9, 1.0], max_step=0.002)
+    sol = solve_ivp(rhs, (0, 25.0), [0.0, p2_0, 0.0, th0, 0.0, 0.0, 0.0, 0.0, 0.0], method="LSODA", t_eval=t,
+                    rtol=1e-8, atol=[1.0, 1.0, 1.0, 1e-10, 1e-10, 1e-9, 1e-9, 1.0, 1e-9], max_step=0.002)
     if not sol.success:
         raise RuntimeError(sol.message)
     rng = np.random.default_rng(seed)

@@ -24,6 +24,8 @@ LIFT = [
     # on every seed but recovered within 20 % on 3 of 4; 2 % on all
     ("entrained_air", {"air": 0.02}, "fluid.entrained_air.air_fraction", 0.02),
     ("pressure_friction", {"c_p": 0.03}, "cylinder.pressure_friction.coefficient", 0.03),
+    # the catalogue's own Stribeck law, 2 kN·exp(−(v/20 mm/s)²), seen as the load breaks away
+    ("stribeck", {"gaussian": (2000.0, 0.02)}, "cylinder.stribeck.breakaway", 2.0),           # kN
 ]
 
 
@@ -99,6 +101,7 @@ EFFECTS_BOTH_WAYS = {   # the independent model's effect -> hydro's switch and p
     "deadband": ({"overlap": 0.04}, {"dcv.deadband.on": 1.0, "dcv.deadband.extra_overlap": 0.04}),
     "hose resistance": ({"hose": 4e8}, {"line_volume.resistance.on": 1.0, "line_volume.resistance.coefficient": 4e8}),
     "cbv flow force": ({"flow_force": 0.2}, {"cbv.flow_force.on": 1.0, "cbv.flow_force.gain": 0.2}),
+    "cbv spool friction": ({"band": 10e5}, {"cbv.hysteresis.on": 1.0, "cbv.hysteresis.band": 10e5}),
 }
 
 
@@ -106,8 +109,8 @@ EFFECTS_BOTH_WAYS = {   # the independent model's effect -> hydro's switch and p
 def test_the_independent_crane_is_hydros_crane(tmp_path, effect):
     """The crane of the reference page written again in tests/independent.py (own formulas, LSODA)
     and hydro's circuits/crane.yaml agree to a twentieth of the sensor noise, damped and oscillating,
-    also with a 4 % larger spool overlap, a 4e8 Pa·s/m³ hose or a CBV flow force switched on in both
-    (each moves some pressure by 7-220 bar)."""
+    also with a 4 % larger spool overlap, a 4e8 Pa·s/m³ hose, a CBV flow force or CBV spool friction
+    (a 10 bar band) switched on in both (each moves some pressure by 7-220 bar)."""
     import numpy as np
 
     from hydrolib.api import load_model
@@ -129,13 +132,14 @@ def test_the_independent_crane_is_hydros_crane(tmp_path, effect):
     ("deadband", {"overlap": 0.04}, "dcv.deadband.extra_overlap", 0.04),
     ("resistance", {"hose": 4e8}, "line_volume.resistance.coefficient", 4e8),
     ("flow_force", {"flow_force": 0.2}, "cbv.flow_force.gain", 0.2),
-], ids=["no_effect", "entrained_air", "deadband", "resistance", "flow_force"])
+    ("hysteresis", {"band": 10e5}, "cbv.hysteresis.band", 10.0),                       # bar
+], ids=["no_effect", "entrained_air", "deadband", "resistance", "flow_force", "hysteresis"])
 def test_independent_crane_cycle_at_the_issue_design(tmp_path, effect, kw, name, truth):
     """The issue's case: the crane at ψ = 1.5, Cv_BT = 0.85e-6 (O ≈ 12 000 bar²·s: it oscillates
     while lowering) from the independent model, 0.5 bar and 0.5 mm noise. With 1.5 % free air the
     air is found alone and recovered within 20 % (the scan before the local fit); so are a spool
-    whose edges all overlap 14 % where 10 % is declared, a 4e8 Pa·s/m³ hose and a CBV flow force
-    K_f = 0.2; without an effect, nothing."""
+    whose edges all overlap 14 % where 10 % is declared, a 4e8 Pa·s/m³ hose, a CBV flow force
+    K_f = 0.2 and CBV spool friction of a 10 bar band; without an effect, nothing."""
     data = crane_run(tmp_path / "crane.csv", **kw)
     r = run_calibration(CIRCUITS / "crane.yaml", [data], {"psi": "1.5", "cv_bt": "0.85e-6"}, lambda n: tmp_path / "out")
     _check(r, effect, name, truth)
