@@ -196,6 +196,8 @@ class CModule:
 
 
 _POOLS: dict = {}
+# a forked child has the pools but not their threads: it starts its own (a library user's fork)
+os.register_at_fork(after_in_child=_POOLS.clear)
 
 
 def map_threads(fn, items, workers: int, pool: str = "batch") -> list:

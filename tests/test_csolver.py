@@ -105,3 +105,23 @@ def test_the_library_is_built_once_and_shared(tmp_path, monkeypatch):
     b = csolver.build(text, csolver.compiler(), "probe")
     assert a == b and b.stat().st_mtime_ns == mtime
     assert [p.name for p in tmp_path.iterdir()] == [a.name]   # no source or temporary file left behind
+
+
+@needs_cc
+def test_a_forked_child_runs_batches_on_threads_of_its_own(crane):
+    """The batch threads are kept between calls; a child forked after they started must not wait
+    on its parent's threads (they do not exist in the child)."""
+    import multiprocessing as mp
+    from hydrolib.simulate import simulate_batch
+    th = np.array([crane.theta({"psi": 3.0})] * 2)
+    first = simulate_batch(crane, thetas=th, t_end=1.0, keep=["p2"])[0]["p2"]
+    ctx = mp.get_context("fork")
+    with ctx.Pool(1) as pool:
+        again = pool.apply_async(_batch_p2, (th,)).get(timeout=60)
+    assert np.array_equal(again, first)
+
+
+def _batch_p2(th):
+    from hydrolib.simulate import simulate_batch
+    model, _ = load_model(ROOT / "circuits" / "crane.yaml")
+    return simulate_batch(model, thetas=th, t_end=1.0, keep=["p2"])[0]["p2"]
