@@ -108,7 +108,7 @@ def _results(model, sel, exps, sigma) -> dict:
         "residual_after": analyse(model, after, exps, sols_a),
         "bic_before": sel.bic_before_, "n_samples": before.n, "n_effective": sel.n_eff_before_,
         # rounds after which the residual was white at the noise (None: the rounds ended otherwise)
-        "white_after_rounds": sel.explained_,
+        "white_after_rounds": sel.white_after_,
         "new_term": _term_json(sel),
     }
 
@@ -250,7 +250,7 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
                        f"time blocks, not the error on the other half ({t.held_out[1]:.4g} against "
                        f"{t.held_out[0]:.4g}): it fits these samples, not the process, and is not added."
                        for t in held)
-    white = getattr(sel, "explained_", None)
+    white = sel.white_after_
     if not sel.selected_ and white == 0:
         return (f"The declared model, fitted, leaves total NRMSE {b:.3g}{written} and a residual that is white "
                 "noise at the sensor's level in every signal: nothing is left for an effect to explain, so none "

@@ -6,8 +6,9 @@ BIC = n_eff·ln(RSS/n) + k·ln(n_eff), where n_eff corrects the sample count for
 of the current model's residual (a structured residual carries far fewer independent samples than
 it has rows). The best is accepted only if it lowers the BIC by more than `threshold` (10: "very
 strong" evidence, Kass & Raftery 1995) and, refitted on half the time blocks of every record, also
-lowers the error on the other half (data it was not fitted on); rounds repeat until none does. Data the declared model
-already explains leave a white residual, where no extra parameter can pay its ln(n) price.
+lowers the error on the other half (data it was not fitted on); rounds repeat until none does, or
+until every residual is white at the sensor's noise (white_at_noise): data the model already
+explains leave nothing an extra parameter could explain, only noise it would fit.
 """
 from __future__ import annotations
 
@@ -140,7 +141,8 @@ class EffectSelection:
 
     Configuration in the constructor, work in `fit(experiments)`, results with a trailing
     underscore: before_/after_ (FitResult), theta_before_/theta_after_, selected_ (Candidates),
-    trials_ (every refit, all rounds), bic_before_, n_eff_before_.
+    trials_ (every refit, all rounds), bic_before_, n_eff_before_, white_after_ (the rounds after
+    which every residual was white at the noise, None if they ended otherwise).
     effects: "auto" (the whole catalogue), "none", or a list of "component.effect" to try.
     """
 
@@ -168,10 +170,10 @@ class EffectSelection:
         self.selected_, self.trials_ = [], []
         self._first = {p.name: p.start for p in self.params}   # declared (or small-effect) starts
         current_res, current_bic = res, self.bic_before_
-        self.explained_ = None
+        self.white_after_ = None
         for rnd in range(1, 20):
             if white_at_noise(self.after_.segments):
-                self.explained_ = rnd - 1     # rounds it took: nothing is left for an effect to explain
+                self.white_after_ = rnd - 1     # rounds it took: nothing is left for an effect to explain
                 break
             pool = [c for c in candidates(self.model, self.theta_after_) if _wanted(c, self.effects)]
             if not pool:
