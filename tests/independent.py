@@ -113,7 +113,7 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
 
 
 def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0, overlap=0.0, hose=0.0,
-              flow_force=0.0, band=0.0, seed=0, noise=(0.5, 0.5), rate=200):
+              flow_force=0.0, band=0.0, uneven=0.0, seed=0, noise=(0.5, 0.5), rate=200):
     """The crane of ../shared/reference/crane.md from its description: boom, cylinder, CBV with its
     check valve, the 1.5 l line, the compensated 4-edge DCV with its 2nd-order spool, fed forward
     from the velocity trapezoid. Effects: free air (fraction at 1 bar, κ = 1.4) in every volume, a
@@ -122,8 +122,9 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
     between the line's DCV end (p1, measured) and its CBV end, each with half the line's volume; a
     CBV flow force K_f·Δp adding to the spring's 300 bar per unit opening; CBV spool friction, a
     play of `band` [Pa] on the pilot balance with a 5 ms lag of the freed spool, its memory held in
-    [0, 1] by the seat and the stop. Writes u_ref and p1-p3 [bar] ± noise[0], s [mm] ± noise[1],
-    at `rate` Hz."""
+    [0, 1] by the seat and the stop; a seal whose friction is `uneven` [N] larger extending than
+    retracting (half of it added one way, taken off the other). Writes u_ref and p1-p3 [bar] ±
+    noise[0], s [mm] ± noise[1], at `rate` Hz."""
     beta, dp_t, p_s, p0 = 1e9, 0.2 * BAR, 210 * BAR, 7 * BAR
     cv, cv_cbv, cv_cv = 2e-6, 1.58e-6, 1.58e-6
     a_p = math.pi / 4 * 0.125 ** 2
@@ -203,7 +204,9 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
         v1 = max(0.5e-3 + a_p * s, 0.1e-3)
         v2 = max(1.8e-3 + phi * a_p * (h - s), 0.36e-3)
         f_h = (p2 - phi * p3) * a_p
-        f = f_h - (580.0 + 0.02 * abs(f_h)) * clip(v / 0.005, -1.0, 1.0) - viscous * v
+        direction = clip(v / 0.005, -1.0, 1.0)
+        friction = 580.0 + 0.02 * abs(f_h) + (0.5 * uneven if v > 0 else -0.5 * uneven)
+        f = f_h - friction * direction - viscous * v
         q_l = leakage * (p2 - p3)
         if s < 0:
             f += max(0.0, -1e8 * s - 3e6 * v)

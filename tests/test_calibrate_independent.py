@@ -102,6 +102,9 @@ EFFECTS_BOTH_WAYS = {   # the independent model's effect -> hydro's switch and p
     "hose resistance": ({"hose": 4e8}, {"line_volume.resistance.on": 1.0, "line_volume.resistance.coefficient": 4e8}),
     "cbv flow force": ({"flow_force": 0.2}, {"cbv.flow_force.on": 1.0, "cbv.flow_force.gain": 0.2}),
     "cbv spool friction": ({"band": 10e5}, {"cbv.hysteresis.on": 1.0, "cbv.hysteresis.band": 10e5}),
+    # a seal 2 kN harder extending than retracting is hydro's Δ = 1 kN (half the difference)
+    "uneven seal": ({"uneven": 2000.0}, {"cylinder.direction_friction.on": 1.0,
+                                         "cylinder.direction_friction.difference": 1000.0}),
 }
 
 
@@ -133,7 +136,8 @@ def test_the_independent_crane_is_hydros_crane(tmp_path, effect):
     ("resistance", {"hose": 4e8}, "line_volume.resistance.coefficient", 4e8),
     ("flow_force", {"flow_force": 0.2}, "cbv.flow_force.gain", 0.2),
     ("hysteresis", {"band": 10e5}, "cbv.hysteresis.band", 10.0),                       # bar
-], ids=["no_effect", "entrained_air", "deadband", "resistance", "flow_force", "hysteresis"])
+    ("direction_friction", {"uneven": 2000.0}, "cylinder.direction_friction.difference", 1.0),   # kN
+], ids=["no_effect", "entrained_air", "deadband", "resistance", "flow_force", "hysteresis", "direction_friction"])
 def test_independent_crane_cycle_at_the_issue_design(tmp_path, effect, kw, name, truth):
     """The issue's case: the crane at ψ = 1.5, Cv_BT = 0.85e-6 (O ≈ 12 000 bar²·s: it oscillates
     while lowering) from the independent model, 0.5 bar and 0.5 mm noise. With 1.5 % free air the

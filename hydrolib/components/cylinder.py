@@ -25,8 +25,10 @@ def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end,
     """Rod force along extension [N]: F_h minus friction (eq. 8-9), plus end stops and effects.
 
     stribeck: extra friction F_st·exp(-(v/v_s)²) that a seal shows near standstill (breakaway) and
-    loses with speed. direction_friction: friction larger by Δ when extending than when
-    retracting — a term -Δ·|sat(v)|, so it vanishes at rest and does not flip with v.
+    loses with speed. direction_friction: friction larger by 2Δ when extending than when
+    retracting (F + Δ one way, F − Δ the other) — a term -Δ·|sat(v)|, so it vanishes at rest
+    and does not flip with v. (Checked against tests/independent.py's crane, whose seal is written
+    by its difference: 2 kN between the directions is Δ = 1 kN.)
     """
     f_h = (p_a - phi * p_b) * a_p
     f_fric = f_s + (c_p + pf_on * pf_c) * abs(f_h)
@@ -109,9 +111,9 @@ class Cylinder(Component):
                (Param("breakaway", "force", 10.0, "extra friction at standstill F_st", 0.0, 1e6),
                 Param("speed", "velocity", 0.002, "Stribeck speed v_s, where it has fallen to 1/e", 1e-5, 1.0)),
                reveal="move slowly and reverse often (breakaway lives near standstill)"),
-        Effect("direction_friction", "friction that differs by direction: larger by Δ extending than retracting",
-               (Param("difference", "force", 1.0, "Δ = F_extending − F_retracting (negative: the other way)",
-                      -1e6, 1e6),)),
+        Effect("direction_friction", "friction that differs by direction: larger by 2Δ extending than retracting",
+               (Param("difference", "force", 1.0, "Δ, half the difference F_extending − F_retracting = 2Δ "
+                      "(negative: the other way; the mean friction is unchanged)", -1e6, 1e6),)),
         Effect("friction_terms", "friction outside the catalogue: a sparse sum of shapes of v and p̄ "
                "(calibration fits it when the catalogue runs out)",
                tuple(Param(n, "force", 0.0, doc, -1e6, 1e6) for n, doc in FRICTION_TERMS),
