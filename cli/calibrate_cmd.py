@@ -91,7 +91,8 @@ def calibrate(
     for c in sorted(payload["candidates"], key=lambda c: (c["round"], c["delta_bic"])):
         ranking.add_row(str(c["round"]), f"{c['component']}.{c['effect']}", f"{c['total_nrmse']:.4f}",
                         f"{c['delta_bic']:.1f}", "yes" if c["accepted"] else "")
-    out.print(ranking)
+    if payload["candidates"]:   # none where the declared model's residual is already white at the noise
+        out.print(ranking)
     out.print(_error_table("error before and after", {"before": payload["error_before"], "after": payload["error_after"]}))
     out.print(payload["verdict"])
     out.print(f"calibrated circuit: {escape(payload['calibrated_circuit'])}")
