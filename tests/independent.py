@@ -64,14 +64,16 @@ def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seed=0, nois
 
 
 def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=0.0, drag=0.0, breakaway=(0.0, 1.0),
-                     gaussian=(0.0, 1.0), seed=0, noise=(0.5, 0.5)):
+                     gaussian=(0.0, 1.0), root_leak=0.0, seed=0, noise=(0.5, 0.5)):
     """tests/circuits/orifice_lift.yaml from its description: a 1000 kg load on a 63/36 mm cylinder
     fed through an orifice from a supply that steps 31.4 → 60 bar at 0.5 s, to 45 bar at 2 s and
     back to 60 bar at 3 s. Effects: viscous friction b·v, leakage C_l·p to the rod side (tank),
     free air (fraction at 1 bar, κ = 1.4), friction C_p·|F_h|; and two laws no catalogue effect
     has: a drag k·v·|v| (a seal's friction growing with the square of speed) and a Stribeck-like
     breakaway (F_b, v_b) = F_b·exp(−|v|/v_b), decaying exponentially, not as a Gaussian; and the
-    catalogue's own Stribeck law, `gaussian` (F_s, v_s) = F_s·exp(−(v/v_s)²). Noise σ = (bar, mm)."""
+    catalogue's own Stribeck law, `gaussian` (F_s, v_s) = F_s·exp(−(v/v_s)²); a leak to the rod
+    side through a short gap, k·√p [m³/s, k in m³/s/√Pa], which the catalogue's laminar leakage
+    does not describe. Noise σ = (bar, mm)."""
     m, g, beta, a = 1000.0, 9.81, 1e9, math.pi / 4 * 0.063 ** 2
     v_dead, v0, p_atm = 0.5e-3, 5e-3, 1e5
     p_hold = m * g / a
@@ -98,7 +100,8 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
         f = f_h - c_p * abs(f_h) * direction - viscous * v - drag * v * abs(v) \
             - breakaway[0] * math.exp(-abs(v) / breakaway[1]) * direction \
             - gaussian[0] * math.exp(-(v / gaussian[1]) ** 2) * direction
-        return [beta_eff(p) / (v_dead + a * (s - 0.0)) * (q - a * v - leakage * p), v, f / m - g]
+        leak = leakage * p + root_leak * math.copysign(math.sqrt(abs(p)), p)
+        return [beta_eff(p) / (v_dead + a * (s - 0.0)) * (q - a * v - leak), v, f / m - g]
 
     t = np.arange(0.0, 4.0, 0.002)
     sol = solve_ivp(rhs, (0, 4.0), [p_hold, 0.1, 0.0], method="Radau", t_eval=t, rtol=1e-9,

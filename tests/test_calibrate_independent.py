@@ -147,3 +147,29 @@ def test_independent_crane_cycle_at_the_issue_design(tmp_path, effect, kw, name,
     data = crane_run(tmp_path / "crane.csv", **kw)
     r = run_calibration(CIRCUITS / "crane.yaml", [data], {"psi": "1.5", "cv_bt": "0.85e-6"}, lambda n: tmp_path / "out")
     _check(r, effect, name, truth)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_leak_outside_the_catalogue_becomes_a_sparse_flow_term(tmp_path, seed):
+    """A leak through a short gap, k·√p (k = 2e-8 m³/s/√Pa), offered only the cylinder's dictionary
+    of leakage shapes: a sum is taken that is a flow across the piston, not a friction; at the
+    pressure the run holds while lifting it leaks what the data's leak does (within 10 %); it
+    predicts the held-out time blocks and the error falls to the noise. (Over 31-35 bar the data
+    cannot tell a root from a line; the magnitude is what they fix.)"""
+    import numpy as np
+
+    from hydrolib.components.cylinder import LEAKAGE_TERMS, leakage_terms
+    k = 2e-8
+    data = orifice_lift_run(tmp_path / "lift.csv", seed=seed, root_leak=k)
+    r = run_calibration(ROOT / "tests" / "circuits" / "orifice_lift.yaml", [data], {}, lambda n: tmp_path / "out",
+                        effects=["leakage_terms"])
+    term = r["new_term"]
+    assert term["accepted"] and [s["effect"] for s in r["selected"]] == ["leakage_terms"], r["verdict"]
+    assert term["component"] == "cylinder" and "leakage outside the catalogue" in r["verdict"]
+    d = np.genfromtxt(data, delimiter=",", names=True)
+    moving = np.gradient(d["s_mm"], d["time_s"]) > 5.0             # lifting faster than 5 mm/s
+    p = float(np.median(d["p_bar"][moving])) * 1e5
+    c = [term["terms"][n]["value"] / 6e4 if n in term["terms"] else 0.0 for n, _ in LEAKAGE_TERMS]   # l/min → m³/s
+    assert leakage_terms(p, 0.05, 0.005, c, 0) == pytest.approx(k * np.sqrt(p), rel=0.1)
+    assert term["held_out_rss"]["with"] < term["held_out_rss"]["without"]
+    assert r["reaches_noise"]

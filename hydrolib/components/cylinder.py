@@ -4,7 +4,7 @@ import math
 import numpy as np
 
 from ..component import HYDRAULIC, MECHANICAL, SIGNAL, Component, Effect, Param, Port, register
-from ..regularize import sat
+from ..regularize import sat, signed_sqrt
 
 
 def cylinder_chambers(s, d_p, d_r, h, v_dead_a, v_dead_b):
@@ -75,6 +75,24 @@ def friction_terms(v, v0, p_a, p_b, c, k):
             + c[k + 1] * x + abs(d) * (c[k + 8] + c[k + 9] * pm))
 
 
+# leakage_terms: each coefficient a flow [m³/s] at the scale Δp = 100 bar across the piston (p_A − p_B)
+LEAKAGE_TERMS = (
+    ("laminar", "c·Δp/100 bar: more laminar leakage, through a long narrow gap"),
+    ("turbulent", "c·sign(Δp)·√(|Δp|/100 bar): leakage through a short gap or a worn edge (turbulent)"),
+    ("widening", "c·Δp·|Δp|/(100 bar)²: leakage through a gap that widens with pressure"),
+    ("moving", "c·|sat(v)|·Δp/100 bar: leakage while the piston moves (a seal lifted by the motion)"),
+)
+
+
+def leakage_terms(dp, v, v0, c, k):
+    """The leakage_terms effect: Σ c_k·shape_k(Δp, v) [m³/s] from the piston to the rod side, each
+    shape odd in Δp (a leak flows down the pressure difference); c[k:k+4] in LEAKAGE_TERMS order.
+    The root is laminar below 1 bar (x = 0.01), as the orifice law's."""
+    x = dp / 1e7
+    return (c[k] * x + c[k + 1] * signed_sqrt(x, 0.01) + c[k + 2] * x * abs(x)
+            + c[k + 3] * abs(sat(v, v0)) * x)
+
+
 @register
 class Cylinder(Component):
     type = "cylinder"
@@ -118,8 +136,12 @@ class Cylinder(Component):
                "(calibration fits it when the catalogue runs out)",
                tuple(Param(n, "force", 0.0, doc, -1e6, 1e6) for n, doc in FRICTION_TERMS),
                reveal="move at many speeds in both directions", candidate=False, sparse=True),
+        Effect("leakage_terms", "leakage outside the catalogue: a sparse sum of shapes of Δp and v "
+               "(calibration fits it when the catalogue runs out)",
+               tuple(Param(n, "flow", 0.0, doc, -1.0, 1.0) for n, doc in LEAKAGE_TERMS),
+               reveal="hold at several pressures and measure the drift", candidate=False, sparse=True),
     )
-    kernels = (cylinder_chambers, cylinder_force, friction_terms)
+    kernels = (cylinder_chambers, cylinder_force, friction_terms, leakage_terms)
     assumptions = ("Cylinder friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck "
                    "effect. End stops are a stiff spring-damper (reference page).",)
 
@@ -129,6 +151,10 @@ class Cylinder(Component):
                                   e.th("stroke"), e.th("piston_dead_volume"), e.th("rod_dead_volume"), n=4)
         p_a, p_b = e.p("piston"), e.p("rod")
         q_leak = e.local("q_leak", f"{e.on('leakage')} * {e.th('leakage.coefficient')} * ({p_a} - {p_b})")
+        if e.emits("leakage_terms"):   # only a circuit that uses the sum carries its code
+            terms = e.call(leakage_terms, f"{p_a} - {p_b}", v, e.th("friction_velocity"), "th",
+                           e.index("leakage_terms.laminar"))
+            q_leak = e.local("q_terms", f"{q_leak} + {e.on('leakage_terms')} * {terms}")
         e.volume("piston", v1)
         e.volume("rod", v2)
         e.flow("piston", f"-{a_p} * {v} - {q_leak}")
@@ -151,12 +177,29 @@ class Cylinder(Component):
         e.record("velocity", v, "velocity")
 
     def term_scale(self, effect) -> float:
-        """friction_terms: the declared static friction, or the force of 1 bar on the piston."""
+        """friction_terms: the declared static friction, or the force of 1 bar on the piston.
+        leakage_terms: the flow that moves the piston 1 mm/s."""
         area = 0.25 * math.pi * self.values["piston_diameter"] ** 2
+        if effect == "leakage_terms":
+            return 1e-3 * area
         return max(self.values["static_friction"], 1e5 * area, 1.0)
 
+    def _chamber_dp(self, sol) -> np.ndarray:
+        """p_A − p_B over a run [Pa]."""
+        nets = sol.model.spec.nets.items()
+        p = {port: sol[f"{net}.p"] for net, ports in nets for port in ("piston", "rod") if (self.name, port) in ports}
+        return p.get("piston", 0.0) - p.get("rod", 0.0)
+
     def term_curve(self, effect, value, sol):
-        """friction_terms over the speeds the run visits, at its median mean chamber pressure."""
+        """friction_terms over the speeds the run visits, at its median mean chamber pressure;
+        leakage_terms over the pressure differences it visits, at rest."""
+        if effect == "leakage_terms":
+            c = [value(n) for n, _ in LEAKAGE_TERMS]
+            dp = np.atleast_1d(self._chamber_dp(sol))
+            x = np.linspace(np.min(dp), np.max(dp), 401)
+            q = np.array([leakage_terms(d, 0.0, self.values["friction_velocity"], c, 0) for d in x])
+            # no binned residual: no circuit measures the leak itself
+            return None, x, q, f"{self.name} Δp = p_A − p_B [Pa]", "leakage beyond the catalogue [m³/s]", None
         if effect != "friction_terms":
             return None
         vs = sol[f"{self.name}.velocity"]
@@ -170,7 +213,18 @@ class Cylinder(Component):
 
     def implausible(self, effect, value, sol) -> str:
         """friction_terms: friction that, with the declared static friction, would push the rod along
-        its motion at some speed the run visits."""
+        its motion at some speed the run visits. leakage_terms: a leak that would flow up the
+        pressure difference (beyond 1 bar) at some Δp the run visits."""
+        if effect == "leakage_terms":
+            c = [value(n) for n, _ in LEAKAGE_TERMS]
+            dp = np.atleast_1d(self._chamber_dp(sol))
+            dp = dp[np.abs(dp) > 1e5]
+            if dp.size == 0:
+                return ""
+            q = np.array([leakage_terms(d, 0.0, self.values["friction_velocity"], c, 0) for d in dp])
+            wrong = q * np.sign(dp) < 0
+            return (f"the leak would flow from low to high pressure at Δp = {dp[wrong][0] / 1e5:.3g} bar"
+                    if wrong.any() else "")
         if effect != "friction_terms":
             return ""
         v = sol[f"{self.name}.velocity"]
