@@ -21,11 +21,12 @@ def _orifice(xi, cv, dp, dp_lin=0.5e5):
     return math.copysign(xi * cv * math.sqrt(dp_lin) * x * (1.5 - 0.5 * x * x), dp)
 
 
-def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seed=0, noise=0.5, down=True):
+def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seat_leak=0.0, seed=0, noise=0.5, down=True):
     """The CBV bench of ../shared/reference/cbv_bench.md: Q ramps 0 → 100 l/min over 20 s from
     t = 1 s, holds 2 s and (down) ramps back to 0; p3 = 25 bar; p1 = 1 bar + 2 bar (Q/100 l/min)².
     Spool friction (band) as a play on the pressure balance with a 5 ms lag; a steady flow force
-    K_f·ξ·Δp closing the valve. Writes the measured-data CSV; p2 with noise [bar]."""
+    K_f·ξ·Δp closing the valve; a laminar leak past the seat, seat_leak·Δp [m³/s/Pa], which no
+    catalogue effect has. Writes the measured-data CSV; p2 with noise [bar]."""
     psi, p_cr, cv, v_in, beta = 5.0, 180 * BAR, 1.58e-6, 1e-3, 1e9
     t_end = 45.0 if down else 23.0
 
@@ -49,7 +50,7 @@ def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seed=0, nois
             xi = min(1.0, max(0.0, x))
         else:
             dx, xi = 0.0, min(1.0, max(0.0, balance))
-        return [beta / v_in * (q_in(t) - _orifice(xi, cv, dp)), dx]
+        return [beta / v_in * (q_in(t) - _orifice(xi, cv, dp) - seat_leak * dp), dx]
 
     t = np.arange(0.0, t_end, 0.01)
     sol = solve_ivp(rhs, (0, t_end), [p1(0.0), 0.0], method="Radau", t_eval=t, rtol=1e-8, atol=[1.0, 1e-9],

@@ -173,3 +173,23 @@ def test_a_leak_outside_the_catalogue_becomes_a_sparse_flow_term(tmp_path, seed)
     assert leakage_terms(p, 0.05, 0.005, c, 0) == pytest.approx(k * np.sqrt(p), rel=0.1)
     assert term["held_out_rss"]["with"] < term["held_out_rss"]["without"]
     assert r["reaches_noise"]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_seat_leak_is_traced_to_the_cbv_as_a_sparse_flow_term(tmp_path, seed):
+    """The CBV bench with a laminar leak past the seat, 6.7e-12 m³/s/Pa (4.02 l/min at 100 bar),
+    which no catalogue effect has, with the whole catalogue: what is taken is the CBV's flow
+    dictionary, led by the closed-seat leak at its true size (within 10 %), with a lower held-out
+    error and the error at the noise; the calibrated circuit runs as is to the same error."""
+    from hydrolib.calibrate.run import run_compare
+    data = cbv_bench_run(tmp_path / "bench.csv", seed=seed, seat_leak=6.7e-12)
+    r = run_calibration(CIRCUITS / "cbv_bench.yaml", [data], {}, lambda n: tmp_path / "out")
+    term = r["new_term"]
+    assert term["accepted"] and term["component"] == "cbv" and term["effect"] == "flow_terms", r["verdict"]
+    sizes = {k: abs(v["value"]) for k, v in term["terms"].items()}
+    assert max(sizes, key=sizes.get) == "seat_leak"
+    assert term["terms"]["seat_leak"]["value"] == pytest.approx(6.7e-12 * 1e7 * 6e4, rel=0.1)   # l/min
+    assert term["held_out_rss"]["with"] < term["held_out_rss"]["without"]
+    assert r["reaches_noise"] and "cbv flow outside the catalogue" in r["verdict"]
+    again = run_compare(r["calibrated_circuit"], [data], {}, lambda n: tmp_path / "compare")
+    assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)

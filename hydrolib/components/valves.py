@@ -59,6 +59,24 @@ def emit_spring_valve(e, inlet, outlet) -> None:
     e.record("flow", q, "flow")
 
 
+# flow_terms: each coefficient a flow [m³/s] at the scale Δp = 100 bar across the valve (load − valve)
+FLOW_TERMS = (
+    ("seat_leak", "c·(1 − ξ)·Δp/100 bar: a laminar leak past the closed seat"),
+    ("seat_orifice", "c·(1 − ξ)·√(Δp/100 bar): a leak past the closed seat through a short gap"),
+    ("gain", "c·ξ·√(Δp/100 bar): more flow through the open valve than its Cv gives (less if negative)"),
+    ("bypass", "c·Δp/100 bar: a laminar bypass of the whole valve"),
+)
+
+
+def cbv_flow_terms(dp, xi, c, k):
+    """The flow_terms effect: Σ c_k·shape_k(Δp, ξ) [m³/s] load → valve, each shape odd in Δp (a
+    leak flows down the pressure difference); c[k:k+4] in FLOW_TERMS order. The root is laminar
+    below 1 bar (x = 0.01), as the orifice law's."""
+    x = dp / 1e7
+    r = signed_sqrt(x, 0.01)
+    return (1.0 - xi) * (c[k] * x + c[k + 1] * r) + c[k + 2] * xi * r + c[k + 3] * x
+
+
 @register
 class CounterbalanceValve(Component):
     type = "counterbalance_valve"
@@ -89,8 +107,12 @@ class CounterbalanceValve(Component):
                (Param("band", "pressure", 10e5, "friction band in pilot-balance pressure", 0.0, 1e8),
                 Param("time_constant", "time", 0.005, "lag of the freed spool (chosen: 5 ms)", 1e-4, 1.0,
                       fit=False)), reveal="ramp up, hold and ramp down: friction shows as a gap between the two"),
+        Effect("flow_terms", "flow outside the catalogue: a sparse sum of shapes of Δp and the opening "
+               "(calibration fits it when the catalogue runs out)",
+               tuple(Param(n, "flow", 0.0, doc, -1.0, 1.0) for n, doc in FLOW_TERMS),
+               reveal="hold below the crack pressure and measure the leak", candidate=False, sparse=True),
     )
-    kernels = (check_valve_flow, cbv_flow)
+    kernels = (check_valve_flow, cbv_flow, cbv_flow_terms)
     figure_signals = (("opening", "ξ_cbv", "openings"),)
     assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
                    "CBV opening follows the static pressure balance of eq. 13 (no spool dynamics), as in the paper.")
@@ -105,12 +127,47 @@ class CounterbalanceValve(Component):
             e.th("hysteresis.time_constant"), f"{e.on('hysteresis')} * {e.state('opening_memory')}", n=3)
         q_cv = e.call(check_valve_flow, e.p("valve"), e.p("load"), e.th("check_crack_pressure"),
                       e.th("check_spring_stiffness"), e.th("check_flow_coefficient"), e.dp_t())
+        if e.emits("flow_terms"):   # only a circuit that uses the sum carries its code
+            terms = e.call(cbv_flow_terms, f"{e.p('load')} - {e.p('valve')}", xi, "th",
+                           e.index("flow_terms.seat_leak"))
+            q = e.local("q_terms", f"{q} + {e.on('flow_terms')} * {terms}")
         e.flow("load", f"{q_cv} - {q}")
         e.flow("valve", f"{q} - {q_cv}")
         e.deriv("opening_memory", d_mem)
         e.record("opening", xi, "dimensionless")
         e.record("flow", q, "flow")
         e.record("check_flow", q_cv, "flow")
+
+    # --- flow_terms: its scale, its curve and its limit, for the calibration's sparse stage -------
+    def term_scale(self, effect) -> float:
+        """flow_terms: a hundredth of the open valve's flow at 100 bar."""
+        return 1e-2 * self.values["flow_coefficient"] * 1e7 ** 0.5
+
+    def _terms_over_run(self, value, sol):
+        """(Δp, the sum) at every sample of a run, sorted by Δp."""
+        import numpy as np
+        net = {port: n for n, ports in sol.model.spec.nets.items() for port in ("load", "valve") if (self.name, port) in ports}
+        dp = np.atleast_1d(sol[f"{net['load']}.p"] - sol[f"{net['valve']}.p"])
+        xi = np.broadcast_to(sol[f"{self.name}.opening"], dp.shape)
+        c = [value(n) for n, _ in FLOW_TERMS]
+        q = np.array([cbv_flow_terms(d, x, c, 0) for d, x in zip(dp, xi)])
+        order = np.argsort(dp)
+        return dp[order], q[order]
+
+    def term_curve(self, effect, value, sol):
+        """flow_terms at the pressure drops and openings the run visits, by Δp."""
+        if effect != "flow_terms":
+            return None
+        dp, q = self._terms_over_run(value, sol)
+        return None, dp, q, f"{self.name} Δp load − valve [Pa]", "flow beyond the catalogue [m³/s]", None
+
+    def implausible(self, effect, value, sol) -> str:
+        """flow_terms: a flow up the pressure difference (beyond 1 bar) somewhere in the run."""
+        if effect != "flow_terms":
+            return ""
+        dp, q = self._terms_over_run(value, sol)
+        wrong = (abs(dp) > 1e5) & (q * dp < 0)
+        return f"the flow would run from low to high pressure at Δp = {dp[wrong][0] / 1e5:.3g} bar" if wrong.any() else ""
 
     # --- sizing (section 4): Cv (eq. 6), crack pressure (eq. 22), pilot ratio (eq. 23-25) ----------
     def sizing_rules(self):
