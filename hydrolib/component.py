@@ -128,7 +128,9 @@ class Component:
     def term_curve(self, effect: str, value, sol):
         """A sparse effect's fitted sum for its figure: (x record, x values, y values, x label,
         y label, y record); x and y records are this component's, the y record a measured output
-        may be compared with. None where the component has no figure for it."""
+        may be compared with (then x and y are in SI, as the records; with None for both records
+        the values may be in the display units their labels name). None where the component has
+        no figure for it."""
         return None
 
     def implausible(self, effect: str, value, sol) -> str:

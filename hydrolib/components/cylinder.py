@@ -198,8 +198,9 @@ class Cylinder(Component):
             dp = np.atleast_1d(self._chamber_dp(sol))
             x = np.linspace(np.min(dp), np.max(dp), 401)
             q = np.array([leakage_terms(d, 0.0, self.values["friction_velocity"], c, 0) for d in x])
-            # no binned residual: no circuit measures the leak itself
-            return None, x, q, f"{self.name} Δp = p_A − p_B [Pa]", "leakage beyond the catalogue [m³/s]", None
+            # in bar and l/min; no binned residual: no circuit measures the leak itself
+            return (None, x / 1e5, q * 6e4, f"{self.name} Δp = p_A − p_B [bar]", "leakage beyond the catalogue [l/min]",
+                    None)
         if effect != "friction_terms":
             return None
         vs = sol[f"{self.name}.velocity"]

@@ -158,8 +158,8 @@ class CounterbalanceValve(Component):
         """flow_terms at the pressure drops and openings the run visits, by Δp."""
         if effect != "flow_terms":
             return None
-        dp, q = self._terms_over_run(value, sol)
-        return None, dp, q, f"{self.name} Δp load − valve [Pa]", "flow beyond the catalogue [m³/s]", None
+        dp, q = self._terms_over_run(value, sol)   # drawn in bar and l/min
+        return None, dp / 1e5, q * 6e4, f"{self.name} Δp load − valve [bar]", "flow beyond the catalogue [l/min]", None
 
     def implausible(self, effect, value, sol) -> str:
         """flow_terms: a flow up the pressure difference (beyond 1 bar) somewhere in the run."""
