@@ -154,6 +154,10 @@ class _Builder:
         inputs = self.signals("inputs", "net")
         outputs = self.signals("outputs", "signal")
         sections = {k: data[k] for k in ("initial", "metrics", "sizing", "optimize", "calibration", "robustness", "ratings") if k in data}
+        for key, value in sections.items():   # each is a mapping of its own keys (an empty key read as None)
+            if not isinstance(value, dict):
+                self.err((key,), "must be a mapping of names to values, got "
+                                 f"{'nothing' if value is None else type(value).__name__}")
         name = data.get("name", "circuit")
         if not is_name(name):
             self.err(("name",), "the circuit name is a plain identifier of at most 64 letters, digits and _")

@@ -29,6 +29,11 @@ BROKEN = {
                       r":\d+:\d+: components.tank: duplicate key"),
     "yaml_syntax": (("  supply: {type: supply, pressure: 210 bar}", "  supply: {type: supply, pressure: 210 bar"),
                     r":\d+:\d+: YAML syntax error"),
+    # a section whose only line is deleted reads as nothing (hypothesis found the traceback)
+    "empty_section": (("  piston_side: hold                # the closed CBV holds the boom at rest at s = 0\n", ""),
+                      r":89:1: initial: must be a mapping of names to values, got nothing"),
+    "section_not_a_mapping": (("  piston_side: hold                # the closed CBV holds the boom at rest at s = 0\n",
+                               "  - piston_side\n"), r":89:1: initial: must be a mapping of names to values, got list"),
 }
 
 
