@@ -120,6 +120,11 @@ class Component:
         """Warnings where this component's results leave its validity (sentences)."""
         return []
 
+    def port_pressure(self, sol, port: str):
+        """The pressure [Pa] over a run at one of this component's hydraulic ports (its net's)."""
+        net = next(n for n, ports in sol.model.spec.nets.items() if (self.name, port) in ports)
+        return sol[f"{net}.p"]
+
     def term_scale(self, effect: str) -> float:
         """The size [SI] of a sparse effect's coefficients on this component (sets their range and
         the step that measures each shape's effect)."""

@@ -137,9 +137,6 @@ class CModule:
         self._integrate_lane = lib.hydro_integrate_lane
         self._integrate_lane.restype = None
         self._integrate_lane.argtypes = [_L, _L, _L, _D, _D, _L, _D, _L, _D, _L, _F, _D, _D, _F, _L, _D, _D, _D, _D]
-        self._observe_lane = lib.hydro_observe_lane
-        self._observe_lane.restype = None
-        self._observe_lane.argtypes = [_L, _L, _L, _D, _L, _D, _D, _L, _D, _L, _D]
         self._observe_cols_lane = lib.hydro_observe_cols_lane
         self._observe_cols_lane.restype = None
         self._observe_cols_lane.argtypes = [_L, _L, _L, _D, _L, _D, _D, _L, _D, _L, _D, _L, _D]
@@ -178,13 +175,6 @@ class CModule:
             float(rtol), _ptr(atol), _ptr(typ), float(h_max), int(max_steps), _ptr(y_outs), _ptr(stats),
             _ptr(y_lasts), _ptr(codes)), range(lanes), lanes)
         status[:] = codes
-
-    def observe_batch(self, t_out, y_outs, ths, tab, rec_outs, lanes) -> None:
-        t_out, y_outs, ths, tab = (np.ascontiguousarray(a, float) for a in (t_out, y_outs, ths, tab))
-        _ptr(rec_outs)
-        map_threads(lambda k: self._observe_lane(
-            k, lanes, len(ths), _ptr(t_out), t_out.size, _ptr(y_outs), _ptr(ths), ths.shape[1], _ptr(tab),
-            tab.shape[1], _ptr(rec_outs)), range(lanes), lanes)
 
     def observe_cols_batch(self, t_out, y_outs, ths, tab, cols, outs, lanes) -> None:
         """Only the records `cols` (indices as floats) of every run, into outs (runs, times, cols)."""

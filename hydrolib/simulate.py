@@ -341,13 +341,11 @@ def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns)
     lanes = _lanes(b, mod)
     mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, step_limit(opt, t_end),
                         y_outs, stats, y_lasts, status, lanes)
-    if columns is None:
-        recs = np.zeros((b, t_out.size, max(1, len(model.layout.records))))
-        mod.observe_batch(t_out, y_outs, thetas, tab, recs, lanes)
-    else:   # only the records kept (none where the kept signals are states)
-        recs = np.zeros((b, t_out.size, len(columns[1])))
-        if columns[1]:
-            mod.observe_cols_batch(t_out, y_outs, thetas, tab, np.array(columns[1], float), recs, lanes)
+    # every record, or only those kept (none where the kept signals are states)
+    cols = list(range(len(model.layout.records))) if columns is None else columns[1]
+    recs = np.zeros((b, t_out.size, max(1, len(cols)) if columns is None else len(cols)))
+    if cols:
+        mod.observe_cols_batch(t_out, y_outs, thetas, tab, np.array(cols, float), recs, lanes)
     wall = time.perf_counter() - t0
     sols = []
     for i in range(b):

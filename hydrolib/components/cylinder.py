@@ -186,16 +186,14 @@ class Cylinder(Component):
 
     def _chamber_dp(self, sol) -> np.ndarray:
         """p_A − p_B over a run [Pa]."""
-        nets = sol.model.spec.nets.items()
-        p = {port: sol[f"{net}.p"] for net, ports in nets for port in ("piston", "rod") if (self.name, port) in ports}
-        return p.get("piston", 0.0) - p.get("rod", 0.0)
+        return np.atleast_1d(self.port_pressure(sol, "piston") - self.port_pressure(sol, "rod"))
 
     def term_curve(self, effect, value, sol):
         """friction_terms over the speeds the run visits, at its median mean chamber pressure;
         leakage_terms over the pressure differences it visits, at rest."""
         if effect == "leakage_terms":
             c = [value(n) for n, _ in LEAKAGE_TERMS]
-            dp = np.atleast_1d(self._chamber_dp(sol))
+            dp = self._chamber_dp(sol)
             x = np.linspace(np.min(dp), np.max(dp), 401)
             q = np.array([leakage_terms(d, 0.0, self.values["friction_velocity"], c, 0) for d in x])
             # in bar and l/min; no binned residual: no circuit measures the leak itself
@@ -204,9 +202,7 @@ class Cylinder(Component):
         if effect != "friction_terms":
             return None
         vs = sol[f"{self.name}.velocity"]
-        chambers = [sol[f"{net}.p"] for net, ports in sol.model.spec.nets.items()
-                    if (self.name, "piston") in ports or (self.name, "rod") in ports]
-        pm = float(np.median(np.mean(chambers, axis=0))) if chambers else 0.0
+        pm = float(np.median(0.5 * (self.port_pressure(sol, "piston") + self.port_pressure(sol, "rod"))))
         c = [value(n) for n, _ in FRICTION_TERMS]
         v = np.linspace(np.min(vs), np.max(vs), 401)
         g = np.array([friction_terms(x, self.values["friction_velocity"], pm, pm, c, 0) for x in v])
@@ -218,7 +214,7 @@ class Cylinder(Component):
         pressure difference (beyond 1 bar) at some Δp the run visits."""
         if effect == "leakage_terms":
             c = [value(n) for n, _ in LEAKAGE_TERMS]
-            dp = np.atleast_1d(self._chamber_dp(sol))
+            dp = self._chamber_dp(sol)
             dp = dp[np.abs(dp) > 1e5]
             if dp.size == 0:
                 return ""

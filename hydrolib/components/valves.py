@@ -146,8 +146,7 @@ class CounterbalanceValve(Component):
     def _terms_over_run(self, value, sol):
         """(Δp, the sum) at every sample of a run, sorted by Δp."""
         import numpy as np
-        net = {port: n for n, ports in sol.model.spec.nets.items() for port in ("load", "valve") if (self.name, port) in ports}
-        dp = np.atleast_1d(sol[f"{net['load']}.p"] - sol[f"{net['valve']}.p"])
+        dp = np.atleast_1d(self.port_pressure(sol, "load") - self.port_pressure(sol, "valve"))
         xi = np.broadcast_to(sol[f"{self.name}.opening"], dp.shape)
         c = [value(n) for n, _ in FLOW_TERMS]
         q = np.array([cbv_flow_terms(d, x, c, 0) for d, x in zip(dp, xi)])

@@ -251,7 +251,7 @@ void hydro_observe(const double *t_out, long n_out, const double *y_out, const d
     }
 }
 
-/* One lane of a batch (rodas.py's integrate_batch and observe_batch): runs lane, lane + lanes, ...
+/* One lane of a batch (rodas.py's integrate_batch): runs lane, lane + lanes, ...
    in one call, so that a thread costs one hand-over a batch, not one a run. */
 void hydro_integrate_lane(long lane, long lanes, long n_runs, const double *y0s, const double *ths, long n_th,
                           const double *tab, long cols, const double *t_out, long n_out, double rtol,
@@ -260,12 +260,6 @@ void hydro_integrate_lane(long lane, long lanes, long n_runs, const double *y0s,
     for (long b = lane; b < n_runs; b += lanes)
         status[b] = (double)hydro_integrate(y0s + b * NS, ths + b * n_th, tab, cols, t_out, n_out, rtol, atol, typ,
                                             h_max, max_steps, y_outs + b * n_out * NS, stats + b * 6, y_lasts + b * NS);
-}
-
-void hydro_observe_lane(long lane, long lanes, long n_runs, const double *t_out, long n_out, const double *y_outs,
-                        const double *ths, long n_th, const double *tab, long cols, double *rec_outs) {
-    for (long b = lane; b < n_runs; b += lanes)
-        hydro_observe(t_out, n_out, y_outs + b * n_out * NS, ths + b * n_th, tab, cols, rec_outs + b * n_out * NR);
 }
 
 /* rodas.py's observe_cols, one lane of a batch: only the records cols[0..n_cols-1] (as doubles). */

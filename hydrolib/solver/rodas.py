@@ -310,17 +310,9 @@ def observe(t_out, y_out, th, tab, rec_out):
             rec_out[k, i] = rec[i]
 
 
-@jit_parallel
-def observe_batch(t_out, y_outs, ths, tab, rec_outs, lanes):
-    n = ths.shape[0]
-    for lane in prange(lanes):
-        for b in range(lane, n, lanes):
-            observe(t_out, y_outs[b], ths[b], tab, rec_outs[b])
-
-
 @jit
 def observe_cols(t_out, y_out, th, tab, cols, out):
-    """Only the records `cols` (their indices, as floats) at the output times: a fit that reads one
+    """The records `cols` (their indices, as floats) at the output times: a batch that keeps one
     of a circuit's records writes one column, not all of them (the seal's 13, the crane's 60)."""
     y, dy, rec = np.empty(N_STATES), np.empty(N_STATES), np.empty(N_REC)
     for k in range(t_out.shape[0]):
