@@ -65,6 +65,8 @@ def calibrate(
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter"),
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/calibrate/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write the result as JSON here"),
+    workers: Optional[int] = typer.Option(None, "--workers", help="threads for the candidate fits (default: all cores)"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs hydro[dask])"),
 ):
     """Fit, analyse the residual, add the missing effects the data ask for; before and after."""
     from hydrolib.calibrate.run import run_calibration
@@ -73,7 +75,7 @@ def calibrate(
                   console=console, transient=True) as bar:
         task = bar.add_task("fitting the declared model")
         payload = run_calibration(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "calibrate"),
-                                  fit_options=fit, effects=chosen,
+                                  fit_options=fit, effects=chosen, workers=workers, scheduler=scheduler,
                                   progress=lambda text: bar.update(task, description=f"refitting with {text}"))
     fits = Table(title="fitted parameters (after)")
     for col in ("parameter", "value", "± stderr"):

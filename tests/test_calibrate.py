@@ -222,3 +222,36 @@ def test_the_rounds_stop_only_on_a_residual_that_is_white_at_the_noise():
     assert white_at_noise([(0, "p", white), (0, "s", rng.normal(size=5000))])
     assert not white_at_noise([(0, "p", faint / faint.std()), (0, "s", rng.normal(size=5000))])
     assert not white_at_noise([(0, "p", 1.2 * white)])
+
+
+def test_candidate_fits_on_a_dask_cluster_give_the_same_calibration(tmp_path, monkeypatch):
+    distributed = pytest.importorskip("distributed", reason="Dask is the optional extra hydro[dask]")
+    from hydrolib.calibrate import remote
+    path = cbv_bench_data(tmp_path / "b.csv", {"spring_stiffness": 260e5, "cbv.flow_force.on": 1.0,
+                                               "cbv.flow_force.gain": 0.2})
+    here = run_calibration(CIRCUITS / "cbv_bench.yaml", [path], {}, lambda n: tmp_path / "here", workers=1)
+    ran = []   # the worker's lookup of run_job (threads of this process: the test sees its calls)
+    real = remote.run_job
+    monkeypatch.setattr(remote, "run_job", lambda model, exps, job: ran.append(job.round) or real(model, exps, job))
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        there = run_calibration(CIRCUITS / "cbv_bench.yaml", [path], {}, lambda n: tmp_path / "there",
+                                scheduler=client)
+    assert [s["effect"] for s in here["selected"]] == ["flow_force"]
+    assert there["selected"] == here["selected"] and there["fit"] == here["fit"]
+    assert [(c["effect"], c["delta_bic"]) for c in there["candidates"]] == \
+        [(c["effect"], c["delta_bic"]) for c in here["candidates"]]
+    assert len(ran) == len(here["candidates"])     # every candidate's refit was a task on the cluster
+
+
+def test_calibrate_workers_and_scheduler_errors_are_one_line(tmp_path, monkeypatch):
+    pytest.importorskip("distributed", reason="Dask is the optional extra hydro[dask]")
+    from hydrolib import cluster
+    monkeypatch.setattr(cluster, "CONNECT_TIMEOUT", "1s")
+    path = cbv_bench_data(tmp_path / "b.csv", {"spring_stiffness": 260e5})
+    base = ["calibrate", str(CIRCUITS / "cbv_bench.yaml"), str(path), "--out", str(tmp_path)]
+    r = CliRunner().invoke(app, base + ["--workers", "0"])
+    assert r.exit_code == 2 and "--workers must be at least 1" in r.output
+    r = CliRunner().invoke(app, base + ["--scheduler", "tcp://127.0.0.1:1"])
+    assert r.exit_code == 2 and "cannot reach a Dask scheduler at 'tcp://127.0.0.1:1'" in r.output, r.output
+    assert r.output.count("error:") == 1

@@ -55,9 +55,16 @@ def sigmas(model, exps, declared: dict) -> dict[str, float]:
     return out
 
 
-def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="auto", progress=None) -> dict:
-    """Fit, select effects, write the calibrated circuit, figures and calibration.json."""
+def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="auto", progress=None, *,
+                    workers=None, scheduler=None) -> dict:
+    """Fit, select effects, write the calibrated circuit, figures and calibration.json. The
+    candidates' refits run on `workers` threads (default: every core), or as tasks on the Dask
+    cluster at `scheduler`."""
     from ..api import load_model
+    from ..simulate import set_workers
+    from .select import LocalJobs
+    if workers is not None and workers < 1:
+        raise HydroError(f"--workers must be at least 1, got {workers}")
     model, _ = load_model(path, sets)
     cal = read_calibration_spec(model, fit_options)
     _check_effects(model, effects)
@@ -67,8 +74,14 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     exps = load_experiments(model, data_files)
     _informative(exps)
     sigma = sigmas(model, exps, cal.noise)
+    set_workers(workers)
+    if scheduler:
+        from .remote import DaskJobs
+        runner = DaskJobs(scheduler, path, sets, data_files)
+    else:
+        runner = LocalJobs(workers)
     sel = EffectSelection(model, cal.params, model.theta(), sigma, effects=effects, starts=cal.starts,
-                          seed=cal.seed, threshold=cal.threshold, progress=progress).fit(exps)
+                          seed=cal.seed, threshold=cal.threshold, progress=progress, runner=runner).fit(exps)
     out = Path(out_dir(model.spec.name))
     out.mkdir(parents=True, exist_ok=True)
     after = sel.after_

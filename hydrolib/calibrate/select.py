@@ -136,6 +136,70 @@ def with_values(res: Residuals, values) -> list[FitParam]:
     return [FitParam(p.name, p.quantity, p.lo, p.hi, float(v)) for p, v in zip(res.params, values)]
 
 
+@dataclass(frozen=True)
+class Job:
+    """One candidate refit as plain values: with the circuit and the data, all it needs."""
+    candidates: tuple[Candidate, ...]   # one effect, or a pair switched on together
+    base: tuple[FitParam, ...]          # the current fit's parameters, starting at their fitted values
+    extra: tuple[FitParam, ...]         # the candidates' parameters, at their starts
+    theta: np.ndarray                   # the current fit's θ with the candidates switched on
+    declared: tuple[float, ...]         # the base parameters' declared (or small-effect) starts
+    sigma: dict
+    seed: int
+    n_eff: float
+    current_bic: float
+    round: int
+    scan: bool                          # scan the candidate's parameters first (a single effect)
+
+    def residuals(self, model, experiments) -> Residuals:
+        return Residuals(model, experiments, [*self.base, *self.extra], self.theta, self.sigma)
+
+
+def run_job(model, experiments, job: Job) -> Trial:
+    """The refit of one job. A single effect starts from the best point of two scans over its
+    parameters: an effect that shifts the phase of an oscillation (entrained air) has a
+    multimodal error, which a local fit from a small start cannot cross. The small start (a tenth
+    of the typical value, the others at their current fit) is a point of the first scan's grid,
+    so it is weighed there; a local fit from it as well cost a fifth of a crane calibration and,
+    where the scan found better, ended worse. A pair starts from its singles' fitted values."""
+    res = job.residuals(model, experiments)
+    if job.scan:
+        c = job.candidates[0]
+        # scanned twice: with the others at their current fit, and at their declared values (the
+        # current fit may have bent β or a friction to mimic the missing effect, which moves the
+        # candidate's basin: 1.5 % air at ψ = 3 scans to 8 % beside a fitted β of 0.4e9)
+        found = [x for x in (scan(res, c, [p.start for p in job.base]), scan(res, c, list(job.declared)))
+                 if x is not None]
+        best = min(found, key=lambda x: x[1])[0] if found else None   # one local fit, from the better scan
+        r = fit(res, starts=0, seed=job.seed, n_eff=job.n_eff, also_from=[best] if best is not None else None)
+    else:
+        r = fit(res, starts=1, seed=job.seed, n_eff=job.n_eff)
+    b = bic(r.rss, r.n, job.n_eff, len(res.params))
+    partner = job.candidates[1] if len(job.candidates) > 1 else None
+    trial = Trial(job.candidates[0], r, b, b - job.current_bic, job.round, partner=partner)
+    trial.at_bound = at_bound(r, len(job.base))
+    return trial
+
+
+class LocalJobs:
+    """Jobs on this machine: one thread per core (or `workers`). The simulations inside run in C
+    and let go of the GIL, so candidate fits overlap (each is deterministic: the order cannot
+    matter)."""
+
+    def __init__(self, workers: int | None = None):
+        self.workers = workers
+
+    def map(self, model, experiments, jobs, done) -> list[Trial]:
+        import os
+        from ..csolver import map_threads
+
+        def one(ij):
+            trial = run_job(model, experiments, ij[1])
+            done(ij[0], trial)
+            return trial
+        return map_threads(one, list(enumerate(jobs)), self.workers or os.cpu_count() or 1, pool="fits")
+
+
 class EffectSelection:
     """Fit the declared model, then add catalogue effects while the BIC says they are worth it.
 
@@ -147,9 +211,10 @@ class EffectSelection:
     """
 
     def __init__(self, model, params, theta0, sigma, *, effects="auto", starts=3, seed=0,
-                 threshold=THRESHOLD, progress=None):
+                 threshold=THRESHOLD, progress=None, runner=None):
         self.model, self.params, self.theta0, self.sigma = model, list(params), theta0.copy(), sigma
         self.effects, self.starts, self.seed, self.threshold, self.progress = effects, starts, seed, threshold, progress
+        self.runner = runner or LocalJobs()
 
     def fit(self, experiments) -> "EffectSelection":
         # the fits' linear algebra is small (samples × a few parameters): BLAS threads there only
@@ -178,7 +243,7 @@ class EffectSelection:
             pool = [c for c in candidates(self.model, self.theta_after_) if _wanted(c, self.effects)]
             if not pool:
                 break
-            trials = _each(lambda c: self._try(c, current_res, n_eff, current_bic, rnd), pool)
+            trials = self._try_all([self._try(c, current_res, n_eff, current_bic, rnd) for c in pool])
             leader, leader_res = min(trials, key=lambda tr: tr[0].bic)
             self._polish(leader, leader_res, n_eff, current_bic)
             self.trials_ += [t for t, _ in trials]
@@ -190,8 +255,8 @@ class EffectSelection:
             if best.delta_bic >= -self.threshold:
                 # no effect pays alone: two together may (a pair of the three best singles)
                 duos = itertools.combinations(sorted(usable, key=lambda tr: tr[0].bic)[:3], 2)
-                pairs = _each(lambda ab: self._try_pair(ab[0][0], ab[1][0], current_res, n_eff, current_bic, rnd),
-                              list(duos))
+                pairs = self._try_all([self._try_pair(a[0], b[0], current_res, n_eff, current_bic, rnd)
+                                       for a, b in duos])
                 self.trials_ += [t for t, _ in pairs]
                 pairs = [(t, r) for t, r in pairs if not t.at_bound and t.delta_bic < -self.threshold]
                 if not pairs:
@@ -220,50 +285,38 @@ class EffectSelection:
             self._sparse(current_res, n_eff, current_bic, rnd)
         return self
 
-    def _try(self, c: Candidate, current_res, n_eff, current_bic, rnd):
-        """Refit with candidate c switched on, from the best point of two scans over c's
-        parameters: an effect that shifts the phase of an oscillation (entrained air) has a
-        multimodal error, which a local fit from a small start cannot cross. The small start (a
-        tenth of the typical value, the others at their current fit) is a point of the first
-        scan's grid, so it is weighed there; a local fit from it as well cost a fifth of a crane
-        calibration and, where the scan found better, ended worse."""
+    def _job(self, cands, extra, current_res, n_eff, current_bic, rnd, scan) -> "Job":
+        """The refit with `cands` switched on, as plain values (a Dask worker runs it as well)."""
         th = self.theta_after_.copy()
-        th[self.model.layout.param_index[c.switch]] = 1.0
-        base = with_values(current_res, self.after_.values)
-        res = Residuals(self.model, self.experiments, base + list(c.params), th, self.sigma)
-        # scanned twice: with the others at their current fit, and at their declared values (the
-        # current fit may have bent β or a friction to mimic the missing effect, which moves the
-        # candidate's basin: 1.5 % air at ψ = 3 scans to 8 % beside a fitted β of 0.4e9)
-        declared = [self._first.get(p.name, p.start) for p in base]
-        found = [x for x in (scan(res, c, [p.start for p in base]), scan(res, c, declared)) if x is not None]
-        best = min(found, key=lambda x: x[1])[0] if found else None   # one local fit, from the better scan
-        r = fit(res, starts=0, seed=self.seed, n_eff=n_eff, also_from=[best] if best is not None else None)
-        b = bic(r.rss, r.n, n_eff, len(res.params))
-        if self.progress:
-            self.progress(f"round {rnd}: {c.component}.{c.effect}")
-        trial = Trial(c, r, b, b - current_bic, rnd)
-        trial.at_bound = at_bound(r, len(base))
-        return trial, res
-
-    def _try_pair(self, a: Trial, b: Trial, current_res, n_eff, current_bic, rnd):
-        """Refit with two candidates on, from each one's own fitted values (no scan: their singles
-        already found their basins)."""
-        th = self.theta_after_.copy()
-        for c in (a.candidate, b.candidate):
+        for c in cands:
             th[self.model.layout.param_index[c.switch]] = 1.0
-        base = with_values(current_res, self.after_.values)
-        k_a = len(a.candidate.params)
+        base = tuple(with_values(current_res, self.after_.values))
+        return Job(tuple(cands), base, tuple(extra), th, tuple(self._first.get(p.name, p.start) for p in base),
+                   self.sigma, self.seed, n_eff, current_bic, rnd, scan)
+
+    def _try_all(self, jobs: list["Job"]) -> list:
+        """(Trial, its Residuals) of every job, on this machine's threads or on the cluster."""
+        def done(_, trial):
+            if self.progress:
+                names = [c.effect for c in (trial.candidate, trial.partner) if c is not None]
+                self.progress(f"round {trial.round}: " + (" with ".join(names) if trial.partner else
+                                                          f"{trial.candidate.component}.{names[0]}"))
+        trials = self.runner.map(self.model, self.experiments, jobs, done)
+        return [(t, j.residuals(self.model, self.experiments)) for t, j in zip(trials, jobs)]
+
+    def _try(self, c: Candidate, current_res, n_eff, current_bic, rnd) -> "Job":
+        """A refit with candidate c switched on, from the best point of two scans over c's
+        parameters (run_job)."""
+        return self._job([c], c.params, current_res, n_eff, current_bic, rnd, scan=True)
+
+    def _try_pair(self, a: Trial, b: Trial, current_res, n_eff, current_bic, rnd) -> "Job":
+        """A refit with two candidates on, from each one's own fitted values (no scan: their singles
+        already found their basins)."""
+        n = len(current_res.params)
         extra = [FitParam(p.name, p.quantity, p.lo, p.hi, float(v)) for p, v in
                  zip(a.candidate.params + b.candidate.params,
-                     list(a.result.values[len(base):len(base) + k_a]) + list(b.result.values[len(base):]))]
-        res = Residuals(self.model, self.experiments, base + extra, th, self.sigma)
-        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff)
-        bic_ = bic(r.rss, r.n, n_eff, len(res.params))
-        if self.progress:
-            self.progress(f"round {rnd}: {a.candidate.effect} with {b.candidate.effect}")
-        trial = Trial(a.candidate, r, bic_, bic_ - current_bic, rnd, partner=b.candidate)
-        trial.at_bound = at_bound(r, len(base))
-        return trial, res
+                     list(a.result.values[n:]) + list(b.result.values[n:]))]
+        return self._job([a.candidate, b.candidate], extra, current_res, n_eff, current_bic, rnd, scan=False)
 
     def _held_out(self, best: Trial, res, current_res) -> tuple[float, float]:
         """(RSS without, RSS with the effect) on the held-out time blocks, each model refitted on
@@ -276,7 +329,8 @@ class EffectSelection:
             test = Residuals(r.model, self.experiments, params, r.theta0, self.sigma, rows="test")
             v = test.vector(test.predictions(got.values))
             return float(v @ v)
-        out = _each(held_out_rss, [(current_res, self.after_.values), (res, best.result.values)])
+        out = _each(held_out_rss, [(current_res, self.after_.values), (res, best.result.values)],
+                    self.runner.workers)
         return out[0], out[1]
 
     def _polish(self, best: Trial, res, n_eff, current_bic) -> None:
@@ -431,12 +485,11 @@ def inclusion_probability(before, after, n_eff, k, threshold, seed) -> float:
     return float(np.mean(delta < -threshold))
 
 
-def _each(fn, items: list) -> list:
-    """fn over items on one thread per core, results in order. The simulations inside run in C and
-    let go of the GIL, so candidate fits overlap (each is deterministic: the order cannot matter)."""
+def _each(fn, items: list, workers: int | None = None) -> list:
+    """fn over items on one thread per core (or `workers`), results in order."""
     import os
     from ..csolver import map_threads
-    return map_threads(fn, items, os.cpu_count() or 1, pool="fits")
+    return map_threads(fn, items, workers or os.cpu_count() or 1, pool="fits")
 
 
 def _wanted(c: Candidate, effects) -> bool:

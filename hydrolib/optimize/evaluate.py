@@ -51,37 +51,30 @@ class LocalBackend:
 
 
 @lru_cache(maxsize=4)
-def _worker_model(path: str, sets: tuple):
-    """A worker's model and its declared metrics, loaded once per circuit."""
-    from ..api import load_model
+def _worker_metrics(path: str, sets: tuple):
+    """A worker's declared metrics of the circuit, read once."""
+    from ..cluster import worker_model
     from ..metrics import read_metrics
-    model = load_model(path, dict(sets))[0]
-    return model, read_metrics(model)
+    return read_metrics(worker_model(path, sets))
 
 
 def remote_metrics(path: str, sets: tuple, values: dict) -> dict | None:
     """One simulation on a Dask worker (the compiled code comes from its disk cache)."""
-    model, metrics = _worker_model(path, sets)
-    return run_metrics(model, [values], metrics)[0]
+    from ..cluster import worker_model
+    return run_metrics(worker_model(path, sets), [values], _worker_metrics(path, sets))[0]
 
 
 class DaskBackend:
     """A Dask distributed cluster at `address` (or a Client given directly, e.g. a LocalCluster)."""
 
     def __init__(self, address, circuit_path, sets: dict | None):
-        try:
-            from distributed import Client
-        except ImportError:
-            raise HydroError("--scheduler needs Dask: pip install 'hydro[dask]'") from None
-        self.client = address if hasattr(address, "submit") else Client(address)
-        self.path, self.sets = str(Path(circuit_path).resolve()), tuple(sorted((sets or {}).items()))
+        from ..cluster import client, task_paths
+        self.client = client(address)
+        self.path, self.sets, _ = task_paths(circuit_path, sets)
 
     def run(self, values_list, done) -> None:
-        from distributed import as_completed
-        futures = {self.client.submit(remote_metrics, self.path, self.sets, v, pure=False): i
-                   for i, v in enumerate(values_list)}
-        for fut in as_completed(futures):
-            done(futures[fut], fut.result())
+        from ..cluster import each_completed
+        each_completed(self.client, remote_metrics, values_list, self.path, self.sets, done=done)
 
 
 class Evaluator:
