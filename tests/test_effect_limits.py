@@ -258,3 +258,82 @@ def test_friction_terms_vanish_at_rest_and_the_symmetric_shapes_turn_with_the_mo
     one = np.zeros(len(FRICTION_TERMS))
     one[2] = 1000.0                   # quadratic alone: 1 kN at 0.1 m/s
     assert friction_terms(0.1, 0.005, 0.0, 0.0, one, 0) == pytest.approx(1000.0)
+
+
+def _rod_force(v, p_a=80e5, p_b=10e5, **on):
+    """cylinder_force at mid stroke, a 63/36 mm cylinder, F_s 500 N, C_p 0.02; effects given by name."""
+    from hydrolib.components.cylinder import cylinder_force
+    e = {"visc_on": 0.0, "visc_b": 2e4, "pf_on": 0.0, "pf_c": 0.03, "st_on": 0.0, "st_f": 2e3, "st_v": 0.02,
+         "dir_on": 0.0, "dir_d": 1e3, **on}
+    a_p, phi = 0.25 * np.pi * 0.063 ** 2, 1 - (36 / 63) ** 2
+    return cylinder_force(p_a, p_b, 0.5, v, a_p, phi, 1.0, 500.0, 0.02, 0.005, 1e9, 1e6, *e.values())
+
+
+FRICTION_EFFECTS = [{"visc_on": 1.0}, {"pf_on": 1.0}, {"st_on": 1.0}, {"dir_on": 1.0}]
+
+
+@pytest.mark.parametrize("on", FRICTION_EFFECTS, ids=lambda on: next(iter(on)))
+def test_every_friction_effect_vanishes_at_rest(on):
+    """At standstill the rod force is the hydraulic force alone, with any friction effect on."""
+    f_h = (80e5 - (1 - (36 / 63) ** 2) * 10e5) * 0.25 * np.pi * 0.063 ** 2
+    assert _rod_force(0.0, **on) == pytest.approx(f_h, rel=1e-12)
+
+
+def test_friction_effects_limits_in_speed_and_pressure():
+    """Stribeck is gone at speed and whole below it; pressure friction is gone without pressure;
+    direction friction makes the directions differ by 2Δ (F + Δ extending, F − Δ retracting);
+    viscous friction is b·v."""
+    from hydrolib.regularize import sat
+    f_h = _rod_force(0.0)
+    assert _rod_force(0.3, st_on=1.0) == pytest.approx(_rod_force(0.3), abs=1e-6)    # 15 Stribeck speeds
+    assert _rod_force(0.02) - _rod_force(0.02, st_on=1.0) == pytest.approx(2e3 * np.exp(-1) * sat(0.02, 0.005))
+    assert _rod_force(0.1, p_a=0.0, p_b=0.0, pf_on=1.0) == _rod_force(0.1, p_a=0.0, p_b=0.0)
+    extending = f_h - _rod_force(0.1, dir_on=1.0)           # friction magnitudes, each direction
+    retracting = _rod_force(-0.1, dir_on=1.0) - f_h
+    base = f_h - _rod_force(0.1)
+    assert base == pytest.approx(_rod_force(-0.1) - f_h)    # without it the seal is symmetric
+    assert extending - retracting == pytest.approx(2 * 1e3, rel=1e-3)
+    assert 0.5 * (extending + retracting) == pytest.approx(base, rel=1e-6)
+    assert _rod_force(0.1) - _rod_force(0.1, visc_on=1.0) == pytest.approx(2e4 * 0.1, rel=1e-9)
+
+
+@pytest.mark.parametrize("which", ["leakage_terms", "flow_terms"])
+def test_flow_dictionaries_carry_no_flow_without_a_pressure_drop_and_never_up_it(which):
+    """Each shape of the cylinder's and the CBV's flow dictionaries is a leak: nothing at Δp = 0,
+    odd in Δp, whatever the coefficients, the speed or the opening."""
+    from hydrolib.components.cylinder import LEAKAGE_TERMS, leakage_terms
+    from hydrolib.components.valves import FLOW_TERMS, cbv_flow_terms
+    names = LEAKAGE_TERMS if which == "leakage_terms" else FLOW_TERMS
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        c = np.concatenate([[9.0], rng.normal(0, 1e-4, len(names))])   # read from offset 1
+        for other in (0.0, 0.3, 1.0):        # piston speed [m/s] or CBV opening ξ
+            q = (lambda dp: leakage_terms(dp, other, 0.005, c, 1)) if which == "leakage_terms" \
+                else (lambda dp: cbv_flow_terms(dp, other, c, 1))
+            assert q(0.0) == 0.0
+            for dp in (1e3, 0.5e5, 20e5, 300e5):
+                assert q(-dp) == pytest.approx(-q(dp), rel=1e-12, abs=1e-30)
+    for k in range(len(names)):              # each positive coefficient flows down the pressure drop
+        c = np.zeros(len(names))
+        c[k] = 1e-4
+        for dp in (0.5e5, 50e5):
+            opening = 0.0 if names[k][0].startswith("seat") else 0.6
+            q = leakage_terms(dp, 0.1, 0.005, c, 0) if which == "leakage_terms" else cbv_flow_terms(dp, opening, c, 0)
+            assert q > 0, names[k][0]
+
+
+@pytest.mark.parametrize("balance", [-0.5, -0.01, 0.3, 0.9])
+def test_flow_force_only_closes_and_vanishes_without_flow(balance):
+    """The steady flow force acts on the spring only while oil flows through the valve: with no
+    pressure drop (or a reversed one) the opening is the plain eq. 13's, a closed valve stays
+    closed, and with flow it closes the valve a little, never opens it."""
+    p_load = balance * K_S + P_CR
+    plain = cbv_flow(p_load, 0.0, 0.0, PSI, P_CR, K_S, 1e-6, 2e4, 0.0, 0.0, 0.0, 0.0, 0.005, 0.0)[1]
+    for p_valve in (p_load, p_load + 10e5):           # no drop, or flow the other way (check-valve side)
+        forced = cbv_flow(p_load, p_valve, 0.0, PSI, P_CR, K_S, 1e-6, 2e4, 1.0, 0.5, 0.0, 0.0, 0.005, 0.0)[1]
+        assert forced == plain
+    with_flow = cbv_flow(p_load, 0.0, 0.0, PSI, P_CR, K_S, 1e-6, 2e4, 1.0, 0.5, 0.0, 0.0, 0.005, 0.0)[1]
+    assert with_flow <= plain
+    assert (with_flow == 0.0) == (plain == 0.0)
+    if 0 < plain:   # ξ·(k_s + K_f·Δp) = balance·k_s, solved here
+        assert with_flow == pytest.approx(balance * K_S / (K_S + 0.5 * p_load))
