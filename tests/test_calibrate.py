@@ -255,3 +255,14 @@ def test_calibrate_workers_and_scheduler_errors_are_one_line(tmp_path, monkeypat
     r = CliRunner().invoke(app, base + ["--scheduler", "tcp://127.0.0.1:1"])
     assert r.exit_code == 2 and "cannot reach a Dask scheduler at 'tcp://127.0.0.1:1'" in r.output, r.output
     assert r.output.count("error:") == 1
+
+
+def test_overlay_lines_break_where_the_record_has_a_gap():
+    """A 2.7 s pause in a 100 Hz record (as the 3 bar seal file has) is not drawn as a straight line."""
+    from hydrolib.calibrate.figures import broken_at_gaps
+    t = np.concatenate([np.arange(0, 0.12, 0.01), 2.77 + np.arange(0, 0.5, 0.01)])
+    y = np.sin(t)
+    tb, yb = broken_at_gaps(t, y)
+    assert np.isnan(tb).sum() == 1 and np.isnan(yb[12]) and tb[11] == pytest.approx(0.11) and tb[13] == 2.77
+    assert np.array_equal(tb[~np.isnan(tb)], t) and np.array_equal(yb[~np.isnan(yb)], y)
+    assert not np.isnan(broken_at_gaps(np.arange(0, 1, 0.01))[0]).any()     # a record without gaps is drawn whole

@@ -9,6 +9,17 @@ from ..plots import _save, subplots
 from .compare import signal_unit
 
 
+GAP = 5.0   # a sample interval this many times the median one is a gap in the record
+
+
+def broken_at_gaps(t: np.ndarray, *ys: np.ndarray) -> tuple:
+    """t and each y with a NaN put into every gap of the record, so that a line is not drawn across
+    time without data (the seal bench pauses for seconds: a straight line there looks measured)."""
+    dt = np.diff(t)
+    gaps = np.flatnonzero(dt > GAP * np.median(dt)) + 1 if dt.size else np.array([], int)
+    return tuple(np.insert(np.asarray(x, float), gaps, np.nan) for x in (t, *ys))
+
+
 def overlay_figure(model, exp, curves: dict, path: Path, title: str) -> Path:
     """Measured vs model (one curve per label, e.g. before/after), and the residuals below."""
     names = list(exp.outputs)
@@ -22,8 +33,9 @@ def overlay_figure(model, exp, curves: dict, path: Path, title: str) -> Path:
         for label, pred in curves.items():
             if pred is None:
                 continue
-            a.plot(exp.t[::step], k * pred[name][::step], lw=1.0, label=label)
-            b.plot(exp.t[::step], k * (pred[name] - meas)[::step], lw=0.7, label=label)
+            t, y, r = broken_at_gaps(exp.t[::step], k * pred[name][::step], k * (pred[name] - meas)[::step])
+            a.plot(t, y, lw=1.0, label=label)
+            b.plot(t, r, lw=0.7, label=label)
         a.set_ylabel(f"{name} [{unit}]")
         b.set_ylabel(f"residual {name} [{unit}]")
         b.axhline(0, color="k", lw=0.5)
