@@ -31,6 +31,7 @@ CASES = [  # (effect, kwargs of the independent model, qualified parameter, true
     ("flow_force", {"flow_force": 0.2}, "cbv.flow_force.gain", 0.2),
     ("hysteresis", {"band": 10e5}, "cbv.hysteresis.band", 10.0),                          # bar
     ("direction_friction", {"uneven": 2000.0}, "cylinder.direction_friction.difference", 1.0),  # kN: Δ = 2 kN / 2
+    ("cavitation", {"cavitation": True}, None, None),          # a vapour volume at -0.97 bar: no parameter
 ]
 DESIGNS = {"psi=1.5, cv_bt=0.85e-6": (1.5, 0.85e-6), "psi=3, cv_bt=2e-6": (3.0, 2e-6),
            "psi=5, cv_bt=0.7e-6": (5.0, 0.7e-6)}

@@ -117,7 +117,7 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
 
 
 def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0, overlap=0.0, hose=0.0,
-              flow_force=0.0, band=0.0, uneven=0.0, seed=0, noise=(0.5, 0.5), rate=200):
+              flow_force=0.0, band=0.0, uneven=0.0, cavitation=False, seed=0, noise=(0.5, 0.5), rate=200):
     """The crane of ../shared/reference/crane.md from its description: boom, cylinder, CBV with its
     check valve, the 1.5 l line, the compensated 4-edge DCV with its 2nd-order spool, fed forward
     from the velocity trapezoid. Effects: free air (fraction at 1 bar, κ = 1.4) in every volume, a
@@ -127,8 +127,11 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
     CBV flow force K_f·Δp adding to the spring's 300 bar per unit opening; CBV spool friction, a
     play of `band` [Pa] on the pilot balance with a 5 ms lag of the freed spool, its memory held in
     [0, 1] by the seat and the stop; a seal whose friction is `uneven` [N] larger extending than
-    retracting (half of it added one way, taken off the other). Writes u_ref and p1-p3 [bar] ±
-    noise[0], s [mm] ± noise[1], at `rate` Hz."""
+    retracting (half of it added one way, taken off the other); cavitation: oil that cannot hold
+    tension — a volume emptied at the vapour pressure (−0.97 bar) holds that pressure while a vapour
+    volume (a state of its own) takes the missing oil, and refills it before the pressure rises
+    again; below 0 bar gauge the oil's dissolved air comes out, 1 % by volume at the vapour pressure,
+    linearly in between. Writes u_ref and p1-p3 [bar] ± noise[0], s [mm] ± noise[1], at `rate` Hz."""
     beta, dp_t, p_s, p0 = 1e9, 0.2 * BAR, 210 * BAR, 7 * BAR
     cv, cv_cbv, cv_cv = 2e-6, 1.58e-6, 1.58e-6
     a_p = math.pi / 4 * 0.125 ** 2
@@ -174,16 +177,26 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
         v = v_ref(t)
         return clip((7.4 if v >= 0 else 4.3) * v, -1.0, 1.0)
 
+    p_vap = -0.97 * BAR
+
     def stiffness(p):
-        if air <= 0:
+        free = air + (0.01 * min(1.0, p / p_vap) if cavitation and p < 0 else 0.0)
+        if free <= 0:
             return beta
         p_abs = max(p + 1e5, 1e4)
-        v_air = air * (1e5 / p_abs) ** (1 / 1.4)
-        x = v_air / (1 - air + v_air)
+        v_air = free * (1e5 / p_abs) ** (1 / 1.4)
+        x = v_air / (1 - free + v_air)
         return 1 / ((1 - x) / beta + x / (1.4 * p_abs))
 
+    def chamber(p, vapour, volume, q_in):
+        """(dp/dt, d(vapour volume)/dt) of a volume fed q_in: with vapour in it, or at the vapour
+        pressure and still emptying, the pressure holds and the vapour takes the flow."""
+        if cavitation and (vapour > 0 or (p <= p_vap and q_in < 0)):
+            return 0.0, -q_in
+        return stiffness(p) / volume * q_in, 0.0
+
     def rhs(t, z):
-        p1, p2, p3, th, om, y, yd, p1c, x_mem = z
+        p1, p2, p3, th, om, y, yd, p1c, x_mem, vap1, vap2, vap3, vap1c = z
         p1c = p1c if hose > 0 else p1      # the line's CBV end: one node without a resistance
         s, arm = geometry(th)
         v = arm * om
@@ -216,12 +229,12 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
             f += max(0.0, -1e8 * s - 3e6 * v)
         elif s > h:
             f += min(0.0, -1e8 * (s - h) - 3e6 * v)
-        return [stiffness(p1) / v_line * (q_pb - q_bt - q_hose),
-                stiffness(p2) / v1 * (q_cv - q_cbv - a_p * v - q_l),
-                stiffness(p3) / v2 * (phi * a_p * v + q_pa - q_at + q_l),
-                om, (f * arm - m * g * r_g * math.cos(th)) / inertia,
-                yd, 30.0 ** 2 * (u_ref(t) - y) - 2 * 0.8 * 30.0 * yd,
-                stiffness(p1c) / v_line * (q_hose - q_cv + q_cbv) if hose > 0 else 0.0, dx_mem]
+        d1, dv1 = chamber(p1, vap1, v_line, q_pb - q_bt - q_hose)
+        d2, dv2 = chamber(p2, vap2, v1, q_cv - q_cbv - a_p * v - q_l)
+        d3, dv3 = chamber(p3, vap3, v2, phi * a_p * v + q_pa - q_at + q_l)
+        d1c, dv1c = chamber(p1c, vap1c, v_line, q_hose - q_cv + q_cbv) if hose > 0 else (0.0, 0.0)
+        return [d1, d2, d3, om, (f * arm - m * g * r_g * math.cos(th)) / inertia,
+                yd, 30.0 ** 2 * (u_ref(t) - y) - 2 * 0.8 * 30.0 * yd, d1c, dx_mem, dv1, dv2, dv3, dv1c]
 
     # at rest at s = 0, held by the closed CBV: the angle where l = l_min, p2 carrying the load
     lo, hi = -0.5, 0.5
@@ -231,8 +244,9 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
     th0 = 0.5 * (lo + hi)
     p2_0 = m * g * r_g * math.cos(th0) / (geometry(th0)[1] * a_p)
     t = np.arange(0.0, 25.0, 1.0 / rate)
-    sol = solve_ivp(rhs, (0, 25.0), [0.0, p2_0, 0.0, th0, 0.0, 0.0, 0.0, 0.0, 0.0], method="LSODA", t_eval=t,
-                    rtol=1e-8, atol=[1.0, 1.0, 1.0, 1e-10, 1e-10, 1e-9, 1e-9, 1.0, 1e-9], max_step=0.002)
+    sol = solve_ivp(rhs, (0, 25.0), [0.0, p2_0, 0.0, th0, 0.0, 0.0, 0.0, 0.0, 0.0] + [0.0] * 4, method="LSODA",
+                    t_eval=t, rtol=1e-8, atol=[1.0, 1.0, 1.0, 1e-10, 1e-10, 1e-9, 1e-9, 1.0, 1e-9] + [1e-12] * 4,
+                    max_step=0.002)
     if not sol.success:
         raise RuntimeError(sol.message)
     rng = np.random.default_rng(seed)

@@ -32,7 +32,7 @@ LIFT = [
 def _check(r, effect, name, truth):
     got = [s["effect"] for s in r["selected"]]
     assert got == ([effect] if effect else []), (got, r["verdict"])
-    if effect:
+    if name:    # cavitation has no parameter to recover: found or not
         assert r["fit"][name]["value"] == pytest.approx(truth, rel=0.2), r["fit"][name]
     for sig, e in r["error_after"]["signals"].items():    # at the noise (0.5 bar, 0.5 mm)
         assert e["rms"] < 1.15 * r["noise"][sig]["value"] + 0.05, (sig, e)
@@ -105,6 +105,9 @@ EFFECTS_BOTH_WAYS = {   # the independent model's effect -> hydro's switch and p
     # a seal 2 kN harder extending than retracting is hydro's Δ = 1 kN (half the difference)
     "uneven seal": ({"uneven": 2000.0}, {"cylinder.direction_friction.on": 1.0,
                                          "cylinder.direction_friction.difference": 1000.0}),
+    # oil that cannot hold tension, written as a vapour volume that takes the flow at the vapour
+    # pressure (hydro: a bulk modulus that gives way there); without it hydro is 6-9 bar off
+    "cavitation": ({"cavitation": True}, {"fluid.cavitation.on": 1.0}),
 }
 
 
@@ -137,13 +140,17 @@ def test_the_independent_crane_is_hydros_crane(tmp_path, effect):
     ("flow_force", {"flow_force": 0.2}, "cbv.flow_force.gain", 0.2),
     ("hysteresis", {"band": 10e5}, "cbv.hysteresis.band", 10.0),                       # bar
     ("direction_friction", {"uneven": 2000.0}, "cylinder.direction_friction.difference", 1.0),   # kN
-], ids=["no_effect", "entrained_air", "deadband", "resistance", "flow_force", "hysteresis", "direction_friction"])
+    ("cavitation", {"cavitation": True}, None, None),
+], ids=["no_effect", "entrained_air", "deadband", "resistance", "flow_force", "hysteresis", "direction_friction",
+        "cavitation"])
 def test_independent_crane_cycle_at_the_issue_design(tmp_path, effect, kw, name, truth):
     """The issue's case: the crane at ψ = 1.5, Cv_BT = 0.85e-6 (O ≈ 12 000 bar²·s: it oscillates
     while lowering) from the independent model, 0.5 bar and 0.5 mm noise. With 1.5 % free air the
     air is found alone and recovered within 20 % (the scan before the local fit); so are a spool
     whose edges all overlap 14 % where 10 % is declared, a 4e8 Pa·s/m³ hose, a CBV flow force
-    K_f = 0.2 and CBV spool friction of a 10 bar band; without an effect, nothing."""
+    K_f = 0.2, CBV spool friction of a 10 bar band, a seal 2 kN harder extending, and oil that
+    cannot hold tension (the rod side dips to -9 bar in hydro without cavitation, -0.4 bar in the
+    data); without an effect, nothing."""
     data = crane_run(tmp_path / "crane.csv", **kw)
     r = run_calibration(CIRCUITS / "crane.yaml", [data], {"psi": "1.5", "cv_bt": "0.85e-6"}, lambda n: tmp_path / "out")
     _check(r, effect, name, truth)

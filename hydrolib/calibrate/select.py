@@ -170,8 +170,12 @@ def run_job(model, experiments, job: Job) -> Trial:
         # candidate's basin: 1.5 % air at ψ = 3 scans to 8 % beside a fitted β of 0.4e9)
         found = [x for x in (scan(res, c, [p.start for p in job.base]), scan(res, c, list(job.declared)))
                  if x is not None]
-        best = min(found, key=lambda x: x[1])[0] if found else None   # one local fit, from the better scan
-        r = fit(res, starts=0, seed=job.seed, n_eff=job.n_eff, also_from=[best] if best is not None else None)
+        if found:   # one local fit, from the better scan
+            r = fit(res, starts=0, seed=job.seed, n_eff=job.n_eff, also_from=[min(found, key=lambda x: x[1])[0]])
+        else:       # an effect without parameters of its own (cavitation): from the current fit and the
+            # declared values, since the current fit may have bent β to mimic it (the paper's crane
+            # at ψ = 3 is 100 bar from the data without cavitation: air then won round 1)
+            r = fit(res, starts=1, seed=job.seed, n_eff=job.n_eff, also_from=[list(job.declared)])
     else:
         r = fit(res, starts=1, seed=job.seed, n_eff=job.n_eff)
     b = bic(r.rss, r.n, job.n_eff, len(res.params))
