@@ -76,7 +76,7 @@ def calibrate(
         task = bar.add_task("fitting the declared model")
         payload = run_calibration(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "calibrate"),
                                   fit_options=fit, effects=chosen, workers=workers, scheduler=scheduler,
-                                  progress=lambda text: bar.update(task, description=f"refitting with {text}"))
+                                  progress=lambda text: bar.update(task, description=f"candidate refits, {text}"))
     fits = Table(title="fitted parameters (after)")
     for col in ("parameter", "value", "± stderr"):
         fits.add_column(col, justify="left" if col == "parameter" else "right")

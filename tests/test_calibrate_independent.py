@@ -200,3 +200,29 @@ def test_a_seat_leak_is_traced_to_the_cbv_as_a_sparse_flow_term(tmp_path, seed):
     assert r["reaches_noise"] and "cbv flow outside the catalogue" in r["verdict"]
     again = run_compare(r["calibrated_circuit"], [data], {}, lambda n: tmp_path / "compare")
     assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)
+
+
+def test_a_pilot_ratio_bound_to_a_circuit_parameter_is_fitted_through_it(tmp_path):
+    """As a new user would: `--fit cbv.pilot_ratio` on the crane, whose CBV takes `pilot_ratio: $psi`,
+    on independent data of a ψ = 3.3 valve in the paper's oscillating crane (with cavitation). ψ is
+    recovered, cavitation found, and the calibrated file keeps the binding, carries the fitted ψ and
+    runs as is."""
+    from typer.testing import CliRunner
+
+    from cli.main import app
+    from hydrolib.api import load_model
+    from hydrolib.simulate import simulate
+    data = crane_run(tmp_path / "crane.csv", psi=3.3, cv_bt=2e-6, cavitation=True)
+    out = tmp_path / "out"
+    r = CliRunner().invoke(app, ["calibrate", str(CIRCUITS / "crane.yaml"), str(data), "--fit", "cbv.pilot_ratio=1:6",
+                                 "--out", str(out), "--json", str(tmp_path / "c.json")])
+    assert r.exit_code == 0, r.output
+    import json
+    c = json.loads((tmp_path / "c.json").read_text())
+    assert c["fit"]["cbv.pilot_ratio"]["value"] == pytest.approx(3.3, rel=0.01)
+    assert [s["effect"] for s in c["selected"]] == ["cavitation"] and c["reaches_noise"]
+    text = (out / "crane.calibrated.yaml").read_text()
+    assert "pilot_ratio: $psi" in text
+    model, values = load_model(out / "crane.calibrated.yaml")
+    assert values["psi"] == pytest.approx(c["fit"]["cbv.pilot_ratio"]["value"])
+    assert simulate(model).stats["success"]

@@ -300,11 +300,14 @@ class EffectSelection:
 
     def _try_all(self, jobs: list["Job"]) -> list:
         """(Trial, its Residuals) of every job, on this machine's threads or on the cluster."""
+        finished = itertools.count(1)   # next() is atomic: the jobs finish on several threads
+
         def done(_, trial):
+            k = next(finished)
             if self.progress:
                 names = [c.effect for c in (trial.candidate, trial.partner) if c is not None]
-                self.progress(f"round {trial.round}: " + (" with ".join(names) if trial.partner else
-                                                          f"{trial.candidate.component}.{names[0]}"))
+                self.progress(f"round {trial.round} ({k}/{len(jobs)} done): " +
+                              (" with ".join(names) if trial.partner else f"{trial.candidate.component}.{names[0]}"))
         trials = self.runner.map(self.model, self.experiments, jobs, done)
         return [(t, j.residuals(self.model, self.experiments)) for t, j in zip(trials, jobs)]
 
