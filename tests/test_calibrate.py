@@ -266,3 +266,16 @@ def test_overlay_lines_break_where_the_record_has_a_gap():
     assert np.isnan(tb).sum() == 1 and np.isnan(yb[12]) and tb[11] == pytest.approx(0.11) and tb[13] == 2.77
     assert np.array_equal(tb[~np.isnan(tb)], t) and np.array_equal(yb[~np.isnan(yb)], y)
     assert not np.isnan(broken_at_gaps(np.arange(0, 1, 0.01))[0]).any()     # a record without gaps is drawn whole
+
+
+def test_a_dictionary_shape_the_refit_shrank_to_nothing_is_dropped():
+    """A sum of shapes is refitted without any coefficient below 1 % of its largest (all are sizes
+    at one common scale): on the clean independent CBV bench with only ψ free, the sum had kept a
+    0.0003 l/min seat leak beside a 40 l/min gain, and the verdict named it."""
+    from hydrolib.calibrate.fit import FitParam
+    from hydrolib.calibrate.select import _weighty
+    shapes = [FitParam(f"cbv.flow_terms.{n}", "flow", -1.0, 1.0, 0.0) for n in ("seat_leak", "gain", "bypass")]
+    kept = _weighty(shapes, [5.7e-9, 6.7e-4, -2e-5])
+    assert [p.name.rsplit(".", 1)[1] for p in kept] == ["gain", "bypass"]
+    assert [p.start for p in kept] == [6.7e-4, -2e-5]           # refitted from where the fit left them
+    assert len(_weighty(shapes, [0.0, 0.0, 0.0])) == 3          # all zero: nothing to drop, the refits end

@@ -385,10 +385,15 @@ class EffectSelection:
         if best is None:
             return
         _, comp, eff, model, th, base, chosen = best
-        res = Residuals(model, self.experiments, base + chosen, th, self.sigma)
-        # from the linear solution, and from zero (the model as it stands)
-        r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, loss="linear",
-                also_from=[[p.start for p in base] + [0.0] * len(chosen)])
+        while True:
+            res = Residuals(model, self.experiments, base + chosen, th, self.sigma)
+            # from the linear solution, and from zero (the model as it stands)
+            r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, loss="linear",
+                    also_from=[[p.start for p in base] + [0.0] * len(chosen)])
+            kept = _weighty(chosen, r.values[len(base):])
+            if len(kept) == len(chosen):
+                break
+            chosen = kept    # a shape the refit shrank to nothing says nothing: refitted without it
         b = bic(r.rss, r.n, n_eff, len(res.params))
         cand = Candidate(comp.name, comp.type, eff.name, tuple(chosen), eff.reveal)
         trial = Trial(cand, r, b, b - current_bic, rnd + 1)
@@ -471,6 +476,19 @@ def _best_subset(res, current, size, n_eff, current_bic, n_base):
             if b < best_bic and b < current_bic:
                 best, best_bic, best_c = subset, b, c
     return best, best_bic, best_c
+
+
+NEGLIGIBLE = 0.01   # a dictionary shape below this share of the sum's largest, at their common scale
+
+
+def _weighty(chosen: list[FitParam], values) -> list[FitParam]:
+    """The shapes of a fitted sum that matter, starting at their fitted values: every coefficient is
+    the shape's size at the dictionary's common scale (N at 0.1 m/s and 100 bar, m³/s at 100 bar),
+    so one below 1 % of the largest is a rounding of the fit, not a finding (a seat leak of
+    0.0003 l/min beside a 40 l/min gain; a verdict would name it)."""
+    top = max((abs(float(v)) for v in values), default=0.0)
+    return [FitParam(p.name, p.quantity, p.lo, p.hi, float(v)) for p, v in zip(chosen, values)
+            if abs(float(v)) >= NEGLIGIBLE * top]
 
 
 BOOT_BLOCKS, BOOT_DRAWS = 20, 400   # blocks per record and signal; bootstrap resamples
