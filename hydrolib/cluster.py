@@ -30,6 +30,13 @@ def client(address):
         raise HydroError(f"--scheduler: cannot reach a Dask scheduler at '{address}' ({exc})") from None
 
 
+def release(cl, address) -> None:
+    """Close a client that `client(address)` opened (one given in is its owner's to close): left
+    open, it tries to reconnect while its cluster shuts down."""
+    if cl is not address:
+        cl.close()
+
+
 def task_paths(circuit_path, sets: dict | None, data_files=()) -> tuple:
     """What identifies a worker's circuit: absolute paths and the sorted --set overrides."""
     return (str(Path(circuit_path).resolve()), tuple(sorted((sets or {}).items())),

@@ -233,11 +233,16 @@ def test_candidate_fits_on_a_dask_cluster_give_the_same_calibration(tmp_path, mo
     ran = []   # the worker's lookup of run_job (threads of this process: the test sees its calls)
     real = remote.run_job
     monkeypatch.setattr(remote, "run_job", lambda model, exps, job: ran.append(job.round) or real(model, exps, job))
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
-        there = run_calibration(CIRCUITS / "cbv_bench.yaml", [path], {}, lambda n: tmp_path / "there",
-                                scheduler=client)
+    # worker threads in this process (they see the patched lookup), reached by tcp as a user's would be
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp://",
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        r = CliRunner().invoke(app, ["calibrate", str(CIRCUITS / "cbv_bench.yaml"), str(path), "--scheduler",
+                                     cluster.scheduler_address, "--out", str(tmp_path / "there"),
+                                     "--json", str(tmp_path / "there.json")])
+    assert r.exit_code == 0, r.output
+    there = json.loads((tmp_path / "there.json").read_text())
     assert [s["effect"] for s in here["selected"]] == ["flow_force"]
+    here = json.loads(json.dumps(here))       # as written: tuples are lists there
     assert there["selected"] == here["selected"] and there["fit"] == here["fit"]
     assert [(c["effect"], c["delta_bic"]) for c in there["candidates"]] == \
         [(c["effect"], c["delta_bic"]) for c in here["candidates"]]

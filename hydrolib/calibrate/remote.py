@@ -6,7 +6,7 @@ calibration on the cluster selects the same effects with the same numbers.
 """
 from __future__ import annotations
 
-from ..cluster import client, each_completed, task_paths, worker_experiments, worker_model
+from ..cluster import client, each_completed, release, task_paths, worker_experiments, worker_model
 from .select import run_job
 
 
@@ -20,8 +20,11 @@ class DaskJobs:
     workers = None   # this machine's threads for what stays here (the held-out refits): every core
 
     def __init__(self, address, circuit_path, sets: dict | None, data_files):
-        self.client = client(address)
+        self.address, self.client = address, client(address)
         self.key = task_paths(circuit_path, sets, data_files)
+
+    def close(self) -> None:
+        release(self.client, self.address)
 
     def map(self, model, experiments, jobs, done) -> list:
         return each_completed(self.client, remote_job, jobs, *self.key, done=done)

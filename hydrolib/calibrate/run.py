@@ -80,8 +80,11 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
         runner = DaskJobs(scheduler, path, sets, data_files)
     else:
         runner = LocalJobs(workers)
-    sel = EffectSelection(model, cal.params, model.theta(), sigma, effects=effects, starts=cal.starts,
-                          seed=cal.seed, threshold=cal.threshold, progress=progress, runner=runner).fit(exps)
+    try:
+        sel = EffectSelection(model, cal.params, model.theta(), sigma, effects=effects, starts=cal.starts,
+                              seed=cal.seed, threshold=cal.threshold, progress=progress, runner=runner).fit(exps)
+    finally:
+        runner.close()
     out = Path(out_dir(model.spec.name))
     out.mkdir(parents=True, exist_ok=True)
     after = sel.after_

@@ -193,6 +193,9 @@ class LocalJobs:
     def __init__(self, workers: int | None = None):
         self.workers = workers
 
+    def close(self) -> None:
+        """Nothing to release: the threads are kept for the next calibration."""
+
     def map(self, model, experiments, jobs, done) -> list[Trial]:
         import os
         from ..csolver import map_threads

@@ -44,6 +44,9 @@ class LocalBackend:
         from ..metrics import read_metrics
         self.metrics = read_metrics(model)
 
+    def close(self) -> None:
+        """Nothing to release: the batch threads are kept."""
+
     def run(self, values_list, done: Callable[[int, dict | None], None]) -> None:
         for a in range(0, len(values_list), self.chunk):
             for i, m in enumerate(run_metrics(self.model, values_list[a:a + self.chunk], self.metrics)):
@@ -69,8 +72,12 @@ class DaskBackend:
 
     def __init__(self, address, circuit_path, sets: dict | None):
         from ..cluster import client, task_paths
-        self.client = client(address)
+        self.address, self.client = address, client(address)
         self.path, self.sets, _ = task_paths(circuit_path, sets)
+
+    def close(self) -> None:
+        from ..cluster import release
+        release(self.client, self.address)
 
     def run(self, values_list, done) -> None:
         from ..cluster import each_completed
@@ -104,7 +111,9 @@ class Evaluator:
                     csv.writer(fh).writerow(self.header)
 
     def close(self) -> None:
-        """Release the folder's lock (also released when the process ends, however it ends)."""
+        """Release the folder's lock (also released when the process ends, however it ends) and the
+        backend's cluster client."""
+        self.backend.close()
         lock = getattr(self, "lock", None)
         if lock is not None:
             lock.close()
