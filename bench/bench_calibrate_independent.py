@@ -2,8 +2,9 @@
 formulas and LSODA, from ../shared/reference/crane.md), one catalogue effect at a time, two noise
 seeds, at the issue's design (ψ = 1.5, Cv_BT = 0.85e-6), the paper's oscillating one (ψ = 3) and a damped one
 (ψ = 5, Cv_BT = 0.7e-6):
-what is selected first and alone, and the parameter recovered. Too slow for the tests (about a
-minute a calibration); tests/test_calibrate_independent.py runs the air and clean cases.
+what is selected first and alone, and the parameter recovered; and one law outside the catalogue
+(a notched return edge), which should come out as the DCV's edge dictionary. Too slow for the tests
+(10-100 s a calibration); tests/test_calibrate_independent.py runs most cases at ψ = 1.5.
 
 Run:  python bench/bench_calibrate_independent.py [--seeds 2]
 """
@@ -32,6 +33,9 @@ CASES = [  # (effect, kwargs of the independent model, qualified parameter, true
     ("hysteresis", {"band": 10e5}, "cbv.hysteresis.band", 10.0),                          # bar
     ("direction_friction", {"uneven": 2000.0}, "cylinder.direction_friction.difference", 1.0),  # kN: Δ = 2 kN / 2
     ("cavitation", {"cavitation": True}, None, None),          # a vapour volume at -0.97 bar: no parameter
+    # outside the catalogue: a B→T edge with a metering notch, 0.15·4ξ(1 − ξ) more opening; found as
+    # the DCV's edge dictionary, whose notch coefficient is then 0.15·Cv_BT·√(100 bar) [l/min]
+    ("notch", {"notch": 0.15}, "dcv.edge_terms.notch_bt", lambda cv: 0.15 * cv * 1e7 ** 0.5 * 6e4),
 ]
 DESIGNS = {"psi=1.5, cv_bt=0.85e-6": (1.5, 0.85e-6), "psi=3, cv_bt=2e-6": (3.0, 2e-6),
            "psi=5, cv_bt=0.7e-6": (5.0, 0.7e-6)}
@@ -59,7 +63,8 @@ def main():
                                         lambda n: Path(tmp) / "out")
                     wall = time.perf_counter() - t0
                 got = [f"{s['component']}.{s['effect']}" for s in r["selected"]]
-                rec = f"{r['fit'][name]['value'] / truth - 1:+.1%}" if name and name in r["fit"] else "-"
+                true = truth(cv) if callable(truth) else truth
+                rec = f"{r['fit'][name]['value'] / true - 1:+.1%}" if name and name in r["fit"] else "-"
                 print(f"{label:24s} {effect or 'none':18s} {seed:4d}  {', '.join(got) or 'none':40s} {rec:>12s} "
                       f"{wall:5.0f}s", flush=True)
 

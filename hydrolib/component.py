@@ -134,7 +134,8 @@ class Component:
         """A sparse effect's fitted sum for its figure: (x record, x values, y values, x label,
         y label, y record); x and y records are this component's, the y record a measured output
         may be compared with (then x and y are in SI, as the records; with None for both records
-        the values may be in the display units their labels name). None where the component has
+        the values may be in the display units their labels name). y may be a dict of labelled
+        values over the same x (one sum per part, a valve's edges). None where the component has
         no figure for it."""
         return None
 

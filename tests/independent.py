@@ -117,7 +117,8 @@ def orifice_lift_run(path, *, cv=1.2e-7, viscous=0.0, leakage=0.0, air=0.0, c_p=
 
 
 def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0, overlap=0.0, hose=0.0,
-              flow_force=0.0, band=0.0, uneven=0.0, cavitation=False, seed=0, noise=(0.5, 0.5), rate=200):
+              flow_force=0.0, band=0.0, uneven=0.0, cavitation=False, notch=0.0, seed=0, noise=(0.5, 0.5),
+              rate=200):
     """The crane of ../shared/reference/crane.md from its description: boom, cylinder, CBV with its
     check valve, the 1.5 l line, the compensated 4-edge DCV with its 2nd-order spool, fed forward
     from the velocity trapezoid. Effects: free air (fraction at 1 bar, κ = 1.4) in every volume, a
@@ -131,7 +132,9 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
     tension — a volume emptied at the vapour pressure (−0.97 bar) holds that pressure while a vapour
     volume (a state of its own) takes the missing oil, and refills it before the pressure rises
     again; below 0 bar gauge the oil's dissolved air comes out, 1 % by volume at the vapour pressure,
-    linearly in between. Writes u_ref and p1-p3 [bar] ± noise[0], s [mm] ± noise[1], at `rate` Hz."""
+    linearly in between; a return edge B→T with a metering notch, opening notch·4ξ(1 − ξ) more than
+    its linear table at every opening ξ (nothing closed or fully open), which no catalogue effect
+    has. Writes u_ref and p1-p3 [bar] ± noise[0], s [mm] ± noise[1], at `rate` Hz."""
     beta, dp_t, p_s, p0 = 1e9, 0.2 * BAR, 210 * BAR, 7 * BAR
     cv, cv_cbv, cv_cv = 2e-6, 1.58e-6, 1.58e-6
     a_p = math.pi / 4 * 0.125 ** 2
@@ -204,7 +207,8 @@ def crane_run(path, *, psi=1.5, cv_bt=0.85e-6, air=0.0, leakage=0.0, viscous=0.0
         p_c = ls + min(p0, max(p_s - ls, 0.0))
         q_pb = q(clip((late(y, 0.1) - 0.1) / 0.9), cv, p_c - p1)
         q_pa = q(clip((late(-y, 0.1) - 0.1) / 0.9), cv, p_c - p3)
-        q_bt = q(xi_at(-y), cv_bt, p1)
+        xi_bt = xi_at(-y)
+        q_bt = q(xi_bt + notch * 4 * xi_bt * (1 - xi_bt), cv_bt, p1)
         q_at = q(xi_at(y), cv, p3)
         spring = 300 * BAR + flow_force * max(p2 - p1c, 0.0)
         balance = (p2 + psi * p3 - 235 * BAR) / spring

@@ -187,7 +187,8 @@ def test_a_seat_leak_is_traced_to_the_cbv_as_a_sparse_flow_term(tmp_path, seed):
     """The CBV bench with a laminar leak past the seat, 6.7e-12 m³/s/Pa (4.02 l/min at 100 bar),
     which no catalogue effect has, with the whole catalogue: what is taken is the CBV's flow
     dictionary, led by the closed-seat leak at its true size (within 10 %), with a lower held-out
-    error and the error at the noise; the calibrated circuit runs as is to the same error."""
+    error and the error at the noise; a bypass, which the data cannot tell from it, is named beside
+    it; the calibrated circuit runs as is to the same error."""
     from hydrolib.calibrate.run import run_compare
     data = cbv_bench_run(tmp_path / "bench.csv", seed=seed, seat_leak=6.7e-12)
     r = run_calibration(CIRCUITS / "cbv_bench.yaml", [data], {}, lambda n: tmp_path / "out")
@@ -198,7 +199,35 @@ def test_a_seat_leak_is_traced_to_the_cbv_as_a_sparse_flow_term(tmp_path, seed):
     assert term["terms"]["seat_leak"]["value"] == pytest.approx(6.7e-12 * 1e7 * 6e4, rel=0.1)   # l/min
     assert term["held_out_rss"]["with"] < term["held_out_rss"]["without"]
     assert r["reaches_noise"] and "cbv flow outside the catalogue" in r["verdict"]
+    # a bypass of the whole valve passes the same flow wherever the valve is shut: the data cannot
+    # tell, and the verdict says so, with the experiment that would
+    for rival in term["indistinguishable_from"]:
+        assert abs(rival["bic_above"]) < 10 and "bypass" in rival["description"]
+    if term["indistinguishable_from"]:
+        assert "a seat leak stops as the valve opens, a bypass does not" in r["verdict"]
     again = run_compare(r["calibrated_circuit"], [data], {}, lambda n: tmp_path / "compare")
+    assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_notched_return_edge_is_traced_to_the_dcv_as_a_sparse_flow_term(tmp_path, seed):
+    """The oscillating crane (ψ = 1.5) whose return edge B→T has a metering notch, opening
+    0.15·4ξ(1 − ξ) more than its table (a third more at the lowering's opening, nothing closed or
+    fully open): no catalogue effect describes it. With the whole catalogue, what is taken is the
+    DCV's edge dictionary, the notch on edge BT alone, at its true size (0.15·Cv_BT·√100 bar =
+    24.2 l/min) within 2 %, the error at the noise; the calibrated circuit runs as is to the same
+    error."""
+    from hydrolib.calibrate.run import run_compare
+    data = crane_run(tmp_path / "crane.csv", seed=seed, notch=0.15)
+    sets = {"psi": "1.5", "cv_bt": "0.85e-6"}
+    r = run_calibration(CIRCUITS / "crane.yaml", [data], sets, lambda n: tmp_path / "out")
+    term = r["new_term"]
+    assert term["accepted"] and (term["component"], term["effect"]) == ("dcv", "edge_terms"), r["verdict"]
+    assert [s["effect"] for s in r["selected"]] == ["edge_terms"]
+    assert list(term["terms"]) == ["notch_bt"]
+    assert term["terms"]["notch_bt"]["value"] == pytest.approx(0.15 * 0.85e-6 * 1e7 ** 0.5 * 6e4, rel=0.02)   # l/min
+    assert r["reaches_noise"] and "edge BT passes more part-open (a metering notch)" in r["verdict"]
+    again = run_compare(r["calibrated_circuit"], [data], sets, lambda n: tmp_path / "compare")
     assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)
 
 

@@ -337,3 +337,34 @@ def test_flow_force_only_closes_and_vanishes_without_flow(balance):
     assert (with_flow == 0.0) == (plain == 0.0)
     if 0 < plain:   # ξ·(k_s + K_f·Δp) = balance·k_s, solved here
         assert with_flow == pytest.approx(balance * K_S / (K_S + 0.5 * p_load))
+
+
+def test_dcv_edge_terms_carry_no_flow_without_a_pressure_drop_and_each_shape_has_its_limit():
+    """The DCV's dictionary is flow through each edge: nothing at Δp = 0 and odd in Δp whatever
+    the coefficients and the opening; a gain only where the edge is open, a notch only part-open
+    (nothing closed or fully open), a leak only where it is closed; the roots are the edge's own
+    orifice law, laminar below Δp_t."""
+    from hydrolib.components.dcv import EDGE_TERMS, edge_term
+    dp_t = 0.2e5
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        c = rng.normal(0, 1e-4, len(EDGE_TERMS))
+        for edge in range(4):
+            for xi in (0.0, 0.3, 1.0):
+                assert edge_term(xi, 0.0, dp_t, c, edge) == 0.0
+                for dp in (1e3, 0.5e5, 50e5, 300e5):
+                    assert edge_term(xi, -dp, dp_t, c, edge) == pytest.approx(-edge_term(xi, dp, dp_t, c, edge), rel=1e-12)
+
+    def one(shape, edge="bt"):
+        c = np.zeros(len(EDGE_TERMS))
+        c[[n for n, _ in EDGE_TERMS].index(f"{shape}_{edge}")] = 1e-4
+        return c
+    k = 3   # BT: each edge reads its own three coefficients
+    assert edge_term(0.0, 100e5, dp_t, one("gain"), k) == 0.0 and edge_term(1.0, 100e5, dp_t, one("gain"), k) == pytest.approx(1e-4)
+    assert edge_term(0.0, 100e5, dp_t, one("notch"), k) == 0.0 == edge_term(1.0, 100e5, dp_t, one("notch"), k)
+    assert edge_term(0.5, 100e5, dp_t, one("notch"), k) == pytest.approx(1e-4)
+    assert edge_term(1.0, 100e5, dp_t, one("leak"), k) == 0.0 and edge_term(0.0, 100e5, dp_t, one("leak"), k) == pytest.approx(1e-4)
+    assert edge_term(1.0, 100e5, dp_t, one("gain", "pa"), k) == 0.0      # another edge's coefficient
+    # at 0.05 bar the root is laminar, as the orifice law Q = ξ·Cv·Δp/(Δp² + Δp_t²)^¼ there
+    assert edge_term(1.0, 5e3, dp_t, one("gain"), k) == pytest.approx(1e-4 * 5e3 / (5e3 ** 2 + dp_t ** 2) ** 0.25 / 1e7 ** 0.5,
+                                                                         rel=0.02)

@@ -87,7 +87,11 @@ def term_figure(sel, trial, exps, path: Path) -> Path:
     fig, ax = subplots(figsize=(8, 4.2))
     if curve is not None:
         x_rec, x, y, x_label, y_label, y_rec = curve
-        ax.plot(x, y, lw=1.5, color="tab:red", label="fitted sum of shapes")
+        if isinstance(y, dict):   # one sum per part of the component (a valve's edges): points, by x
+            for label, values in y.items():
+                ax.plot(x, values, ".", ms=2, label=f"fitted sum of shapes, {label}")
+        else:
+            ax.plot(x, y, lw=1.5, color="tab:red", label="fitted sum of shapes")
         for exp, pred in zip(exps, preds_before):
             for name in exp.outputs:
                 out = model.spec.outputs.get(name)

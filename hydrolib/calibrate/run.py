@@ -139,11 +139,14 @@ def _term_json(sel) -> dict | None:
             "terms": {p.name.rsplit(".", 1)[1]: _param_json(t.result, p.name) for p in c.params},
             "delta_bic": t.delta_bic, "at_bound": t.at_bound or None,
             "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]},
-            "description": describe_term(sel.model, t), "inclusion_probability": t.inclusion}
+            "description": describe_term(sel.model, t), "inclusion_probability": t.inclusion,
+            "indistinguishable_from": [{"description": describe_term(sel.model, r), "bic_above": r.bic - t.bic}
+                                       for r in t.rivals]}
 
 
-def describe_term(model, trial) -> str:
-    """The term in an engineer's words: which component, which shapes, how large."""
+def describe_term(model, trial, shapes_only=False) -> str:
+    """The term in an engineer's words: which component, which shapes, how large (shapes_only: the
+    shapes and sizes alone, for a rival of a term already named)."""
     comp = model.spec.components[trial.candidate.component]
     eff = next(e for e in comp.effects if e.name == trial.candidate.effect)
     docs = {p.name: p.doc for p in eff.params}
@@ -154,6 +157,8 @@ def describe_term(model, trial) -> str:
         formula, _, words = docs.get(short, short).partition(": ")
         unit, factor = display_unit(p.quantity)
         parts.append(f"{words or short}, {v * factor:+.3g} {unit}·{formula.removeprefix('c·')}")
+    if shapes_only:
+        return "; ".join(parts)
     return f"{comp.name} {eff.doc.split(':')[0]}, which no catalogue effect describes: " + "; ".join(parts)
 
 
@@ -166,7 +171,8 @@ def _rivals(sel, c) -> list[dict]:
     """Other effects that explain these data about as well as c (ΔBIC < RIVAL), and what would tell."""
     trial = _trial_of(sel, c)
     return [{"effect": f"{r.candidate.component}.{r.candidate.effect}", "bic_above": r.bic - trial.bic,
-             "experiment": " / ".join(x for x in (c.reveal, r.candidate.reveal) if x) or None} for r in trial.rivals]
+             "experiment": " / ".join(x for x in (c.reveal, r.candidate.reveal) if x) or None,
+             **({"description": describe_term(sel.model, r)} if trial.sparse else {})} for r in trial.rivals]
 
 
 def _figures(model, sel, exps, out: Path, threshold) -> list[str]:
@@ -205,7 +211,7 @@ def _trial_json(model, t, exps) -> dict:
     return {"component": c.component, "type": c.type, "effect": c.effect, "round": t.round,
             "params": {p.name: _param_json(t.result, p.name) for p in c.params + (t.partner.params if t.partner else ())},
             "total_nrmse": error_summary(model, exps, t.result.preds)["total_nrmse"],
-            "bic": t.bic, "delta_bic": t.delta_bic, "accepted": t.accepted,
+            "bic": t.bic, "delta_bic": t.delta_bic, "accepted": t.accepted, "dropped": t.dropped,
             "at_bound": t.at_bound or None,
             "with": None if t.partner is None else f"{t.partner.component}.{t.partner.effect}",
             "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]}}
@@ -278,8 +284,15 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
     term = next((t for t in sel.trials_ if t.sparse and t.accepted), None)
     outside = (f" That is {describe_term(sel.model, term)} (a sum of shapes fitted to the residual: "
                f"ΔBIC {term.delta_bic:.0f}, and a lower error on held-out time blocks).") if term else ""
+    if term and term.rivals:   # sums the data cannot tell apart: each named, and how to tell them
+        outside += "".join(f" On these data it could as well be {describe_term(sel.model, r, shapes_only=True)} "
+                           f"(BIC {r.bic - term.bic:+.1f})" for r in term.rivals) + \
+            f"; to tell them apart: {term.candidate.reveal or 'vary the conditions'}."
     names = ", ".join(f"{c.component}.{c.effect}" for c in sel.selected_)
-    alike = [(t.candidate, r.candidate) for t in sel.trials_ if t.accepted for r in t.rivals]
+    gone = [f"{t.candidate.component}.{t.candidate.effect}" for t in sel.trials_ if t.dropped]
+    outside += (" Dropped again once that sum was taken, since beside it they no longer lower the BIC by the "
+                f"threshold (each had stood in for part of it): {', '.join(gone)}." if gone and term else "")
+    alike = [(t.candidate, r.candidate) for t in sel.trials_ if t.accepted and not t.sparse for r in t.rivals]
     tell = "".join(f" On these data {a.component}.{a.effect} and {b.component}.{b.effect} explain it about "
                    f"equally well; to tell them apart: {' / '.join(x for x in (a.reveal, b.reveal) if x) or 'vary the conditions'}."
                    for a, b in alike)

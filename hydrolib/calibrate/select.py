@@ -84,6 +84,7 @@ class Trial:
     rivals: list = field(default_factory=list)   # Trials within RIVAL of this one, when accepted
     sparse: bool = False    # a sum of dictionary shapes outside the catalogue (EffectSelection._sparse)
     before: tuple | None = None   # sparse: (predictions, theta) of the model it was fitted to, its own theta
+    dropped: bool = False   # accepted in its round, then dropped: the sum of shapes explained what it stood in for
 
 
 # points of the log grid, two decades either side of the declared typical value: per parameter of a
@@ -365,7 +366,7 @@ class EffectSelection:
         with the simulation in the loop, and judged by the same BIC, bound and held-out rules as
         a catalogue effect. The model gains the term's code only here (compile_circuit's emit)."""
         from ..compiler import compile_circuit
-        best = None
+        sums = []
         for comp in self.model.spec.components.values():
             for eff in (e for e in comp.effects if e.sparse and _wanted(Candidate(comp.name, comp.type, e.name, ()),
                                                                           self.effects)):
@@ -379,27 +380,35 @@ class EffectSelection:
                 size = comp.term_scale(eff.name)
                 terms = [FitParam(f"{comp.name}.{eff.name}.{p.name}", p.quantity, -1e3 * size, 1e3 * size, 0.0)
                          for p in eff.params]
-                subset, lin_bic, coef = _best_subset(Residuals(model, self.experiments, base + terms, th, self.sigma),
-                                                     [p.start for p in base], size, n_eff, current_bic, len(base))
-                if subset and (best is None or lin_bic < best[0]):
+                for subset, lin_bic, coef in _best_subsets(Residuals(model, self.experiments, base + terms, th,
+                                                                     self.sigma),
+                                                           [p.start for p in base], size, n_eff, current_bic, len(base)):
                     chosen = [FitParam(terms[i].name, terms[i].quantity, terms[i].lo, terms[i].hi,
                                        float(np.clip(c, terms[i].lo, terms[i].hi))) for i, c in zip(subset, coef)]
-                    best = (lin_bic, comp, eff, model, th, base, chosen)
-        if best is None:
+                    sums.append((lin_bic, comp, eff, model, th, base, chosen))
+        if not sums:
             return
-        _, comp, eff, model, th, base, chosen = best
-        while True:
-            res = Residuals(model, self.experiments, base + chosen, th, self.sigma)
-            # from the linear solution, and from zero (the model as it stands)
-            r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, loss="linear",
-                    also_from=[[p.start for p in base] + [0.0] * len(chosen)])
-            kept = _weighty(chosen, r.values[len(base):])
-            if len(kept) == len(chosen):
-                break
-            chosen = kept    # a shape the refit shrank to nothing says nothing: refitted without it
-        b = bic(r.rss, r.n, n_eff, len(res.params))
-        cand = Candidate(comp.name, comp.type, eff.name, tuple(chosen), eff.reveal)
-        trial = Trial(cand, r, b, b - current_bic, rnd + 1)
+        # the linear problem ranks the sums; where it cannot tell the best few apart (ΔBIC within
+        # RIVAL) they are refitted with the simulation, which overrides the linear ranking only where
+        # it tells them apart by more than RIVAL: a large missing flow (a notch adding a third to a
+        # return edge) is far from linear, its three best sums spanned 1.2 in linear BIC, and the
+        # first of them, refitted, left p1 at 6 times the noise where the third reached it. Sums the
+        # refits cannot tell apart either are reported beside the one taken (a seat leak and a
+        # bypass of the CBV: the same flow wherever the valve is shut)
+        ranked = sorted(sums, key=lambda x: x[0])
+        best = [x for x in ranked if x[0] - ranked[0][0] < RIVAL][:SUMS]
+        refits = _each(lambda x: self._refit_sum(*x[3:], n_eff), best, self.runner.workers)
+        sums_ = [self._sum_trial(x, refit, current_bic, n_eff, rnd) for x, refit in zip(best, refits)]
+        k = 0 if min(t.bic for t in sums_) > sums_[0].bic - RIVAL else min(range(len(sums_)), key=lambda i: sums_[i].bic)
+        trial = sums_[k]
+        (r, res, chosen), (_, comp, eff, model, th, base, _) = refits[k], best[k]
+        cand = trial.candidate
+        seen = {tuple(p.name for p in cand.params)}
+        for t in sums_:
+            shapes = tuple(p.name for p in t.candidate.params)
+            if shapes not in seen and abs(t.bic - trial.bic) < RIVAL:
+                seen.add(shapes)
+                trial.rivals.append(t)
         trial.at_bound = at_bound(r, len(base)) or self._implausible(comp, eff, model, res.theta(r.values))
         trial.sparse = True
         trial.before = (self.after_.preds, self.theta_after_.copy(), res.theta(r.values))   # for its figure
@@ -417,7 +426,65 @@ class EffectSelection:
         self.selected_.append(cand)
         self.model, self.after_, self.theta_after_ = model, r, res.theta(r.values)
         self.term_ = trial
+        self._drop_stand_ins(res, n_eff)
 
+    def _drop_stand_ins(self, res, n_eff) -> None:
+        """Backward steps once a sum of shapes is taken: a catalogue effect taken in an earlier round
+        may only have stood in for part of what the sum now explains (the independent crane at
+        ψ = 5 with a notched return edge had kept a deadband of 4e-7 and a flow force of
+        0.005 ± 0.005 beside the notch). Each is refitted away; the one whose going costs the least
+        BIC goes if that is less than the threshold, and again, until none may go."""
+        while True:
+            taken = [c for c in self.selected_ if c is not self.term_.candidate]
+            if not taken:
+                return
+            current = bic(self.after_.rss, self.after_.n, n_eff, len(res.params))
+            outs = _each(lambda c: self._without(c, res, n_eff), taken, self.runner.workers)
+            k = min(range(len(taken)), key=lambda i: outs[i][0])
+            if outs[k][0] - current >= self.threshold:
+                return
+            _, r, res = outs[k]
+            self.selected_.remove(taken[k])
+            next(t for t in self.trials_ if t.accepted and taken[k] in (t.candidate, t.partner)).dropped = True
+            self.after_, self.theta_after_ = r, res.theta(r.values)
+            self.term_.result = r     # the sum's coefficients as refitted without it
+
+    def _without(self, c: Candidate, res, n_eff):
+        """(BIC, FitResult, Residuals) of the current model with candidate c switched off again."""
+        mine = f"{c.component}.{c.effect}."
+        th = res.theta(self.after_.values)
+        th[self.model.layout.param_index[c.switch]] = 0.0
+        kept = [p for p in with_values(res, self.after_.values) if not p.name.startswith(mine)]
+        less = Residuals(self.model, self.experiments, kept, th, self.sigma)
+        r = fit(less, starts=1, seed=self.seed, n_eff=n_eff)
+        return bic(r.rss, r.n, n_eff, len(kept)), r, less
+
+
+    def _sum_trial(self, ranked, refit, current_bic, n_eff, rnd) -> Trial:
+        """The Trial of one refitted sum of shapes (`ranked`: its entry of _sparse's ranking)."""
+        r, res, chosen = refit
+        _, comp, eff = ranked[:3]
+        b = bic(r.rss, r.n, n_eff, len(res.params))
+        return Trial(Candidate(comp.name, comp.type, eff.name, tuple(chosen), eff.reveal), r, b, b - current_bic,
+                     rnd + 1)
+
+    def _refit_sum(self, model, th, base, chosen, n_eff):
+        """(FitResult, Residuals, shapes) of a sum of dictionary shapes refitted with the simulation
+        in the loop, without the shapes the refit shrinks to nothing."""
+        declared = [self._first.get(p.name, p.start) for p in base]
+        while True:
+            res = Residuals(model, self.experiments, base + chosen, th, self.sigma)
+            # from the linear solution, from zero (the model as it stands), and from the linear
+            # solution with the others at their declared values (the current fit may have bent β
+            # to mimic the missing flow; from there a notch of 24 l/min came out 1 % short, with a
+            # spurious 0.7 l/min on another edge and p1 at 1.4 times the noise)
+            r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, loss="linear",
+                    also_from=[[p.start for p in base] + [0.0] * len(chosen),
+                               declared + [p.start for p in chosen]])
+            kept = _weighty(chosen, r.values[len(base):])
+            if len(kept) == len(chosen):
+                return r, res, chosen
+            chosen = kept    # a shape the refit shrank to nothing says nothing: refitted without it
 
     def _implausible(self, comp, eff, model, th) -> str:
         """The component's own judgement of a fitted effect on the first record ("" if physical)."""
@@ -449,14 +516,15 @@ def structured(segments) -> bool:
     """Some signal's residual in some record is not white: what a missing law leaves."""
     return any(lag1(r) > STRUCTURED for _, _, r in segments if r.size > 10)
 MAX_TERMS = 3      # shapes in a sparse sum at most: more would be a curve fit, not an explanation
+SUMS = 3           # at most this many sums the linear problem cannot tell apart are refitted
 COLLINEAR = 100.0  # condition number of a subset's unit columns above which its shapes are one
 
 
-def _best_subset(res, current, size, n_eff, current_bic, n_base):
-    """(indices, BIC, coefficients) of the best subset of at most MAX_TERMS dictionary shapes for the
-    linearised problem r + J c ≈ 0, J measured by one batch of simulations at coefficient
-    `size`·1e-2; ((), inf, None) if none lowers the BIC. Exhaustive: ten shapes give 175 subsets of
-    small least squares."""
+def _best_subsets(res, current, size, n_eff, current_bic, n_base) -> list:
+    """[(indices, BIC, coefficients)] of the SUMS best subsets of at most MAX_TERMS dictionary shapes
+    for the linearised problem r + J c ≈ 0 that lower the BIC, best first; J measured by one batch
+    of simulations at coefficient `size`·1e-2. Exhaustive: ten shapes give 175 subsets of small
+    least squares."""
     k = len(res.params) - n_base
     step = 1e-2 * size
     points = [list(current) + [0.0] * k] + [list(current) + [step if j == i else 0.0 for j in range(k)]
@@ -465,7 +533,7 @@ def _best_subset(res, current, size, n_eff, current_bic, n_base):
     r0 = cols[0]
     jac = np.column_stack([(c - r0) / step for c in cols[1:]])
     usable = [i for i in range(k) if np.all(np.isfinite(jac[:, i])) and np.any(jac[:, i] != 0)]
-    best, best_bic, best_c = (), math.inf, None
+    found = []
     for m in range(1, MAX_TERMS + 1):
         for subset in itertools.combinations(usable, m):
             a = jac[:, subset]
@@ -476,9 +544,9 @@ def _best_subset(res, current, size, n_eff, current_bic, n_base):
             c, *_ = np.linalg.lstsq(a, -r0, rcond=None)
             rss = float(np.sum((r0 + a @ c) ** 2))
             b = bic(rss, r0.size, n_eff, n_base + m)
-            if b < best_bic and b < current_bic:
-                best, best_bic, best_c = subset, b, c
-    return best, best_bic, best_c
+            if b < current_bic:
+                found.append((subset, b, c))
+    return sorted(found, key=lambda x: x[1])[:SUMS]
 
 
 NEGLIGIBLE = 0.01   # a dictionary shape below this share of the sum's largest, at their common scale

@@ -1,4 +1,6 @@
 """The pressure-compensated directional control valve (eq. 17-19, Fig. 6, Table 2)."""
+import numpy as np
+
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, state
 from ..regularize import pwl, signed_sqrt
 
@@ -45,27 +47,55 @@ def delayed_edge(y, v, a, n, positive, extra):
     return pwl(s * z_eff, v, a, n)
 
 
-def dcv_flows(y, p_s, p_t, p_a, p_b, p0, cv, cv_bt, dp_t, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra):
-    """Edge flows (Q_PA, Q_PB, Q_AT, Q_BT) [m^3/s] and p_comp; a deadband delays all four edges.
+def edge_openings(y, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra):
+    """(ξ_PA, ξ_PB, ξ_AT, ξ_BT) at spool position y; a deadband delays all four edges.
 
     The four opening tables of n points each start at offsets a_pa ... a_bt of v (regularize.pwl).
     PB and AT open for y > 0, PA and BT for y < 0. A larger overlap is a property of the spool, so
     it delays the return edges as well as the metering edges.
     """
-    p_comp, p_ls = compensated_pressure(y, p_s, p_a, p_b, p0)
     if db_on > 0.5:
-        xi_pa = delayed_edge(y, v, a_pa, n, 0.0, db_extra)
-        xi_pb = delayed_edge(y, v, a_pb, n, 1.0, db_extra)
-        xi_at = delayed_edge(y, v, a_at, n, 1.0, db_extra)
-        xi_bt = delayed_edge(y, v, a_bt, n, 0.0, db_extra)
-    else:
-        xi_pa, xi_pb = pwl(y, v, a_pa, n), pwl(y, v, a_pb, n)
-        xi_at, xi_bt = pwl(y, v, a_at, n), pwl(y, v, a_bt, n)
+        return (delayed_edge(y, v, a_pa, n, 0.0, db_extra), delayed_edge(y, v, a_pb, n, 1.0, db_extra),
+                delayed_edge(y, v, a_at, n, 1.0, db_extra), delayed_edge(y, v, a_bt, n, 0.0, db_extra))
+    return pwl(y, v, a_pa, n), pwl(y, v, a_pb, n), pwl(y, v, a_at, n), pwl(y, v, a_bt, n)
+
+
+def dcv_flows(y, p_s, p_t, p_a, p_b, p0, cv, cv_bt, dp_t, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra):
+    """Edge flows (Q_PA, Q_PB, Q_AT, Q_BT) [m^3/s] and p_comp (edge_openings for the tables)."""
+    p_comp, p_ls = compensated_pressure(y, p_s, p_a, p_b, p0)
+    xi_pa, xi_pb, xi_at, xi_bt = edge_openings(y, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra)
     q_pa = xi_pa * cv * signed_sqrt(p_comp - p_a, dp_t)
     q_pb = xi_pb * cv * signed_sqrt(p_comp - p_b, dp_t)
     q_at = xi_at * cv * signed_sqrt(p_a - p_t, dp_t)
     q_bt = xi_bt * cv_bt * signed_sqrt(p_b - p_t, dp_t)
     return q_pa, q_pb, q_at, q_bt, p_comp
+
+
+EDGES = ("PA", "PB", "AT", "BT")
+# edge_terms: each coefficient a flow [m³/s] at the scale Δp = 100 bar across its edge; three shapes
+# of the edge's own opening ξ and pressure drop, for each of the four edges (shape by shape)
+EDGE_TERMS = tuple((f"{shape}_{edge.lower()}", doc.format(e=edge)) for shape, doc in (
+    ("gain", "c·ξ·√(Δp/100 bar): more flow through edge {e} than its Cv gives (less if negative)"),
+    ("notch", "c·4ξ(1 − ξ)·√(Δp/100 bar): edge {e} passes more part-open (a metering notch), or less"),
+    ("leak", "c·(1 − ξ)·Δp/100 bar: a laminar leak past the closed land of edge {e}"),
+) for edge in EDGES)
+
+
+def edge_term(xi, dp, dp_t, c, k):
+    """One edge's three shapes, each odd in Δp (down the drop): gain c[k], notch c[k + 4], leak
+    c[k + 8]. The two roots are the edge's own orifice law (its laminar region below Δp_t), at the
+    100 bar scale, since they change how much that orifice passes."""
+    r = signed_sqrt(dp, dp_t) / 3162.2776601683795    # √(100 bar)
+    return c[k] * xi * r + c[k + 4] * 4.0 * xi * (1.0 - xi) * r + c[k + 8] * (1.0 - xi) * (dp / 1e7)
+
+
+def dcv_edge_terms(y, p_s, p_t, p_a, p_b, p0, dp_t, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra, c, k):
+    """The edge_terms effect: extra flows (PA, PB, AT, BT) [m³/s] along each edge's flow, from
+    c[k:k+12] in EDGE_TERMS order."""
+    p_comp, p_ls = compensated_pressure(y, p_s, p_a, p_b, p0)
+    xi_pa, xi_pb, xi_at, xi_bt = edge_openings(y, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra)
+    return (edge_term(xi_pa, p_comp - p_a, dp_t, c, k), edge_term(xi_pb, p_comp - p_b, dp_t, c, k + 1),
+            edge_term(xi_at, p_a - p_t, dp_t, c, k + 2), edge_term(xi_bt, p_b - p_t, dp_t, c, k + 3))
 
 
 @register
@@ -92,8 +122,14 @@ class DirectionalValve(Component):
               state("spool_velocity", "rate", "spool velocity dy/dt"))
     effects = (Effect("deadband", "metering-edge overlap larger than declared", (
         Param("extra_overlap", "dimensionless", 0.05, "added overlap of every edge (PA, PB, AT, BT), "
-              "in spool travel; full stroke still opens fully", 0.0, 0.5),)),)
-    kernels = (spool_acceleration, compensated_pressure, edge_start, delayed_edge, dcv_flows)
+              "in spool travel; full stroke still opens fully", 0.0, 0.5),)),
+        Effect("edge_terms", "flow outside the catalogue: a sparse sum of shapes of each edge's opening "
+               "and pressure drop (calibration fits it when the catalogue runs out)",
+               tuple(Param(n, "flow", 0.0, doc, -1.0, 1.0) for n, doc in EDGE_TERMS),
+               reveal="step the spool to a few fixed openings and measure each edge's flow and pressure drop",
+               candidate=False, sparse=True))
+    kernels = (spool_acceleration, compensated_pressure, edge_start, delayed_edge, edge_openings, dcv_flows,
+               edge_term, dcv_edge_terms)
     figure_signals = (("spool", "spool y", "openings"),)
     assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
                    "DCV spool as a 2nd-order system (eq. 17); the compensator holds p_0 across the metering "
@@ -110,6 +146,14 @@ class DirectionalValve(Component):
             dcv_flows, y, e.p("P"), e.p("T"), e.p("A"), e.p("B"), e.th("compensator_pressure"),
             e.th("flow_coefficient"), e.th("flow_coefficient_bt"), e.dp_t(), vector, *(t[1] for t in tabs), size,
             e.on("deadband"), e.th("deadband.extra_overlap"), n=5)
+        if e.emits("edge_terms"):   # only a circuit that uses the sum carries its code
+            extra = e.call(dcv_edge_terms, y, e.p("P"), e.p("T"), e.p("A"), e.p("B"), e.th("compensator_pressure"),
+                           e.dp_t(), vector, *(t[1] for t in tabs), size, e.on("deadband"), e.th("deadband.extra_overlap"),
+                           "th", e.index("edge_terms.gain_pa"), n=4)
+            q_pa, q_pb, q_at, q_bt = (e.local(f"q_{edge.lower()}_terms", f"{q} + {e.on('edge_terms')} * {d}")
+                                      for edge, q, d in zip(EDGES, (q_pa, q_pb, q_at, q_bt), extra))
+            for edge, d in zip(EDGES, extra):
+                e.record(f"terms_{edge.lower()}", f"{e.on('edge_terms')} * {d}", "flow")
         e.flow("P", f"-({q_pa} + {q_pb})")
         e.flow("A", f"{q_pa} - {q_at}")
         e.flow("B", f"{q_pb} - {q_bt}")
@@ -119,6 +163,39 @@ class DirectionalValve(Component):
                              ("command", u, "dimensionless")):
             e.record(name, v, qty)
 
+
+    # --- edge_terms: its scale, its curve and its limit, for the calibration's sparse stage --------
+    def term_scale(self, effect) -> float:
+        """edge_terms: a hundredth of a fully open edge's flow at 100 bar."""
+        return 1e-2 * self.values["flow_coefficient"] * 1e7 ** 0.5
+
+    def _edge_drops(self, sol) -> dict:
+        """Each edge's pressure drop along its flow over a run (PA, PB from the compensated pressure)."""
+        pc = sol[f"{self.name}.compensated_pressure"]
+        pa, pb, pt = (self.port_pressure(sol, port) for port in ("A", "B", "T"))
+        return {"PA": pc - pa, "PB": pc - pb, "AT": pa - pt, "BT": pb - pt}
+
+    def term_curve(self, effect, value, sol):
+        """edge_terms: each edge's extra flow at the spool positions the run visits, in l/min."""
+        if effect != "edge_terms":
+            return None
+        y = sol[f"{self.name}.spool"]
+        order = np.argsort(y)
+        curves = {f"edge {edge}": sol[f"{self.name}.terms_{edge.lower()}"][order] * 6e4 for edge in EDGES
+                  if np.any(sol[f"{self.name}.terms_{edge.lower()}"] != 0)}
+        return None, y[order], curves, f"{self.name} spool position y [-]", "flow beyond the catalogue [l/min]", None
+
+    def implausible(self, effect, value, sol) -> str:
+        """edge_terms: an edge whose flow, with its terms, would run up its pressure drop (beyond
+        1 bar) somewhere in the run."""
+        if effect != "edge_terms":
+            return ""
+        for edge, dp in self._edge_drops(sol).items():
+            q = sol[f"{self.name}.flow_{edge.lower()}"]
+            wrong = (np.abs(dp) > 1e5) & (q * dp < -1e-9)
+            if wrong.any():
+                return f"edge {edge} would flow from low to high pressure at Δp = {dp[wrong][0] / 1e5:.3g} bar"
+        return ""
 
     # --- sizing (section 4): rated flow (eq. 20), Cv (eq. 6), bandwidth (eq. 21) -------------------
     def sizing_rules(self):

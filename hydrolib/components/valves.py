@@ -110,7 +110,8 @@ class CounterbalanceValve(Component):
         Effect("flow_terms", "flow outside the catalogue: a sparse sum of shapes of Δp and the opening "
                "(calibration fits it when the catalogue runs out)",
                tuple(Param(n, "flow", 0.0, doc, -1.0, 1.0) for n, doc in FLOW_TERMS),
-               reveal="hold below the crack pressure and measure the leak", candidate=False, sparse=True),
+               reveal="hold below the crack pressure and measure the leak, then the flow against Δp at a few "
+                      "openings (a seat leak stops as the valve opens, a bypass does not)", candidate=False, sparse=True),
     )
     kernels = (check_valve_flow, cbv_flow, cbv_flow_terms)
     figure_signals = (("opening", "ξ_cbv", "openings"),)
