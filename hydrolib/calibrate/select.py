@@ -173,10 +173,12 @@ def run_job(model, experiments, job: Job) -> Trial:
                  if x is not None]
         if found:   # one local fit, from the better scan
             r = fit(res, starts=0, seed=job.seed, n_eff=job.n_eff, also_from=[min(found, key=lambda x: x[1])[0]])
-        else:       # an effect without parameters of its own (cavitation): from the current fit and the
-            # declared values, since the current fit may have bent β to mimic it (the paper's crane
-            # at ψ = 3 is 100 bar from the data without cavitation: air then won round 1)
-            r = fit(res, starts=1, seed=job.seed, n_eff=job.n_eff, also_from=[list(job.declared)])
+        else:       # an effect without parameters of its own (cavitation): from the better of the
+            # current fit and the declared values, since the current fit may have bent β to mimic it
+            # (the paper's crane at ψ = 3 is 100 bar from the data without cavitation: air then won
+            # round 1)
+            start = better_start(res, [[p.start for p in job.base], list(job.declared)])
+            r = fit(res, starts=0, seed=job.seed, n_eff=job.n_eff, also_from=[start])
     else:
         r = fit(res, starts=1, seed=job.seed, n_eff=job.n_eff)
     b = bic(r.rss, r.n, job.n_eff, len(res.params))
@@ -184,6 +186,13 @@ def run_job(model, experiments, job: Job) -> Trial:
     trial = Trial(job.candidates[0], r, b, b - job.current_bic, job.round, partner=partner)
     trial.at_bound = at_bound(r, len(job.base))
     return trial
+
+
+def better_start(res: Residuals, points: list) -> list:
+    """The point of `points` (SI values of res's parameters) with the lower residual: one batch of
+    simulations, where a local fit from each would cost dozens."""
+    rss = [float(r @ r) for r in res.batch(points, SCAN_OPTIONS)]
+    return points[int(np.argmin(rss))]
 
 
 class LocalJobs:
@@ -478,9 +487,9 @@ class EffectSelection:
             # solution with the others at their declared values (the current fit may have bent β
             # to mimic the missing flow; from there a notch of 24 l/min came out 1 % short, with a
             # spurious 0.7 l/min on another edge and p1 at 1.4 times the noise)
-            r = fit(res, starts=1, seed=self.seed, n_eff=n_eff, loss="linear",
-                    also_from=[[p.start for p in base] + [0.0] * len(chosen),
-                               declared + [p.start for p in chosen]])
+            linear = better_start(res, [[p.start for p in base + chosen], declared + [p.start for p in chosen]])
+            r = fit(res, starts=0, seed=self.seed, n_eff=n_eff, loss="linear",
+                    also_from=[linear, [p.start for p in base] + [0.0] * len(chosen)])
             kept = _weighty(chosen, r.values[len(base):])
             if len(kept) == len(chosen):
                 return r, res, chosen
