@@ -371,9 +371,10 @@ class EffectSelection:
         """When the catalogue runs out and the residual is still structured: a sparse sum of a
         component's dictionary of shapes (an effect with `sparse`, e.g. the cylinder's
         friction_terms). Each coefficient's effect on the weighted residual is measured once (one
-        batch), the best subset of at most MAX_TERMS by the BIC of that linear problem is refitted
-        with the simulation in the loop, and judged by the same BIC, bound and held-out rules as
-        a catalogue effect. The model gains the term's code only here (compile_circuit's emit)."""
+        batch); the best subsets of at most MAX_TERMS by the BIC of that linear problem are refitted
+        with the simulation in the loop (those it cannot tell apart, below), and the one taken is
+        judged by the same BIC, bound and held-out rules as a catalogue effect. The model gains the
+        term's code only here (compile_circuit's emit)."""
         from ..compiler import compile_circuit
         sums = []
         for comp in self.model.spec.components.values():
@@ -468,7 +469,6 @@ class EffectSelection:
         r = fit(less, starts=1, seed=self.seed, n_eff=n_eff)
         return bic(r.rss, r.n, n_eff, len(kept)), r, less
 
-
     def _sum_trial(self, ranked, refit, current_bic, n_eff, rnd) -> Trial:
         """The Trial of one refitted sum of shapes (`ranked`: its entry of _sparse's ranking)."""
         r, res, chosen = refit
@@ -524,6 +524,8 @@ def white_at_noise(segments) -> bool:
 def structured(segments) -> bool:
     """Some signal's residual in some record is not white: what a missing law leaves."""
     return any(lag1(r) > STRUCTURED for _, _, r in segments if r.size > 10)
+
+
 MAX_TERMS = 3      # shapes in a sparse sum at most: more would be a curve fit, not an explanation
 SUMS = 3           # at most this many sums the linear problem cannot tell apart are refitted
 COLLINEAR = 100.0  # condition number of a subset's unit columns above which its shapes are one
