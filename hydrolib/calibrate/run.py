@@ -140,7 +140,7 @@ def _term_json(sel) -> dict | None:
             "delta_bic": t.delta_bic, "at_bound": t.at_bound or None,
             "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]},
             "description": describe_term(sel.model, t), "inclusion_probability": t.inclusion,
-            "indistinguishable_from": [{"description": describe_term(sel.model, r), "bic_above": r.bic - t.bic}
+            "indistinguishable_from": [{"description": describe_term(sel.model, r, shapes_only=True), "bic_above": r.bic - t.bic}
                                        for r in t.rivals]}
 
 
