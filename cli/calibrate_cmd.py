@@ -66,7 +66,7 @@ def calibrate(
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/calibrate/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write the result as JSON here"),
     workers: Optional[int] = typer.Option(None, "--workers", help="threads for the candidate fits (default: all cores)"),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs hydro[dask])"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs the extra: pip install 'hydro\\[dask]')"),
 ):
     """Fit, analyse the residual, add the missing effects the data ask for; before and after."""
     from hydrolib.calibrate.run import run_calibration

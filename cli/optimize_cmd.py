@@ -27,7 +27,7 @@ def optimize(
     method: str = typer.Option("complex", "--method", help="complex (Box) | complex-rf (Krus & Andersson)"),
     start: Optional[str] = typer.Option(None, "--start", help="scan (default: a coarse scan, then a Complex at each of the best discrete settings) | random (the paper's single random complex)"),
     workers: Optional[int] = typer.Option(None, "--workers", help="threads for the simulations (default: all cores)"),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs hydro[dask])"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs the extra: pip install 'hydro\\[dask]')"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter"),
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/optimize/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write the result as JSON here"),

@@ -20,7 +20,7 @@ def robustness(
     samples: int = typer.Option(256, "--samples", help="quasi-Monte Carlo samples (a power of two balances best)"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter (the design)"),
     workers: Optional[int] = typer.Option(None, "--workers", help="threads for the simulations (default: all cores)"),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs hydro[dask])"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs the extra: pip install 'hydro\\[dask]')"),
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/robustness/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write the result as JSON here"),
     resume: bool = typer.Option(False, "--resume", help="continue from DIR/evaluations.csv of an interrupted run"),
