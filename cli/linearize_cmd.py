@@ -16,7 +16,7 @@ from .main import app
 @user_errors
 def linearize(
     circuit: Path = typer.Argument(..., help="circuit YAML file"),
-    at: float = typer.Option(0.0, "--at", help="time [s] of the state, in a simulation from rest (0: at rest)"),
+    at: float = typer.Option(0.0, "--at", help="time \\[s] of the state, in a simulation from rest (0: at rest)"),
     input_: Optional[str] = typer.Option(None, "--input", help="a parameter to drive (a source's value, a $parameter) for the frequency response"),
     output: Optional[str] = typer.Option(None, "--output", help="a declared output for the frequency response"),
     grid: bool = typer.Option(False, "--grid", help="also map the least damping ratio at the operating point near --at over the optimize: variables"),

@@ -18,7 +18,7 @@ from .main import app
 def simulate(
     circuit: Path = typer.Argument(..., help="circuit YAML file"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter (unit optional; bare = SI)"),
-    t_end: Optional[float] = typer.Option(None, "--t-end", help="simulated time [s] (default: the circuit's)"),
+    t_end: Optional[float] = typer.Option(None, "--t-end", help="simulated time \\[s] (default: the circuit's)"),
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write the summary as JSON here"),
     plain: bool = typer.Option(False, "--plain-python", help="run the plain-Python right-hand side (debugging)"),

@@ -43,3 +43,18 @@ def test_components_lists_library_and_one_type():
         assert word in r.output
     r = CliRunner().invoke(app, ["components", "cylindr"])
     assert r.exit_code == 2 and "did you mean 'cylinder'" in r.output
+
+
+def test_every_bracket_in_an_option_help_is_printed():
+    """Rich reads [..] as markup: "simulated time [s]" printed as "simulated time " and
+    "needs hydro[dask]" as "needs hydro". Every bracketed unit or extra a help text names shows."""
+    import re
+
+    import typer
+    group = typer.main.get_command(app)
+    for name, cmd in group.commands.items():
+        shown = CliRunner().invoke(app, [name, "--help"], terminal_width=200).output
+        shown = " ".join(shown.replace("│", " ").split())
+        for p in cmd.params:
+            for group_text in re.findall(r"\[[^\]]*\]", (p.help or "").replace("\\[", "[")):
+                assert group_text in shown, (name, p.name, group_text)
