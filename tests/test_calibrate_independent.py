@@ -255,3 +255,41 @@ def test_a_pilot_ratio_bound_to_a_circuit_parameter_is_fitted_through_it(tmp_pat
     model, values = load_model(out / "crane.calibrated.yaml")
     assert values["psi"] == pytest.approx(c["fit"]["cbv.pilot_ratio"]["value"])
     assert simulate(model).stats["success"]
+
+
+@pytest.mark.parametrize("viscous", [0.0, 2e4])
+def test_an_effect_that_only_stood_in_for_a_sum_is_dropped_again(tmp_path, viscous):
+    """The backward step once a sum of shapes is taken (EffectSelection._drop_stand_ins), on the
+    independent loaded cylinder with pressure friction C_p = 0.03 — here in the place of the sum,
+    which is never dropped — and viscous friction switched on beside it, taken in an earlier round:
+    where the data have no viscous friction it is dropped, and the fit refitted without it; where
+    they have 2e4 N·s/m it stays."""
+    from hydrolib.api import load_model
+    from hydrolib.calibrate.data import load_experiments
+    from hydrolib.calibrate.fit import Residuals, fit
+    from hydrolib.calibrate.residual import n_effective
+    from hydrolib.calibrate.run import sigmas
+    from hydrolib.calibrate.select import EffectSelection, Trial, candidates
+    from hydrolib.calibrate.spec import read_calibration_spec
+    model, _ = load_model(ROOT / "tests" / "circuits" / "orifice_lift.yaml")
+    exps = load_experiments(model, [orifice_lift_run(tmp_path / "lift.csv", c_p=0.03, viscous=viscous)])
+    sigma, base = sigmas(model, exps, {}), read_calibration_spec(model).params
+    cands = {c.effect: c for c in candidates(model, model.theta())}
+    pf, visc = cands["pressure_friction"], cands["viscous_friction"]
+    th = model.theta()
+    for c in (pf, visc):
+        th[model.layout.param_index[c.switch]] = 1.0
+    res = Residuals(model, exps, base + list(pf.params) + list(visc.params), th, sigma)
+    both = fit(res, starts=1)
+    sel = EffectSelection(model, base, model.theta(), sigma)
+    sel.experiments, sel.after_, sel.selected_ = exps, both, [pf, visc]
+    sel.trials_ = [Trial(c, both, 0.0, 0.0, 1, accepted=True) for c in (pf, visc)]
+    sel.term_ = sel.trials_[0]
+    sel._drop_stand_ins(res, n_effective(both.segments))
+    if viscous:
+        assert sel.selected_ == [pf] + [visc] and not sel.trials_[1].dropped and sel.after_ is both
+    else:
+        assert sel.selected_ == [pf] and sel.trials_[1].dropped
+        assert [p.name for p in sel.after_.params] == [p.name for p in base + list(pf.params)]
+        assert sel.after_.values[-1] == pytest.approx(0.03, rel=0.05)
+        assert sel.theta_after_[model.layout.param_index[visc.switch]] == 0.0
