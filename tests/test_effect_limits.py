@@ -15,6 +15,8 @@ from hydrolib.components.fluid import effective_bulk_modulus
 from hydrolib.components.valves import cbv_flow
 from hydrolib.simulate import simulate
 
+from .conftest import CIRCUITS
+
 K_S, P_CR, PSI, BAND = 300e5, 235e5, 3.0, 20e5
 
 
@@ -368,3 +370,22 @@ def test_dcv_edge_terms_carry_no_flow_without_a_pressure_drop_and_each_shape_has
     # at 0.05 bar the root is laminar, as the orifice law Q = ξ·Cv·Δp/(Δp² + Δp_t²)^¼ there
     assert edge_term(1.0, 5e3, dp_t, one("gain"), k) == pytest.approx(1e-4 * 5e3 / (5e3 ** 2 + dp_t ** 2) ** 0.25 / 1e7 ** 0.5,
                                                                          rel=0.02)
+
+
+def test_an_edge_sum_that_would_reverse_an_edge_is_refused_as_implausible():
+    """The DCV judges a fitted edge_terms sum on a run: a return edge B→T passing less than nothing
+    (a gain below −Cv_BT: the oil would flow from tank into the line) is refused; the same gain
+    positive, or a small negative one, is physical."""
+    from hydrolib.api import load_model
+    from hydrolib.compiler import compile_circuit
+    model, values = load_model(CIRCUITS / "crane.yaml")
+    model = compile_circuit(model.spec, emit=frozenset({"dcv.edge_terms"}))
+    full = 2.0e-6 * 1e7 ** 0.5                      # the crane's Cv_BT at 100 bar [m³/s]
+    dcv = model.spec.components["dcv"]
+    for gain, physical in ((-2.0 * full, False), (-0.3 * full, True), (0.5 * full, True)):
+        th = {**values, "dcv.edge_terms.on": 1.0, "dcv.edge_terms.gain_bt": gain}
+        sol = simulate(model, 14.0, values=th)
+        why = dcv.implausible("edge_terms", lambda n: th.get(f"dcv.edge_terms.{n}", 0.0), sol)
+        assert (why == "") == physical, (gain, why)
+        if not physical:
+            assert "edge BT would flow from low to high pressure" in why

@@ -163,7 +163,6 @@ class DirectionalValve(Component):
                              ("command", u, "dimensionless")):
             e.record(name, v, qty)
 
-
     # --- edge_terms: its scale, its curve and its limit, for the calibration's sparse stage --------
     def term_scale(self, effect) -> float:
         """edge_terms: a hundredth of a fully open edge's flow at 100 bar."""
