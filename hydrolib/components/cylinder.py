@@ -87,7 +87,8 @@ LEAKAGE_TERMS = (
 def leakage_terms(dp, v, v0, c, k):
     """The leakage_terms effect: Σ c_k·shape_k(Δp, v) [m³/s] from the piston to the rod side, each
     shape odd in Δp (a leak flows down the pressure difference); c[k:k+4] in LEAKAGE_TERMS order.
-    The root is laminar below 1 bar (x = 0.01), as the orifice law's."""
+    The root has the orifice law's form, laminar below 1 bar (x = 0.01: chosen, a leak's gap is
+    not the circuit's metering edge, whose Δp_t is the fluid's)."""
     x = dp / 1e7
     return (c[k] * x + c[k + 1] * signed_sqrt(x, 0.01) + c[k + 2] * x * abs(x)
             + c[k + 3] * abs(sat(v, v0)) * x)

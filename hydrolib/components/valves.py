@@ -71,7 +71,8 @@ FLOW_TERMS = (
 def cbv_flow_terms(dp, xi, c, k):
     """The flow_terms effect: Σ c_k·shape_k(Δp, ξ) [m³/s] load → valve, each shape odd in Δp (a
     leak flows down the pressure difference); c[k:k+4] in FLOW_TERMS order. The root is laminar
-    below 1 bar (x = 0.01), as the orifice law's."""
+    below 1 bar (x = 0.01: chosen, the orifice law's form with a region of the dictionary's own; the
+    DCV's edge_terms use each edge's Δp_t instead)."""
     x = dp / 1e7
     r = signed_sqrt(x, 0.01)
     return (1.0 - xi) * (c[k] * x + c[k + 1] * r) + c[k + 2] * xi * r + c[k + 3] * x
