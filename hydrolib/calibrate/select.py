@@ -308,8 +308,13 @@ class EffectSelection:
         for c in cands:
             th[self.model.layout.param_index[c.switch]] = 1.0
         base = tuple(with_values(current_res, self.after_.values))
-        return Job(tuple(cands), base, tuple(extra), th, tuple(self._first.get(p.name, p.start) for p in base),
+        return Job(tuple(cands), base, tuple(extra), th, tuple(self._declared(base)),
                    self.sigma, self.seed, n_eff, current_bic, rnd, scan)
+
+    def _declared(self, params) -> list[float]:
+        """The declared (or, for an effect taken, its small-effect) start of each parameter: where a
+        refit also starts, since the current fit may have bent a parameter to mimic what is missing."""
+        return [self._first.get(p.name, p.start) for p in params]
 
     def _try_all(self, jobs: list["Job"]) -> list:
         """(Trial, its Residuals) of every job, on this machine's threads or on the cluster."""
@@ -357,7 +362,7 @@ class EffectSelection:
         """Refit the leader also from the declared values: the current fit may have bent a
         parameter to mimic the missing effect (a static friction absorbing entrained air, say)."""
         k = len(best.candidate.params)
-        declared = [self._first.get(p.name, p.start) for p in res.params]
+        declared = self._declared(res.params)
         mixed = declared[:len(declared) - k] + list(best.result.values[len(declared) - k:])
         polished = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=[declared, mixed])
         if polished.rss < best.result.rss:
@@ -480,7 +485,7 @@ class EffectSelection:
     def _refit_sum(self, model, th, base, chosen, n_eff):
         """(FitResult, Residuals, shapes) of a sum of dictionary shapes refitted with the simulation
         in the loop, without the shapes the refit shrinks to nothing."""
-        declared = [self._first.get(p.name, p.start) for p in base]
+        declared = self._declared(base)
         while True:
             res = Residuals(model, self.experiments, base + chosen, th, self.sigma)
             # from the linear solution, from zero (the model as it stands), and from the linear
