@@ -15,7 +15,7 @@ from . import components  # noqa: F401  (fills the registry)
 from .component import REGISTRY, Component, Param
 from .components.dcv import EDGE_POINTS, overlap_table
 from .errors import HydroError, HydroWarning
-from .units import QUANTITIES, _dims, base_si, describe_dims, text_dims, to_si
+from .units import QUANTITIES, _dims, base_si, describe_dims, quantity_of_text, same_quantity, text_dims, to_si
 from .yamlsrc import Source, load, loads
 
 # names reach file names, CSV headers and generated code: identifiers only, and not too long
@@ -110,6 +110,7 @@ class _Builder:
     def __init__(self, src: Source):
         self.src, self.errors, self.broken = src, [], set()
         self.bad_choice = set()   # components with a misspelt choice: rules that read it would cascade
+        self.bad_params = set()   # circuit parameters whose value is reported: a $name of one is not
 
     def err(self, path, message):
         self.errors.append(self.src.error(tuple(path), message))
@@ -180,6 +181,7 @@ class _Builder:
                 body = body.get("value")
             q = self.quantity_of(body, path)
             if q is None:
+                self.bad_params.add(name)
                 continue
             out[name] = CircuitParameter(name, self.si(body, q, path), q, doc)
         for name, text in overrides.items():
@@ -227,12 +229,16 @@ class _Builder:
             except Exception:
                 self.err(path, f"cannot read '{value}' as a quantity")
                 return None
+            known = quantity_of_text(value)
+            if known is not None:
+                return known
             desc = describe_dims(dims)
-            for name in QUANTITIES:
-                if desc == f"a {name.replace('_', ' ')}":
-                    return name
             if dims == "":
                 return "dimensionless"
+            if any(desc == f"a {name.replace('_', ' ')}" for name in QUANTITIES):
+                self.err(path, f"'{value}': {desc} with an angle in its unit that no quantity has "
+                               "(a displacement is per revolution: cm^3/rev; a speed in rpm or rad/s)")
+                return None
             self.err(path, f"'{value}' is {desc}, not a quantity hydro knows")
             return None
         self.err(path, "expected a number or a value with a unit")
@@ -284,6 +290,10 @@ class _Builder:
                 self.err(path + (q_key,), f"give either '{cv_name}' or '{q_key}' with '{dp_key}', not both")
             elif q is not None and dp is None:
                 self.err(path + (q_key,), f"'{q_key}' needs '{dp_key}' too (eq. 6)")
+            elif q is not None and not dp > 0:   # eq. 6 divides by its root
+                self.err(path + (dp_key if dp_key in body else q_key,),
+                         f"'{dp_key}' must be above 0 (eq. 6: Cv = Q_nom / sqrt(Δp_nom)), got {dp:g} Pa")
+                comp.values[cv_name] = float("nan")   # reported: not 'missing' as well
             elif q is not None:
                 comp.values[cv_name] = q / dp ** 0.5  # eq. 6: Cv = Q_nom / sqrt(dp_nom)
         misspelt = {k for k in body if k not in known}
@@ -303,6 +313,8 @@ class _Builder:
     def resolve(self, value, params, path):
         if isinstance(value, str) and value.startswith("$"):
             ref = value[1:]
+            if ref in self.bad_params:
+                return None
             if ref not in params:
                 self.err(path, f"no circuit parameter '{ref}'{did_you_mean(ref, params)}")
                 return None
@@ -373,6 +385,22 @@ class _Builder:
             pts = self.points(body, path, "time", None)
             if pts:
                 comp.table_values["points"] = pts
+                quantity = self.points_quantity(body, path)
+                if quantity:
+                    comp.table_quantities["points"] = quantity
+
+    def points_quantity(self, body, path) -> str:
+        """The quantity of a table's y values written with units ('' if all are bare SI numbers);
+        points in two quantities (bar and mm) are an error."""
+        found = {}
+        for i, (_, y) in enumerate(body):
+            q = quantity_of_text(y) if isinstance(y, str) and not _is_number(y) else None
+            if q is not None:
+                found.setdefault(q, i)
+        if len(found) > 1:
+            (qa, _), (qb, ib) = list(found.items())[:2]
+            self.err(path + (ib,), f"the points mix a {qa.replace('_', ' ')} and a {qb.replace('_', ' ')}")
+        return next(iter(found), "")
 
     def edge(self, edge, body, path):
         if isinstance(body, dict) and set(body) == {"overlap"}:
@@ -460,6 +488,10 @@ class _Builder:
             if not is_name(name):   # it becomes a CSV column header and a file's legend
                 self.err(path, f"an {key[:-1]} name is a plain identifier (letters, digits, _), got {name!r}")
                 continue
+            if name == "time" or (key == "outputs" and name in (self.src.data.get("inputs") or {})):
+                self.err(path, f"'{name}' is already a column of the results ("
+                               f"{'the time' if name == 'time' else 'an input'}); name the {key[:-1]} otherwise")
+                continue
             if isinstance(body, str):
                 body = {ref_key: body}
             allowed = {ref_key, "unit", "doc"} | ({"derivative_of"} if key == "inputs" else set())
@@ -473,7 +505,7 @@ class _Builder:
 def same_dimension(a: str, b: str) -> bool:
     if "any" in (a, b):   # a signal block's gain or limit takes whatever it is given
         return True
-    return a == b or _dims(QUANTITIES[a][0] or "dimensionless") == _dims(QUANTITIES[b][0] or "dimensionless")
+    return same_quantity(a, b)
 
 
 def _set_value(name, text, quantity, filename) -> float:
@@ -485,6 +517,14 @@ def _set_value(name, text, quantity, filename) -> float:
     if not math.isfinite(x):
         raise HydroError(f"--set {name}={text}: not a finite number", filename)
     return x
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
 
 
 def _number_or_text(text: str):

@@ -48,7 +48,7 @@ def check_signals(spec: CircuitSpec, layout: Layout) -> None:
     """Each output names a signal that exists, and each declared unit fits its quantity."""
     from .circuit import CircuitErrors, did_you_mean
     from .results import _si_factor
-    from .units import QUANTITIES, _dims
+    from .units import QUANTITIES, _dims, angle_rule
     errors = []
     for key, signals in (("outputs", spec.outputs), ("inputs", spec.inputs)):
         for sig in signals.values():
@@ -67,6 +67,11 @@ def check_signals(spec: CircuitSpec, layout: Layout) -> None:
             try:
                 _si_factor(sig.unit)
                 ok = _dims(sig.unit) == _dims(QUANTITIES[q][0] or "dimensionless")
+                if ok:
+                    angle_rule(sig.unit, f"1 {sig.unit}", q, hertz=False)
+            except ValueError as exc:   # the angle rule: Hz or a bare volume where a revolution belongs
+                errors.append(spec.source.error((key, sig.name, "unit"), str(exc).replace("'1 ", "'")))
+                continue
             except Exception:  # noqa: BLE001 - pint's own errors for a unit it cannot read
                 ok = False
             if not ok:
@@ -117,10 +122,36 @@ def check_structure(spec: CircuitSpec) -> dict[str, Net]:
     for net in nets.values():
         if net.domain == SIGNAL and net.owner is None and net.input is None:
             errors.append(HydroError(f"signal net '{net.name}' has no driver", spec.source.where(("connections", net.name))))
+        elif net.domain == SIGNAL:
+            errors += signal_quantity_errors(spec, net)
     if errors:
         from .circuit import CircuitErrors
         raise CircuitErrors(errors)
     return nets
+
+
+def signal_quantity_errors(spec: CircuitSpec, net: Net) -> list[HydroError]:
+    """A signal's source and the inputs it drives measure one quantity (a profile in bar on a
+    valve's command is refused); a source or an input that does not say what it gives passes."""
+    from .units import _name, quantity_of_text, same_quantity
+    if net.owner is not None:
+        port = next(p for c, p in net.ports if c == net.owner and spec.components[c].port(p).role == "out")
+        given, who = spec.components[net.owner].signal_quantity(port), f"'{net.owner}.{port}'"
+    else:
+        unit = spec.inputs[net.input].unit
+        try:
+            given = quantity_of_text(f"1 {unit}") if unit not in ("", "-") else ""
+        except Exception:  # noqa: BLE001 - an unreadable unit is reported where the data is read
+            given = ""
+        who = f"input '{net.input}' (in {unit})"
+    out = []
+    for c, p in net.ports:
+        wanted = spec.components[c].port(p).quantity
+        if given and wanted and not same_quantity(given, wanted):
+            out.append(HydroError(f"net '{net.name}': {who} gives a {_name(given)}, but '{c}.{p}' takes a "
+                                  f"{_name(wanted)} ({spec.components[c].port(p).doc})",
+                                  spec.source.where(("connections", net.name))))
+    return out
 
 
 def lay_out(spec: CircuitSpec, nets: dict[str, Net]) -> Layout:
@@ -153,8 +184,13 @@ def order(spec: CircuitSpec, nets: dict[str, Net]) -> list[Component]:
             for c, p in net.ports:
                 # a port read only by the dynamics (an integrator's input) needs no order: its
                 # derivative is emitted after every component has set its outputs
-                if c != net.owner and p not in spec.components[c].dynamics_inputs:
+                if p in spec.components[c].dynamics_inputs:
+                    continue
+                if c != net.owner:
                     after[c].add(net.owner)
+                elif spec.components[c].port(p).role == "in":   # its output feeds its own input
+                    raise HydroError(f"algebraic loop: '{c}.{p}' is driven by '{c}' itself (net '{net.name}'); "
+                                     "a signal depends on itself", spec.source.where(("connections", net.name)))
     done, out = set(), []
     while len(out) < len(after):
         ready = [c for c in after if c not in done and after[c] <= done]

@@ -25,6 +25,8 @@ class Port:
     # signal: "in" or "out"; mechanical: "motion" (owns s, v) or "force"; hydraulic: "" or "pressure"
     role: str = ""
     optional: bool = False
+    # a signal input's quantity: a source of another quantity (a profile in bar) is refused on it
+    quantity: str = ""
 
 
 @dataclass(frozen=True)
@@ -94,6 +96,7 @@ class Component:
     name: str = ""
     values: dict[str, float] = field(default_factory=dict)
     table_values: dict[str, tuple[list[float], list[float]]] = field(default_factory=dict)
+    table_quantities: dict[str, str] = field(default_factory=dict)   # a table's y values, if they had units
     effects_on: set[str] = field(default_factory=set)
     given: set[str] = field(default_factory=set)     # the keys the circuit file wrote for it
     choice: dict[str, str] = field(default_factory=dict)   # the options chosen (see `choices`)
@@ -119,6 +122,11 @@ class Component:
     def check(self, sol) -> list[str]:
         """Warnings where this component's results leave its validity (sentences)."""
         return []
+
+    def signal_quantity(self, port: str) -> str:
+        """The quantity of the value at one of this component's signal ports ('' if any, or not known)."""
+        declared = self.port(port)
+        return declared.quantity if declared is not None else ""
 
     def port_pressure(self, sol, port: str):
         """The pressure [Pa] over a run at one of this component's hydraulic ports (its net's)."""

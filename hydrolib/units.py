@@ -177,9 +177,66 @@ def to_si(value, quantity: str, *, allow_bare: bool = False) -> float:
     if dims != _dims(si or "dimensionless"):
         raise ValueError(f"'{value}' is {describe_dims(dims)}; expected a {_name(quantity)} like '{example}'")
     mag = _remembered(f"to {si}", text, lambda: float(registry().Quantity(text).to(si or "dimensionless").magnitude))
+    mag *= angle_rule(value, text, quantity, hertz=True)
     if not math.isfinite(mag):
         raise ValueError(f"'{value}' is not a finite number")
     return mag
+
+
+# --- angles ------------------------------------------------------------------------------------
+# pint takes a radian as the number 1, so '16 cc' converts to '16 cc/rad' and '25 Hz' to '25 rad/s'
+# without a word — 2π off for an engineer, who means per revolution. The rule, enforced here where
+# every value is read: a quantity whose SI unit has an angle in it (a displacement per radian, a
+# shaft speed in rad/s, a rotary damping per rad/s) takes a value only if its unit names that angle
+# (rev, rad, deg, turn, rpm); an angular speed in Hz is revolutions (cycles) per second, as a
+# tachometer's Hz is. A unit without the angle, or with one where none belongs, is refused.
+
+def angle_power(text: str) -> float:
+    """The power of the angle in a unit or a value with its unit ('cm^3/rev' -> -1, 'rpm' -> 1)."""
+    return _remembered("angle", text, lambda: float(
+        dict(registry().Quantity(text).to_root_units()._units).get("radian", 0)))
+
+
+def _has_hertz(text: str) -> bool:
+    return _remembered("hertz", text, lambda: any(
+        "hertz" in name for name in dict(registry().Quantity(text)._units)))
+
+
+def angle_rule(value, text: str, quantity: str, *, hertz: bool) -> float:
+    """The factor the angle rule puts on pint's conversion of `text` to `quantity`'s SI unit (1, or
+    2π for an angular speed in Hz when `hertz`); ValueError if the unit misses the angle."""
+    si, _, example = QUANTITIES[quantity]
+    want = angle_power(f"1 {si}") if si else 0.0
+    got = angle_power(text)
+    if got == want:
+        return 1.0
+    if want == 1.0 and got == 0.0 and _has_hertz(text):
+        if hertz:
+            return 2.0 * math.pi   # Hz on an angular speed: revolutions per second
+        raise ValueError(f"'{value}': Hz is ambiguous for a {_name(quantity)}; write 'rev/s', 'rpm' or 'rad/s'")
+    if got == 0.0:
+        raise ValueError(f"'{value}' names no angle, but a {_name(quantity)} is "
+                         f"{'per revolution or radian' if want < 0 else 'in revolutions or radians'} (pint would "
+                         f"read a radian for a revolution, 2π off): write it like '{example}'")
+    raise ValueError(f"'{value}' has an angle in its unit where a {_name(quantity)} has "
+                     f"{'none' if want == 0 else 'another power of it'}: write it like '{example}'")
+
+
+def quantity_of_text(text: str) -> str | None:
+    """The quantity hydro knows a value with a unit as ('16 cm^3/rev' -> displacement, '16 cm^3' ->
+    volume): the first of QUANTITIES with its dimension and its power of the angle; None if none."""
+    dims, angle = text_dims(text), angle_power(text)
+    for name, (si, _, _) in QUANTITIES.items():
+        if dims == _dims(si or "dimensionless") and angle == (angle_power(f"1 {si}") if si else 0.0):
+            return name
+    return None
+
+
+def same_quantity(a: str, b: str) -> bool:
+    """Two quantities measure the same thing: one dimension and one power of the angle."""
+    sa, sb = QUANTITIES[a][0], QUANTITIES[b][0]
+    return a == b or (_dims(sa or "dimensionless") == _dims(sb or "dimensionless")
+                      and (angle_power(f"1 {sa}") if sa else 0.0) == (angle_power(f"1 {sb}") if sb else 0.0))
 
 
 def _any_to_si(value) -> float:

@@ -9,7 +9,7 @@ import numpy as np
 from ..errors import HydroError
 from ..filters import savgol_slope
 from ..results import read_data, signal_quantity
-from ..units import QUANTITIES, _dims
+from ..units import QUANTITIES, _dims, angle_power
 
 
 @dataclass
@@ -98,6 +98,9 @@ def _same_dimension(path, column, unit, declared, what=None):
     bare = lambda u: u if u not in ("", "-") else "dimensionless"  # noqa: E731
     if _dims(bare(unit)) != _dims(bare(declared)):
         raise HydroError(f"column '{column}': unit '{unit}' is not a {what or 'quantity in ' + declared}", f"{path}:1")
+    if angle_power(f"1 {bare(unit)}") != angle_power(f"1 {bare(declared)}"):   # see units.angle_rule
+        raise HydroError(f"column '{column}': unit '{unit}' and '{declared}' differ by an angle (pint would read a "
+                         "revolution as a radian, 2π off); name the angle: rev/s, rpm, rad/s, cm^3/rev", f"{path}:1")
 
 
 def load_experiments(model, paths) -> list[Experiment]:

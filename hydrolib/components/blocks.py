@@ -165,6 +165,10 @@ class PID(Component):
     states = (state("integral", "dimensionless", "∫ error dt"), state("derivative", "dimensionless", "filter of kd·error"))
     kernels = (pid_output,)
 
+    def validate(self):
+        lo, hi = self.values.get("lower"), self.values.get("upper")
+        return [("upper", "upper must exceed lower")] if lo is not None and hi is not None and not hi > lo else []
+
     def emit(self, e):
         err = e.local("error", f"{e.sig_in('reference')} - {e.sig_in('measurement')}")
         u, d_int, d_der = e.call(pid_output, err, e.state("integral"), e.state("derivative"), e.th("kp"), e.th("ki"),

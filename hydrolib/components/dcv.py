@@ -105,7 +105,8 @@ class DirectionalValve(Component):
     ports = (
         Port("P", HYDRAULIC, "pressure port"), Port("T", HYDRAULIC, "tank port"),
         Port("A", HYDRAULIC, "work port A"), Port("B", HYDRAULIC, "work port B"),
-        Port("command", SIGNAL, "normalised spool command u_ref in [-1, 1] (eq. 17)", role="in"),
+        Port("command", SIGNAL, "normalised spool command u_ref in [-1, 1] (eq. 17)", role="in",
+             quantity="dimensionless"),
     )
     params = (
         Param("bandwidth", "angular_frequency", 30.0, "spool bandwidth ω_v (eq. 17)", 0.1, 1e4),

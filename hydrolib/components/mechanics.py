@@ -157,8 +157,9 @@ class MotionSource(Component):
     type = "motion_source"
     doc = "Prescribed rod motion s, v: constants, or signals (a profile, or a measured column)."
     ports = (Port("mech", MECHANICAL, "gives s and v; the force is recorded, not resisted", role="motion"),
-             Port("position", SIGNAL, "s [m] (optional)", role="in", optional=True),
-             Port("velocity", SIGNAL, "v [m/s] (optional)", role="in", optional=True))
+             Port("position", SIGNAL, "s [m] (optional)", role="in", optional=True, quantity="length"),
+             Port("velocity", SIGNAL, "v [m/s] (optional)", role="in", optional=True,
+                  quantity="velocity"))
     params = (Param("position", "length", 0.0, "s when no signal drives it", -100, 100),
               Param("velocity", "velocity", 0.0, "v when no signal drives it", -100, 100),
               Param("orientation", "dimensionless", 1.0, "+1 if the signal's s grows as the rod extends, "
@@ -177,7 +178,7 @@ class ForceSource(Component):
     type = "force_source"
     doc = "A force on a mechanical net: constant, or the value of a signal (a load profile, measured data)."
     ports = (Port("mech", MECHANICAL, "where it acts (positive: along the net's s)", role="force"),
-             Port("value", SIGNAL, "force [N] (optional)", role="in", optional=True))
+             Port("value", SIGNAL, "force [N] (optional)", role="in", optional=True, quantity="force"))
     params = (Param("force", "force", 0.0, "force when no signal drives it", -1e9, 1e9),)
 
     def emit(self, e):

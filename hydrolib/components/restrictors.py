@@ -95,7 +95,8 @@ class FlowControlValve(Component):
     type = "flow_control_valve"
     doc = "2-way pressure-compensated flow-control valve: Q_set in→out whatever the load, from Δp_c on."
     ports = (Port("inlet", HYDRAULIC, "inlet"), Port("outlet", HYDRAULIC, "outlet"),
-             Port("command", SIGNAL, "setting fraction in [0, 1] (optional; else 1)", role="in", optional=True))
+             Port("command", SIGNAL, "setting fraction in [0, 1] (optional; else 1)", role="in", optional=True,
+                  quantity="dimensionless"))
     params = (
         Param("flow_setting", "flow", None, "the flow it holds, Q_set (at a full command)", 0, 10.0, "sizing"),
         Param("compensator_pressure", "pressure", 5e5, "Δp_c the compensator holds across the metering orifice "

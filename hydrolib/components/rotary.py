@@ -56,7 +56,7 @@ class TorqueSource(Component):
     type = "torque_source"
     doc = "A torque on a shaft: constant, or the value of a signal (a load profile, measured data)."
     ports = (Port("shaft", ROTARY, "the shaft it acts on", role="force"),
-             Port("value", SIGNAL, "torque [N·m] (optional)", role="in", optional=True))
+             Port("value", SIGNAL, "torque [N·m] (optional)", role="in", optional=True, quantity="torque"))
     params = (Param("torque", "torque", 0.0, "torque when no signal drives it (positive: forward)", -1e9, 1e9),)
 
     def emit(self, e):
@@ -107,7 +107,8 @@ class HydraulicMotor(Component):
 def pump_basics(what: str) -> tuple:
     """The ports and parameters every pump has: suction, outlet, a speed; D, n, η_v, η_hm."""
     ports = (Port("inlet", HYDRAULIC, "suction (tank)"), Port("outlet", HYDRAULIC, "pressure port"),
-             Port("speed", SIGNAL, "shaft speed [rad/s] (optional; else the parameter)", role="in", optional=True))
+             Port("speed", SIGNAL, "shaft speed [rad/s] (optional; else the parameter)", role="in", optional=True,
+                  quantity="shaft_speed"))
     params = (
         Param("displacement", "displacement", None, f"{what} per radian (datasheets: cm³/rev)", 1e-12, 1e-1,
               "sizing"),
@@ -191,7 +192,8 @@ class VariablePump(Component):
     doc = "Variable pump: displacement by a signal, a load-sensing controller (margin) or a pressure compensator."
     ports = pump_basics("")[0] + (
         Port("load_sense", HYDRAULIC, "LS signal line (no flow; control load_sensing)", optional=True),
-        Port("command", SIGNAL, "displacement fraction ε in [0, 1] (control signal)", role="in", optional=True))
+        Port("command", SIGNAL, "displacement fraction ε in [0, 1] (control signal)", role="in", optional=True,
+             quantity="dimensionless"))
     params = pump_basics("largest displacement D_max")[1] + (
         Param("margin_pressure", "pressure", 20e5, "LS margin Δp_LS held between outlet and LS line", 0, 1e8),
         Param("pressure_setting", "pressure", 350e5, "compensator setting / cut-off p_max (chosen: 350 bar)",

@@ -85,9 +85,9 @@ class Controller(Component):
     assumptions = ("Valve command from feedforward K_v1/K_v2 plus a PI on position (section 3.7), ideal sensors; "
                    "K_p = K_i = 0 is feedforward only, as in Fig. 11-13.",)
     ports = (
-        Port("velocity_ref", SIGNAL, "v_ref [m/s]", role="in"),
-        Port("position_ref", SIGNAL, "s_ref [m]", role="in"),
-        Port("position", SIGNAL, "measured s [m]", role="in"),
+        Port("velocity_ref", SIGNAL, "v_ref [m/s]", role="in", quantity="velocity"),
+        Port("position_ref", SIGNAL, "s_ref [m]", role="in", quantity="length"),
+        Port("position", SIGNAL, "measured s [m]", role="in", quantity="length"),
         Port("command", SIGNAL, "valve command u_ref", role="out"),
     )
     params = (
@@ -128,6 +128,10 @@ class Profile(Component):
     ports = (Port("out", SIGNAL, "the value [SI]", role="out"),)
     tables = (Table("points", PROFILE_POINTS, "time", "any", "(time, value) points, values with units"),)
     kernels = (pwl,)
+
+    def signal_quantity(self, port: str) -> str:
+        """The points' quantity, where their values were written with units."""
+        return self.table_quantities.get("points", "")
 
     def emit(self, e):
         e.sig_out("out", e.call(pwl, "t", *e.table("points")))

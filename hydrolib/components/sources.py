@@ -29,7 +29,7 @@ class PressureSource(Component):
     type = "pressure_source"
     doc = "A net held at a pressure: constant, or the value of a signal (e.g. a measured column)."
     ports = (Port("out", HYDRAULIC, "port held at the pressure", role="pressure"),
-             Port("value", SIGNAL, "pressure [Pa] (optional)", role="in", optional=True))
+             Port("value", SIGNAL, "pressure [Pa] (optional)", role="in", optional=True, quantity="pressure"))
     params = (Param("pressure", "pressure", 0.0, "pressure when no signal drives it", -1e5, 1e9),)
 
     def emit(self, e):
@@ -41,7 +41,7 @@ class FlowSource(Component):
     type = "flow_source"
     doc = "An ideal flow source into a net: constant, or the value of a signal."
     ports = (Port("out", HYDRAULIC, "port the flow enters"),
-             Port("value", SIGNAL, "flow [m^3/s] (optional)", role="in", optional=True))
+             Port("value", SIGNAL, "flow [m^3/s] (optional)", role="in", optional=True, quantity="flow"))
     params = (Param("flow", "flow", 0.0, "flow when no signal drives it", -1.0, 1.0),)
 
     def emit(self, e):

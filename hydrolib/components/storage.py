@@ -154,7 +154,7 @@ class OnOffValve(Component):
     type = "on_off_valve"
     doc = "2/2 solenoid on-off valve a↔b: command > 0.5 opens it, with a switching time constant τ."
     ports = (Port("a", HYDRAULIC, "port a"), Port("b", HYDRAULIC, "port b"),
-             Port("command", SIGNAL, "open when > 0.5", role="in"))
+             Port("command", SIGNAL, "open when > 0.5", role="in", quantity="dimensionless"))
     params = (Param("flow_coefficient", "flow_coefficient", None, "Cv fully open (eq. 4-6)", 0, 1e-2, "sizing"),
               Param("switching_time", "time", 0.02, "time constant τ of the opening and closing", 1e-5, 10.0),
               Param("normally_open", "dimensionless", 0.0, "1: open without a command (inverted logic)", 0.0, 1.0,

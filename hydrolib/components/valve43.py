@@ -35,7 +35,8 @@ class Valve43(Component):
     ports = (
         Port("P", HYDRAULIC, "pressure port"), Port("T", HYDRAULIC, "tank port"),
         Port("A", HYDRAULIC, "work port A"), Port("B", HYDRAULIC, "work port B"),
-        Port("command", SIGNAL, "normalised spool command u in [-1, 1]", role="in"),
+        Port("command", SIGNAL, "normalised spool command u in [-1, 1]", role="in",
+             quantity="dimensionless"),
     )
     params = (
         Param("flow_coefficient", "flow_coefficient", None, "Cv of each metering edge fully open (eq. 4-6)", 0, 1e-2,
