@@ -76,19 +76,44 @@ def _csv(path, cols, meta) -> None:
         np.savetxt(fh, np.column_stack([v for _, _, v in cols]), delimiter=",", fmt="%.8g")
 
 
-def mat_name(name: str) -> str:
-    """A MATLAB variable name for a signal: piston_side.p -> piston_side_p (names are identifiers)."""
-    return name.replace(".", "_")[:63]
+MAT_RESERVED = ("units", "names", "variables", "circuit", "circuit_hash")   # the file's own variables
+MAT_LENGTH = 63   # MATLAB's namelengthmax
+
+
+def mat_names(names: list[str]) -> list[str]:
+    """A MATLAB variable per signal, one-to-one: piston_side.p -> piston_side_p. A name MATLAB cannot
+    hold (a leading '_', over 63 characters) or that another signal or the file's own variables
+    already took is suffixed (_2, _3, ...); the file's `names` and `variables` give the mapping back."""
+    out, taken = [], set(MAT_RESERVED)
+    for name in names:
+        base = name.replace(".", "_")
+        base = ("x" + base if base.startswith("_") else base)[:MAT_LENGTH]
+        var, k = base, 1
+        while var in taken:
+            k += 1
+            var = f"{base[:MAT_LENGTH - len(str(k)) - 1]}_{k}"
+        taken.add(var)
+        out.append(var)
+    return out
 
 
 def _mat(path, cols, meta) -> None:
+    import warnings
     from scipy.io import savemat
-    data = {mat_name(n): v for n, _, v in cols}
-    data["units"] = {mat_name(n): u for n, u, _ in cols}
-    data["names"] = np.array([n for n, _, _ in cols], dtype=object)   # the signals' own names
+    from .errors import HydroWarning
+    names = [n for n, _, _ in cols]
+    variables = mat_names(names)
+    moved = [f"'{n}' as '{v}'" for n, v in zip(names, variables) if v != n.replace(".", "_")]
+    if moved:
+        warnings.warn(HydroWarning(f"{path.name.removesuffix('.tmp')}: MATLAB cannot hold every name as it is; "
+                                   f"written {', '.join(moved)} (the file's 'names' and 'variables' map them)"))
+    data = {v: c for v, (_, _, c) in zip(variables, cols)}
+    data["units"] = {v: u for v, (_, u, _) in zip(variables, cols)}
+    data["names"] = np.array(names, dtype=object)   # the signals' own names, in column order
+    data["variables"] = np.array(variables, dtype=object)
     data.update(meta)
     with path.open("wb") as fh:
-        savemat(fh, data, do_compression=True)
+        savemat(fh, data, do_compression=True, long_field_names=True)
 
 
 def _optional(module: str, fmt: str):
@@ -125,7 +150,7 @@ def read_data(path: str | Path) -> dict[str, tuple[str, np.ndarray]]:
     try:
         if path.is_dir():
             raise HydroError("is a folder, not a data file", str(path))
-        text = decode(path.read_bytes(), str(path)) if path.stat().st_size < 200_000_000 else None
+        text = decode(path.read_bytes(), str(path), None) if path.stat().st_size < 200_000_000 else None
     except OSError as exc:
         raise HydroError(f"cannot read data ({exc.strerror})", str(path)) from None
     if text is None:

@@ -62,3 +62,40 @@ def test_an_unknown_format_is_one_error_line(tmp_path):
     r = CliRunner().invoke(app, ["simulate", str(CIRCUITS / "meter_out.yaml"), "--format", "xlsx", "--out",
                                  str(tmp_path)])
     assert r.exit_code == 2 and "--format must be one of csv, mat, h5, parquet" in r.output
+
+
+def test_mat_keeps_every_column_under_a_name_matlab_can_hold(tmp_path):
+    """A leading '_', a name the file itself uses ('units', 'names'), an output spelt like a state
+    ('platen_position' beside 'platen.position') and a 43-character name: each column its own
+    variable, mapped back by the file's names and variables, with a warning that says so."""
+    from scipy.io import loadmat
+    text = (CIRCUITS / "press.yaml").read_text().replace("outputs:\n", "outputs:\n"
+        "  _hidden: {signal: pressure_line.p, unit: bar}\n  units: {signal: ram.s, unit: mm}\n"
+        "  names: {signal: ram.s, unit: m}\n  platen_position: {signal: ram.v, unit: m/s}\n"
+        "  a_forty_three_character_output_name_here_x: {signal: ram.s, unit: m}\n")
+    (tmp_path / "c.yaml").write_text(text)
+    runs = {}
+    for fmt in ("csv", "mat"):
+        r = CliRunner().invoke(app, ["simulate", str(tmp_path / "c.yaml"), "--t-end", "0.5", "--format", fmt,
+                                     "--out", str(tmp_path / fmt)])
+        assert r.exit_code == 0, r.output
+        runs[fmt] = r.output
+    assert "MATLAB cannot hold every name" in runs["mat"] and "'platen.position' as 'platen_position_2'" in runs["mat"]
+    ref = _csv(tmp_path / "csv")
+    mat = loadmat(tmp_path / "mat" / "results.mat", simplify_cells=True)
+    names, variables = list(mat["names"]), list(mat["variables"])
+    assert names == list(ref) and len(set(variables)) == len(variables)
+    for name, var in zip(names, variables):
+        np.testing.assert_allclose(mat[var], ref[name][1], rtol=1e-7)
+        assert mat["units"][var] == ref[name][0]
+    assert mat["units"]["units_2"] == "mm" and isinstance(mat["units"], dict)
+
+
+def test_a_data_file_over_2_mb_is_compared(tmp_path):
+    """A long record is data, not a circuit file: the 2 MB limit is the circuit file's."""
+    rows = "".join(f"{t / 2e4:.5f},{39.0 + t * 1e-6:.6f},{0.7 - t * 4e-8:.8f}\n" for t in range(80000))
+    data = tmp_path / "long.csv"
+    data.write_text("time [s],p [bar],s [m]\n" + rows)
+    assert data.stat().st_size > 2_000_000
+    r = CliRunner().invoke(app, ["compare", str(CIRCUITS / "meter_out.yaml"), str(data), "--out", str(tmp_path / "o")])
+    assert r.exit_code == 0, r.output

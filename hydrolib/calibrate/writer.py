@@ -12,17 +12,25 @@ from pathlib import Path
 from ..units import QUANTITIES, display_unit, to_si
 
 
-def format_value(value: float, quantity: str) -> str | float:
-    """'295.3 bar' in the engineering unit when the loader reads that unit, else in SI."""
+def format_value(value: float, quantity: str, *, exact: bool = True) -> str | float:
+    """'295.3 bar' in the engineering unit when the loader reads that unit, else in SI.
+
+    `exact`: the fewest digits (6 at least, for a person) that hydro reads back as the same float,
+    so that a calibrated file simulates the fitted numbers to the last bit; the comment lines
+    use 6 digits."""
     unit, k = display_unit(quantity)
     if not unit:
-        return float(f"{value:.6g}")
-    text = f"{value * k:.6g} {unit}"
-    try:
-        to_si(text, quantity)
-        return text
-    except ValueError:
-        return f"{value:.6g} {QUANTITIES[quantity][0]}"
+        return float(value) if exact else float(f"{value:.6g}")
+    candidates = [f"{value * k:.{d}g} {unit}" for d in ((6, 10, 13, 15, 16, 17) if exact else (6,))]
+    candidates += [f"{value!r} {QUANTITIES[quantity][0]}"]
+    for text in candidates:
+        try:
+            back = to_si(text, quantity)
+        except ValueError:
+            continue
+        if not exact or back == value:
+            return text
+    return candidates[-1]
 
 
 def _shown(text: str) -> str:
@@ -44,7 +52,7 @@ def calibrated_circuit(source_path, fitted: dict[str, tuple[float, str, float]],
     notes = []
     for name, (value, quantity, stderr) in fitted.items():
         text = format_value(value, quantity)
-        notes.append(f"#   {name} = {text} (± {format_value(stderr, quantity) if stderr == stderr else 'n/a'})")
+        notes.append(f"#   {name} = {format_value(value, quantity, exact=False)} (± {format_value(stderr, quantity, exact=False) if stderr == stderr else 'n/a'})")
         name = (bindings or {}).get(name, name)   # bound to $psi: the fitted value goes into psi
         parts = name.split(".")
         if len(parts) == 1:
