@@ -18,23 +18,30 @@ def _error_table(title, errors: dict[str, dict]) -> Table:
     table.add_column("signal")
     one = len(errors) == 1     # a single model against data: also its offset (mean error)
     for label in errors:
-        table.add_column(f"RMS {label}", justify="right")
-        table.add_column(f"NRMSE {label}", justify="right")
+        table.add_column(escape(f"RMS {label}"), justify="right")
+        table.add_column(escape(f"NRMSE {label}"), justify="right")
     if one:
         table.add_column("mean error", justify="right")
         table.add_column("RMS about it", justify="right")
     first = next(iter(errors.values()))
     for name in first["signals"]:
-        row = [name]
+        row = [escape(name)]
         for e in errors.values():
             s = e["signals"][name]
-            row += [f"{s['rms']:.4g} {s['unit']}", f"{s['nrmse']:.4f}"]
+            row += [escape(f"{s['rms']:.4g} {s['unit']}"), f"{s['nrmse']:.4f}"]
         if one:
-            row += [f"{s['bias']:+.3g} {s['unit']}", f"{s['rms_about_bias']:.4g} {s['unit']}"]
+            row += [escape(f"{s['bias']:+.3g} {s['unit']}"), escape(f"{s['rms_about_bias']:.4g} {s['unit']}")]
         table.add_row(*row)
     table.add_row("total", *sum(([ "", f"{e['total_nrmse']:.4f}"] for e in errors.values()), []),
                   *(["", ""] if one else []))
     return table
+
+
+def _readable(value: float, unit: str) -> tuple[str, float]:
+    """(unit, factor) for the console: a force under 1 kN in N (1.43 N, not 0.001432 kN)."""
+    if unit == "kN" and abs(value) < 1.0:
+        return "N", 1e3
+    return ("" if unit == "-" else unit), 1.0
 
 
 @app.command()
@@ -51,7 +58,7 @@ def compare(
     payload = run_compare(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "compare"))
     out.print(_error_table("model against data", {"": payload}))
     for f, cols in payload["ignored_columns"].items():
-        console.print(f"{f}: columns matching nothing in the circuit, ignored: {', '.join(cols)}")
+        console.print(escape(f"{f}: columns matching nothing in the circuit, ignored: {', '.join(cols)}"))
     write_json(json_, payload)
 
 
@@ -81,21 +88,24 @@ def calibrate(
     for col in ("parameter", "value", "± stderr"):
         fits.add_column(col, justify="left" if col == "parameter" else "right")
     for name, p in payload["fit"].items():
-        fits.add_row(name, f"{p['value']:.5g} {p['unit']}", f"{p['stderr']:.2g}" if p['stderr'] is not None else "not identifiable")
+        unit, k = _readable(p["value"], p["unit"])
+        fits.add_row(escape(name), escape(f"{k * p['value']:.5g} {unit}".strip()),
+                     escape(f"{k * p['stderr']:.2g} {unit}".strip()) if p['stderr'] is not None else "not identifiable")
     out.print(fits)
-    if payload.get("paper_estimate"):
-        est = payload["paper_estimate"]["spring_stiffness_eq14_16"]
-        out.print(f"the paper's own eq. 14-16 estimate of k_s: {est['value']:.5g} {est['unit']} "
-                  f"({est['samples']} samples where the CBV is partly open)")
+    for est in (payload.get("paper_estimate") or {}).values():
+        out.print(escape(f"{est['doc']}: {est['value']:.5g} {est['unit']} ({est['samples']} samples)"))
     ranking = Table(title="candidate effects")
     for col in ("round", "effect", "total NRMSE", "ΔBIC", "accepted"):
         ranking.add_column(col, justify="left" if col == "effect" else "right")
     for c in sorted(payload["candidates"], key=lambda c: (c["round"], c["delta_bic"])):
-        ranking.add_row(str(c["round"]), f"{c['component']}.{c['effect']}", f"{c['total_nrmse']:.4f}",
+        name = f"{c['component']}.{c['effect']}" + (f" + {c['with']}" if c.get("with") else "")
+        ranking.add_row(str(c["round"]), escape(name), f"{c['total_nrmse']:.4f}",
                         f"{c['delta_bic']:.1f}", "yes" if c["accepted"] else "")
     if payload["candidates"]:   # none where the declared model's residual is already white at the noise
         out.print(ranking)
     out.print(_error_table("error before and after", {"before": payload["error_before"], "after": payload["error_after"]}))
-    out.print(payload["verdict"])
+    out.print(escape(payload["verdict"]))
+    for f, cols in payload["ignored_columns"].items():
+        console.print(escape(f"{f}: columns matching nothing in the circuit, ignored: {', '.join(cols)}"))
     out.print(f"calibrated circuit: {escape(payload['calibrated_circuit'])}")
     write_json(json_, payload)

@@ -36,14 +36,15 @@ def user_errors(fn):
     def wrapper(*args, **kwargs):
         warnings.showwarning = _show_warning
         try:
+            check_json_path(kwargs.get("json_"))   # before the work, not after it
             return fn(*args, **kwargs)
         except HydroError as exc:
             for line in str(exc).splitlines():
                 print(f"error: {line}", file=sys.stderr)
             raise typer.Exit(2)
         except OSError as exc:   # a path the user gave: a folder as --json, read-only --out, too long
-            where = exc.filename or ""
-            print(f"error: {where}: cannot write or read ({exc.strerror or exc})", file=sys.stderr)
+            where = f"{exc.filename}: " if exc.filename else ""
+            print(f"error: {where}cannot write or read ({exc.strerror or exc})", file=sys.stderr)
             raise typer.Exit(2)
     return wrapper
 
@@ -71,14 +72,24 @@ def out_dir(explicit: Path | None, circuit_name: str, sub: str = "") -> Path:
     return d
 
 
+def check_json_path(path: Path | None) -> None:
+    """--json names a file, not a folder (checked before the run, not after it). Its folder is made
+    when missing, as scripts write `--out DIR --json DIR/r.json` before DIR exists."""
+    if path is not None and Path(path).is_dir():
+        raise HydroError("--json is a folder; give a file name", str(path))
+
+
 def write_json(path: Path | None, payload: dict) -> None:
     """JSON for scripts: strict (NaN and inf are refused, never written as invalid JSON)."""
     if path:
-        if path.is_dir():
-            raise HydroError("--json is a folder; give a file name", str(path))
+        check_json_path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         try:
             text = json.dumps(payload, indent=2, allow_nan=False)
         except ValueError:
             raise HydroError("the result holds a non-finite number (NaN or inf); nothing written", str(path)) from None
-        path.write_text(text + "\n")
+        try:
+            with open(path, "w") as fh:   # /dev/full fails at write or at close: both name the file
+                fh.write(text + "\n")
+        except OSError as exc:
+            raise HydroError(f"cannot write --json ({exc.strerror or exc})", str(path)) from None

@@ -32,14 +32,21 @@ def linearize(
     table = Table(title=f"{r['circuit']}: modes at t = {at:g} s")
     for c in ("ω_n [rad/s]", "f [Hz]", "ζ", "states that move most"):
         table.add_column(escape(c), justify="right" if c != "states that move most" else "left")
-    top = max((m["natural_frequency"] for m in r["modes"]), default=0.0)
     for m in r["modes"]:
-        if m["natural_frequency"] > 1e-9 * top:   # the zero modes of integrators and positions: no dynamics
+        if not m["zero"]:   # the zero modes of integrators and positions: no dynamics
             table.add_row(f"{m['natural_frequency']:.4g}", f"{m['natural_frequency'] / 6.283185307179586:.4g}",
                           f"{m['damping_ratio']:.3g}" + ("" if m["oscillatory"] else " (real)"),
                           escape(", ".join(m["states"])))
     out.print(table)
-    unstable = [m for m in r["modes"] if m["damping_ratio"] < 0]
+    if not r["modes"]:
+        out.print("the circuit has no states: no modes (its outputs follow its inputs at once)")
+    elif all(m["zero"] for m in r["modes"]):
+        out.print("every mode is a zero mode (integrators and positions): no dynamics at this state")
+    unstable = [m for m in r["modes"] if m["damping_ratio"] < 0 and not m["zero"] and not m["drift"]]
+    for m in r["modes"]:
+        if m["drift"] and m["damping_ratio"] < 0:
+            out.print(escape(f"note: a mode of {', '.join(m['states'])} grows with an e-folding time of "
+                             f"{1 / m['natural_frequency']:.3g} s, over 10 times the cycle: a drift, not an instability"))
     if unstable:
         out.print(f"[yellow]warning:[/yellow] {len(unstable)} mode(s) with negative damping: the state is unstable")
     figures = ", ".join(Path(f).name for f in r.get("figures", []))

@@ -34,13 +34,14 @@ def _comment(lines: list[str], line: int | None) -> str:
     return text.split("#", 1)[1].strip() if "#" in text else ""
 
 
-def parameter_rows(model, fitted: dict[str, str] | None = None) -> list[dict]:
+def parameter_rows(model, fitted: dict[str, str] | None = None, sets: dict[str, str] | None = None) -> list[dict]:
     """One row per parameter in use: component, type, parameter, value (display unit), source, note.
 
     `fitted` maps fitted names (component.param or circuit parameters) to their fitted value as
-    text: those rows show the fitted value, and the declared one in the note."""
+    text: those rows show the fitted value, and the declared one in the note. `sets` are the
+    command line's --set NAME=VALUE: those rows say so, and what the file declares."""
     spec, lay = model.spec, model.layout
-    fitted = fitted or {}
+    fitted, sets = fitted or {}, sets or {}
     src = spec.source
     lines = Path(src.filename).read_text().splitlines() if Path(src.filename).exists() else []
     rows = []
@@ -67,8 +68,14 @@ def parameter_rows(model, fitted: dict[str, str] | None = None) -> list[dict]:
             value = fmt(lay.theta0[lay.param_index[q]], p.quantity)
             datasheet = _datasheet(comp, p.name, src, base)
             key = q if q in fitted else bound if bound in fitted else None
+            given = q if q in sets else bound if bound in sets else None
             if key:
                 source, comment, value = "fitted", f"declared {value}; " + (comment or p.doc), fitted[key]
+            elif given:
+                declared = _raw(src.data, ("parameters", bound)) if given == bound else raw
+                declared = declared.get("value") if isinstance(declared, dict) else declared
+                source = "--set"
+                comment = f"--set {given}={sets[given]}; the file: {declared if declared is not None else 'library default'}"
             elif pos is None and datasheet:
                 line_comment = _comment(lines, src.positions[base + (datasheet.split()[1],)][0])
                 source, comment = "datasheet", "; ".join(x for x in (datasheet, line_comment) if x)
@@ -84,7 +91,7 @@ def parameter_rows(model, fitted: dict[str, str] | None = None) -> list[dict]:
 
 def _datasheet(comp, name, src, base) -> str:
     """'from nominal_flow at nominal_pressure_drop (eq. 6)' if the file gave this Cv as a datasheet point."""
-    pair = getattr(comp, "datasheet", {}).get(name)
+    pair = comp.datasheet.get(name)
     if pair and base + (pair[0],) in src.positions:
         return f"from {pair[0]} at {pair[1]} (eq. 6)"
     return ""

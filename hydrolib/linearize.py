@@ -17,6 +17,12 @@ from .errors import HydroError
 from .simulate import default_t_end, initial_state, input_table, simulate
 
 
+# A mode below this fraction of the fastest one is a zero mode (an integrator, a position): the
+# central differences leave such an eigenvalue at about 1e-8 of the others, on either side of 0,
+# which is rounding, not a growing oscillation. Chosen: 1e-7, a thousand times that rounding.
+ZERO_MODE = 1e-7
+
+
 @dataclass
 class Linearisation:
     t: float
@@ -28,20 +34,44 @@ class Linearisation:
 
     def modes(self, top: int = 3) -> list[dict]:
         """Each eigenvalue (one of each complex pair): ω_n = |λ| [rad/s], ζ = -Re λ / |λ|, and the
-        states with the largest share of its eigenvector (scaled by their typical size)."""
-        lam, vec = np.linalg.eig(self.a)
-        typ = np.array(self.model.layout.typical)
-        out = []
+        states with the largest share of its eigenvector (scaled by their typical size).
+
+        A state nothing depends on (its column of A is zero: an integral that no gain reads) is a
+        zero mode exactly, and is taken out before the eigenvalues are found: left in, it forms a
+        Jordan block with the position it integrates, whose rounding puts eigenvalues of 1e-4
+        rad/s on either side of zero that look like a slowly growing mode."""
+        free = self._pure_integrators()
+        keep = [i for i in range(len(self.states)) if i not in free]
+        out = [self._mode(0j, [self.states[i]], True) for i in free]
+        if not keep:
+            return out
+        lam, vec = np.linalg.eig(self.a[np.ix_(keep, keep)])
+        typ = np.array(self.model.layout.typical)[keep]
+        floor = ZERO_MODE * np.abs(lam).max(initial=0.0)
         for k in np.argsort(np.abs(lam)):
             if lam[k].imag < -1e-12:
                 continue
-            w = abs(lam[k])
             share = np.abs(vec[:, k]) / typ
-            names = [self.states[i] for i in np.argsort(-share)[:top] if share[i] > 1e-3 * share.max()]
-            out.append({"natural_frequency": float(w), "damping_ratio": float(-lam[k].real / w) if w > 0 else 1.0,
-                        "eigenvalue": [float(lam[k].real), float(lam[k].imag)], "oscillatory": bool(lam[k].imag > 1e-9),
-                        "states": names})
-        return out
+            names = [self.states[keep[i]] for i in np.argsort(-share)[:top] if share[i] > 1e-3 * share.max()]
+            out.append(self._mode(lam[k], names, abs(lam[k]) <= floor))
+        return sorted(out, key=lambda m: m["natural_frequency"])
+
+    def _pure_integrators(self) -> list[int]:
+        """States whose column of A is zero, repeatedly (taking one out may free another)."""
+        free, changed = [], True
+        while changed:
+            rest = [i for i in range(len(self.states)) if i not in free]
+            new = [i for i in rest if not np.any(self.a[rest, i])]
+            free += new
+            changed = bool(new)
+        return free
+
+    @staticmethod
+    def _mode(lam: complex, names: list[str], zero: bool) -> dict:
+        w = abs(lam)
+        return {"natural_frequency": float(w), "damping_ratio": float(-lam.real / w) if w > 0 else 1.0,
+                "eigenvalue": [float(lam.real), float(lam.imag)], "oscillatory": bool(lam.imag > 1e-9),
+                "states": names, "zero": bool(zero)}
 
 
 def _deriv(mod, t, th, tab, n):
@@ -114,6 +144,8 @@ def frequency_response(lin: Linearisation, param: str, output: str, omegas: np.n
     tp, tm = model.theta({param: v + h}, base=lin.theta), model.theta({param: v - h}, base=lin.theta)
     (fp, op), (fm, om) = run(lin.y, tp), run(lin.y, tm)
     b, d = (fp - fm) / (2 * h), (op - om) / (2 * h)
+    if n == 0:   # no states: the output follows the input at once, G = D at every frequency
+        return np.full(omegas.size, d, dtype=complex)
     c = jacobian(lambda y: np.array([run(y, lin.theta)[1]]), lin.y, lay.typical)[0]   # ∂output/∂y
     eye = np.eye(n)
     return np.array([c @ np.linalg.solve(1j * w * eye - lin.a, b) + d for w in omegas])

@@ -211,9 +211,25 @@ def _oscillation(sig, m, t, x, w):
     return np.trapezoid(osc[w] ** 2, t[w])
 
 
+NO_STEP = 1e-6   # (chosen) a change below this fraction of the signal's largest value is rounding, not a step
+
+
+def _step(m, x, w) -> float:
+    """x_end - x_start over the window; 0 (and said) where that is rounding: a velocity at rest
+    that ends at 6e-17 m/s would otherwise make any ripple an overshoot of thousands."""
+    import warnings
+    from .errors import HydroWarning
+    step = float(x[w][-1] - x[w][0])
+    if abs(step) <= NO_STEP * float(np.abs(x).max(initial=0.0)) or step == 0:
+        warnings.warn(HydroWarning(f"metric '{m.name}' ({m.kind}): '{m.signal}' makes no step in its window "
+                                   "(start and end differ by rounding only); reported as 0", m.where), stacklevel=2)
+        return 0.0
+    return step
+
+
 def _overshoot(sig, m, t, x, w):
     xw = x[w]
-    step = xw[-1] - xw[0]
+    step = _step(m, x, w)
     if step == 0:
         return 0.0
     return max(0.0, (xw.max() - xw[-1]) / step if step > 0 else (xw[-1] - xw.min()) / -step)
@@ -221,6 +237,8 @@ def _overshoot(sig, m, t, x, w):
 
 def _settling(sig, m, t, x, w):
     xw, tw = x[w], t[w]
+    if _step(m, x, w) == 0:
+        return 0.0
     band = m.band * abs(xw[-1] - xw[0])
     outside = np.nonzero(np.abs(xw - xw[-1]) > band)[0]
     return 0.0 if outside.size == 0 else float(tw[min(outside[-1] + 1, tw.size - 1)] - tw[0])

@@ -80,6 +80,19 @@ class CompiledModel:
     def __init__(self, spec, layout: Layout, source: str):
         self.spec, self.layout, self.source = spec, layout, source
         self._modules = {}
+        self._load_s = 0.0   # time spent compiling or loading modules, not yet reported
+
+    def take_load_time(self) -> float:
+        """Seconds spent compiling or loading from the cache since the last call [s]."""
+        t, self._load_s = self._load_s, 0.0
+        return t
+
+    def _timed(self, load):
+        import time
+        t0 = time.perf_counter()
+        mod = load()
+        self._load_s += time.perf_counter() - t0
+        return mod
 
     @property
     def n_states(self) -> int:
@@ -89,7 +102,7 @@ class CompiledModel:
         """The generated module: numba-compiled (cached on disk) or the plain-Python twin."""
         key = bool(compiled) and codegen.HAVE_NUMBA
         if key not in self._modules:
-            self._modules[key] = codegen.load(self.source, compiled=key)
+            self._modules[key] = self._timed(lambda: codegen.load(self.source, compiled=key))
         return self._modules[key]
 
     def integrator(self, compiled: bool = True):
@@ -97,7 +110,7 @@ class CompiledModel:
         numbers without numba's per-circuit compile), else module(compiled)."""
         if compiled and "c" not in self._modules:
             from . import csolver
-            self._modules["c"] = csolver.load(self.source, self.n_states, len(self.layout.records))
+            self._modules["c"] = self._timed(lambda: csolver.load(self.source, self.n_states, len(self.layout.records)))
         return (compiled and self._modules["c"]) or self.module(compiled)
 
     def theta(self, values: dict[str, float] | None = None, base=None) -> np.ndarray:

@@ -54,10 +54,11 @@ def load(path: str | Path) -> Source:
     return loads(decode(raw, str(path)), str(path))
 
 
-def decode(raw: bytes, filename: str) -> str:
-    """UTF-8 text, with or without a byte-order mark; anything else is named, with where."""
-    if len(raw) > MAX_BYTES:
-        raise HydroError(f"is {len(raw) / 1e6:.1f} MB; a circuit file is text of at most {MAX_BYTES / 1e6:g} MB",
+def decode(raw: bytes, filename: str, limit: int | None = MAX_BYTES) -> str:
+    """UTF-8 text, with or without a byte-order mark; anything else is named, with where. `limit`:
+    the most bytes a circuit file may have (None: a data file, whose caller sets its own)."""
+    if limit is not None and len(raw) > limit:
+        raise HydroError(f"is {len(raw) / 1e6:.1f} MB; a circuit file is text of at most {limit / 1e6:g} MB",
                          filename)
     if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
         raise HydroError("is UTF-16 text; save it as UTF-8", filename)

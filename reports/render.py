@@ -54,7 +54,8 @@ def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, 
     ctx.update(_sizing_and_simulation(model, circuit, sets, out))
     ctx.update(_results(model, with_dirs or [], out))
     ctx["parameters"] = parameter_rows(model, {n: f"{p['value']:.5g} {p['unit']}" for c in ctx["calibrations"]
-                                               for n, p in c["fit"].items()})
+                                               for n, p in c["fit"].items()}, sets)
+    ctx["sets"] = [f"{k}={v}" for k, v in (sets or {}).items()]   # the hash is the file's: these change it
     ctx["sections"] = _numbered(ctx)
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(HERE / "templates"),
                              autoescape=jinja2.select_autoescape(["html", "j2"]), undefined=jinja2.StrictUndefined)

@@ -70,6 +70,11 @@ def test_hostile_input(tmp_path, c):
     code, out, err = run_case(c, tmp_path)
     assert "Traceback" not in err + out
     assert code == c["expect"], (code, err)       # valid input runs; broken input is refused
+    assert c.get("says", "") in err + out, err     # and says why, where the case names the words
+    for name in c.get("absent", []):
+        assert not (tmp_path / name).exists(), f"{name} was left behind"
+    if c.get("errors") is not None:                 # one mistake, one error line: no cascade
+        assert sum(ln.startswith("error:") for ln in err.splitlines()) == c["errors"], err
     if code != 0:
         lines = [ln for ln in err.splitlines() if ln.strip()]
         assert lines and all(ln.startswith(("error:", "warning:")) for ln in lines), err

@@ -76,3 +76,32 @@ def test_the_damping_screen_says_which_crane_designs_oscillate_by_themselves():
     o = {k: solution_metrics(run(model, values={**values, **d}))["oscillation"] for k, d in designs.items()}
     assert zeta["paper"] < 0 < min(zeta["dcv"], zeta["classical"]), zeta
     assert o["paper"] > 5 * max(o["dcv"], o["classical"]), o
+
+
+def test_a_pure_integral_is_a_zero_mode_not_an_instability(tmp_path):
+    """At 11.25 s the crane's unused error integral (K_i = 0) and the boom angle it integrates form a
+    Jordan block whose rounding put a 1.7e-4 rad/s eigenvalue on the unstable side: reported as
+    'the state is unstable'. The integral is a zero mode exactly; the slow angle mode (e-folding of
+    hours, against a 25 s cycle) is a drift, not an instability."""
+    r = CliRunner().invoke(app, ["linearize", str(CIRCUITS / "crane.yaml"), "--at", "11.25", "--out", str(tmp_path),
+                                 "--json", str(tmp_path / "l.json")])
+    assert r.exit_code == 0, r.output
+    assert "unstable" not in r.output and "a drift, not an instability" in r.output
+    modes = json.loads((tmp_path / "l.json").read_text())["modes"]
+    integral = next(m for m in modes if m["states"] == ["controller.error_integral"])
+    assert integral["zero"] and integral["natural_frequency"] == 0.0
+    assert all(m["damping_ratio"] >= 0 or m["zero"] or m["drift"] for m in modes)
+    assert any(m["oscillatory"] and 0 < m["damping_ratio"] < 1 for m in modes)   # the hydraulic mode stays
+
+
+def test_a_circuit_without_states_has_no_modes_and_a_static_gain(tmp_path):
+    """The friction bench holds a chamber at a pressure: F = p A_p (1 - C_p) while the rod slides
+    (eq. 8-9, C_p = 0.02): F follows p at once, G = 0.98 A_p at every ω."""
+    r = CliRunner().invoke(app, ["linearize", str(CIRCUITS / "friction_bench.yaml"), "--input", "chamber.pressure",
+                                 "--output", "F", "--out", str(tmp_path), "--json", str(tmp_path / "l.json")])
+    assert r.exit_code == 0, r.output
+    res = json.loads((tmp_path / "l.json").read_text())
+    model, _ = load_model(CIRCUITS / "friction_bench.yaml")
+    d = model.value(model.theta(), "cylinder.piston_diameter")
+    assert res["modes"] == [] and np.allclose(res["frequency_response"]["magnitude"],
+                                                  0.98 * math.pi / 4 * d ** 2, rtol=1e-5)

@@ -138,3 +138,19 @@ def test_command_line_overrides_the_design_variables(problem, crane):
     assert r.exit_code == 2 and "LO must be below HI" in r.output
     r = CliRunner().invoke(app, ["optimize", str(CIRCUITS / "crane.yaml"), "--variable", "beta=1:2"])
     assert r.exit_code == 2 and "NAME a circuit parameter" in r.output
+
+
+@pytest.mark.parametrize("start", ["scan", "random"])
+def test_max_evaluations_bounds_the_designs_of_a_whole_optimisation(tmp_path, start):
+    """max_evaluations: 10 ran 35 simulations (the scan and two Complexes each had their own 10);
+    now it bounds them all, and a finished run leaves no lock or partial result behind."""
+    text = (CIRCUITS / "meter_out.yaml").read_text().replace("  max_evaluations: 60", "  max_evaluations: 10")
+    (tmp_path / "m.yaml").write_text(text)
+    out = tmp_path / "out"
+    r = CliRunner().invoke(app, ["optimize", str(tmp_path / "m.yaml"), "--start", start, "--restarts", "2",
+                                 "--out", str(out), "--json", str(tmp_path / "r.json")])
+    assert r.exit_code == 0, r.output
+    res = json.loads((tmp_path / "r.json").read_text())
+    rows = (out / "evaluations.csv").read_text().splitlines()[1:]
+    assert 0 < len(rows) <= 10 and res["simulations"] <= 10   # one load case: one simulation per design
+    assert not (out / ".hydro.lock").exists() and not (out / "optimize.partial.json").exists()

@@ -152,3 +152,15 @@ def test_a_linearisation_folder_puts_its_modes_and_bode_plot_in_the_report(tmp_p
     html = (tmp_path / "rep" / "index.html").read_text()
     assert 'id="linearisation"' in html and "bode.png" in html and (tmp_path / "rep" / "with0" / "bode.png").exists()
     assert "60.8" in html        # the 61 rad/s hydraulic mode of the meter-out circuit, in the table
+
+
+def test_a_set_value_is_shown_as_set_beside_what_the_file_declares(tmp_path):
+    """The page says which values the command line replaced (the hash is the file's)."""
+    out = tmp_path / "rep"
+    r = CliRunner().invoke(app, ["report", str(CIRCUITS / "cylinder_lift.yaml"), "--set", "flow=10 l/min",
+                                 "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    html = (out / "index.html").read_text()
+    row = next(m for m in re.findall(r"<tr class=\"src[^\"]*\">(.*?)</tr>", html, re.S) if ">flow<" in m)
+    assert "<td>--set</td>" in row and "10 l/min" in row and "the file: 20 l/min" in row
+    assert "<code>--set flow=10 l/min</code>" in html

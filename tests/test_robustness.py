@@ -70,3 +70,23 @@ def test_a_resumed_run_equals_an_uninterrupted_one(tmp_path):
 def test_a_bad_tolerance_or_limit_is_one_line_at_its_place(tmp_path, old, new, message):
     r = _run(tmp_path, METER.replace(old, new), "--samples", "8")
     assert r.exit_code == 2 and message in r.output and "c.yaml:" in r.output, r.output
+
+
+def test_a_set_parameter_is_held_not_drawn(tmp_path):
+    """--set mass=3000kg where mass has a tolerance: every sample at 3000 kg (the steady speed then
+    the same in all), the tolerance not drawn and said; before, the samples ignored the --set."""
+    r = _run(tmp_path, METER, "--samples", "8", "--set", "mass=3000kg")
+    assert r.exit_code == 0, r.output
+    assert "--set holds 'mass' at its value" in r.output
+    res = json.loads((tmp_path / "r.json").read_text())
+    assert res["parameters"]["mass"] == 3000.0
+    import csv
+    rows = list(csv.reader((tmp_path / "out" / "evaluations.csv").open()))
+    assert not any(h.startswith("mass") for h in rows[0])        # only the bulk modulus is drawn
+    speeds = {round(float(row[rows[0].index(next(h for h in rows[0] if h.startswith("v_lower")))]), 6) for row in rows[1:]}
+    assert len(speeds) == 1                                      # β does not enter the steady speed
+
+
+def test_more_samples_than_a_study_can_run_are_refused(tmp_path):
+    r = _run(tmp_path, METER, "--samples", "1000000000000")
+    assert r.exit_code == 2 and "--samples must be 1 ... 1048576" in r.output

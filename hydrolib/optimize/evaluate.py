@@ -115,7 +115,8 @@ class Evaluator:
         backend's cluster client."""
         self.backend.close()
         lock = getattr(self, "lock", None)
-        if lock is not None:
+        if lock is not None:   # removed while still held: a run that ends leaves no lock file behind
+            Path(lock.name).unlink(missing_ok=True)
             lock.close()
             self.lock = None
 

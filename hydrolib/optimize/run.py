@@ -14,7 +14,7 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
                      workers=None, resume=False, method="complex", scheduler=None, progress=None,
                      stage=None, variables=None) -> dict:
     """Optimise each concept; returns the JSON payload (one concept: its own object)."""
-    from ..api import load_model
+    from ..loading import load_model
     model, values = load_model(path, sets)
     ospec = _problem(model, min_load, seed, restarts, variables, start)
     concepts = _concepts(ospec, concepts)
@@ -39,6 +39,7 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     payload["simulations"] = ev.simulated
     payload["evaluations_csv"] = str(out / "evaluations.csv")
     write_json(out / "optimize.json", payload)
+    (out / "optimize.partial.json").unlink(missing_ok=True)   # the whole result is written: the partial one is not needed
     return payload
 
 

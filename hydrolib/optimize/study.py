@@ -66,13 +66,20 @@ def scan_points(free) -> np.ndarray:
     return np.array([[rng.choice(lv) for lv in levels] for _ in range(48)])
 
 
-def refine_from_scan(free, errors, cx_args, seed, combos=2):
+def refine_from_scan(free, errors, cx_args, seed, combos=2, budget=None):
     """The default search: a coarse scan, then a Complex over the continuous variables at each of the
     `combos` best settings of the discrete ones (a Complex that moves a discrete variable settles on
     one value early: on the crane, ψ = 1.5 to 4 differ by a few thousandths of e along the Cv_BT
     valley). Each Complex starts from its setting's scanned points, best first (already simulated, so
-    free), topped up with random points (Box's spread). Returns the runs and the scan's (x, e)."""
+    free), topped up with random points (Box's spread). Returns the runs and the scan's (x, e).
+
+    `budget`: the most designs evaluated in all (max_evaluations): the scan takes at most half of it
+    (evenly thinned), each Complex an even share of what is left, its free start points not counted."""
+    budget = budget or cx_args["max_evaluations"]
     pts = scan_points(free)
+    if len(pts) > max(1, budget // 2):
+        pts = pts[np.linspace(0, len(pts) - 1, max(1, budget // 2)).round().astype(int)]
+    left = budget - len(pts)
     es = errors(list(pts))
     scanned = list(zip(pts, es))
     disc = [i for i, v in enumerate(free) if v.values]
@@ -96,8 +103,11 @@ def refine_from_scan(free, errors, cx_args, seed, combos=2):
 
         k = max(2 * len(cont), 3)
         x0 = (mine + [lo + rng.random(lo.size) * (hi - lo) for _ in range(k)])[:k]
-        cx = Complex(bounds=list(zip(lo, hi)), seed=seed + j, **cx_args)
+        free_starts = min(len(mine), k)
+        share = left // (len(settings) - j)
+        cx = Complex(bounds=list(zip(lo, hi)), seed=seed + j, **{**cx_args, "max_evaluations": share + free_starts})
         r = cx.minimize(lambda x: part([x])[0], x0=x0, f_many=part)
+        left -= max(0, len(r.history) - free_starts)
         r.x, r.history = full(r.x), [(full(x), e) for x, e in r.history]
         runs.append(r)
     return runs, scanned
@@ -127,12 +137,18 @@ def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float |
     cx_args = dict(tol=ospec.tolerance, max_evaluations=ospec.max_evaluations, randomization=rand,
                    forgetting=forget)
     runs, scanned = [], []
+    # max_evaluations bounds the designs of the whole optimisation, shared evenly by its searches
+    left, searches = ospec.max_evaluations, ospec.restarts
     if ospec.start == "scan":
-        runs, scanned = refine_from_scan(free, errors, cx_args, seed)
+        runs, scanned = refine_from_scan(free, errors, cx_args, seed, budget=left // searches)
+        left -= len(scanned) + sum(len(r.history) for r in runs) - _free_starts(runs, scanned)
+        searches -= 1
     # independent random complexes (seed, seed+1, ...), the paper's way; with a scan, restarts beyond it
-    for k in range(ospec.restarts if ospec.start == "random" else ospec.restarts - 1):
-        cx = Complex(bounds=[(v.lo, v.hi) for v in free], discrete=[v.values for v in free], seed=seed + k, **cx_args)
+    for k in range(searches):
+        cx = Complex(bounds=[(v.lo, v.hi) for v in free], discrete=[v.values for v in free], seed=seed + k,
+                     **{**cx_args, "max_evaluations": max(1, left // (searches - k))})
         runs.append(cx.minimize(lambda x: errors([x])[0], f_many=errors))
+        left -= len(runs[-1].history)
     candidates = [(r.x, r.f) for r in runs] + scanned
     x_best, f_best = min(candidates, key=lambda xe: xe[1])
     res = ComplexResult(x_best, f_best, 0, all(r.converged for r in runs), [])
@@ -144,6 +160,12 @@ def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float |
     return Optimum(concept, min_load, best, res.f, ms, works(concept, ms, ospec),
                    works(concept, ms, ospec, own_condition=False), simulated,
                    all(r.converged for r in runs), history)
+
+
+def _free_starts(runs, scanned) -> int:
+    """The start points of the scan's Complexes that the scan had already evaluated."""
+    seen = {tuple(np.round(x, 12)) for x, _ in scanned}
+    return sum(1 for r in runs for x, _ in r.history if tuple(np.round(x, 12)) in seen)
 
 
 def load_range_search(ev, concept, ospec, nominal, method="complex", seed=None, stage=None) -> list[Optimum]:

@@ -22,9 +22,13 @@ SEAL = (CIRCUITS / "seal_friction.yaml").read_text()
 CASES: list[dict] = []
 
 
-def case(group, name, args, files=None, binary=None):
+def case(group, name, args, files=None, binary=None, says="", absent=(), errors=None, expect=None):
+    """`says`: text stderr must hold (the warning or error that names the cause); `absent`: files
+    the run must not leave; `errors`: the exact number of error lines (no cascade); `expect`: the
+    exit code, where VALID below does not decide it."""
     CASES.append({"group": group, "name": name, "args": args, "files": files or {},
-                  "binary": {k: base64.b64encode(v).decode() for k, v in (binary or {}).items()}})
+                  "binary": {k: base64.b64encode(v).decode() for k, v in (binary or {}).items()},
+                  "says": says, "absent": list(absent), "errors": errors, "expect_code": expect})
 
 
 def sim(group, name, text, *extra, base="c.yaml"):
@@ -382,13 +386,137 @@ for name, args, files in [
 ]:
     case("toolchain", name, args, files)
 
+# --- issue 24: no wrong answer without a word (angles, self-wired blocks, formats, the new surfaces) ---
+PUMPED = (CIRCUITS / "press.yaml").read_text()
+WINCH_N = swap(WINCH, "outputs:\n", "outputs:\n  n: {signal: drum.speed, unit: rpm}\n")
+SPEED_PROFILE = swap(swap(PUMPED, " speed: 1500 rpm,", ""), "connections:\n",
+                     "  drive: {type: profile, points: [[0 s, 1500 rpm], [1 s, 1500 rpm]]}\nconnections:\n  n: [drive.out, pump.speed]\n")
+for name, text, says, code in [
+    ("displacement_cc", swap(LS, "displacement: 16 cm^3/rev", "displacement: 16 cc"), "names no angle", 2),
+    ("displacement_cm3", swap(LS, "displacement: 16 cm^3/rev", "displacement: 16 cm^3"), "per revolution or radian", 2),
+    ("displacement_l_per_rev", swap(LS, "displacement: 16 cm^3/rev", "displacement: 0.016 l/rev"), "", 0),
+    ("speed_hz_is_rev_per_s", swap(LS, "speed: 1500 rpm", "speed: 25 Hz"), "", 0),
+    ("speed_per_second", swap(LS, "speed: 1500 rpm", "speed: 25 1/s"), "names no angle", 2),
+    ("speed_rad_per_s", swap(LS, "speed: 1500 rpm", "speed: 157.08 rad/s"), "", 0),
+    ("motor_displacement_bare", swap(WINCH, "displacement: 1000 cm^3/rev", "displacement: 1 l"), "names no angle", 2),
+    ("drum_damping_without_angle", swap(WINCH, "drum: {type: winch_drum,", "drum: {type: winch_drum, viscous_friction: 2 N*m*s,"),
+     "names no angle", 2),
+    ("output_speed_in_hz", swap(WINCH_N, "unit: rpm}", "unit: Hz}"), "Hz is ambiguous", 2),
+    ("output_speed_in_rpm", WINCH_N, "", 0),
+    ("profile_speed_in_rpm", SPEED_PROFILE, "", 0),
+    ("profile_speed_in_hz", SPEED_PROFILE.replace("1500 rpm]", "25 Hz]"), "gives a frequency, but 'pump.speed' takes a shaft speed", 2),
+    ("profile_in_bar_on_a_valve", swap(LS, "[0.7 s, 0.6]", "[0.7 s, 60 bar]"), "gives a pressure, but 'valve.command'", 2),
+    ("profile_mixing_units", swap(LS, "[0.7 s, 0.6], [2.5 s, 0.6]", "[0.7 s, 6 bar], [2.5 s, 6 mm]"), "mix a pressure and a length", 2),
+]:
+    case("angles", name, ["simulate", "c.yaml", "--t-end", "0.3", "--out", "out"], {"c.yaml": text}, says=says, expect=code)
+
+LOOP = """name: self_wired
+fluid: {{bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}}
+components:
+  tank: {{type: tank}}
+  ref: {{type: step, final: 1.0e-5}}
+  block: {block}
+  source: {{type: flow_source}}
+  hose: {{type: volume, volume: 2 l}}
+  restrictor: {{type: orifice, nominal_flow: 10 l/min, nominal_pressure_drop: 10 bar}}
+connections:
+  node: [source.out, hose.a, restrictor.a]
+  drain: [restrictor.b, tank.t]
+  u: [block.out, {feedback}, source.value]
+  r: [ref.out{other}]
+outputs:
+  p: {{signal: node.p, unit: bar}}
+metrics: {{t_end: 0.5 s}}
+"""
+for name, block, feedback, other, says, code in [
+    ("pid_wired_to_itself", "{type: pid, kp: 1}", "block.measurement", ", block.reference", "driven by 'block' itself", 2),
+    ("saturation_wired_to_itself", "{type: saturation}", "block.in", "", "driven by 'block' itself", 2),
+    ("sum_wired_to_itself", "{type: sum}", "block.a", ", block.b", "driven by 'block' itself", 2),
+    ("integrator_wired_to_itself", "{type: integrator, gain: -1}", "block.in", "", "", 0),   # dx/dt = -x: a state, no loop
+    ("pid_lower_above_upper", "{type: pid, kp: 1, lower: 1, upper: -1}", "", ", block.reference", "upper must exceed lower", 2),
+]:
+    text = LOOP.format(block=block, feedback=feedback, other=other).replace("[block.out, , ", "[block.out, ")
+    if "pid_lower" in name:
+        text = text.replace("  r: [ref.out, block.reference]", "  r: [ref.out, block.reference]\n  m: [hose.a]").replace(
+            "  m: [hose.a]\n", "")
+        text = text.replace("[block.out, source.value]", "[block.out, source.value]\n  y: [ref2.out, block.measurement]")
+        text = text.replace("  block:", "  ref2: {type: step}\n  block:")
+    if "integrator" in name or "saturation" in name:
+        text = text.replace("  ref: {type: step, final: 1.0e-5}\n", "").replace("  r: [ref.out]\n", "")
+    case("signals", name, ["simulate", "c.yaml", "--out", "out"], {"c.yaml": text}, says=says, expect=code)
+for name, text, says in [
+    ("output_named_time", swap(METER, "  s: {signal: rod.s, unit: m}", "  time: {signal: rod.s, unit: m}"), "already a column"),
+    ("output_named_as_an_input", swap(BENCH, "outputs:\n", "outputs:\n  Q: {signal: load.p, unit: bar}\n"), "already a column"),
+]:
+    case("signals", name, ["simulate", "c.yaml", "--t-end", "0.3", "--out", "out"], {"c.yaml": text}, says=says, expect=2)
+
+MAT_NAMES = swap(PUMPED, "outputs:\n", "outputs:\n  _hidden: {signal: pressure_line.p, unit: bar}\n"
+                 "  units: {signal: ram.s, unit: mm}\n  names: {signal: ram.s, unit: m}\n  platen_position: {signal: ram.s, unit: m}\n"
+                 "  a_forty_character_output_name_for_matlab_x: {signal: ram.s, unit: m}\n")
+case("formats", "mat_names_it_cannot_hold", ["simulate", "c.yaml", "--t-end", "0.2", "--format", "mat", "--out", "out"],
+     {"c.yaml": MAT_NAMES}, says="MATLAB cannot hold every name", expect=0)
+case("formats", "h5_names_of_every_kind", ["simulate", "c.yaml", "--t-end", "0.2", "--format", "h5", "--out", "out"],
+     {"c.yaml": MAT_NAMES}, expect=0)
+
+TWIN_BENCH = "time [s],Q [l/min],p1 [bar],p3 [bar],p2 [bar]\n" + "".join(
+    f"{t / 10:.1f},{1e7 * max(0.0, (t / 10 - 1) * 5):.6g},1,25,{min(180.0, 50 + t):.1f}\n" for t in range(60))
+SEAL_DATA = "time [s],s [mm],p [bar],F [N]\n" + "".join(f"{t / 50:.2f},{10 * (t % 50) / 50:.3f},{1 + (t % 5) / 1e3},{40 + t % 7}\n"
+                                                        for t in range(200))
+MARKUP_DATA = "time [s],p [bar],s [m],[/x] [bar]\n" + "".join(f"{t / 100:.2f},{39.0 + 0.01 * t:.2f},{0.7 - 0.0008 * t:.4f},1\n"
+                                                              for t in range(300))
+for name, args, files, says, code, extra in [
+    ("relief_nominal_drop_zero", ["simulate", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(LS, "nominal_pressure_drop: 260 bar", "nominal_pressure_drop: 0 bar")}, "must be above 0", 2, {"errors": 1}),
+    ("valve43_rated_drop_zero", ["simulate", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(LS, "rated_pressure_drop: 20 bar", "rated_pressure_drop: 0 bar")}, "must be above 0", 2, {"errors": 1}),
+    ("motor_ports_on_one_net_held", ["simulate", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(swap(WINCH, "motor.A, load_line.a]", "motor.A, motor.B, load_line.a]"), "lower_line.a, motor.B,", "lower_line.a,")},
+     "does not hold any mechanism", 2, {}),
+    ("linearize_without_states", ["linearize", "f.yaml", "--out", "out"], {"f.yaml": (CIRCUITS / "friction_bench.yaml").read_text()},
+     "no states", 0, {}),
+    ("linearize_without_states_bode", ["linearize", "f.yaml", "--input", "chamber.pressure", "--output", "F", "--out", "out"],
+     {"f.yaml": (CIRCUITS / "friction_bench.yaml").read_text()}, "", 0, {}),
+    ("linearize_zero_response", ["linearize", "m.yaml", "--input", "tank2.pressure", "--output", "p", "--out", "out"],
+     {"m.yaml": METER}, "is zero at this state", 0, {"absent": ["out/bode.png"]}),
+    ("robustness_samples_huge", ["robustness", "m.yaml", "--samples", "1000000000000"], {"m.yaml": ROB}, "--samples must be", 2, {}),
+    ("robustness_set_holds_a_tolerance", ["robustness", "m.yaml", "--samples", "4", "--set", "mass=2000kg", "--out", "out"],
+     {"m.yaml": swap(ROB, "  limits:", "    load.initial_position: {distribution: uniform, min: 0.6 m, max: 0.7 m}\n  limits:")},
+     "is not drawn", 0, {}),
+    ("robustness_set_holds_every_tolerance", ["robustness", "m.yaml", "--samples", "4", "--set", "mass=2000kg", "--out", "out"],
+     {"m.yaml": ROB}, "nothing is left to draw", 2, {}),
+    ("calibrate_data_of_another_circuit", ["calibrate", "c.yaml", "d.csv", "--out", "out"], {"c.yaml": PUMPED, "d.csv": SEAL_DATA},
+     "nothing is fitted", 2, {"absent": ["out/press.calibrated.yaml"]}),
+    ("compare_driven_a_million_times_too_hard", ["compare", "b.yaml", "d.csv", "--out", "out"], {"b.yaml": BENCH, "d.csv": TWIN_BENCH},
+     "times their size", 0, {}),
+    ("calibrate_markup_column", ["calibrate", "m.yaml", "d.csv", "--effects", "none", "--fit", "cv=1e-7:4e-7", "--out", "out"],
+     {"m.yaml": METER, "d.csv": MARKUP_DATA}, "ignored: [/x]", 0, {}),
+    ("simulate_json_is_a_folder", ["simulate", "m.yaml", "--json", ".", "--out", "out"], {"m.yaml": METER}, "--json is a folder", 2,
+     {"absent": ["out/results.csv"]}),
+    ("simulate_json_in_a_new_folder", ["simulate", "m.yaml", "--json", "new/x.json", "--out", "out"], {"m.yaml": METER},
+     "", 0, {}),
+    ("simulate_json_on_a_full_disk", ["simulate", "m.yaml", "--json", "/dev/full", "--out", "out"], {"m.yaml": METER},
+     "/dev/full: cannot write --json", 2, {}),
+    ("export_into_a_missing_folder", ["export", "m.yaml", "--fmu", "missing/dir/x.fmu"], {"m.yaml": METER}, "does not exist", 2,
+     {"absent": ["missing"]}),
+    ("unit_typo_is_one_error", ["simulate", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(CRANE, "mass: {value: 5000 kg", "mass: {value: 1000 kgs")}, "cannot read '1000 kgs'", 2, {"errors": 1}),
+    ("optimize_leaves_no_lock_or_partial", ["optimize", "m.yaml", "--out", "out"],
+     {"m.yaml": swap(METER, "  max_evaluations: 60", "  max_evaluations: 10")}, "", 0,
+     {"absent": ["out/.hydro.lock", "out/optimize.partial.json"]}),
+    ("overshoot_of_a_velocity_at_rest", ["simulate", "c.yaml", "--t-end", "2", "--out", "out"],
+     {"c.yaml": swap(swap(CRANE, "  s: {signal: rod.s, unit: m}\n", "  s: {signal: rod.s, unit: m}\n  v: {signal: rod.v, unit: m/s}\n"),
+                     "  t_end: 25 s\n", "  t_end: 25 s\n  v_rest: {kind: overshoot, signal: v, window: [0.1 s, 0.9 s]}\n")},
+     "'v' makes no step in its window", 0, {}),
+]:
+    case("toolchain", name, args, files, says=says, expect=code, **extra)
+
 # the cases that are valid input: exit 0 with finite results (a warning at most); all others exit 2
 VALID = {"crane_with_bom_runs", "parameter_unused", "description_html", "unit_ok", "bare_si", "component_param",
          "effect_param", "zero_psi", "spaces", "percent", "t_end_short", "out_markup", "resume_empty_folder",
          "blank_lines", "time_in_ms", "shorter_than_dynamics", "constant_signal", "bom_header", "html_in_description",
          "newline_file_name"}
 for c in CASES:
-    c["expect"] = 0 if c["name"] in VALID else 2
+    c["expect"] = c.pop("expect_code") if c["expect_code"] is not None else 0 if c["name"] in VALID else 2
 
 
 if __name__ == "__main__":
