@@ -6,16 +6,8 @@ import numpy as np
 from .circuit import load_circuit
 from .errors import HydroError
 from .jsonio import write_json
-from .compiler import compile_circuit
+from .loading import load_model  # noqa: F401  (the API's first call; its own module, see loading.py)
 from .simulate import SolverOptions, default_t_end, simulate
-
-
-def load_model(path, sets: dict[str, str] | None = None):
-    """Load and compile a circuit; `sets` are `--set` overrides (text, unit optional)."""
-    spec = load_circuit(path, sets)
-    model = compile_circuit(spec)
-    values = {n: p.value for n, p in spec.parameters.items()}
-    return model, values
 
 
 def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv") -> dict:
@@ -93,19 +85,29 @@ def run_linearization(path, sets, at, out_dir, param=None, output=None, grid=Fal
     model, values = load_model(path, sets)
     lin = linearize(model, values, at)
     out = out_dir(model.spec.name)
-    payload = {"circuit": model.spec.name, "at": at, "parameters": values, "modes": lin.modes(),
+    modes, t_end = lin.modes(), default_t_end(model)
+    for m in modes:   # e-folding over 10 times the cycle: a drift within it, not an oscillation or a runaway
+        m["drift"] = not m["zero"] and m["natural_frequency"] < 0.1 / t_end
+    payload = {"circuit": model.spec.name, "at": at, "parameters": values, "modes": modes,
                "states": lin.states}
     if (param is None) != (output is None):
         raise HydroError("a frequency response needs both --input (a parameter) and --output (a declared output)")
     if param is not None:
-        lam = np.abs(np.linalg.eigvals(lin.a))
-        lam = lam[lam > 1e-9 * lam.max()]   # not the zero modes of positions and integrators
-        w = np.logspace(np.log10(lam.min() / 10), np.log10(lam.max() * 10), 400)
+        lam = np.array([m["natural_frequency"] for m in payload["modes"] if not m["zero"]])
+        # from a decade below the slowest mode to one above the fastest; only zero modes (a pure
+        # integrator): 0.01 ... 1000 rad/s (chosen), where a machine's dynamics lie
+        w = np.logspace(np.log10(lam.min() / 10), np.log10(lam.max() * 10), 400) if lam.size else np.logspace(-2, 3, 400)
         g = frequency_response(lin, param, output, w)
         payload["frequency_response"] = {"input": param, "output": output, "omega": w.tolist(),
                                          "magnitude": np.abs(g).tolist(), "phase_deg": np.degrees(np.unwrap(
                                              np.angle(g))).tolist()}
-        payload["figures"] = [str(bode_figure(w, g, param, output, out / "bode.png"))]
+        if np.any(np.abs(g) > 0):
+            payload["figures"] = [str(bode_figure(w, g, param, output, out / "bode.png"))]
+        else:   # in dB a flat line at -6000: no plot, and the reason
+            import warnings
+            from .errors import HydroWarning
+            warnings.warn(HydroWarning(f"the response from {param} to {output} is zero at this state ({output} does "
+                                       f"not depend on {param} here): no Bode plot"))
     if grid:
         payload["damping_map"] = _damping_map(model, values, at, out)
         payload.setdefault("figures", []).append(str(out / "damping_map.png"))
@@ -121,11 +123,12 @@ def run_robustness(path, sets, samples, out_dir, *, workers=None, scheduler=None
     from .metrics import read_metrics
     from .optimize.evaluate import DaskBackend, Evaluator, LocalBackend
     from .robustness import draw, read_robustness_spec, summarise
-    if samples < 1:
-        raise HydroError(f"--samples must be at least 1, got {samples}")
+    if not 1 <= samples <= MAX_SAMPLES:
+        raise HydroError(f"--samples must be 1 ... {MAX_SAMPLES} (2^20: a million simulations is a study of days "
+                         f"on one machine), got {samples}")
     model, values = load_model(path, sets)
     metrics = read_metrics(model)
-    rspec = read_robustness_spec(model, metrics)
+    rspec = held_by_sets(model, read_robustness_spec(model, metrics), sets)
     draws = draw(rspec, samples)
     out = out_dir(model.spec.name)
     backend = DaskBackend(scheduler, path, sets) if scheduler else LocalBackend(model, workers)
@@ -144,6 +147,30 @@ def run_robustness(path, sets, samples, out_dir, *, workers=None, scheduler=None
                "evaluations_csv": str(out / "evaluations.csv")}
     write_json(out / "robustness.json", payload)
     return payload
+
+
+MAX_SAMPLES = 2 ** 20
+
+
+def held_by_sets(model, rspec, sets: dict):
+    """A parameter that --set fixes is held at that value, not drawn: its tolerance is dropped, and
+    said (drawn anyway, the samples would ignore the --set and the report would show it)."""
+    import dataclasses
+    import warnings
+    from .errors import HydroWarning
+    lay = model.layout
+    fixed = {q for name in sets for q in lay.targets(name)}
+    kept = []
+    for t in rspec.tolerances:
+        if fixed & set(lay.targets(t.name)):
+            warnings.warn(HydroWarning(f"--set holds '{t.name}' at its value: its {t.distribution} tolerance "
+                                       "is not drawn"))
+        else:
+            kept.append(t)
+    if not kept:
+        raise HydroError("--set holds every parameter that has a tolerance: nothing is left to draw",
+                         model.spec.source.where(("robustness", "tolerances")))
+    return dataclasses.replace(rspec, tolerances=tuple(kept))
 
 
 def _damping_map(model, values, at, out) -> dict:
@@ -168,4 +195,6 @@ def run_export(path, sets, fmu_path) -> dict:
     fmu_path = Path(fmu_path)
     if fmu_path.suffix != ".fmu":
         raise HydroError(f"--fmu names a .fmu file, got '{fmu_path}'")
+    if not fmu_path.parent.is_dir():   # a typo in the folder makes no folders
+        raise HydroError(f"--fmu: the folder '{fmu_path.parent}' does not exist", str(fmu_path))
     return export_fmu(model, values, fmu_path)

@@ -21,10 +21,11 @@ def describe(type_: str) -> dict:
     params = [(p.name, display_unit(p.quantity)[0] or "-", "required" if p.default is None else fmt(p.default, p.quantity),
                p.group, p.doc) for p in cls.all_params()]
     for t in cls.tables:
-        params.append((t.name if type_ != "directional_valve" else f"edges.{t.name}", "table", "required", "tables", t.doc))
+        params.append((t.name if t.name == cls.table_key else f"{cls.table_key}.{t.name}", "table", "required", "tables",
+                       t.doc))
     for key, options in cls.choices.items():
         params.append((key, "choice", options[0], "options", f"one of {', '.join(options)}"))
-    for cv, (q, dp) in getattr(cls, "datasheet", {}).items():
+    for cv, (q, dp) in cls.datasheet.items():
         params.append((f"{q} + {dp}", "datasheet", "-", "sizing", f"instead of {cv}: Cv = Q/sqrt(Δp) (eq. 6)"))
     effects = [(e.name, ", ".join(p.name for p in e.params) or "-", e.doc) for e in cls.effects]
     states = [(s.name, display_unit(s.quantity)[0] or "-", s.doc) for s in cls.states]

@@ -13,8 +13,8 @@ from typing import Any
 
 from . import components  # noqa: F401  (fills the registry)
 from .component import REGISTRY, Component, Param
-from .components.dcv import EDGE_POINTS, overlap_table
 from .errors import HydroError, HydroWarning
+from .rules import did_you_mean, si_at  # noqa: F401  (both are read from here too)
 from .units import QUANTITIES, _dims, base_si, describe_dims, quantity_of_text, same_quantity, text_dims, to_si
 from .yamlsrc import Source, load, loads
 
@@ -37,14 +37,6 @@ class CircuitErrors(HydroError):
 
     def __str__(self) -> str:
         return "\n".join(str(e) for e in self.errors)
-
-
-def si_at(src, path, value, quantity: str) -> float:
-    """A value of a circuit section in SI; a bad one is an error at its file:line."""
-    try:
-        return to_si(value, quantity)
-    except ValueError as exc:
-        raise src.error(path, str(exc)) from None
 
 
 @dataclass
@@ -78,9 +70,6 @@ class CircuitSpec:
     sections: dict[str, Any] = field(default_factory=dict)
     path: Path | None = None
 
-    def component_of_type(self, type_: str) -> list[Component]:
-        return [c for c in self.components.values() if c.type == type_]
-
 
 def load_circuit(path: str | Path, overrides: dict[str, str] | None = None) -> CircuitSpec:
     src = load(path)
@@ -99,11 +88,6 @@ def build(src: Source, overrides: dict[str, str]) -> CircuitSpec:
     if b.errors:
         raise CircuitErrors(b.errors)
     return spec
-
-
-def did_you_mean(word: str, options) -> str:
-    close = difflib.get_close_matches(str(word), [str(o) for o in options], n=1, cutoff=0.6)
-    return f" (did you mean '{close[0]}'?)" if close else ""
 
 
 class _Builder:
@@ -257,14 +241,14 @@ class _Builder:
         cls = REGISTRY.get(type_) if isinstance(type_, str) else None
         if cls is None:
             self.err(path + ("type",), f"unknown component type '{type_}'"
-                     f"{did_you_mean(type_, [t for t in REGISTRY if t != 'fluid'])}")
+                     f"{did_you_mean(type_, [t for t, c in REGISTRY.items() if c.in_components])}")
             return None
         comp = cls(name=name, given=set(body))
         declared = {p.name: p for p in cls.params}
-        datasheet = getattr(cls, "datasheet", {})
+        datasheet = cls.datasheet
         ds_keys = {k for pair in datasheet.values() for k in pair}
         tables = {t.name: t for t in cls.tables}
-        table_key = "edges" if cls.type == "directional_valve" else "points"
+        table_key = cls.table_key
         known = set(declared) | ds_keys | {"type", "effects", "doc"} | ({table_key} if tables else set()) | set(cls.choices)
         comp.choice = {k: options[0] for k, options in cls.choices.items()}
         for key, value in body.items():
@@ -304,7 +288,7 @@ class _Builder:
                     self.err(path, f"missing parameter '{p.name}' ({p.doc})")
                 comp.values[p.name] = p.default if p.default is not None else float("nan")
         if tables:
-            self.tables(comp, body.get(table_key), path + (table_key,))
+            comp.read_tables(self, body.get(table_key), path + (table_key,))
         self.effects(comp, body.get("effects"), params, path + ("effects",))
         for key, message in ([] if name in self.bad_choice else comp.validate()):
             self.err(path + (key,), message)
@@ -367,28 +351,6 @@ class _Builder:
                     continue
                 comp.values[f"{name}.{key}"] = self.value(v, eff_params[key], params, path + (name, key), comp.name)
 
-    def tables(self, comp, body, path):
-        if comp.type == "directional_valve":
-            if not isinstance(body, dict):
-                self.err(path, "expected edges PA, PB, AT, BT, each {overlap: x} or {points: [[y, xi], ...]}")
-                return
-            for edge in ("PA", "PB", "AT", "BT"):
-                if edge not in body:
-                    self.err(path, f"missing edge '{edge}'")
-                    continue
-                table = self.edge(edge, body[edge], path + (edge,))
-                if table:
-                    comp.table_values[edge] = table
-            for extra in set(body) - {"PA", "PB", "AT", "BT"}:
-                self.err(path + (extra,), f"unknown edge '{extra}' (edges are PA, PB, AT, BT)")
-        else:
-            pts = self.points(body, path, "time", None)
-            if pts:
-                comp.table_values["points"] = pts
-                quantity = self.points_quantity(body, path)
-                if quantity:
-                    comp.table_quantities["points"] = quantity
-
     def points_quantity(self, body, path) -> str:
         """The quantity of a table's y values written with units ('' if all are bare SI numbers);
         points in two quantities (bar and mm) are an error."""
@@ -401,19 +363,6 @@ class _Builder:
             (qa, _), (qb, ib) = list(found.items())[:2]
             self.err(path + (ib,), f"the points mix a {qa.replace('_', ' ')} and a {qb.replace('_', ' ')}")
         return next(iter(found), "")
-
-    def edge(self, edge, body, path):
-        if isinstance(body, dict) and set(body) == {"overlap"}:
-            try:
-                o = to_si(body["overlap"], "dimensionless")
-            except ValueError as exc:
-                self.err(path + ("overlap",), str(exc))
-                return None
-            return overlap_table(edge, o)
-        if isinstance(body, dict) and set(body) == {"points"}:
-            return self.points(body["points"], path + ("points",), "dimensionless", "dimensionless", EDGE_POINTS)
-        self.err(path, "expected {overlap: x} or {points: [[spool, opening], ...]}")
-        return None
 
     def points(self, body, path, xq, yq, limit=16):
         if not isinstance(body, list) or len(body) < 1 or len(body) > limit:

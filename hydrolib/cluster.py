@@ -46,7 +46,7 @@ def task_paths(circuit_path, sets: dict | None, data_files=()) -> tuple:
 @lru_cache(maxsize=4)
 def worker_model(path: str, sets: tuple):
     """A worker's compiled circuit, loaded once per circuit and overrides."""
-    from .api import load_model
+    from .loading import load_model
     return load_model(path, dict(sets))[0]
 
 

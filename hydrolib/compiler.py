@@ -14,14 +14,12 @@ import numpy as np
 
 from .circuit import CircuitSpec
 from .component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, Component
-from .components.fluid import effective_bulk_modulus
 from .errors import HydroError
 from .regularize import clip01, follow_band, pwl, sat, signed_sqrt, table_bracket, table_lerp
 from .model import CompiledModel, Layout
 from .sparsity import jacobian_pattern
 
-SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, table_bracket, table_lerp, follow_band,
-                  effective_bulk_modulus)
+SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, table_bracket, table_lerp, follow_band)
 
 
 def compile_circuit(spec: CircuitSpec, emit: frozenset[str] = frozenset()) -> CompiledModel:
@@ -229,20 +227,18 @@ class Emitter:
             if f"{name}.p" in self.layout.state_index:
                 self.lines.append(f"p_{self.ids[name]} = y[{self.layout.state_index[name + '.p']}]")
         self.names = {}
-        # the oil away from its reference temperature: two factors, computed once per call, and
-        # only where the circuit asks for it (every other circuit's code stays as it was)
-        self.warm = "temperature" in self.spec.fluid.effects_on
-        if self.warm:
-            from .components.fluid import temperature_factors, walther_viscosity
-            self.kernels += [walther_viscosity, temperature_factors]
-            args = ", ".join(self._fluid_th(n) for n in (
-                "temperature.on", "temperature.temperature", "temperature.reference_temperature",
-                "temperature.bulk_modulus_coefficient", "temperature.viscosity", "temperature.viscosity_100"))
-            self.lines += ["# the oil at its temperature (fluid effect `temperature`)",
-                           f"beta_factor, dpt_factor = temperature_factors({args})"]
+        # what the fluid computes once per call, before any component (its factors at the oil's
+        # temperature): fluid parameter -> the factor that scales it
+        self.fluid_factors = self.spec.fluid.emit_prelude(self)
 
-    def _fluid_th(self, param) -> str:
+    def fluid_th(self, param) -> str:
+        """A fluid parameter's theta read as the file gives it (not at the oil's temperature)."""
         return f"th[{self.layout.param_index[f'fluid.{param}']}]"
+
+    def use(self, fn) -> None:
+        """A kernel the generated code calls by name in a line written as text."""
+        if fn not in self.kernels:
+            self.kernels.append(fn)
 
     def begin(self, comp, what: str = "") -> None:
         """A comment line per component, so that the generated code reads by name."""
@@ -279,11 +275,8 @@ class Emitter:
 
     def fluid(self, param) -> str:
         """A fluid parameter (bulk_modulus, density, ...) as a theta read, at the oil's temperature."""
-        if self.warm and param == "bulk_modulus":
-            return f"({self._fluid_th(param)} * beta_factor)"
-        if self.warm and param == "laminar_pressure_drop":
-            return f"({self._fluid_th(param)} * dpt_factor)"
-        return self._fluid_th(param)
+        factor = self.fluid_factors.get(param)
+        return f"({self.fluid_th(param)} * {factor})" if factor else self.fluid_th(param)
 
     def dp_t(self) -> str:
         return self.fluid("laminar_pressure_drop")
@@ -364,12 +357,8 @@ class Emitter:
         self.lines.append(f"rec[{k}] = {expr}")
 
     def beta(self, p) -> str:
-        """β_eff at pressure p (eq. 7 with the fluid's effects)."""
-        args = ", ".join([self.fluid("bulk_modulus")] + [self._fluid_th(n) for n in
-                         ("entrained_air.on", "entrained_air.air_fraction",
-                          "entrained_air.polytropic_exponent", "cavitation.on", "cavitation.vapour_pressure",
-                          "cavitation.width", "cavitation.saturation_pressure", "cavitation.released_fraction")])
-        return f"effective_bulk_modulus({p}, {args})"
+        """β_eff at pressure p (eq. 7 with the fluid's effects), as the fluid writes it."""
+        return self.spec.fluid.bulk_modulus_at(self, p)
 
     def finish_nets(self) -> None:
         lay = self.layout

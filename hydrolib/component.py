@@ -92,6 +92,16 @@ class Component:
     dynamics_inputs: ClassVar[tuple[str, ...]] = ()
     # what the model of this component leaves out, in a sentence each, for the report
     assumptions: ClassVar[tuple[str, ...]] = ()
+    # a parameter the file may give as a datasheet point instead (eq. 6): Cv name -> (Q key, Δp key)
+    datasheet: ClassVar[dict[str, tuple[str, str]]] = {}
+    # the file's key that holds this component's tables (read by read_tables)
+    table_key: ClassVar[str] = "points"
+    # a mechanism's velocity state (initial: hold finds the pressures that keep it at rest); "" if none
+    velocity_state: ClassVar[str] = ""
+    # the schematic lays the circuit out from its sources of pressure or flow (a supply, a pump)
+    schematic_source: ClassVar[bool] = False
+    # False: declared in a section of its own (the fluid), never under components:
+    in_components: ClassVar[bool] = True
 
     name: str = ""
     values: dict[str, float] = field(default_factory=dict)
@@ -106,6 +116,22 @@ class Component:
 
     def emit_dynamics(self, e) -> None:
         """Derivatives that need every force on a mechanical net (mechanisms only)."""
+
+    def symbol(self, pen) -> None:
+        """This component's ISO 1219-1 symbol, drawn with the schematic's Pen (see schematic.py);
+        by default a block with the type's name."""
+        pen.block(self.type.replace("_", "\n"))
+
+    def read_tables(self, reader, body, path) -> None:
+        """This component's tables from the file's `table_key` value. By default its one table as a
+        list of [x, y] points with units; `reader` is the loader (err, points, points_quantity)."""
+        t = self.tables[0]
+        pts = reader.points(body, path, t.x_quantity, None if t.y_quantity == "any" else t.y_quantity, t.size)
+        if pts:
+            self.table_values[t.name] = pts
+            quantity = reader.points_quantity(body, path)
+            if quantity:
+                self.table_quantities[t.name] = quantity
 
     def validate(self) -> list[tuple[str, str]]:
         """(parameter, message) for values that are each in range but impossible together."""
@@ -127,6 +153,12 @@ class Component:
         """The quantity of the value at one of this component's signal ports ('' if any, or not known)."""
         declared = self.port(port)
         return declared.quantity if declared is not None else ""
+
+    def bench_estimates(self, model, experiments) -> dict[str, dict]:
+        """Estimates of this component's parameters by a closed formula on bench data, beside the
+        model-based fit: name -> {value, unit, samples, doc}; {} where it has none or the data
+        are not its bench (the CBV's eq. 14-16)."""
+        return {}
 
     def port_pressure(self, sol, port: str):
         """The pressure [Pa] over a run at one of this component's hydraulic ports (its net's)."""

@@ -31,7 +31,7 @@ def layout(spec) -> dict[str, tuple[float, float]]:
         names = {c for c, p in ports if comps[c].port(p).domain != SIGNAL}
         for c in names:
             neighbours[c] |= names - {c}
-    sources = [c for c, x in comps.items() if x.type in ("supply", "pressure_source", "flow_source")] or list(comps)[:1]
+    sources = [c for c, x in comps.items() if x.schematic_source] or list(comps)[:1]
     depth = {c: 0 for c in sources}
     queue = deque(sources)
     while queue:
@@ -52,56 +52,56 @@ def layout(spec) -> dict[str, tuple[float, float]]:
     return pos
 
 
-def _symbol(ax, kind, x, y):
-    """The component's symbol in a W × H box centred at (x, y)."""
-    k = dict(fill=False, lw=1.2, color="k")
-    if kind == "supply":   # pump: circle with a filled triangle
-        ax.add_patch(Circle((x, y), 0.3, **k))
-        ax.add_patch(Polygon([(x - 0.13, y + 0.1), (x + 0.13, y + 0.1), (x, y + 0.3)], closed=True, color="k"))
-    elif kind == "tank":
-        ax.plot([x - 0.35, x - 0.35, x + 0.35, x + 0.35], [y + 0.2, y - 0.2, y - 0.2, y + 0.2], color="k", lw=1.2)
-    elif kind in ("pressure_source", "flow_source", "motion_source"):
-        ax.add_patch(Circle((x, y), 0.3, **k))
-        ax.text(x, y, {"pressure_source": "p", "flow_source": "Q", "motion_source": "s(t)"}[kind],
-                ha="center", va="center", fontsize=8)
-    elif kind == "volume":
-        ax.add_patch(Ellipse((x, y), 0.45, 0.6, **k))
-    elif kind == "line":
-        ax.plot([x - 0.45, x + 0.45], [y + 0.06, y + 0.06], color="k", lw=1.2)
-        ax.plot([x - 0.45, x + 0.45], [y - 0.06, y - 0.06], color="k", lw=1.2)
-    elif kind == "orifice":
-        t = np.linspace(-0.25, 0.25, 20)
-        ax.plot(x - 0.08 + 0.5 * t ** 2, y + t, color="k")
-        ax.plot(x + 0.08 - 0.5 * t ** 2, y + t, color="k")
-    elif kind == "check_valve":
-        ax.add_patch(Circle((x, y + 0.05), 0.12, **k))
-        ax.plot([x - 0.2, x, x + 0.2], [y + 0.25, y - 0.12, y + 0.25], color="k", lw=1.2)
-    elif kind == "counterbalance_valve":   # valve envelope with an arrow, a check, a dashed pilot
-        ax.add_patch(Rectangle((x - 0.4, y - 0.3), 0.8, 0.6, **k))
-        ax.annotate("", (x + 0.1, y + 0.22), (x - 0.25, y - 0.22), arrowprops=dict(arrowstyle="->", lw=1))
-        ax.add_patch(Circle((x + 0.22, y - 0.12), 0.07, **k))
-        ax.plot([x + 0.4, x + 0.55], [y, y], "k--", lw=0.8)
-    elif kind == "directional_valve":      # 4/3 valve: three envelopes, arrows in the outer two
-        for i in (-1, 0, 1):
-            ax.add_patch(Rectangle((x - 0.15 + 0.3 * i - 0.15, y - 0.25), 0.3, 0.5, **k))
-        for dx, sgn in ((-0.3, 1), (0.3, -1)):
-            ax.annotate("", (x + dx + 0.08 * sgn, y + 0.18), (x + dx - 0.08 * sgn, y - 0.18),
-                        arrowprops=dict(arrowstyle="->", lw=0.9))
-        ax.plot([x - 0.05, x + 0.05], [y + 0.1, y + 0.1], "k", lw=1)
-        ax.plot([x - 0.05, x + 0.05], [y - 0.1, y - 0.1], "k", lw=1)
-    elif kind == "cylinder":
-        ax.add_patch(Rectangle((x - 0.45, y - 0.2), 0.7, 0.4, **k))
-        ax.plot([x - 0.1, x - 0.1], [y - 0.2, y + 0.2], color="k", lw=2)
-        ax.plot([x - 0.1, x + 0.5], [y, y], color="k", lw=2)
-    elif kind == "boom":
-        ax.add_patch(Polygon([(x - 0.4, y - 0.3), (x - 0.25, y - 0.3), (x - 0.325, y - 0.15)], closed=True, **k))
-        ax.plot([x - 0.325, x + 0.45], [y - 0.15, y + 0.3], color="k", lw=2.5)
-    elif kind == "mass":
-        ax.add_patch(Rectangle((x - 0.25, y - 0.25), 0.5, 0.5, **k))
-        ax.text(x, y, "m", ha="center", va="center", fontsize=9)
-    else:   # signals and anything new: a block with its type
-        ax.add_patch(FancyBboxPatch((x - 0.42, y - 0.22), 0.84, 0.44, boxstyle="round,pad=0.03", **k))
-        ax.text(x, y, kind.replace("_", "\n"), ha="center", va="center", fontsize=6)
+class Pen:
+    """What a component's `symbol` draws with: shapes in its W × H box, centred at the origin
+    (x to the right, y up; the box spans ±0.5 by ±0.35). Components never see matplotlib."""
+
+    def __init__(self, ax, x: float, y: float):
+        self.ax, self.x, self.y = ax, x, y
+        self.k = dict(fill=False, lw=1.2, color="k")
+
+    def _at(self, pts):
+        return [(self.x + px, self.y + py) for px, py in pts]
+
+    def circle(self, cx, cy, r, fill=False):
+        self.ax.add_patch(Circle((self.x + cx, self.y + cy), r, **{**self.k, "fill": fill}))
+
+    def ellipse(self, cx, cy, w, h):
+        self.ax.add_patch(Ellipse((self.x + cx, self.y + cy), w, h, **self.k))
+
+    def rect(self, x0, y0, w, h):
+        self.ax.add_patch(Rectangle((self.x + x0, self.y + y0), w, h, **self.k))
+
+    def poly(self, pts, fill=False):
+        self.ax.add_patch(Polygon(self._at(pts), closed=True, **{**self.k, "fill": fill}))
+
+    def line(self, pts, width=1.2, dashed=False):
+        xs, ys = zip(*self._at(pts))
+        self.ax.plot(xs, ys, color="k", lw=width, ls="--" if dashed else "-")
+
+    def arrow(self, start, end):
+        (x0, y0), (x1, y1) = self._at([start, end])
+        self.ax.annotate("", (x1, y1), (x0, y0), arrowprops=dict(arrowstyle="->", lw=1))
+
+    def spring(self, start, end, turns=4):
+        """A zigzag spring from start to end (a valve's spring, a mechanical spring)."""
+        (x0, y0), (x1, y1) = start, end
+        n = 2 * turns + 1
+        t = np.linspace(0.0, 1.0, n + 1)
+        dx, dy = x1 - x0, y1 - y0
+        length = max(np.hypot(dx, dy), 1e-9)
+        off = 0.06 * np.array([0] + [(-1) ** i for i in range(n - 1)] + [0])
+        self.line([(x0 + dx * ti - dy / length * oi, y0 + dy * ti + dx / length * oi) for ti, oi in zip(t, off)],
+                  width=0.9)
+
+    def text(self, x, y, text, size=8):
+        self.ax.text(self.x + x, self.y + y, text, ha="center", va="center", fontsize=size)
+
+    def block(self, label: str):
+        """A rounded block with a label: signal blocks, and any part without a symbol of its own."""
+        self.ax.add_patch(FancyBboxPatch((self.x - 0.42, self.y - 0.22), 0.84, 0.44, boxstyle="round,pad=0.03",
+                                         **self.k))
+        self.text(0, 0, label, size=6)
 
 
 def schematic_figure(spec, path: Path) -> Path:
@@ -129,7 +129,7 @@ def schematic_figure(spec, path: Path) -> Path:
                 color=STYLE[domain]["color"], fontweight="bold" if tag else "normal", zorder=4)
     for name, (x, y) in pos.items():
         ax.add_patch(Rectangle((x - W / 2, y - H / 2), W, H, color="w", zorder=0.8))
-        _symbol(ax, spec.components[name].type, x, y)
+        spec.components[name].symbol(Pen(ax, x, y))
         ax.text(x, y - H / 2 - 0.12, name, ha="center", va="top", fontsize=7.5, zorder=5)
     ax.set_xlim(min(xs) - 1.2, max(xs) + 1.6)
     ax.set_ylim(min(ys) - 1.2, max(ys) + 1.2)

@@ -146,7 +146,7 @@ def _hold(model, y0, th, tab, module, hold):
     """Pressures of the `hold` nets that keep every mechanism at rest (linear: two calls suffice)."""
     lay = model.layout
     acc = [lay.state_index[f"{c.name}.{c.velocity_state}"] for c in model.spec.components.values()
-           if hasattr(c, "velocity_state")]
+           if c.velocity_state]
     if len(acc) != len(hold):
         raise model.spec.source.error(("initial",), f"'hold' needs one held net per mechanism ({len(acc)} "
                                       f"mechanisms, {len(hold)} nets)")
@@ -160,6 +160,12 @@ def _hold(model, y0, th, tab, module, hold):
     p0 = np.full(len(hold), 1e6)
     r0 = residual(p0)
     jac = np.array([(residual(p0 + 1e5 * np.eye(len(hold))[j]) - r0) / 1e5 for j in range(len(hold))]).T
+    dead = [lay.states[hold[j]] for j in range(len(hold)) if not np.any(jac[:, j])]
+    if dead or not np.all(np.isfinite(jac)) or np.linalg.cond(jac) > 1e12:
+        nets = ", ".join(s.removesuffix(".p") for s in (dead or [lay.states[i] for i in hold]))
+        raise model.spec.source.error(("initial",), f"'hold': the pressure of {nets} does not hold any mechanism "
+                                      "(no actuator turns it into a force or torque: a port pair on one net, "
+                                      "or the mechanism driven elsewhere); give the net a pressure instead")
     y0[hold] = p0 - np.linalg.solve(jac, r0)
 
 
@@ -225,7 +231,7 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     # chunks only to report progress: each continues with the last step size (a new Jacobian only)
     edges = np.linspace(0, t_out.size - 1, 26 if progress else 2).astype(int)
     stats = np.zeros(6)
-    load_s = warm_up(mod, y0, th, tab, atol, typ, opt)
+    load_s = model.take_load_time() + warm_up(mod, y0, th, tab, atol, typ, opt)
     wall = 0.0
     for a, b in zip(edges[:-1], edges[1:]):
         y_out[a] = y_last

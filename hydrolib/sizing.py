@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from .circuit import did_you_mean, si_at
+from .rules import Missing, Result, did_you_mean, si_at  # noqa: F401  (Result, Missing: for rules written here)
 from .design_rules import (crack_pressure_min, feedforward_gain, flow_coefficient, max_flow,  # noqa: F401
                            max_velocity, natural_frequency, next_rated, pilot_ratio_max,
                            piston_diameter_min, rod_diameter_min)
@@ -32,26 +32,6 @@ INPUTS = {  # sizing input -> (quantity, what needs it); a list-valued input is 
     "accumulator_pressures": (list, "pressure", "an accumulator's size: lowest and highest working pressure"),
     "accumulator_oil_volume": ("volume", "an accumulator's size: the oil it must deliver between them"),
 }
-
-
-@dataclass
-class Result:
-    value: float
-    quantity: str
-    equation: str
-    declared: float | None = None
-    ok: bool | None = None
-    what: str = ""
-    kind: str = "value"       # "min": declared ≥ value passes, "max": declared ≤ value, "value": ≈ 2 %
-
-    def as_json(self, unit) -> dict:
-        return {"value": float(self.value), "unit": unit, "display": fmt(self.value, self.quantity),
-                "equation": self.equation, "declared": None if self.declared is None else float(self.declared),
-                "ok": None if self.ok is None else bool(self.ok), "what": self.what, "kind": self.kind}
-
-
-class Missing(Exception):
-    """A rule cannot run: an input is not in the sizing section, or a fact is not (yet) provided."""
 
 
 @dataclass

@@ -7,19 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from .rules import si_at, spans  # noqa: F401  (spans: what components use)
+
 TENSION = -1e5   # [Pa] gauge: about -1 bar, below which oil would have cavitated (vapour pressure)
 BURST = 2000e5   # [Pa] 2000 bar: beyond the rating of any industrial hydraulic component (chosen)
 
 
-def spans(t: np.ndarray, bad: np.ndarray) -> tuple[float, float]:
-    """First and last time of a violation."""
-    i = np.nonzero(bad)[0]
-    return float(t[i[0]]), float(t[i[-1]])
-
-
 def read_ratings(model) -> dict[str, float]:
     """The circuit's `ratings: {NET: pressure}`: the rated pressure of what is on each net [Pa]."""
-    from .circuit import si_at
     spec = model.spec
     src, sec = spec.source, spec.sections.get("ratings")
     if sec is None:

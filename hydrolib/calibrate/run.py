@@ -19,7 +19,7 @@ from .writer import calibrated_circuit
 
 
 def run_compare(path, data_files, sets, out_dir) -> dict:
-    from ..api import load_model
+    from ..loading import load_model
     model, _ = load_model(path, sets)
     exps = load_experiments(model, data_files)
     th = model.theta()
@@ -35,6 +35,10 @@ def run_compare(path, data_files, sets, out_dir) -> dict:
         figures.append(str(overlay_figure(model, exp, {"model": pred}, out / f"compare_{exp.name}.png",
                                           f"{model.spec.name} against {Path(exp.path).name}")))
     e = error_summary(model, exps, preds)
+    for text in far_from_data(model, exps, preds):
+        import warnings
+        from ..errors import HydroWarning
+        warnings.warn(HydroWarning(text))
     per_file = {exp.name: error_summary(model, [exp], [p]) for exp, p in zip(exps, preds)}
     payload = {**e, "files": per_file, "figures": figures,
                "ignored_columns": {exp.name: exp.ignored for exp in exps if exp.ignored}}
@@ -60,7 +64,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     """Fit, select effects, write the calibrated circuit, figures and calibration.json. The
     candidates' refits run on `workers` threads (default: every core), or as tasks on the Dask
     cluster at `scheduler`."""
-    from ..api import load_model
+    from ..loading import load_model
     from ..simulate import set_workers
     from .select import LocalJobs
     if workers is not None and workers < 1:
@@ -73,6 +77,10 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
                          "(and --effects none adds no effect)", model.spec.source.filename)
     exps = load_experiments(model, data_files)
     _informative(exps)
+    as_written = [predict(model, x, model.theta())[0] for x in exps]
+    far = far_from_data(model, exps, as_written)
+    if far:   # a fit would bend the parameters to data of another machine, and call it calibrated
+        raise HydroError(f"{far[0]}; nothing is fitted", exps[0].path)
     sigma = sigmas(model, exps, cal.noise)
     set_workers(workers)
     if scheduler:
@@ -95,7 +103,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     payload = {"circuit": model.spec.name, **_results(model, sel, exps, sigma),
                "calibrated_circuit": str(out_yaml), "paper_estimate": _paper_estimate(model, exps),
                "figures": _figures(model, sel, exps, out, cal.threshold)}
-    as_written = [predict(model, x, model.theta())[0] for x in exps]
+    payload["ignored_columns"] = {exp.name: exp.ignored for exp in exps if exp.ignored}
     payload["error_as_written"] = error_summary(model, exps, as_written) if all(p is not None for p in as_written) else None
     payload["reaches_noise"] = _reaches_noise(payload["error_after"], payload["noise"])
     payload["verdict"] = verdict(sel, payload["error_before"], payload["error_after"], payload["reaches_noise"],
@@ -218,15 +226,39 @@ def _trial_json(model, t, exps) -> dict:
 
 
 def _paper_estimate(model, exps) -> dict | None:
-    """For a CBV bench: the spring stiffness by the paper's eq. 14-16, beside the model-based fit."""
-    from .cbv_estimate import spring_stiffness_eq14_16
-    est = spring_stiffness_eq14_16(model, exps)
-    if est is None:
-        return None
-    return {"spring_stiffness_eq14_16": {"value": est["value"] / 1e5, "unit": "bar", "samples": est["samples"]}}
+    """Each component's closed-form estimates on bench data (the CBV's eq. 14-16), beside the fit."""
+    found = {name: est for comp in model.spec.components.values()
+             for name, est in comp.bench_estimates(model, exps).items()}
+    return found or None
 
 
 MIN_SPAN = 0.05   # [s] shorter data cannot show a hydraulic transient (ms) and a mechanism's (0.1 s+)
+
+
+FAR = 10.0   # (chosen) a model this many times the data's own size away does not describe them
+
+
+def far_from_data(model, exps, preds) -> list[str]:
+    """Sentences for each output where the model as written is over FAR times the measured
+    signal's size (its range, or its RMS if larger) from it: data of another circuit whose column
+    names happen to match, or a column in another unit than its header says."""
+    out = []
+    e = error_summary(model, exps, preds)
+    for name, s in e["signals"].items():
+        meas = np.concatenate([x.outputs[name][np.isfinite(x.outputs[name])] for x in exps if name in x.outputs])
+        _, k = display_unit_of(model, name)
+        size = k * max(float(np.ptp(meas)), float(np.sqrt(np.mean(meas ** 2))), 1e-300)
+        if not s["rms"] <= FAR * size:   # NaN (a failed simulation) is far too
+            out.append(f"'{name}': the model as written is {s['rms']:.3g} {s['unit']} RMS from the data, "
+                       f"{s['rms'] / size:.3g} times their size ({size:.3g} {s['unit']}): are these data a record of "
+                       "this circuit, with each column in the unit its header names?")
+    return out
+
+
+def display_unit_of(model, name):
+    from ..metrics import signal_unit
+    unit, si_per_unit = signal_unit(model, name)
+    return unit, 1.0 / si_per_unit
 
 
 def _informative(exps) -> None:

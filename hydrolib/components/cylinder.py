@@ -5,6 +5,8 @@ import numpy as np
 
 from ..component import HYDRAULIC, MECHANICAL, SIGNAL, Component, Effect, Param, Port, register
 from ..regularize import sat, signed_sqrt
+from ..design_rules import max_flow, natural_frequency, piston_diameter_min, rod_diameter_min
+from ..rules import Missing, Result, spans
 
 
 def cylinder_chambers(s, d_p, d_r, h, v_dead_a, v_dead_b):
@@ -146,6 +148,11 @@ class Cylinder(Component):
     assumptions = ("Cylinder friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck "
                    "effect. End stops are a stiff spring-damper (reference page).",)
 
+    def symbol(self, pen):
+        pen.rect(-0.45, -0.2, 0.7, 0.4)                         # barrel, piston, rod
+        pen.line([(-0.1, -0.2), (-0.1, 0.2)], width=2)
+        pen.line([(-0.1, 0), (0.5, 0)], width=2)
+
     def emit(self, e):
         s, v = e.motion("mech")
         a_p, phi, v1, v2 = e.call(cylinder_chambers, s, e.th("piston_diameter"), e.th("rod_diameter"),
@@ -242,7 +249,6 @@ class Cylinder(Component):
     def check(self, sol) -> list[str]:
         """Past the stroke: the end stops hold the rod, but the result then depends on their
         stiffness (a reference-page choice), not on the hydraulics."""
-        from ..validity import spans
         s, h = sol[f"{self.name}.position"], self.values["stroke"]
         tol = 1e-5 + 1e-6 * h    # 10 µm: any real overtravel (the crane never goes beyond 1e-15 m)
         bad = (s < -tol) | (s > h + tol)
@@ -277,7 +283,6 @@ class Cylinder(Component):
             ctx.provide(self, name, value)
 
     def _piston_diameter(self, ctx):
-        from ..sizing import Result, piston_diameter_min
         d = piston_diameter_min(ctx.input("max_force"), ctx.input("efficiency"), ctx.input("inlet_pressure"),
                                 ctx.input("return_pressure"), self._areas()[1])
         ctx.add(self, "piston_diameter_min", Result(d, "length", "eq. 1", self.values["piston_diameter"], None,
@@ -286,7 +291,6 @@ class Cylinder(Component):
                          "for the paper's crane).")
 
     def _rod_diameter(self, ctx):
-        from ..sizing import Missing, Result, rod_diameter_min
         f, f_s, e = ctx.input("max_force"), ctx.input("buckling_safety"), ctx.input("youngs_modulus")
         try:
             length = ctx.fact("buckling_length")
@@ -303,7 +307,6 @@ class Cylinder(Component):
                          f"gives a buckling safety f_s ≈ {f_s_declared:.1f} (required {f_s:g}).")
 
     def _required_flow(self, ctx):
-        from ..sizing import Result, max_flow
         # the velocity reference's peak speed, or the sizing section's where no component gives one
         v = ctx.input("max_velocity") if "max_velocity" in ctx.raw else ctx.fact("max_velocity")
         q = max_flow(v, self._areas()[0])
@@ -313,7 +316,6 @@ class Cylinder(Component):
     def _natural_frequency(self, ctx):
         """Fig. 9: ω_sys over the stroke for each load case, the CBV closed and the DCV a flow source."""
         import numpy as np
-        from ..sizing import Result, natural_frequency
         m_eq, loads = ctx.fact("equivalent_mass")
         a_p, phi = self._areas()
         v, h = self.values, self.values["stroke"]

@@ -3,6 +3,9 @@ import numpy as np
 
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, state
 from ..regularize import pwl, signed_sqrt
+from ..design_rules import flow_coefficient, next_rated
+from ..rules import Result
+from ..units import to_si
 
 EDGE_POINTS = 6  # points per opening table; shorter declarations are padded
 
@@ -136,6 +139,47 @@ class DirectionalValve(Component):
                    "DCV spool as a 2nd-order system (eq. 17); the compensator holds p_0 across the metering "
                    "edge (eq. 18-19).")
 
+    table_key = "edges"
+    EDGES = ("PA", "PB", "AT", "BT")
+
+    def read_tables(self, reader, body, path) -> None:
+        """`edges:` PA, PB, AT, BT, each {overlap: x} (a linear opening past an overlap) or
+        {points: [[spool, opening], ...]} (Fig. 6)."""
+        if not isinstance(body, dict):
+            reader.err(path, "expected edges PA, PB, AT, BT, each {overlap: x} or {points: [[y, xi], ...]}")
+            return
+        for edge in self.EDGES:
+            if edge not in body:
+                reader.err(path, f"missing edge '{edge}'")
+                continue
+            table = self._edge(reader, edge, body[edge], path + (edge,))
+            if table:
+                self.table_values[edge] = table
+        for extra in set(body) - set(self.EDGES):
+            reader.err(path + (extra,), f"unknown edge '{extra}' (edges are PA, PB, AT, BT)")
+
+    @staticmethod
+    def _edge(reader, edge, body, path):
+        if isinstance(body, dict) and set(body) == {"overlap"}:
+            try:
+                o = to_si(body["overlap"], "dimensionless")
+            except ValueError as exc:
+                reader.err(path + ("overlap",), str(exc))
+                return None
+            return overlap_table(edge, o)
+        if isinstance(body, dict) and set(body) == {"points"}:
+            return reader.points(body["points"], path + ("points",), "dimensionless", "dimensionless", EDGE_POINTS)
+        reader.err(path, "expected {overlap: x} or {points: [[spool, opening], ...]}")
+        return None
+
+    def symbol(self, pen):
+        for i in (-1, 0, 1):                                    # 4/3: three envelopes, arrows in the outer two
+            pen.rect(-0.15 + 0.3 * i - 0.15, -0.25, 0.3, 0.5)
+        for dx, sgn in ((-0.3, 1), (0.3, -1)):
+            pen.arrow((dx - 0.08 * sgn, -0.18), (dx + 0.08 * sgn, 0.18))
+        pen.line([(-0.05, 0.1), (0.05, 0.1)], width=1)
+        pen.line([(-0.05, -0.1), (0.05, -0.1)], width=1)
+
     def emit(self, e):
         y, y_dot = e.state("spool"), e.state("spool_velocity")
         u = e.sig_in("command")
@@ -202,7 +246,6 @@ class DirectionalValve(Component):
         return [self._rated_flow, self._flow_coefficient, self._bandwidth]
 
     def _rated_flow(self, ctx):
-        from ..sizing import Result, next_rated
         q = ctx.fact("required_flow")
         rated = next_rated(q, ctx.input("valve_sizes"))
         ctx.add(self, "valve_rated_flow", Result(rated or float("nan"), "flow", "eq. 20, next rated size", None,
@@ -210,13 +253,11 @@ class DirectionalValve(Component):
         ctx.provide(self, "rated_flow", rated or q)
 
     def _flow_coefficient(self, ctx):
-        from ..sizing import Result, flow_coefficient
         cv = flow_coefficient(ctx.fact("rated_flow"), self.values["compensator_pressure"])
         ctx.add(self, "dcv_cv", Result(cv, "flow_coefficient", "eq. 6", self.values["flow_coefficient"], None,
                                        "DCV Cv at the rated flow and p_0"), 6)
 
     def _bandwidth(self, ctx):
-        from ..sizing import Result
         w = 3 * ctx.fact("natural_frequency_peak")
         ctx.add(self, "valve_bandwidth", Result(w, "angular_frequency", "eq. 21: ω_v ≥ 3 ω_sys", self.values["bandwidth"],
                                                 None, "DCV bandwidth required by the servo rule", "min"), 15)

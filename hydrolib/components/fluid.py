@@ -59,6 +59,7 @@ def effective_bulk_modulus(p, beta, air_on, x0, kappa, cav_on, p_vap, width, p_s
 @register
 class Fluid(Component):
     type = "fluid"
+    in_components = False   # the circuit's fluid: section
     doc = "The hydraulic oil, one per circuit (the `fluid:` section)."
     params = (
         Param("bulk_modulus", "pressure", 1e9, "effective bulk modulus β (eq. 7, 10-11)", 1e6, 1e11),
@@ -98,6 +99,30 @@ class Fluid(Component):
                    "unless its cavitation effect is on (pressures may go below zero, as in the paper's Fig. 12); "
                    "the oil at the temperature its properties were given at unless its temperature effect is on "
                    "(then β and the laminar region follow the temperature; friction coefficients do not).",)
+
+    def emit_prelude(self, e) -> dict[str, str]:
+        """Lines before every component: the oil away from its reference temperature as two
+        factors, computed once per call, and only where the circuit asks for it (every other
+        circuit's code stays as it was). Returns which parameters they scale."""
+        if "temperature" not in self.effects_on:
+            return {}
+        e.use(walther_viscosity)
+        e.use(temperature_factors)
+        args = ", ".join(e.fluid_th(n) for n in (
+            "temperature.on", "temperature.temperature", "temperature.reference_temperature",
+            "temperature.bulk_modulus_coefficient", "temperature.viscosity", "temperature.viscosity_100"))
+        e.lines += ["# the oil at its temperature (fluid effect `temperature`)",
+                    f"beta_factor, dpt_factor = temperature_factors({args})"]
+        return {"bulk_modulus": "beta_factor", "laminar_pressure_drop": "dpt_factor"}
+
+    def bulk_modulus_at(self, e, p: str) -> str:
+        """β_eff at the pressure p (code), with entrained air and cavitation (eq. 7)."""
+        e.use(effective_bulk_modulus)
+        args = ", ".join([e.fluid("bulk_modulus")] + [e.fluid_th(n) for n in (
+            "entrained_air.on", "entrained_air.air_fraction", "entrained_air.polytropic_exponent", "cavitation.on",
+            "cavitation.vapour_pressure", "cavitation.width", "cavitation.saturation_pressure",
+            "cavitation.released_fraction")])
+        return f"effective_bulk_modulus({p}, {args})"
 
     def validate(self):
         if "temperature" in self.effects_on and self.values.get("temperature.viscosity_100", 0) >= \

@@ -2,6 +2,7 @@
 import math
 
 from ..component import MECHANICAL, SIGNAL, Component, Param, Port, register, state
+from ..rules import Result
 
 G = 9.81
 
@@ -42,6 +43,10 @@ class Boom(Component):
     kernels = (boom_kinematics, boom_acceleration)
     velocity_state = "angular_velocity"
 
+    def symbol(self, pen):
+        pen.poly([(-0.4, -0.3), (-0.25, -0.3), (-0.325, -0.15)])   # the pivot and the boom
+        pen.line([(-0.325, -0.15), (0.45, 0.3)], width=2.5)
+
     def emit(self, e):
         theta, omega = e.state("angle"), e.state("angular_velocity")
         s, r = e.call(boom_kinematics, theta, e.th("base_x"), e.th("base_y"), e.th("rod_eye_distance"),
@@ -80,7 +85,6 @@ class Boom(Component):
 
     def _static_force(self, ctx):
         import numpy as np
-        from ..sizing import Result
         strokes = np.linspace(0, ctx.fact("stroke"), 101)
         forces = [static_force(s, self.values.get) for s in strokes]
         i = int(np.argmax(forces))
@@ -131,6 +135,10 @@ class Mass(Component):
     kernels = (mass_acceleration,)
     velocity_state = "velocity"
 
+    def symbol(self, pen):
+        pen.rect(-0.25, -0.25, 0.5, 0.5)
+        pen.text(0, 0, "m", size=9)
+
     def emit(self, e):
         e.set_motion("mech", e.state("position"), e.state("velocity"))
 
@@ -166,6 +174,10 @@ class MotionSource(Component):
                     "-1 if it grows as the rod retracts", -1.0, 1.0, fit=False),
               Param("offset", "length", 0.0, "rod stroke where the signal's s is zero", -100, 100))
 
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)
+        pen.text(0, 0, "s(t)")
+
     def emit(self, e):
         k = e.th("orientation")
         s = e.sig_in("position") or e.th("position")
@@ -180,6 +192,10 @@ class ForceSource(Component):
     ports = (Port("mech", MECHANICAL, "where it acts (positive: along the net's s)", role="force"),
              Port("value", SIGNAL, "force [N] (optional)", role="in", optional=True, quantity="force"))
     params = (Param("force", "force", 0.0, "force when no signal drives it", -1e9, 1e9),)
+
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)
+        pen.text(0, 0, "F")
 
     def emit(self, e):
         emit_effort(e, "mech", "force", "force")
@@ -200,6 +216,9 @@ class Spring(Component):
     params = (Param("stiffness", "stiffness", None, "spring rate k", 0, 1e12),
               Param("free_position", "length", 0.0, "s where it is relaxed, s0", -100, 100))
 
+    def symbol(self, pen):
+        pen.spring((-0.4, 0.0), (0.4, 0.0))
+
     def emit(self, e):
         s, _ = e.motion("mech")
         f = e.local("force", f"-{e.th('stiffness')} * ({s} - {e.th('free_position')})")
@@ -213,6 +232,12 @@ class Damper(Component):
     doc = "A linear damper to ground: F = -c v."
     ports = (Port("mech", MECHANICAL, "the moving end", role="force"),)
     params = (Param("damping", "damping", None, "damping coefficient c", 0, 1e12),)
+
+    def symbol(self, pen):
+        pen.line([(-0.4, 0), (-0.05, 0)])                        # a dashpot
+        pen.line([(-0.05, -0.15), (-0.05, 0.15)], width=2)
+        pen.line([(-0.15, 0.2), (0.15, 0.2), (0.15, -0.2), (-0.15, -0.2)])
+        pen.line([(0.15, 0), (0.4, 0)])
 
     def emit(self, e):
         _, v = e.motion("mech")
@@ -246,6 +271,11 @@ class EndStop(Component):
         if self.values.get("lower", 0) >= self.values.get("upper", 1):
             return [("upper", "the upper stop must lie above the lower one")]
         return []
+
+    def symbol(self, pen):
+        pen.line([(0.1, -0.3), (0.1, 0.3)], width=2.5)           # a wall, hatched
+        for k in range(5):
+            pen.line([(0.1, -0.25 + 0.12 * k), (0.22, -0.15 + 0.12 * k)], width=0.8)
 
     def emit(self, e):
         s, v = e.motion("mech")

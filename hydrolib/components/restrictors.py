@@ -4,6 +4,7 @@ import math
 
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, register, state
 from ..regularize import clip01, signed_sqrt
+from ..errors import HydroError
 
 
 def orifice_flow(p_a, p_b, cv, dp_t):
@@ -17,6 +18,9 @@ class Volume(Component):
     doc = "Oil volume of a line or block; gives its net a pressure state (eq. 7)."
     ports = (Port("a", HYDRAULIC, "the net this volume belongs to"),)
     params = (Param("volume", "volume", None, "volume V (eq. 7)", 1e-9, 10.0),)
+
+    def symbol(self, pen):
+        pen.ellipse(0, 0, 0.45, 0.6)
 
     def emit(self, e):
         e.volume("a", e.th("volume"))
@@ -42,6 +46,10 @@ class Line(Component):
                                                  "line resistance R = Δp/Q (1e8: 1.4 bar at 87 l/min)",
                                                  0.0, 1e12),)),)
 
+    def symbol(self, pen):
+        pen.line([(-0.45, 0.06), (0.45, 0.06)])
+        pen.line([(-0.45, -0.06), (0.45, -0.06)])
+
     def emit(self, e):
         on = e.on("resistance")
         e.volume("a", f"{e.th('volume')} * (1.0 - 0.5 * {on})")
@@ -50,7 +58,6 @@ class Line(Component):
     def emit_dynamics(self, e):
         on, net_b = e.on("resistance"), e.net_of("b")
         if e.volumes.get(net_b):
-            from ..errors import HydroError
             raise HydroError(f"net '{net_b}' is set by line '{self.name}': move its volume into the line")
         into_b = " + ".join(e.flows.get(net_b, ["0.0"]))
         q = e.local("q_line", f"{on} * ({e.p('a')} - {e.p('b')}) / max({e.th('resistance.coefficient')}, 1.0)")
@@ -68,6 +75,11 @@ class Orifice(Component):
     datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
     kernels = (orifice_flow,)
     assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",)
+
+    def symbol(self, pen):
+        t = [i / 10 - 0.25 for i in range(6)]                  # a restriction: two arcs
+        pen.line([(-0.08 + 2 * ti * ti, ti) for ti in t])
+        pen.line([(0.08 - 2 * ti * ti, ti) for ti in t])
 
     def emit(self, e):
         q = e.call(orifice_flow, e.p("a"), e.p("b"), e.th("flow_coefficient"), e.dp_t())
@@ -104,6 +116,13 @@ class FlowControlValve(Component):
     )
     kernels = (flow_control_flow,)
     assumptions = ("A flow-control valve's compensator settles at once (no spool dynamics, no flow jump at start).",)
+
+    def symbol(self, pen):
+        t = [i / 10 - 0.25 for i in range(6)]                  # an adjustable restriction, compensated
+        pen.line([(-0.08 + 2 * ti * ti, ti) for ti in t])
+        pen.line([(0.08 - 2 * ti * ti, ti) for ti in t])
+        pen.arrow((-0.3, -0.3), (0.3, 0.3))
+        pen.rect(-0.42, -0.32, 0.84, 0.64)
 
     def emit(self, e):
         q = e.call(flow_control_flow, e.p("inlet"), e.p("outlet"), e.sig_in("command") or "1.0",

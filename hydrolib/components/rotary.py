@@ -6,6 +6,9 @@ component (an inertia) owns the rotation, the others add torques to it.
 from ..component import HYDRAULIC, ROTARY, SIGNAL, Component, Param, Port, register, state
 from ..regularize import clip01, sat
 from .mechanics import emit_effort
+from ..design_rules import motor_displacement_min, pump_displacement_min
+from ..errors import HydroError
+from ..rules import Missing, Result
 
 
 def inertia_acceleration(torque, omega, j, b, t_c, w0):
@@ -39,6 +42,11 @@ class RotaryInertia(Component):
     states = (state("angle", "angle", "shaft angle"), state("speed", "shaft_speed", "shaft speed ω"))
     kernels = (inertia_acceleration,)
 
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.25)
+        pen.text(0, 0, "J")
+        pen.line([(-0.45, 0), (-0.25, 0)], width=2.0)
+
     def emit(self, e):
         e.set_motion("shaft", e.state("angle"), e.state("speed"))
 
@@ -58,6 +66,10 @@ class TorqueSource(Component):
     ports = (Port("shaft", ROTARY, "the shaft it acts on", role="force"),
              Port("value", SIGNAL, "torque [N·m] (optional)", role="in", optional=True, quantity="torque"))
     params = (Param("torque", "torque", 0.0, "torque when no signal drives it (positive: forward)", -1e9, 1e9),)
+
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)
+        pen.text(0, 0, "T")
 
     def emit(self, e):
         emit_effort(e, "shaft", "torque", "torque")
@@ -81,6 +93,11 @@ class HydraulicMotor(Component):
     assumptions = ("Hydraulic motors and pumps with constant efficiencies (or a laminar leakage); no "
                    "displacement ripple.",)
 
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)                                   # a motor: the triangle points in
+        pen.poly([(-0.13, 0.3), (0.13, 0.3), (0, 0.12)], fill=True)
+        pen.line([(0.3, 0), (0.45, 0)], width=2.0)
+
     def emit(self, e):
         _, omega = e.motion("shaft")
         q, torque = e.call(motor_flow_torque, e.p("A"), e.p("B"), omega, e.th("displacement"),
@@ -95,8 +112,6 @@ class HydraulicMotor(Component):
         return [self._displacement]
 
     def _displacement(self, ctx):
-        from ..design_rules import motor_displacement_min
-        from ..sizing import Result
         dp = ctx.input("inlet_pressure") - ctx.input("return_pressure")
         ctx.add(self, "motor_displacement_min", Result(
             motor_displacement_min(ctx.fact("load_torque"), dp, self.values["hydromechanical_efficiency"]),
@@ -127,6 +142,13 @@ class Pump(Component):
     doc = "Fixed-displacement pump at a shaft speed (parameter or signal), with volumetric and hydro-mechanical efficiency."
     ports, params = pump_basics("displacement D")
 
+    schematic_source = True
+
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)                                   # ISO 1219: a circle, a filled triangle out
+        pen.poly([(-0.13, 0.1), (0.13, 0.1), (0, 0.3)], fill=True)
+        pen.line([(-0.45, 0), (-0.3, 0)], width=2.0)            # the drive shaft
+
     def emit(self, e):
         n = pump_speed(e, self)
         q = e.local("q", f"{e.th('volumetric_efficiency')} * {e.th('displacement')} * {n}")
@@ -142,8 +164,6 @@ class Pump(Component):
 
 def pump_displacement_rule(comp, ctx, displacement) -> None:
     """The pump (its largest displacement) delivers the actuator's required flow at its speed."""
-    from ..design_rules import pump_displacement_min
-    from ..sizing import Missing, Result
     if "speed" not in comp.given:
         raise Missing(f"'{comp.name}.speed' (the shaft speed is a signal here)")
     ctx.add(comp, "pump_displacement_min", Result(
@@ -154,7 +174,6 @@ def pump_displacement_rule(comp, ctx, displacement) -> None:
 def pump_speed(e, comp) -> str:
     """The shaft speed of a pump: its speed signal, else its parameter; neither is an error."""
     if e.sig_in("speed") is None and "speed" not in comp.given:
-        from ..errors import HydroError
         raise HydroError(f"pump '{comp.name}' has no speed source: give 'speed' (e.g. 1500 rpm) or connect "
                          "its speed port to a signal", e.spec.source.where(("components", comp.name)))
     return e.sig_in("speed") or e.th("speed")
@@ -226,6 +245,14 @@ class VariablePump(Component):
         need = {"signal": "command", "load_sensing": "load_sense"}.get(control)
         return {need: f"control '{control}' reads it"} if need else {}
 
+    schematic_source = True
+
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)                                   # a pump with a variable-displacement arrow
+        pen.poly([(-0.13, 0.1), (0.13, 0.1), (0, 0.3)], fill=True)
+        pen.arrow((-0.32, -0.32), (0.32, 0.3))
+        pen.line([(-0.45, 0), (-0.3, 0)], width=2.0)
+
     def emit(self, e):
         n = pump_speed(e, self)
         eps = e.state("fraction")
@@ -275,6 +302,11 @@ class WinchDrum(Component):
     states = (state("angle", "angle", "drum angle (positive: hoisting)"), state("speed", "shaft_speed", "drum speed ω"))
     kernels = (drum_acceleration,)
     velocity_state = "speed"     # `hold` finds the pressure that holds the load at rest
+
+    def symbol(self, pen):
+        pen.rect(-0.3, -0.25, 0.45, 0.5)                        # a drum and its rope
+        pen.line([(0.15, 0.2), (0.35, 0.2), (0.35, -0.3)])
+        pen.rect(0.27, -0.38, 0.16, 0.1)
 
     def emit(self, e):
         e.set_motion("shaft", e.state("angle"), e.state("speed"))

@@ -1,6 +1,8 @@
 """Signals: the trapezoidal velocity reference (eq. 3, Fig. 10), the controller (section 3.7), profiles."""
 from ..component import SIGNAL, Component, Param, Port, Table, register, state
 from ..regularize import pwl
+from ..design_rules import feedforward_gain, max_velocity
+from ..rules import Result
 
 PROFILE_POINTS = 16
 
@@ -65,7 +67,6 @@ class VelocityReference(Component):
 
     def _max_velocity(self, ctx):
         """v_max of the trapezoidal profile (eq. 3), which the actuator's flow is sized for."""
-        from ..sizing import Result, max_velocity
         v = self.values
         v_max = max_velocity(v["stroke"], v["duration"], v["ramp_time"])
         ctx.add(self, "v_max", Result(v_max, "velocity", "eq. 3", None, None, "maximum velocity"), 3)
@@ -112,7 +113,6 @@ class Controller(Component):
         return [self._gains]
 
     def _gains(self, ctx):
-        from ..sizing import Result, feedforward_gain
         a_p, phi, rated = ctx.fact("piston_area"), ctx.fact("area_ratio"), ctx.fact("rated_flow")
         k1, k2 = feedforward_gain(a_p, rated), feedforward_gain(phi * a_p, rated)
         ctx.add(self, "kv_lift", Result(k1, "inverse_velocity", "eq. 29", self.values["kv_lift"], None, "K_v1"), 11)

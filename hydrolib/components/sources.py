@@ -9,6 +9,12 @@ class Supply(Component):
     ports = (Port("p", HYDRAULIC, "supply port, pressure set", role="pressure"),)
     params = (Param("pressure", "pressure", 210e5, "supply pressure p_S (section 2)", 0, 1e9),)
 
+    schematic_source = True
+
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)                                   # a pump: a circle, a filled triangle out
+        pen.poly([(-0.13, 0.1), (0.13, 0.1), (0, 0.3)], fill=True)
+
     def emit(self, e):
         e.set_pressure("p", e.th("pressure"))
 
@@ -19,6 +25,9 @@ class Tank(Component):
     doc = "Reservoir, the return pressure p_R."
     ports = (Port("t", HYDRAULIC, "tank port, pressure set", role="pressure"),)
     params = (Param("pressure", "pressure", 0.0, "return pressure p_R (section 2)", -1e5, 1e8),)
+
+    def symbol(self, pen):
+        pen.line([(-0.35, 0.2), (-0.35, -0.2), (0.35, -0.2), (0.35, 0.2)])
 
     def emit(self, e):
         e.set_pressure("t", e.th("pressure"))
@@ -32,6 +41,12 @@ class PressureSource(Component):
              Port("value", SIGNAL, "pressure [Pa] (optional)", role="in", optional=True, quantity="pressure"))
     params = (Param("pressure", "pressure", 0.0, "pressure when no signal drives it", -1e5, 1e9),)
 
+    schematic_source = True
+
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)
+        pen.text(0, 0, "p")
+
     def emit(self, e):
         e.set_pressure("out", e.sig_in("value") or e.th("pressure"))
 
@@ -43,6 +58,12 @@ class FlowSource(Component):
     ports = (Port("out", HYDRAULIC, "port the flow enters"),
              Port("value", SIGNAL, "flow [m^3/s] (optional)", role="in", optional=True, quantity="flow"))
     params = (Param("flow", "flow", 0.0, "flow when no signal drives it", -1.0, 1.0),)
+
+    schematic_source = True
+
+    def symbol(self, pen):
+        pen.circle(0, 0, 0.3)
+        pen.text(0, 0, "Q")
 
     def emit(self, e):
         q = e.local("q", e.sig_in("value") or e.th("flow"))

@@ -3,6 +3,8 @@ gas-charged accumulator, the on-off valve."""
 from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register, state
 from ..regularize import clip01, signed_sqrt
 from .valves import check_valve_flow, emit_spring_valve
+from ..design_rules import accumulator_volume_min, relief_setting_min
+from ..rules import Result
 
 
 def pilot_relief_demand(p_p, p_t, p_cr, k_s):
@@ -42,6 +44,12 @@ class ReliefValve(Component):
     assumptions = ("A relief valve opens linearly with the pressure above cracking (no spool dynamics or "
                    "damping orifice).",)
 
+    def symbol(self, pen):
+        pen.rect(-0.3, -0.3, 0.6, 0.6)                          # normally closed, an arrow off-centre,
+        pen.arrow((-0.1, -0.25), (-0.1, 0.25))                  # the spring that sets it, the pilot
+        pen.spring((0.3, 0.0), (0.48, 0.0), turns=3)
+        pen.line([(-0.3, 0.15), (-0.45, 0.15)], width=0.8, dashed=True)
+
     def emit(self, e):
         emit_spring_valve(e, "P", "T")
 
@@ -51,8 +59,6 @@ class ReliefValve(Component):
 
 def relief_setting_rule(comp, ctx) -> None:
     """A relief valve's setting above the working pressure (any relief valve: direct or pilot-operated)."""
-    from ..design_rules import relief_setting_min
-    from ..sizing import Result
     ctx.add(comp, "relief_setting_min", Result(
         relief_setting_min(ctx.input("inlet_pressure"), ctx.input("relief_margin")), "pressure",
         "p_S + margin", comp.values["crack_pressure"], None, "relief setting above the working pressure", "min"), 11)
@@ -82,6 +88,13 @@ class PilotReliefValve(Component):
     kernels = (pilot_relief_demand,)
     assumptions = ("A pilot-operated relief valve's main stage follows its pilot with a first-order lag (no "
                    "pilot flow to tank, no overshoot of the main spool).",)
+
+    def symbol(self, pen):
+        pen.rect(-0.3, -0.3, 0.6, 0.6)
+        pen.arrow((-0.1, -0.25), (-0.1, 0.25))
+        pen.spring((0.3, 0.0), (0.48, 0.0), turns=3)
+        pen.rect(0.05, 0.1, 0.18, 0.15)                          # the pilot stage
+        pen.line([(-0.3, 0.15), (-0.45, 0.15)], width=0.8, dashed=True)
 
     def emit(self, e):
         x = e.state("opening")
@@ -115,6 +128,10 @@ class Accumulator(Component):
     kernels = (accumulator_compliance,)
     assumptions = ("Accumulator gas ideal and polytropic with a fixed exponent; no bladder or piston mass.",)
 
+    def symbol(self, pen):
+        pen.ellipse(0, 0, 0.36, 0.62)                          # a capsule with its gas side on top
+        pen.line([(-0.18, 0.08), (0.18, 0.08)])
+
     def emit(self, e):
         compliance, v_oil = e.call(accumulator_compliance, e.p("a"), e.th("gas_volume"),
                                    e.th("precharge_pressure"), e.th("polytropic_exponent"), e.th("edge_width"), n=2)
@@ -125,8 +142,6 @@ class Accumulator(Component):
         return [self._gas_volume]
 
     def _gas_volume(self, ctx):
-        from ..design_rules import accumulator_volume_min
-        from ..sizing import Result
         pressures, dv = ctx.input("accumulator_pressures"), ctx.input("accumulator_oil_volume")
         if len(pressures) != 2:
             raise ctx.spec.source.error(("sizing", "accumulator_pressures"), "'accumulator_pressures' is two "
@@ -163,6 +178,13 @@ class OnOffValve(Component):
     states = (state("opening", "dimensionless", "spool opening x in [0, 1]"),)
     kernels = (on_off_flow,)
     dynamics_inputs = ("command",)
+
+    def symbol(self, pen):
+        pen.rect(-0.35, -0.25, 0.35, 0.5)                       # two envelopes: open, closed
+        pen.rect(0.0, -0.25, 0.35, 0.5)
+        pen.arrow((-0.3, 0.0), (-0.05, 0.0))
+        pen.line([(0.12, -0.08), (0.18, 0.08)])
+        pen.line([(0.35, -0.1), (0.45, -0.1), (0.45, 0.1), (0.35, 0.1)])   # the solenoid
 
     def emit(self, e):
         q = e.call(on_off_flow, e.p("a"), e.p("b"), e.state("opening"), e.th("flow_coefficient"), e.dp_t())

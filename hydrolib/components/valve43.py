@@ -60,6 +60,15 @@ class Valve43(Component):
             return [("centre_flow_coefficient", f"a {self.choice['centre']} centre needs its passages' Cv")]
         return []
 
+    def symbol(self, pen):
+        for i in (-1, 0, 1):                                    # 4/3: three envelopes, the centre as chosen
+            pen.rect(-0.15 + 0.3 * i - 0.15, -0.25, 0.3, 0.5)
+        pen.arrow((-0.38, -0.18), (-0.22, 0.18))
+        pen.arrow((-0.22, -0.18), (-0.38, 0.18))
+        pen.line([(0.22, -0.18), (0.38, 0.18)])
+        pen.line([(0.38, -0.18), (0.22, 0.18)])
+        pen.text(0, 0, {"closed": "⊥", "open": "×", "tandem": "=", "float": "∥"}.get(self.choice.get("centre"), ""), size=7)
+
     def emit(self, e):
         y, y_dot = e.state("spool"), e.state("spool_velocity")
         e.deriv("spool", y_dot)

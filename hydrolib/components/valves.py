@@ -1,6 +1,10 @@
 """Pressure-controlled valves: the check valve (eq. 12) and the counterbalance valve (eq. 13)."""
+import numpy as np
+
 from ..component import HYDRAULIC, Component, Effect, Param, Port, register, state
 from ..regularize import clip01, follow_band, signed_sqrt
+from ..design_rules import crack_pressure_min, flow_coefficient, pilot_ratio_max
+from ..rules import Result
 
 
 def check_valve_flow(p_in, p_out, p_cr, k_s, cv, dp_t):
@@ -44,6 +48,10 @@ class CheckValve(Component):
     datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
     kernels = (check_valve_flow,)
     assumptions = ("Check valves open linearly above cracking (eq. 12), with no spool dynamics.",)
+
+    def symbol(self, pen):
+        pen.circle(0, 0.05, 0.12)                               # a ball on its seat
+        pen.line([(-0.2, 0.25), (0, -0.12), (0.2, 0.25)])
 
     def emit(self, e):
         emit_spring_valve(e, "inlet", "outlet")
@@ -119,6 +127,12 @@ class CounterbalanceValve(Component):
     assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
                    "CBV opening follows the static pressure balance of eq. 13 (no spool dynamics), as in the paper.")
 
+    def symbol(self, pen):
+        pen.rect(-0.4, -0.3, 0.8, 0.6)                          # an envelope with its flow arrow,
+        pen.arrow((-0.25, -0.22), (0.1, 0.22))                  # the check beside it and a dashed pilot
+        pen.circle(0.22, -0.12, 0.07)
+        pen.line([(0.4, 0), (0.55, 0)], width=0.8, dashed=True)
+
     def emit(self, e):
         # the memory is passed times its switch (1.0 * y when on), which the kernel ignores when
         # off anyway: so the Jacobian's pattern (sparsity.py) knows that it matters only when on
@@ -147,7 +161,6 @@ class CounterbalanceValve(Component):
 
     def _terms_over_run(self, value, sol):
         """(Δp, the sum) at every sample of a run, sorted by Δp."""
-        import numpy as np
         dp = np.atleast_1d(self.port_pressure(sol, "load") - self.port_pressure(sol, "valve"))
         xi = np.broadcast_to(sol[f"{self.name}.opening"], dp.shape)
         c = [value(n) for n, _ in FLOW_TERMS]
@@ -171,24 +184,48 @@ class CounterbalanceValve(Component):
         return f"the flow would run from low to high pressure at Δp = {dp[wrong][0] / 1e5:.3g} bar" if wrong.any() else ""
 
     # --- sizing (section 4): Cv (eq. 6), crack pressure (eq. 22), pilot ratio (eq. 23-25) ----------
+    def bench_estimates(self, model, experiments) -> dict[str, dict]:
+        """The paper's own identification of k_s from a bench test (eq. 14-16): ξ_est1 = Q/(Cv √(p2 −
+        p1)) from the flow (eq. 14), ξ_est2 = (p2 + ψ p3 − p_cr)/k_s from the pressures (eq. 15); in
+        least squares over the samples where the valve is partly open, 1/k_s = Σ a·ξ_est1 / Σ a²
+        with a = p2 + ψ p3 − p_cr. Only on the bench's columns (Q, p1, p3 in, p2 out) and with one CBV."""
+        if sum(type(c) is type(self) for c in model.spec.components.values()) != 1:
+            return {}
+        th = model.theta()
+        psi, p_cr, cv = (model.value(th, f"{self.name}.{k}") for k in ("pilot_ratio", "crack_pressure", "flow_coefficient"))
+        num = den = 0.0
+        n = 0
+        for exp in experiments:
+            if not ({"Q", "p1", "p3"} <= set(exp.inputs) and "p2" in exp.outputs):
+                return {}
+            q, p1, p3 = (np.interp(exp.t, *exp.inputs[k]) for k in ("Q", "p1", "p3"))
+            p2 = exp.outputs["p2"]
+            dp = p2 - p1
+            with np.errstate(invalid="ignore", divide="ignore"):
+                xi1 = q / (cv * np.sqrt(np.where(dp > 1e5, dp, np.nan)))       # eq. 14
+            a = p2 + psi * p3 - p_cr                                              # eq. 15 times k_s
+            ok = np.isfinite(xi1) & (xi1 > 0.05) & (xi1 < 0.95) & (a > 0)        # partly open
+            num, den, n = num + float(a[ok] @ a[ok]), den + float(a[ok] @ xi1[ok]), n + int(ok.sum())
+        if n < 10 or den <= 0:
+            return {}
+        return {"spring_stiffness_eq14_16": {"value": num / den / 1e5, "unit": "bar", "samples": n,
+                                             "doc": "the paper's own eq. 14-16 estimate of k_s"}}
+
     def sizing_rules(self):
         return [self._flow_coefficient, self._crack_pressure, self._pilot_ratio]
 
     def _flow_coefficient(self, ctx):
-        from ..sizing import Result, flow_coefficient
         q, dp = ctx.input("cbv_datasheet")
         ctx.add(self, "cbv_cv", Result(flow_coefficient(q, dp), "flow_coefficient", "eq. 6",
                                        self.values["flow_coefficient"], None, "CBV Cv from its datasheet point"), 7)
 
     def _crack_pressure(self, ctx):
-        from ..sizing import Result, crack_pressure_min
         p_load = ctx.input("max_force") / ctx.fact("piston_area")
         ctx.add(self, "crack_pressure_min", Result(crack_pressure_min(p_load, ctx.input("crack_factor")), "pressure",
                                                    "eq. 22", self.values["crack_pressure"], None,
                                                    "CBV cracking pressure, 1.3·F_max/A_p", "min"), 8)
 
     def _pilot_ratio(self, ctx):
-        from ..sizing import Result, pilot_ratio_max
         f, eta, a_p, phi = ctx.input("max_force"), ctx.input("efficiency"), ctx.fact("piston_area"), ctx.fact("area_ratio")
         p3, p_cr, psi = ctx.input("rod_side_margin"), self.values["crack_pressure"], self.values["pilot_ratio"]
         psi_max = pilot_ratio_max(p_cr, f, eta, a_p, p3, phi)
@@ -241,6 +278,12 @@ class PressureReducingValve(Component):
     datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
     kernels = (reducing_valve_flow,)
 
+    def symbol(self, pen):
+        pen.rect(-0.3, -0.3, 0.6, 0.6)                          # normally open, the outlet piloted
+        pen.arrow((0.0, -0.25), (0.0, 0.25))
+        pen.spring((0.3, 0.0), (0.48, 0.0), turns=3)
+        pen.line([(-0.3, -0.15), (-0.45, -0.15)], width=0.8, dashed=True)
+
     def emit(self, e):
         q = e.call(reducing_valve_flow, e.p("P"), e.p("A"), e.th("setting"), e.th("spring_stiffness"),
                    e.th("flow_coefficient"), e.dp_t())
@@ -260,6 +303,10 @@ class ShuttleValve(Component):
               1.0, 1e7, fit=False),
     )
     kernels = (shuttle_flows,)
+
+    def symbol(self, pen):
+        pen.rect(-0.4, -0.2, 0.8, 0.4)                          # a ball between two seats
+        pen.circle(0, 0, 0.12)
 
     def emit(self, e):
         q_a, q_b = e.call(shuttle_flows, e.p("A"), e.p("B"), e.p("C"), e.th("flow_coefficient"),
@@ -283,6 +330,11 @@ class PilotCheckValve(Component):
     )
     datasheet = {"flow_coefficient": ("nominal_flow", "nominal_pressure_drop")}
     kernels = (pilot_check_flow,)
+
+    def symbol(self, pen):
+        pen.circle(0, 0.05, 0.12)
+        pen.line([(-0.2, 0.25), (0, -0.12), (0.2, 0.25)])
+        pen.line([(0.2, 0.0), (0.45, 0.0)], dashed=True)        # the pilot that opens it
 
     def emit(self, e):
         q = e.call(pilot_check_flow, e.p("inlet"), e.p("outlet"), e.p("pilot"), e.th("crack_pressure"),

@@ -1,0 +1,111 @@
+"""The component protocol (issue 25): the core asks components, it does not name them.
+
+Read from the source with ast, so that a new special case fails here before it spreads:
+- nothing outside hydrolib/components/ compares a component's type with a registered type name
+  (`comp.type == "directional_valve"`, `kind in ("supply", ...)`) or imports a component module;
+- the module graph of hydrolib, imports inside functions counted, has no cycle.
+"""
+import ast
+from pathlib import Path
+
+from hydrolib.component import REGISTRY
+
+ROOT = Path(__file__).resolve().parents[1]
+LIBRARY = ROOT / "hydrolib"
+OUTSIDE = [p for p in [*LIBRARY.rglob("*.py"), *(ROOT / "cli").rglob("*.py"), *(ROOT / "reports").rglob("*.py")]
+           if "components" not in p.relative_to(ROOT).parts]
+TYPE_WORDS = ("type", "kind")   # what a type test compares: comp.type, type_, kind
+
+
+def _names(node) -> list[str]:
+    """The string constants of a node: "x", or ("x", "y")."""
+    if isinstance(node, ast.Constant) and isinstance(node.value, str):
+        return [node.value]
+    if isinstance(node, (ast.Tuple, ast.List, ast.Set)):
+        return [v for e in node.elts for v in _names(e)]
+    return []
+
+
+def _is_type(node) -> bool:
+    name = node.attr if isinstance(node, ast.Attribute) else node.id if isinstance(node, ast.Name) else ""
+    return any(w in name.lower() for w in TYPE_WORDS)
+
+
+def type_tests(path: Path) -> list[str]:
+    found = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Compare):
+            sides = [node.left, *node.comparators]
+            if any(_is_type(s) for s in sides) and any(n in REGISTRY for s in sides for n in _names(s)):
+                found.append(f"{path.relative_to(ROOT)}:{node.lineno}")
+        if isinstance(node, ast.Call) and any(n in REGISTRY for a in node.args for n in _names(a)) and \
+                isinstance(node.func, ast.Attribute) and "type" in node.func.attr:
+            found.append(f"{path.relative_to(ROOT)}:{node.lineno}")
+    return found
+
+
+def test_no_code_outside_the_components_tests_a_type_by_name():
+    found = [hit for p in OUTSIDE for hit in type_tests(p)]
+    assert found == [], "ask the component (a hook on Component) instead of naming its type: " + ", ".join(found)
+
+
+def test_the_guard_finds_a_type_test_where_there_is_one(tmp_path):
+    """The guard itself can fail: the schematic's old branch and the loader's old DCV test are found."""
+    sample = tmp_path / "sample.py"
+    sample.write_text('def f(c, kind):\n    if c.type == "directional_valve":\n        pass\n'
+                      '    return kind in ("supply", "pressure_source")\n')
+    sample = sample.rename(ROOT / "tests" / "_protocol_sample.py")
+    try:
+        assert len(type_tests(sample)) == 2
+    finally:
+        sample.unlink()
+
+
+def _module(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imports(path: Path, modules: set[str]) -> set[str]:
+    """Modules of `modules` that a file imports, at the top or inside a function."""
+    here = _module(path)
+    package = here if path.name == "__init__.py" else here.rsplit(".", 1)[0]
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parts = package.split(".")
+                base = ".".join(parts[:len(parts) - node.level + 1] + ([node.module] if node.module else []))
+            for a in node.names:
+                out.add(f"{base}.{a.name}" if f"{base}.{a.name}" in modules else base)
+        elif isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+    return (out & modules) - {here}
+
+
+def test_no_module_outside_the_components_imports_a_component_module():
+    modules = {_module(p) for p in LIBRARY.rglob("*.py")}
+    parts = {m for m in modules if m.startswith("hydrolib.components.")}
+    found = {f"{p.relative_to(ROOT)} imports {m}" for p in OUTSIDE for m in _imports(p, modules | parts) & parts}
+    assert not found, sorted(found)
+
+
+def test_the_module_graph_has_no_cycle_with_lazy_imports_counted():
+    files = {_module(p): p for p in LIBRARY.rglob("*.py")}
+    graph = {m: _imports(p, set(files)) for m, p in files.items()}
+    cycles, state = [], {}
+
+    def visit(m, stack):
+        state[m] = "open"
+        for n in sorted(graph[m]):
+            if state.get(n) == "open":
+                cycles.append(" -> ".join(stack[stack.index(n):] + [n]))
+            elif n not in state:
+                visit(n, stack + [n])
+        state[m] = "done"
+
+    for m in sorted(graph):
+        if m not in state:
+            visit(m, [m])
+    assert not cycles, cycles
