@@ -6,6 +6,8 @@ Read from the source with ast, so that a new special case fails here before it s
 - the module graph of hydrolib, imports inside functions counted, has no cycle.
 """
 import ast
+
+import pytest
 from pathlib import Path
 
 from hydrolib.component import REGISTRY
@@ -109,3 +111,43 @@ def test_the_module_graph_has_no_cycle_with_lazy_imports_counted():
         if m not in state:
             visit(m, [m])
     assert not cycles, cycles
+
+
+def test_the_readmes_component_is_one_file_and_charges_a_volume_as_a_laminar_leak(tmp_path):
+    """The README's 'how to add a component' code, run as the one file it says it is: a supply
+    charging a volume through it follows p(t) = p_S (1 - exp(-β G t / V)) (own formula)."""
+    import importlib.util
+    import math
+    import re
+
+    from hydrolib.circuit import loads_circuit
+    from hydrolib.compiler import compile_circuit
+    from hydrolib.simulate import simulate
+    readme = (ROOT / "README.md").read_text()
+    code = re.search(r"### How to add a component.*?```python\n(.*?)```", readme, re.S).group(1)
+    (tmp_path / "_readme_part.py").write_text(code)   # a file: the compiler reads its kernels' source
+    found = importlib.util.spec_from_file_location("hydrolib.components._readme_part", tmp_path / "_readme_part.py")
+    try:
+        found.loader.exec_module(importlib.util.module_from_spec(found))
+        spec = loads_circuit("""
+name: leak
+fluid: {bulk_modulus: 1.0e9 Pa}
+components:
+  supply: {type: supply, pressure: 100 bar}
+  leak: {type: laminar_leak, conductance: 1.0e-11 m^3/s/Pa}
+  hose: {type: volume, volume: 1 l}
+connections:
+  inlet: [supply.p, leak.a]
+  node: [leak.b, hose.a]
+outputs:
+  p: {signal: node.p, unit: bar}
+metrics: {t_end: 0.3 s}
+""")
+        model = compile_circuit(spec)
+        sol = simulate(model, 0.3)
+        tau = 1e-3 / (1e9 * 1e-11)   # V / (β G) = 0.1 s
+        for t in (0.05, 0.1, 0.2):
+            i = int(round(t * 1000))
+            assert sol["p"][i] == pytest.approx(100e5 * (1 - math.exp(-sol.t[i] / tau)), rel=1e-4)
+    finally:
+        REGISTRY.pop("laminar_leak", None)
