@@ -42,6 +42,12 @@ def compile_circuit(spec: CircuitSpec, emit: frozenset[str] = frozenset()) -> Co
     return CompiledModel(spec, layout, source)
 
 
+def _flat_pattern(a: np.ndarray) -> str:
+    """A boolean array as one expression of its true entries' flat indices."""
+    idx = np.flatnonzero(a).tolist()
+    return f"np.isin(np.arange({a.size}), np.array({idx}, dtype=np.int64)).reshape({', '.join(map(str, a.shape))})"
+
+
 def check_signals(spec: CircuitSpec, layout: Layout) -> None:
     """Each output names a signal that exists, and each declared unit fits its quantity."""
     from .circuit import CircuitErrors, did_you_mean
@@ -441,11 +447,12 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
     parts = [f"N_REC = {max(1, len(e.layout.records))}", "P_ATM = 1e5",
              "# a compile-time constant, so that the integrator's small loops are unrolled",
              f"N_STATES = {n}",
-             "# the Jacobian's structure (sparsity.py): always, and per effect switch (index, on?)",
-             f"JAC_BASE = np.array({base.astype(int).tolist()}, dtype=np.bool_).reshape({n}, {n + 1})",
+             "# the Jacobian's structure (sparsity.py): always, and per effect switch (index, on?),",
+             "# written as the flat indices of its entries (a dense literal grows with n²)",
+             f"JAC_BASE = {_flat_pattern(base)}",
              f"JAC_GATE_INDEX = np.array({[g[0] for g in gates]}, dtype=np.int64)",
              f"JAC_GATE_ON = np.array({[bool(g[1]) for g in gates]}, dtype=np.bool_)",
-             f"JAC_GATE_EXTRA = np.array({extra.tolist()}, dtype=np.bool_).reshape({m}, {n}, {n + 1})", ""]
+             f"JAC_GATE_EXTRA = {_flat_pattern(extra.astype(bool))}", ""]
     for fn in kernels:
         parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
     names = index_names(e.layout)

@@ -69,20 +69,45 @@ def _pattern(source: str) -> dict[str, np.ndarray]:
     return out
 
 
-def c_source(source: str, n_states: int, n_rec: int) -> str:
+def c_source(source: str, n_states: int, n_rec: int, pivot_min: float = 1e-10) -> str:
     """The whole C text of one circuit's simulation library."""
     jac = _pattern(source)
     n_gate = int(jac["JAC_GATE_INDEX"].size)
-    extra = jac["JAC_GATE_EXTRA"].reshape(n_gate, -1) if n_gate else np.zeros((1, 1))
+    extra = jac["JAC_GATE_EXTRA"].reshape(n_gate, -1) if n_gate else np.zeros((0, 1), bool)
+    gate_idx = [np.flatnonzero(e) for e in extra]
+    base_idx = np.flatnonzero(jac["JAC_BASE"])
     tab = _tableau()
     lines = ["#include <math.h>", f"#define NS {n_states}", f"#define NR {max(1, n_rec)}", f"#define NG {n_gate}",
-             _c_array("JAC_BASE", jac["JAC_BASE"].astype(int).ravel(), "unsigned char"),
+             f"#define JAC_BASE_NNZ {base_idx.size}",   # the pattern as flat indices (dense: n² text)
+             _c_array("JAC_BASE_IDX", base_idx, "long"),
              _c_array("JAC_GATE_INDEX", jac["JAC_GATE_INDEX"], "long"),
              _c_array("JAC_GATE_ON", jac["JAC_GATE_ON"].astype(int), "unsigned char"),
-             _c_array("JAC_GATE_EXTRA", extra.astype(int), "unsigned char"),
+             _c_array("JAC_GATE_PTR", np.cumsum([0] + [g.size for g in gate_idx]), "long"),
+             _c_array("JAC_GATE_IDX", np.concatenate(gate_idx) if gate_idx else np.zeros(0, int), "long"),
              f"#define RO_GAMMA {float(tab.pop('RO_GAMMA'))!r}"]
     lines += [_c_array(k, v, "double") for k, v in tab.items()]
+    lines += _sparse_arrays(jac, n_states) + [f"#define PIVOT_MIN {pivot_min!r}"]
     return "\n".join(lines) + "\n\n" + translate(source, host_inputs=False) + "\n" + _TEMPLATE.read_text()
+
+
+# Above this many states the integrator factorises its iteration matrix sparse (solver/rodas.c),
+# pivots in the structure's order; one below PIVOT_MIN (c_source's pivot_min, chosen 1e-10) times
+# the largest entry of its row makes that step fall back to the dense inverse with partial pivoting;
+# below, the dense inverse is as fast or faster and keeps every bundled circuit's numbers, bit for
+# bit, the numba module's (chosen from bench/bench_scale.py: the two cross between 10 and 20).
+SPARSE_MIN = 16
+
+
+def _sparse_arrays(jac: dict, n: int) -> list[str]:
+    if n <= SPARSE_MIN:
+        return ["#define SPARSE 0", "#define LU_NNZ 0"]
+    from .sparsity import lu_structure
+    extras = list(jac["JAC_GATE_EXTRA"]) if jac["JAC_GATE_INDEX"].size else []
+    lu = lu_structure(np.asarray(jac["JAC_BASE"], bool), [np.asarray(e, bool) for e in extras])
+    return ["#define SPARSE 1", f"#define LU_NNZ {lu['LU_COL'].size}",
+            _c_array("PERM", lu["PERM"], "int"), _c_array("LU_PTR", lu["LU_PTR"], "long"),
+            _c_array("LU_COL", lu["LU_COL"], "int"), _c_array("LU_DIAG", lu["LU_DIAG"], "long"),
+            _c_array("M_SRC", lu["M_SRC"], "long")]
 
 
 def build(text, cc: str, stem: str = "hydro_c", key: str | None = None) -> Path:

@@ -108,3 +108,41 @@ def _const_index(sub: ast.Subscript) -> int | None:
 
 def _dense(n: int) -> np.ndarray:
     return np.ones((n, n + 1), dtype=bool)
+
+
+def lu_structure(base, extras) -> dict[str, np.ndarray]:
+    """The structure of M = I/(h γ) - J for the C integrator's sparse L U (solver/rodas.c): an
+    order that keeps the fill small, and the fill itself, found once at compile time.
+
+    The pattern is the union of every switch's (the structure must hold whatever theta sets), with
+    the diagonal. The order is scipy's reverse Cuthill-McKee on its symmetric part (a kept library:
+    a hose's chain stays a band, ten cranes stay ten blocks); the fill is the symbolic elimination
+    in that order, without pivoting (the C code falls back to the dense inverse on a small pivot).
+    Returns PERM (position -> state), LU_PTR, LU_COL (row-wise, sorted), LU_DIAG and M_SRC (the
+    dense index of J each entry comes from, -1 for fill)."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+    n = base.shape[0]
+    full = base[:, :n].copy()
+    for extra in extras:
+        full |= extra[:, :n]
+    full |= np.eye(n, dtype=bool)
+    perm = np.asarray(reverse_cuthill_mckee(csr_matrix(full | full.T), symmetric_mode=True), dtype=np.int64)
+    where = np.empty(n, dtype=np.int64)
+    where[perm] = np.arange(n)
+    rows = [set(where[np.nonzero(full[perm[i]])[0]].tolist()) for i in range(n)]
+    upper: list[list[int]] = []
+    for i in range(n):            # row i gains the upper part of every row k it eliminates with
+        row = rows[i]
+        for k in sorted(c for c in row if c < i):
+            row.update(upper[k])
+        upper.append(sorted(c for c in row if c > i))
+    ptr, col, diag, src = [0], [], [], []
+    for i in range(n):
+        cols = sorted(rows[i])
+        diag.append(ptr[-1] + cols.index(i))
+        col += cols
+        src += [int(perm[i] * n + perm[j]) if full[perm[i], perm[j]] else -1 for j in cols]
+        ptr.append(len(col))
+    return {"PERM": perm, "LU_PTR": np.array(ptr, np.int64), "LU_COL": np.array(col, np.int64),
+            "LU_DIAG": np.array(diag, np.int64), "M_SRC": np.array(src, np.int64)}

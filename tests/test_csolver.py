@@ -125,3 +125,49 @@ def _batch_p2(th):
     from hydrolib.simulate import simulate_batch
     model, _ = load_model(ROOT / "circuits" / "crane.yaml")
     return simulate_batch(model, thetas=th, t_end=1.0, keep=["p2"])[0]["p2"]
+
+
+def _chain(n):
+    """A supply, n orifice + volume segments, a throttle to tank: a chain of n pressure states."""
+    comps = ["  supply: {type: supply, pressure: 100 bar}", "  tank: {type: tank}",
+             "  throttle: {type: orifice, nominal_flow: 5 l/min, nominal_pressure_drop: 50 bar}"]
+    nets = ["  n_in: [supply.p, r0.a]", "  n_out: [throttle.b, tank.t]"]
+    for i in range(n):
+        comps += [f"  r{i}: {{type: orifice, nominal_flow: 5 l/min, nominal_pressure_drop: 1 bar}}",
+                  f"  v{i}: {{type: volume, volume: 0.05 l}}"]
+        nets.append(f"  n{i}: [r{i}.b, v{i}.a, {f'r{i + 1}.a' if i + 1 < n else 'throttle.a'}]")
+    return "\n".join(["name: chain", "fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.001 bar}",
+                      "components:", *comps, "connections:", *nets, "metrics: {t_end: 0.2 s}", ""])
+
+
+@needs_cc
+def test_a_large_circuit_factorises_sparse_and_agrees_with_the_dense_twin():
+    """Above SPARSE_MIN states the C integrator solves with its sparse L U (an order from reverse
+    Cuthill-McKee, no fill on a chain). Against the numba module's dense inverse on the same chain:
+    the same trajectory to rounding; and with every pivot declared too small (pivot_min = 1e300),
+    each step falls back to the dense inverse and the numbers are the numba module's bit for bit."""
+    from hydrolib.circuit import loads_circuit
+    from hydrolib.compiler import compile_circuit
+    n = csolver.SPARSE_MIN + 8
+    model = compile_circuit(loads_circuit(_chain(n)))
+    c_sparse = simulate(model, 1.0)
+    source = csolver.c_source(model.source, n, len(model.layout.records))
+    assert "#define SPARSE 1" in source and "#define LU_NNZ" in source
+    saved = model._modules["c"]
+    try:
+        lib = csolver.build(csolver.c_source(model.source, n, len(model.layout.records), pivot_min=1e300),
+                            csolver.compiler(), stem="hydro_fallback")
+        model._modules["c"] = csolver.CModule(lib, n, len(model.layout.records))
+        c_dense = simulate(model, 1.0)
+        model._modules["c"] = None
+        nb = simulate(model, 1.0)
+    finally:
+        model._modules["c"] = saved
+    assert np.array_equal(c_dense.y, nb.y) and c_dense.stats["steps"] == nb.stats["steps"]
+    np.testing.assert_allclose(c_sparse.y, nb.y, rtol=1e-7, atol=1.0)   # Pa: rounding through the step control
+    # the steady chain: every segment's orifice passes the throttle's flow, turbulent (Δp ≫ Δp_t),
+    # Σ (q/Cv)² = p_S (own formula, eq. 4-6)
+    cv_r, cv_t = 5 / 6e4 / 1e5 ** 0.5, 5 / 6e4 / 50e5 ** 0.5
+    q = (100e5 / (n / cv_r ** 2 + 1 / cv_t ** 2)) ** 0.5
+    end = c_sparse.y[-1, model.layout.state_index[f"n{n - 1}.p"]]
+    assert end == pytest.approx((q / cv_t) ** 2, rel=1e-3)

@@ -3,12 +3,60 @@
    (tested on the bundled circuits). Edit both files together.
 
    csolver.py puts before this text: <math.h>, NS (states), NR (records), NG (effect gates), the
-   Jacobian pattern JAC_BASE, JAC_GATE_INDEX, JAC_GATE_ON, JAC_GATE_EXTRA, the tableau RO_* from
+   Jacobian pattern as flat indices JAC_BASE_IDX, JAC_GATE_INDEX, JAC_GATE_ON, JAC_GATE_PTR, JAC_GATE_IDX, (for
+   NS > csolver.SPARSE_MIN) the sparse L U structure, the tableau RO_* from
    rodas.py, and the circuit's kernels with k_rhs and k_deriv (ctranslate.py). */
 #include <stdlib.h>
 #include <string.h>
 
 #define NSX (NS > 0 ? NS : 1)
+
+#if SPARSE
+/* Large circuits (NS > csolver.SPARSE_MIN): the iteration matrix M = I/(h γ) - J factorised as
+   L U on the structure csolver.py found from the Jacobian pattern (a minimum-degree order PERM,
+   its fill, row i's columns LU_COL[LU_PTR[i]..LU_PTR[i+1]) sorted, the diagonal at LU_DIAG[i],
+   M_SRC the dense index of J it comes from or -1 for fill), then solved by substitution: O(nnz)
+   a step instead of the dense inverse's O(n³). The pivots are taken in that order, without a
+   search: one that is small against its row (or not finite) returns 0, and the step falls back to
+   the dense Gauss-Jordan with partial pivoting below, so a hard matrix costs time, not accuracy. */
+static int sparse_lu(const double *jac, double g, double *lu, double *w) {
+    for (int i = 0; i < NS; i++) {
+        const long a = LU_PTR[i], b = LU_PTR[i + 1], d = LU_DIAG[i];
+        double big = 0.0;
+        for (long q = a; q < b; q++) {
+            const long src = M_SRC[q];
+            double v = src >= 0 ? -jac[src] : 0.0;
+            if (q == d) v += g;
+            w[LU_COL[q]] = v;
+            if (fabs(v) > big) big = fabs(v);
+        }
+        for (long q = a; q < d; q++) {
+            const int k = LU_COL[q];
+            const double l = w[k] / lu[LU_DIAG[k]];
+            w[k] = l;
+            for (long r = LU_DIAG[k] + 1; r < LU_PTR[k + 1]; r++) w[LU_COL[r]] -= l * lu[r];
+        }
+        const double piv = w[i];
+        if (!isfinite(piv) || !(fabs(piv) > PIVOT_MIN * big)) return 0;
+        for (long q = a; q < b; q++) lu[q] = w[LU_COL[q]];
+    }
+    return 1;
+}
+
+static void sparse_solve(const double *lu, const double *b, double *x, double *z) {
+    for (int i = 0; i < NS; i++) {
+        double s = b[PERM[i]];
+        for (long q = LU_PTR[i]; q < LU_DIAG[i]; q++) s -= lu[q] * z[LU_COL[q]];
+        z[i] = s;
+    }
+    for (int i = NS - 1; i >= 0; i--) {
+        double s = z[i];
+        for (long q = LU_DIAG[i] + 1; q < LU_PTR[i + 1]; q++) s -= lu[q] * z[LU_COL[q]];
+        z[i] = s / lu[LU_DIAG[i]];
+    }
+    for (int i = 0; i < NS; i++) x[PERM[i]] = z[i];
+}
+#endif
 
 static int invert(double *m, double *inv) {
     /* inv = m^-1 by Gauss-Jordan with partial pivoting (m is overwritten); 0 if singular */
@@ -55,10 +103,11 @@ static double error_norm(const double *e, const double *y, const double *y1, dou
 static int jacobian_structure(const double *th, unsigned char *pattern, long *color) {
     /* the pattern for this theta's effect switches; greedy colouring, densest column first */
     const int n = NS, w = NS + 1;
-    memcpy(pattern, JAC_BASE, sizeof(unsigned char) * n * w);
+    memset(pattern, 0, sizeof(unsigned char) * n * w);
+    for (long q = 0; q < JAC_BASE_NNZ; q++) pattern[JAC_BASE_IDX[q]] = 1;
     for (int g = 0; g < NG; g++)
         if ((th[JAC_GATE_INDEX[g]] > 0.5) == JAC_GATE_ON[g])
-            for (int k = 0; k < n * w; k++) pattern[k] |= JAC_GATE_EXTRA[g][k];
+            for (long q = JAC_GATE_PTR[g]; q < JAC_GATE_PTR[g + 1]; q++) pattern[JAC_GATE_IDX[q]] = 1;
     int order[NS + 1], count[NS + 1];
     for (int j = 0; j < w; j++) {
         count[j] = 0;
@@ -92,8 +141,10 @@ static int jacobian_structure(const double *th, unsigned char *pattern, long *co
 
 static int jacobian(double t, double *y, const double *f0, const double *th, const double *tab, long cols,
                     const double *typ, double *jac, double *ft, double *tmp, double *dys,
-                    const unsigned char *pattern, const long *color, int n_color) {
-    /* forward differences, one rhs call per colour; column n is t */
+                    const long *col_ptr, const int *col_row, const long *color, int n_color) {
+    /* forward differences, one rhs call per colour; column n is t. Only the pattern's rows of each
+       column are written (col_ptr/col_row, the pattern by columns): the rest of jac and ft stays
+       the zero it was set to, and a column costs its entries, not n. */
     const int n = NS, w = NS + 1;
     for (int j = 0; j < n; j++) {
         dys[j] = y[j];
@@ -111,8 +162,9 @@ static int jacobian(double t, double *y, const double *f0, const double *th, con
         for (int j = 0; j < w; j++) {
             if (color[j] != c) continue;
             if (j < n) y[j] = dys[j];
-            for (int i = 0; i < n; i++) {
-                const double v = pattern[i * w + j] ? (tmp[i] - f0[i]) / dys[w + j] : 0.0;
+            for (long q = col_ptr[j]; q < col_ptr[j + 1]; q++) {
+                const int i = col_row[q];
+                const double v = (tmp[i] - f0[i]) / dys[w + j];
                 if (j < n) jac[i * n + j] = v;
                 else ft[i] = v;
             }
@@ -123,14 +175,22 @@ static int jacobian(double t, double *y, const double *f0, const double *th, con
 
 static int rodas_step(double t, double h, const double *y, const double *f0, const double *jac, const double *ft,
                       const double *th, const double *tab, long cols, double *mat, double *jinv, double *ks,
-                      double *ys, double *fs, double *y1) {
+                      double *ys, double *fs, double *y1, double *lu, double *w) {
     const int n = NS;
     const double g = 1.0 / (h * RO_GAMMA);
-    for (int i = 0; i < n; i++) {
-        for (int j = 0; j < n; j++) mat[i * n + j] = -jac[i * n + j];
-        mat[i * n + i] += g;
+    int sparse = 0;
+#if SPARSE
+    sparse = sparse_lu(jac, g, lu, w);
+#else
+    (void)lu; (void)w;
+#endif
+    if (!sparse) {
+        for (int i = 0; i < n; i++) {
+            for (int j = 0; j < n; j++) mat[i * n + j] = -jac[i * n + j];
+            mat[i * n + i] += g;
+        }
+        if (!invert(mat, jinv)) return 0;
     }
-    if (!invert(mat, jinv)) return 0;
     const double h_inv = 1.0 / h;
     for (int s = 0; s < 6; s++) {
         if (s == 0) {
@@ -149,6 +209,12 @@ static int rodas_step(double t, double h, const double *y, const double *f0, con
             const double c = RO_C[s][j] * h_inv;
             for (int i = 0; i < n; i++) ys[i] += c * ks[j * n + i];
         }
+#if SPARSE
+        if (sparse) {
+            sparse_solve(lu, ys, ks + s * n, w);
+            continue;
+        }
+#endif
         for (int i = 0; i < n; i++) {
             double acc = 0.0;
             for (int j = 0; j < n; j++) acc += jinv[i * n + j] * ys[j];
@@ -177,13 +243,27 @@ long hydro_integrate(const double *y0, const double *th, const double *tab, long
                      double *y_out, double *stats, double *y_last) {
     const int n = NS;
     if (n == 0) { stats[4] = t_out[n_out - 1]; return 0; }
-    double *work = malloc(sizeof(double) * (size_t)(14 * n + 3 * n * n + 2 * (n + 1)));
+    double *work = malloc(sizeof(double) * (size_t)(15 * n + 3 * n * n + 2 * (n + 1) + LU_NNZ));
     double *y = work, *f0 = y + n, *f1 = f0 + n, *ft = f1 + n, *tmp = ft + n, *ys = tmp + n, *fs = ys + n;
     double *y1 = fs + n, *ks = y1 + n, *jac = ks + 6 * n, *mat = jac + n * n, *jinv = mat + n * n;
-    double *dys = jinv + n * n;
-    unsigned char pattern[NSX * (NS + 1)];
+    double *dys = jinv + n * n, *w = dys + 2 * (n + 1), *lu = w + n;
+    unsigned char *pattern = malloc((size_t)NSX * (NS + 1));   /* on the heap: n² bytes at 1000 states */
     long color[NS + 1];
     const int n_color = jacobian_structure(th, pattern, color);
+    long *col_ptr = malloc(sizeof(long) * (size_t)(n + 2));
+    long nnz = 0;
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i < n; i++) nnz += pattern[i * (n + 1) + j];
+    int *col_row = malloc(sizeof(int) * (size_t)(nnz > 0 ? nnz : 1));
+    nnz = 0;
+    for (int j = 0; j <= n; j++) {
+        col_ptr[j] = nnz;
+        for (int i = 0; i < n; i++)
+            if (pattern[i * (n + 1) + j]) col_row[nnz++] = i;
+    }
+    col_ptr[n + 1] = nnz;
+    memset(jac, 0, sizeof(double) * (size_t)n * n);   /* entries outside the pattern: zero, always */
+    memset(ft, 0, sizeof(double) * (size_t)n);
     for (int i = 0; i < n; i++) y[i] = y0[i];
     double t = t_out[0];
     const double t_end = t_out[n_out - 1];
@@ -199,11 +279,11 @@ long hydro_integrate(const double *y0, const double *th, const double *tab, long
         h = clip_step(h, h_max);
         if (t + 1.01 * h > t_end) h = t_end - t;
         if (need_jac) {
-            nfev += jacobian(t, y, f0, th, tab, cols, typ, jac, ft, tmp, dys, pattern, color, n_color);
+            nfev += jacobian(t, y, f0, th, tab, cols, typ, jac, ft, tmp, dys, col_ptr, col_row, color, n_color);
             njac += 1;
             need_jac = 0;
         }
-        if (!rodas_step(t, h, y, f0, jac, ft, th, tab, cols, mat, jinv, ks, ys, fs, y1)) { status = 2; break; }
+        if (!rodas_step(t, h, y, f0, jac, ft, th, tab, cols, mat, jinv, ks, ys, fs, y1, lu, w)) { status = 2; break; }
         nfev += 5;
         const double err = error_norm(ks + 5 * n, y, y1, rtol, atol);
         if (err <= 1.0) {
@@ -238,6 +318,9 @@ long hydro_integrate(const double *y0, const double *th, const double *tab, long
     stats[0] = nfev; stats[1] = njac; stats[2] = nacc; stats[3] = nrej; stats[4] = t; stats[5] = h;
     for (int i = 0; i < n; i++) y_last[i] = y[i];
     free(work);
+    free(pattern);
+    free(col_ptr);
+    free(col_row);
     return status;
 }
 

@@ -1,0 +1,81 @@
+"""A hose or pipe with its wave dynamics: the line cut into segments, each with its share of the
+oil's capacitance, its inertia and its laminar friction (the lumped transmission-line model,
+e.g. Watton ch. 4; Hopsan's and Modelica's segmented lines are of this form).
+
+Segment k of N carries a flow q_k [m³/s] between the pressures either side of it:
+    I dq_k/dt = p_left − p_right − R q_k,    I = ρ (L/N) / A,    R = 128 ρ ν (L/N) / (π d⁴)
+and each node between two segments holds V/N of oil, dp/dt = β_eff/(V/N) (q_in − q_out) (eq. 7);
+the ends put V/(2N) into the nets at a and b. A wave runs at c = √(β/ρ); a line closed at b and
+held at a rings first at c/(4L) (the quarter-wave organ pipe), which N segments approach as 1/N².
+"""
+from ..component import HYDRAULIC, Component, Param, Port, State, register
+
+SEGMENTS_MAX = 1000   # (chosen) a hose of 1000 segments is 2000 states: beyond, a different model
+
+
+class _SegmentStates:
+    """A line's states depend on its segments: N flows and the N − 1 pressures between them (read
+    by the compiler from the instance; the class shows those of one segment)."""
+
+    def __get__(self, comp, cls):
+        n = 1 if comp is None else int(comp.values.get("segments", 1))
+        flows = tuple(State(f"flow_{k}", "flow", f"flow through segment {k} (a→b)", 1e-9, 1e-3) for k in range(n))
+        nodes = tuple(State(f"p_{k}", "pressure", f"pressure between segments {k - 1} and {k}", 10.0, 1e6)
+                      for k in range(1, n))
+        return flows + nodes
+
+
+@register
+class TransmissionLine(Component):
+    type = "transmission_line"
+    doc = "Hose or pipe a→b with its wave dynamics: N segments of capacitance, fluid inertia and laminar friction."
+    ports = (Port("a", HYDRAULIC, "one end"), Port("b", HYDRAULIC, "the other end"))
+    params = (
+        Param("length", "length", None, "length L", 1e-3, 1e4, "sizing"),
+        Param("inner_diameter", "length", None, "inner diameter d", 1e-4, 1.0, "sizing"),
+        Param("segments", "dimensionless", 1, f"segments N (1 ... {SEGMENTS_MAX}: about 10 per shortest wave to "
+              "resolve; read when the circuit compiles)", 1, SEGMENTS_MAX, fit=False),
+        Param("kinematic_viscosity", "kinematic_viscosity", 46e-6, "ν of the oil in the line (chosen: ISO VG 46 "
+              "at 40 °C) for the laminar friction", 0.0, 1e-2, fit=False),
+        Param("initial_pressure", "pressure", 0.0, "pressure along the line at t = 0", -1e5, 1e9, "initial"),
+    )
+    states = _SegmentStates()
+
+    def validate(self):
+        n = self.values.get("segments")
+        if n is not None and n == n and n != int(n):
+            return [("segments", f"segments is a whole number of segments, got {n:g}")]
+        return []
+
+    def initial(self, value):
+        return {s.name: (value("initial_pressure") if s.quantity == "pressure" else 0.0) for s in self.states}
+
+    def symbol(self, pen):
+        pen.line([(-0.45, 0.06), (0.45, 0.06)])          # a line with its segments marked
+        pen.line([(-0.45, -0.06), (0.45, -0.06)])
+        for x in (-0.2, 0.05, 0.3):
+            pen.line([(x, -0.12), (x, 0.12)], width=0.8)
+
+    def emit(self, e):
+        n = int(self.values["segments"])
+        area = e.local("area", f"0.7853981633974483 * {e.th('inner_diameter')} * {e.th('inner_diameter')}")
+        dl = e.local("dl", f"{e.th('length')} / {n}.0")
+        rho = e.fluid("density")
+        inertance = e.local("inertance", f"{rho} * {dl} / {area}")
+        # Hagen-Poiseuille, R = 128 μ dl / (π d⁴) = 8π ρ ν dl / A²
+        friction = e.local("friction", f"25.132741228718345 * {rho} * {e.th('kinematic_viscosity')} * {dl} / "
+                                       f"({area} * {area})")
+        node = e.local("node_volume", f"{area} * {dl}")
+        e.volume("a", f"0.5 * {node}")
+        e.volume("b", f"0.5 * {node}")
+        pressures = [e.p("a"), *(e.state(f"p_{k}") for k in range(1, n)), e.p("b")]
+        for k in range(n):
+            q = e.state(f"flow_{k}")
+            e.deriv(f"flow_{k}", f"({pressures[k]} - {pressures[k + 1]} - {friction} * {q}) / {inertance}")
+        for k in range(1, n):
+            p = pressures[k]
+            e.deriv(f"p_{k}", f"{e.beta(p)} / {node} * ({e.state(f'flow_{k - 1}')} - {e.state(f'flow_{k}')})")
+        e.flow("a", f"-{e.state('flow_0')}")
+        e.flow("b", e.state(f"flow_{n - 1}"))
+        e.record("flow_a", e.state("flow_0"), "flow")
+        e.record("flow_b", e.state(f"flow_{n - 1}"), "flow")
