@@ -22,7 +22,9 @@ import numpy as np
 
 from .ctranslate import translate
 from .errors import HydroError
+from .results import signal_quantity
 from .simulate import initial_state, input_table
+from .units import QUANTITIES, angle_power, quantity_of_text, registry, unit_factor
 
 WRAPPER = r"""
 #include <math.h>
@@ -266,34 +268,134 @@ def _fmu_params(model, values) -> list[tuple[str, list[int]]]:
     return out
 
 
+_BASE = {"[mass]": "kg", "[length]": "m", "[time]": "s", "[current]": "A", "[temperature]": "K",
+         "[substance]": "mol", "[luminosity]": "cd"}
+
+
+class _Units:
+    """The FMU's UnitDefinitions: every SI unit a variable uses, with its SI base exponents where
+    they are whole (a flow coefficient's Pa^0.5 has none to give) and the display units the
+    circuit's outputs are declared in (bar, l/min, mm)."""
+
+    def __init__(self):
+        self.units: dict[str, dict] = {}
+
+    def of(self, quantity: str, per_second: bool = False) -> str:
+        """The unit attribute of a variable of this quantity ('' for a number without unit)."""
+        si = "" if quantity == "any" else QUANTITIES[quantity][0]
+        if not si and not per_second:
+            return ""
+        name = _per_second(si) if per_second else si
+        self.units.setdefault(name, {"base": _base_exponents(name), "display": {}})
+        return name
+
+    def one(self) -> str:
+        """The unit of a pure number, '1' (an output that is a fraction, a valve opening)."""
+        self.units.setdefault("1", {"base": {}, "display": {}})
+        return "1"
+
+    def display(self, unit: str, shown: str) -> str:
+        """A display unit of `unit` (the output's declared unit), '' where it is the unit itself."""
+        if not unit or unit == "1" or shown in ("", "-", unit):
+            return ""
+        self.units[unit]["display"][shown] = 1.0 / unit_factor(shown)
+        return shown
+
+    def xml(self) -> str:
+        rows = []
+        for name, u in self.units.items():
+            base = "".join(f' {k}="{v}"' for k, v in u["base"].items()) if u["base"] is not None else None
+            inner = (f"<BaseUnit{base}/>" if base is not None else "") + "".join(
+                f'<DisplayUnit name="{escape(d)}" factor="{f!r}"/>' for d, f in u["display"].items())
+            rows.append(f'<Unit name="{escape(name)}">{inner}</Unit>')
+        return f"<UnitDefinitions>{''.join(rows)}</UnitDefinitions>\n" if rows else ""
+
+
+def _per_second(si: str) -> str:
+    """The unit of a derivative: Pa -> Pa/s, m/s -> m/s^2, m*s -> m, '' -> 1/s."""
+    if not si:
+        return "1/s"
+    if si.endswith("*s"):
+        return si[:-2]
+    return f"{si}^2" if si.endswith("/s") else f"{si}/s"
+
+
+def _base_exponents(unit: str) -> dict | None:
+    """{kg: 1, m: -1, s: -2} for 'Pa'; None if an exponent is not whole (FMI's are integers)."""
+    dims = dict(registry().Quantity(1.0, unit).dimensionality)
+    out = {_BASE[d]: float(e) for d, e in dims.items() if d in _BASE}
+    angle = angle_power(f"1 {unit}")
+    if angle:
+        out["rad"] = angle
+    if any(e != int(e) for e in out.values()):
+        return None
+    return {k: int(e) for k, e in out.items() if e}
+
+
 def _model_description(model, ident, guid, x0, th, params) -> str:
     spec, lay = model.spec, model.layout
+    units = _Units()
     rows, n = [], model.n_states
+
+    def real(unit: str, extra: str = "", shown: str = "") -> str:
+        attrs = (f' unit="{escape(unit)}"' if unit else "") + (f' displayUnit="{escape(shown)}"' if shown else "")
+        return f"<Real{attrs}{extra}/>"
+
     for i, s in enumerate(lay.states):
         rows.append(f'<ScalarVariable name="{escape(s)}" valueReference="{i}" causality="local" variability="continuous" '
-                    f'initial="exact"><Real start="{float(x0[i])!r}"/></ScalarVariable>')
+                    f'initial="exact">{real(units.of(lay.state_quantity[i]), f" start={chr(34)}{float(x0[i])!r}{chr(34)}")}'
+                    '</ScalarVariable>')
     for i, s in enumerate(lay.states):
         rows.append(f'<ScalarVariable name="der({escape(s)})" valueReference="{n + i}" causality="local" '
-                    f'variability="continuous" initial="calculated"><Real derivative="{i + 1}"/></ScalarVariable>')
+                    f'variability="continuous" initial="calculated">'
+                    f'{real(units.of(lay.state_quantity[i], per_second=True), f" derivative={chr(34)}{i + 1}{chr(34)}")}'
+                    '</ScalarVariable>')
     vr = 2 * n
     out_index = []
-    for name in spec.outputs:
+    for name, sig in spec.outputs.items():
         out_index.append(len(rows) + 1)
+        unit = units.of(signal_quantity(model, sig.ref)) or units.one()   # every output says its unit
         rows.append(f'<ScalarVariable name="{escape(name)}" valueReference="{vr}" causality="output" '
-                    f'variability="continuous" initial="calculated"><Real/></ScalarVariable>')
+                    f'variability="continuous" initial="calculated">{real(unit, "", units.display(unit, sig.unit))}'
+                    '</ScalarVariable>')
         vr += 1
-    for name in spec.inputs:
+    for name, sig in spec.inputs.items():
+        unit = units.of(_input_quantity(sig.unit))
         rows.append(f'<ScalarVariable name="{escape(name)}" valueReference="{vr}" causality="input" '
-                    f'variability="continuous"><Real start="0.0"/></ScalarVariable>')
+                    f'variability="continuous">{real(unit, " start=" + chr(34) + "0.0" + chr(34), units.display(unit, sig.unit))}'
+                    '</ScalarVariable>')
         vr += 1
     for name, targets in params:
         rows.append(f'<ScalarVariable name="{escape(name)}" valueReference="{vr}" causality="parameter" '
-                    f'variability="tunable"><Real start="{float(th[targets[0]])!r}"/></ScalarVariable>')
+                    f'variability="tunable">{real(units.of(_param_quantity(model, name)), f" start={chr(34)}{float(th[targets[0]])!r}{chr(34)}")}'
+                    '</ScalarVariable>')
         vr += 1
-    der = "".join(f'<Unknown index="{n + i + 1}"/>' for i in range(n))
-    outs = "".join(f'<Unknown index="{k}"/>' for k in out_index)
+    der = [n + i + 1 for i in range(n)]
+    structure = "".join(f"<{tag}>{''.join(f'<Unknown index={chr(34)}{k}{chr(34)}/>' for k in idx)}</{tag}>"
+                        for tag, idx in (("Outputs", out_index), ("Derivatives", der),
+                                         # FMI 2.0: every output and derivative that initialisation computes
+                                         ("InitialUnknowns", sorted(out_index + der))) if idx)
     return (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiModelDescription fmiVersion="2.0" '
             f'modelName="{escape(spec.name)}" guid="{guid}" generationTool="hydro" numberOfEventIndicators="0">\n'
-            f'<ModelExchange modelIdentifier="{ident}"/>\n<ModelVariables>\n' + "\n".join(rows) +
-            f'\n</ModelVariables>\n<ModelStructure><Outputs>{outs}</Outputs><Derivatives>{der}</Derivatives>'
-            f'</ModelStructure>\n</fmiModelDescription>\n')
+            f'<ModelExchange modelIdentifier="{ident}"/>\n{units.xml()}<ModelVariables>\n' + "\n".join(rows) +
+            f'\n</ModelVariables>\n<ModelStructure>{structure}</ModelStructure>\n</fmiModelDescription>\n')
+
+
+def _input_quantity(unit: str) -> str:
+    """The quantity of an input by its declared unit (the FMU takes it in SI)."""
+    if unit in ("", "-"):
+        return "dimensionless"
+    try:
+        return quantity_of_text(f"1 {unit}") or "dimensionless"
+    except Exception:  # noqa: BLE001 - checked where the circuit was loaded
+        return "dimensionless"
+
+
+def _param_quantity(model, name: str) -> str:
+    """A parameter's quantity: a circuit parameter's, a component parameter's, or a switch's."""
+    if name in model.spec.parameters:
+        return model.spec.parameters[name].quantity
+    if name.endswith(".from_input"):
+        return "dimensionless"
+    p = model.layout.params.get(name)
+    return p.quantity if p is not None else "dimensionless"

@@ -61,6 +61,12 @@ def test_every_command_on_every_bundled_circuit(tmp_path, name):
     if shutil.which("cc"):
         code, out, err = _run("export", circuit, "--fmu", tmp_path / f"{name}.fmu")
         assert code == 0, err
+        from fmpy import read_model_description
+        from fmpy.validation import validate_fmu
+        assert validate_fmu(str(tmp_path / f"{name}.fmu")) == []      # as fmpy's own check reads it (issue 27)
+        outputs = [v for v in read_model_description(str(tmp_path / f"{name}.fmu")).modelVariables
+                   if v.causality == "output"]
+        assert outputs and all(v.unit for v in outputs)
 
 
 def _small_design_space(name) -> list[str]:

@@ -25,6 +25,9 @@ def test_the_crane_fmu_simulated_by_fmpy_gives_hydros_p2_within_half_a_bar(tmp_p
     assert r.exit_code == 0, r.output
     names = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
     assert names["psi"].causality == "parameter" and float(names["psi"].start) == 5.0
+    assert names["p2"].unit == "Pa" and names["p2"].displayUnit == "bar"          # SI, shown in bar
+    assert names["cbv.crack_pressure"].unit == "Pa" and names["boom.angle"].unit == "rad"
+    assert names["der(piston_side.p)"].unit == "Pa/s"
     assert names["p2"].causality == "output" and names["u_ref"].causality == "input"
     assert "cbv.crack_pressure" in names and "sources/hydro_crane.c" in zipfile.ZipFile(fmu).namelist()
     res = simulate_fmu(str(fmu), stop_time=25.0, output_interval=0.01, relative_tolerance=1e-7, output=["p2"])
