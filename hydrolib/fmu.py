@@ -61,6 +61,43 @@ static void evaluate(Model *m) {{
     m->fresh = 1;
 }}
 
+/* initial: hold, with the host's parameters (simulate.py's _hold, the same steps): the pressures of
+   the held nets that keep every mechanism at rest, linear in them, so two calls per net suffice */
+{hold}
+static int hold(Model *m) {{
+    if (NHOLD == 0) return 1;
+    double r0[NHOLD > 0 ? NHOLD : 1], a[(NHOLD > 0 ? NHOLD : 1) * (NHOLD > 0 ? NHOLD : 1)];
+    for (int j = 0; j < NHOLD; j++) m->x[HOLD[j]] = 1e6;
+    evaluate(m);
+    for (int k = 0; k < NHOLD; k++) r0[k] = m->dx[ACC[k]];
+    for (int j = 0; j < NHOLD; j++) {{
+        m->x[HOLD[j]] = 1e6 + 1e5;
+        evaluate(m);
+        for (int k = 0; k < NHOLD; k++) a[k * NHOLD + j] = (m->dx[ACC[k]] - r0[k]) / 1e5;
+        m->x[HOLD[j]] = 1e6;
+    }}
+    for (int c = 0; c < NHOLD; c++) {{          /* Gaussian elimination with partial pivoting */
+        int piv = c;
+        for (int k = c + 1; k < NHOLD; k++) if (fabs(a[k * NHOLD + c]) > fabs(a[piv * NHOLD + c])) piv = k;
+        if (a[piv * NHOLD + c] == 0.0 || !isfinite(a[piv * NHOLD + c])) return 0;
+        for (int j = 0; j < NHOLD; j++) {{ double t = a[c * NHOLD + j]; a[c * NHOLD + j] = a[piv * NHOLD + j]; a[piv * NHOLD + j] = t; }}
+        double t = r0[c]; r0[c] = r0[piv]; r0[piv] = t;
+        for (int k = c + 1; k < NHOLD; k++) {{
+            const double f = a[k * NHOLD + c] / a[c * NHOLD + c];
+            for (int j = c; j < NHOLD; j++) a[k * NHOLD + j] -= f * a[c * NHOLD + j];
+            r0[k] -= f * r0[c];
+        }}
+    }}
+    for (int c = NHOLD - 1; c >= 0; c--) {{
+        double acc = r0[c];
+        for (int j = c + 1; j < NHOLD; j++) acc -= a[c * NHOLD + j] * r0[j];
+        r0[c] = acc / a[c * NHOLD + c];
+    }}
+    for (int j = 0; j < NHOLD; j++) m->x[HOLD[j]] = 1e6 - r0[j];
+    m->fresh = 0;
+    return 1;
+}}
+
 /* value references: states 0..NX-1, derivatives NX..2NX-1, outputs, inputs, parameters */
 #define VR_DER NX
 #define VR_OUT (2 * NX)
@@ -86,7 +123,11 @@ void fmi2FreeInstance(fmi2Component c) {{ free(c); }}
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDef, fmi2Real tol, fmi2Real t0, fmi2Boolean stopDef,
                                fmi2Real stop) {{ ((Model *)c)->t = t0; return fmi2OK; }}
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) {{ return fmi2OK; }}
-fmi2Status fmi2ExitInitializationMode(fmi2Component c) {{ ((Model *)c)->fresh = 0; return fmi2OK; }}
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) {{
+    Model *m = (Model *)c;
+    m->fresh = 0;
+    return hold(m) ? fmi2OK : fmi2Error;
+}}
 fmi2Status fmi2Terminate(fmi2Component c) {{ return fmi2OK; }}
 fmi2Status fmi2Reset(fmi2Component c) {{
     Model *m = (Model *)c;
@@ -211,7 +252,11 @@ def export_fmu(model, values: dict, path: Path, compiler: str = "cc") -> dict:
     outs = [lay.state_index[s.ref] if s.ref in lay.state_index else -1 - lay.records.index(s.ref)
             for s in spec.outputs.values()]
     nominal = [max(abs(v), t) for v, t in zip(x0, lay.typical)]
-    c_src = WRAPPER.format(
+    held = _held(model)
+    hold_arrays = (f"#define NHOLD {len(held[0])}\n"
+                   f"static const long HOLD[{max(1, len(held[0]))}] = {{{', '.join(map(str, held[0])) or '0'}}};\n"
+                   f"static const long ACC[{max(1, len(held[1]))}] = {{{', '.join(map(str, held[1])) or '0'}}};")
+    c_src = WRAPPER.format(hold=hold_arrays,
         nx=model.n_states, nth=len(th), nrec=max(1, len(lay.records)), nu=len(spec.inputs), nout=len(outs),
         model=translate(model.source), th0=_c_array(th), x0=_c_array(x0), guid=guid,
         outs=", ".join(str(o) for o in outs) or "0",
@@ -219,7 +264,7 @@ def export_fmu(model, values: dict, path: Path, compiler: str = "cc") -> dict:
                      f"static const long PSLOT[{max(1, len(slots))}] = {{{', '.join(map(str, slots)) or '0'}}};\n"
                      f"static const long PSTART[{len(starts)}] = {{{', '.join(map(str, starts))}}};\n"
                      f"static const double NOMINAL[{max(1, len(nominal))}] = {{{_c_array(nominal)}}};"))
-    xml = _model_description(model, ident, guid, x0, th, params)
+    xml = _model_description(model, ident, guid, x0, th, params, set(held[0]))
     with tempfile.TemporaryDirectory() as tmp:
         src = Path(tmp) / f"{ident}.c"
         src.write_text(c_src)
@@ -238,6 +283,17 @@ def export_fmu(model, values: dict, path: Path, compiler: str = "cc") -> dict:
     return {"fmu": str(path), "model_identifier": ident, "guid": guid, "states": model.n_states,
             "parameters": [n for n, _ in params], "inputs": list(spec.inputs), "outputs": list(spec.outputs),
             "kind": "FMI 2.0 model exchange, self-contained (linux64)"}
+
+
+def _held(model) -> tuple[list[int], list[int]]:
+    """(held nets' pressure states, mechanisms' velocity states) of `initial: hold`, as simulate.py's
+    initial_state finds them; ([], []) without a hold."""
+    lay, spec = model.layout, model.spec
+    hold = [lay.state_index[f"{net}.p"] for net, v in spec.sections.get("initial", {}).items() if v == "hold"]
+    if not hold:
+        return [], []
+    acc = [lay.state_index[f"{c.name}.{c.velocity_state}"] for c in spec.components.values() if c.velocity_state]
+    return hold, acc
 
 
 def _fmi_headers() -> Path:
@@ -332,7 +388,7 @@ def _base_exponents(unit: str) -> dict | None:
     return {k: int(e) for k, e in out.items() if e}
 
 
-def _model_description(model, ident, guid, x0, th, params) -> str:
+def _model_description(model, ident, guid, x0, th, params, held=frozenset()) -> str:
     spec, lay = model.spec, model.layout
     units = _Units()
     rows, n = [], model.n_states
@@ -341,9 +397,9 @@ def _model_description(model, ident, guid, x0, th, params) -> str:
         attrs = (f' unit="{escape(unit)}"' if unit else "") + (f' displayUnit="{escape(shown)}"' if shown else "")
         return f"<Real{attrs}{extra}/>"
 
-    for i, s in enumerate(lay.states):
+    for i, s in enumerate(lay.states):   # a held net's pressure: computed from the host's parameters
         rows.append(f'<ScalarVariable name="{escape(s)}" valueReference="{i}" causality="local" variability="continuous" '
-                    f'initial="exact">{real(units.of(lay.state_quantity[i]), f" start={chr(34)}{float(x0[i])!r}{chr(34)}")}'
+                    f'initial="{"approx" if i in held else "exact"}">{real(units.of(lay.state_quantity[i]), f" start={chr(34)}{float(x0[i])!r}{chr(34)}")}'
                     '</ScalarVariable>')
     for i, s in enumerate(lay.states):
         rows.append(f'<ScalarVariable name="der({escape(s)})" valueReference="{n + i}" causality="local" '
@@ -374,7 +430,7 @@ def _model_description(model, ident, guid, x0, th, params) -> str:
     structure = "".join(f"<{tag}>{''.join(f'<Unknown index={chr(34)}{k}{chr(34)}/>' for k in idx)}</{tag}>"
                         for tag, idx in (("Outputs", out_index), ("Derivatives", der),
                                          # FMI 2.0: every output and derivative that initialisation computes
-                                         ("InitialUnknowns", sorted(out_index + der))) if idx)
+                                         ("InitialUnknowns", sorted(out_index + der + [i + 1 for i in held]))) if idx)
     return (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiModelDescription fmiVersion="2.0" '
             f'modelName="{escape(spec.name)}" guid="{guid}" generationTool="hydro" numberOfEventIndicators="0">\n'
             f'<ModelExchange modelIdentifier="{ident}"/>\n{units.xml()}<ModelVariables>\n' + "\n".join(rows) +

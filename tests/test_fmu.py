@@ -51,3 +51,21 @@ def test_a_circuit_without_inputs_or_outputs_and_a_wrong_file_name_are_refused(t
     assert r.exit_code == 2 and "declares neither" in r.output and "c.yaml" in r.output, r.output
     r = CliRunner().invoke(app, ["export", str(CIRCUITS / "meter_out.yaml"), "--fmu", str(tmp_path / "c.zip")])
     assert r.exit_code == 2 and ".fmu file" in r.output
+
+
+def test_a_host_set_load_starts_the_fmu_at_its_own_hold_pressure(tmp_path):
+    """initial: hold is solved again in the FMU's initialisation with the host's parameters: at
+    mass = 3000 kg p2 starts at its 79.5 bar (the export's 5000 kg gave 132.5 bar and a second
+    of ringing), as hydro simulate --set mass=3000kg does; and fmpy's validation still passes."""
+    from fmpy import simulate_fmu
+    from fmpy.validation import validate_fmu
+    fmu = tmp_path / "crane.fmu"
+    assert CliRunner().invoke(app, ["export", str(CIRCUITS / "crane.yaml"), "--fmu", str(fmu)]).exit_code == 0
+    assert validate_fmu(str(fmu)) == []
+    res = simulate_fmu(str(fmu), stop_time=2.0, output_interval=0.01, relative_tolerance=1e-7, output=["p2"],
+                       start_values={"mass": 3000.0})
+    model, values = load_model(CIRCUITS / "crane.yaml", {"mass": "3000 kg"})
+    sol = simulate(model, 2.0, values)
+    at = lambda t, x, y: float(np.interp(t, x, y))   # noqa: E731
+    assert at(0.05, res["time"], res["p2"]) == pytest.approx(at(0.05, sol.t, sol["p2"]), abs=0.05e5)
+    assert at(0.05, sol.t, sol["p2"]) == pytest.approx(79.5e5, rel=0.01)
