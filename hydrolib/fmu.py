@@ -297,12 +297,9 @@ def _held(model) -> tuple[list[int], list[int]]:
 
 
 def _fmi_headers() -> Path:
-    """The FMI 2.0 headers (the standard's, as fmpy ships them)."""
-    try:
-        import fmpy
-    except ImportError:
-        raise HydroError("hydro export --fmu needs the FMI headers from fmpy: pip install 'hydro[fmu]'") from None
-    return Path(fmpy.__file__).parent / "c-code"
+    """The FMI 2.0 headers, shipped with hydro (hydrolib/fmi2/, the standard's 2-clause BSD files as
+    the Modelica Association publishes them): export needs a C compiler and nothing else."""
+    return Path(__file__).parent / "fmi2"
 
 
 def _fmu_params(model, values) -> list[tuple[str, list[int]]]:
