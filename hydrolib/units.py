@@ -156,6 +156,8 @@ def to_si(value, quantity: str, *, allow_bare: bool = False) -> float:
     if isinstance(value, bool):
         raise ValueError(f"expected a {_name(quantity)} like '{example}', got {value!r}")
     if isinstance(value, (int, float)):
+        if not math.isfinite(value):   # 'nan' or 'inf' written as text reads as a number
+            raise ValueError(f"'{value}' is not a finite number")
         if quantity in ("dimensionless",) or allow_bare:
             return float(value)
         raise ValueError(f"'{value}' has no unit; expected a {_name(quantity)} like '{example}'")
