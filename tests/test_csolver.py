@@ -145,7 +145,8 @@ def test_a_large_circuit_factorises_sparse_and_agrees_with_the_dense_twin():
     """Above SPARSE_MIN states the C integrator solves with its sparse L U (an order from reverse
     Cuthill-McKee, no fill on a chain). Against the numba module's dense inverse on the same chain:
     the same trajectory to rounding; and with every pivot declared too small (pivot_min = 1e300),
-    each step falls back to the dense inverse and the numbers are the numba module's bit for bit."""
+    each step falls back to the dense inverse and the numbers are the twin's bit for bit (run as
+    plain Python here, which is the numba module's arithmetic without its compile)."""
     from hydrolib.circuit import loads_circuit
     from hydrolib.compiler import compile_circuit
     n = csolver.SPARSE_MIN + 8
@@ -159,10 +160,9 @@ def test_a_large_circuit_factorises_sparse_and_agrees_with_the_dense_twin():
                             csolver.compiler(), stem="hydro_fallback")
         model._modules["c"] = csolver.CModule(lib, n, len(model.layout.records))
         c_dense = simulate(model, 1.0)
-        model._modules["c"] = None
-        nb = simulate(model, 1.0)
     finally:
         model._modules["c"] = saved
+    nb = simulate(model, 1.0, options=SolverOptions(compiled=False))   # the twin as plain Python: numba's numbers
     assert np.array_equal(c_dense.y, nb.y) and c_dense.stats["steps"] == nb.stats["steps"]
     np.testing.assert_allclose(c_sparse.y, nb.y, rtol=1e-7, atol=1.0)   # Pa: rounding through the step control
     # the steady chain: every segment's orifice passes the throttle's flow, turbulent (Δp ≫ Δp_t),
