@@ -23,7 +23,7 @@ import numpy as np
 from .ctranslate import translate
 from .errors import HydroError
 from .results import signal_quantity
-from .simulate import initial_state, input_table
+from .simulate import initial_state, input_table, mechanism_velocities
 from .units import QUANTITIES, angle_power, quantity_of_text, registry, unit_factor
 
 WRAPPER = r"""
@@ -292,8 +292,7 @@ def _held(model) -> tuple[list[int], list[int]]:
     hold = [lay.state_index[f"{net}.p"] for net, v in spec.sections.get("initial", {}).items() if v == "hold"]
     if not hold:
         return [], []
-    acc = [lay.state_index[f"{c.name}.{c.velocity_state}"] for c in spec.components.values() if c.velocity_state]
-    return hold, acc
+    return hold, mechanism_velocities(model)
 
 
 def _fmi_headers() -> Path:

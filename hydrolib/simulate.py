@@ -142,11 +142,16 @@ def initial_state(model: CompiledModel, th: np.ndarray, tab: np.ndarray, module)
     return y0
 
 
+def mechanism_velocities(model) -> list[int]:
+    """The state index of every mechanism's velocity: what `initial: hold` keeps at rest."""
+    lay = model.layout
+    return [lay.state_index[f"{c.name}.{c.velocity_state}"] for c in model.spec.components.values() if c.velocity_state]
+
+
 def _hold(model, y0, th, tab, module, hold):
     """Pressures of the `hold` nets that keep every mechanism at rest (linear: two calls suffice)."""
     lay = model.layout
-    acc = [lay.state_index[f"{c.name}.{c.velocity_state}"] for c in model.spec.components.values()
-           if c.velocity_state]
+    acc = mechanism_velocities(model)
     if len(acc) != len(hold):
         raise model.spec.source.error(("initial",), f"'hold' needs one held net per mechanism ({len(acc)} "
                                       f"mechanisms, {len(hold)} nets)")

@@ -204,11 +204,16 @@ def _has_hertz(text: str) -> bool:
         "hertz" in name for name in dict(registry().Quantity(text)._units)))
 
 
+def _si_angle(si: str) -> float:
+    """The power of the angle in one of QUANTITIES' SI units ('' for a pure number: 0)."""
+    return angle_power(f"1 {si}") if si else 0.0
+
+
 def angle_rule(value, text: str, quantity: str, *, hertz: bool) -> float:
     """The factor the angle rule puts on pint's conversion of `text` to `quantity`'s SI unit (1, or
     2π for an angular speed in Hz when `hertz`); ValueError if the unit misses the angle."""
     si, _, example = QUANTITIES[quantity]
-    want = angle_power(f"1 {si}") if si else 0.0
+    want = _si_angle(si)
     got = angle_power(text)
     if got == want:
         return 1.0
@@ -229,7 +234,7 @@ def quantity_of_text(text: str) -> str | None:
     volume): the first of QUANTITIES with its dimension and its power of the angle; None if none."""
     dims, angle = text_dims(text), angle_power(text)
     for name, (si, _, _) in QUANTITIES.items():
-        if dims == _dims(si or "dimensionless") and angle == (angle_power(f"1 {si}") if si else 0.0):
+        if dims == _dims(si or "dimensionless") and angle == _si_angle(si):
             return name
     return None
 
@@ -238,7 +243,7 @@ def same_quantity(a: str, b: str) -> bool:
     """Two quantities measure the same thing: one dimension and one power of the angle."""
     sa, sb = QUANTITIES[a][0], QUANTITIES[b][0]
     return a == b or (_dims(sa or "dimensionless") == _dims(sb or "dimensionless")
-                      and (angle_power(f"1 {sa}") if sa else 0.0) == (angle_power(f"1 {sb}") if sb else 0.0))
+                      and _si_angle(sa) == _si_angle(sb))
 
 
 def _any_to_si(value) -> float:

@@ -6,8 +6,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hydrolib.api import load_model
+from hydrolib.calibrate.writer import format_value
 from hydrolib.errors import HydroError
 from hydrolib.simulate import simulate
 from hydrolib.units import to_si
@@ -134,10 +137,6 @@ def test_a_data_column_of_a_shaft_speed_in_hz_is_refused(tmp_path):
 
 
 # --- a value hydro writes is the number it reads back ----------------------------------------------
-from hypothesis import given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-
-from hydrolib.calibrate.writer import format_value  # noqa: E402
 
 
 @settings(max_examples=300, deadline=None)
