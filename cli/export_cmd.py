@@ -15,14 +15,16 @@ from .main import app
 @user_errors
 def export(
     circuit: Path = typer.Argument(..., help="circuit YAML file"),
-    fmu: Path = typer.Option(..., "--fmu", help="the FMU file to write (FMI 2.0 model exchange)"),
+    fmu: Path = typer.Option(..., "--fmu", help="the FMU file to write (FMI 2.0)"),
+    fmi_type: str = typer.Option("both", "--fmi-type", help="me (model exchange: the host integrates), cs "
+                                 "(co-simulation: hydro's RODAS4 inside) or both, one binary each"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter (the exported design)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write what the FMU holds as JSON here"),
 ):
     """Translate the right-hand side to C, compile it with the FMI wrapper, and zip it as an FMU."""
     from hydrolib.api import run_export
 
-    r = run_export(circuit, parse_sets(set_), fmu)
+    r = run_export(circuit, parse_sets(set_), fmu, fmi_type)
     out.print(escape(f"{r['fmu']}: {r['kind']}; {r['states']} states, {len(r['parameters'])} parameters, "
                      f"inputs: {', '.join(r['inputs']) or 'none'}; outputs: {', '.join(r['outputs']) or 'none'}"))
     write_json(json_, r)

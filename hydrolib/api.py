@@ -186,15 +186,19 @@ def _damping_map(model, values, at, out) -> dict:
     return dm
 
 
-def run_export(path, sets, fmu_path) -> dict:
-    """`hydro export --fmu`: the circuit, at the given parameter values, as an FMU."""
+def run_export(path, sets, fmu_path, fmi_type: str = "both") -> dict:
+    """`hydro export --fmu`: the circuit, at the given parameter values, as an FMU with the
+    interfaces fmi_type names (me, cs or both)."""
     from pathlib import Path
 
     from .fmu import export_fmu
+    kinds = {"me": ("me",), "cs": ("cs",), "both": ("me", "cs")}
+    if fmi_type not in kinds:
+        raise HydroError(f"--fmi-type is me, cs or both, got '{fmi_type}'")
     model, values = load_model(path, sets)
     fmu_path = Path(fmu_path)
     if fmu_path.suffix != ".fmu":
         raise HydroError(f"--fmu names a .fmu file, got '{fmu_path}'")
     if not fmu_path.parent.is_dir():   # a typo in the folder makes no folders
         raise HydroError(f"--fmu: the folder '{fmu_path.parent}' does not exist", str(fmu_path))
-    return export_fmu(model, values, fmu_path)
+    return export_fmu(model, values, fmu_path, interfaces=kinds[fmi_type])

@@ -188,6 +188,23 @@ class Component:
         """Initial values of the internal states, given `value(name)` of this component's params."""
         return {s.name: 0.0 for s in self.states}
 
+    def initial_kernels(self) -> dict[str, float | str | tuple]:
+        """initial() as code that runs where Python does not (the FMU, from the host's parameters):
+        per state a number (a constant), a parameter's name (its value), or (kernel, parameter
+        names) for kernel(*values). The default reads initial() itself: a state it sets to a
+        parameter's value is that parameter, a number a constant. A component whose initial()
+        computes (the boom's angle from its stroke) declares its own, with a kernel C can be made of."""
+        try:
+            start = self.initial(_Named)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"{self.type}.initial() computes: declare initial_kernels()") from exc
+        out = {}
+        for k, v in start.items():
+            if not isinstance(v, (_Named, int, float)):
+                raise TypeError(f"{self.type}.initial() computes '{k}': declare initial_kernels()")
+            out[k] = v.name if isinstance(v, _Named) else float(v)
+        return out
+
     @classmethod
     def port(cls, name: str) -> Port | None:
         return next((p for p in cls.ports if p.name == name), None)
@@ -229,3 +246,12 @@ _TOL = {
     "spool_velocity": (1e-7, 10.0),
     "integral": (1e-10, 0.01),
 }
+
+
+class _Named:
+    """A parameter's name where initial_kernels() reads initial(): `_Named("initial_stroke")`
+    is what initial() returns for a state it starts at that parameter's value; arithmetic on it
+    fails, which says that initial() computes."""
+
+    def __init__(self, name: str):
+        self.name = name

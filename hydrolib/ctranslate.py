@@ -306,3 +306,17 @@ def translate(source: str, host_inputs: bool = True) -> str:
     bodies = [u.function() for u in units[:-1]]
     body = rhs_unit.function().split("\n", 1)[1]
     return "\n".join(consts + protos) + "\n\n" + "\n\n".join(bodies) + "\n\n" + rhs_sig + " {\n" + body + "\n"
+
+
+def translate_functions(fns, known: str = "") -> str:
+    """C of kernels outside a generated module (a component's initial_kernels, for the FMU's start
+    state): each as k_<name>, prototypes first; those already defined in `known` (C text holding
+    the module's kernels) are left out, so one kernel is never defined twice."""
+    import inspect
+    import textwrap
+    trees = [ast.parse(textwrap.dedent(inspect.getsource(fn))).body[0] for fn in fns]
+    trees = [t for t in {t.name: t for t in trees}.values() if f" k_{t.name}(" not in known]
+    arities = {t.name: returns_of(t) for t in trees}
+    arrays = _propagate(trees, {t.name: arrays_of(t) for t in trees})
+    units = [Translator(t, arities, arrays) for t in trees]
+    return "\n".join(u.signature() + ";" for u in units) + "\n\n" + "\n\n".join(u.function() for u in units) + "\n"

@@ -151,3 +151,22 @@ metrics: {t_end: 0.3 s}
             assert sol["p"][i] == pytest.approx(100e5 * (1 - math.exp(-sol.t[i] / tau)), rel=1e-4)
     finally:
         REGISTRY.pop("laminar_leak", None)
+
+
+def test_every_bundled_components_initial_kernels_give_its_initial_state():
+    """initial_kernels (what the FMU computes its start state from, in C) and initial() (what
+    hydro simulate starts from) agree on every component of every bundled circuit, at the file's
+    values and at moved initial values; a kernel is called as the FMU calls it."""
+    from hydrolib.api import load_model
+    for path in sorted((ROOT / "circuits").glob("*.yaml")):
+        model, values = load_model(path, {})
+        th = model.theta(values)
+        for comp in model.spec.components.values():
+            for moved in (0.0, 0.1):
+                value = lambda name, c=comp.name: model.value(th, f"{c}.{name}") + (  # noqa: E731
+                    moved if name.startswith("initial") else 0.0)
+                start = comp.initial(value)
+                for state, rule in comp.initial_kernels().items():
+                    got = rule if isinstance(rule, float) else value(rule) if isinstance(rule, str) \
+                        else rule[0](*(value(n) for n in rule[1]))
+                    assert got == start[state], f"{path.stem}: {comp.name}.{state}"

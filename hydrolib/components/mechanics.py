@@ -66,6 +66,10 @@ class Boom(Component):
     def initial(self, value):
         return {"angle": boom_angle(value("initial_stroke"), value), "angular_velocity": 0.0}
 
+    def initial_kernels(self):
+        return {"angle": (boom_angle_at, ("initial_stroke", "base_x", "base_y", "rod_eye_distance", "min_length")),
+                "angular_velocity": 0.0}
+
 
     # --- sizing: the buckling length (eq. 2), the equivalent mass (Fig. 9), statics ------------------
     def sizing_rules(self):
@@ -99,11 +103,17 @@ def boom_angle(s, value) -> float:
 
     The branch θ ∈ (φ, φ + π) is the one on which l grows with θ (the working range).
     """
-    bx, by, a, l_min = (value(k) for k in ("base_x", "base_y", "rod_eye_distance", "min_length"))
-    l, rb = l_min + s, math.hypot(bx, by)
-    c = (a * a + rb * rb - l * l) / (2.0 * a * rb)
-    if not -1.0 <= c <= 1.0:
-        raise ValueError(f"stroke {s:g} m is out of the boom's reach")
+    try:
+        return boom_angle_at(s, *(value(k) for k in ("base_x", "base_y", "rod_eye_distance", "min_length")))
+    except ValueError:
+        raise ValueError(f"stroke {s:g} m is out of the boom's reach") from None
+
+
+def boom_angle_at(s, bx, by, a, l_min):
+    """boom_angle as a kernel, for the FMU's start state (C's acos gives NaN out of reach, where
+    Python's raises)."""
+    rb = math.hypot(bx, by)
+    c = (a * a + rb * rb - (l_min + s) * (l_min + s)) / (2.0 * a * rb)
     return math.atan2(by, bx) + math.acos(c)
 
 
