@@ -73,15 +73,18 @@ def _table3(payload) -> Table:
     head = ", ".join(f"{n}_nom = {v:.4g} {units.get(n, '')}" for n, v in nominal.items())
     table = Table(title=f"hydro optimize{': ' + head + ' (initial design, max load)' if head else ''}")
     variables = payload["variables"]
+    vunits = payload.get("variable_units", {})
+    shown = lambda v: f"{v} [{vunits[v]['unit']}]" if vunits.get(v, {}).get("unit") else v   # noqa: E731
+    factor = lambda v: vunits.get(v, {}).get("factor", 1.0)   # noqa: E731
     conds = list(dict.fromkeys(k for r in results for k in r["conditions"]))
-    cols = ["concept", *variables, "e (eq. 34)", *(f"{n}/{n}_nom at max load" for n in nominal), *conds,
+    cols = ["concept", *map(shown, variables), "e (eq. 34)", *(f"{n}/{n}_nom at max load" for n in nominal), *conds,
             f"load range [{results[0]['load_unit'] or '-'}]", "evaluations", "converged"]
     for col in cols:
         table.add_column(escape(col), justify="left" if col == "concept" else "right")
     for r, row in zip(results, rows):
         lo, hi = row["load_range_kg"]
         ratios = [f"{v:.4f}" if v is not None else "failed" for v in row["over_nominal"].values()]
-        table.add_row(escape(row["concept"]), *(f"{row[v]:.4g}" for v in variables), f"{row['objective']:.4f}",
+        table.add_row(escape(row["concept"]), *(f"{factor(v) * row[v]:.4g}" for v in variables), f"{row['objective']:.4f}",
                       *ratios, *("yes" if r["conditions"].get(c) else "no" for c in conds),
                       _range(lo, hi, results[0]["load"]), str(r["evaluations"]), "yes" if r["converged"] else "no")
     return table

@@ -240,9 +240,11 @@ def load(source: str, n_states: int, n_rec: int) -> CModule | None:
     if cc is None:
         return None
     try:
-        # named by what makes the C text: the generated source and both solver files
+        # named by what makes the C text: the generated source, both solver files, the translator
+        # and the sparse structure's code
+        here = Path(__file__)
         key = "\n".join([source, str(n_states), str(n_rec), _TEMPLATE.read_text(), _TABLEAU.read_text(),
-                         Path(__file__).with_name("ctranslate.py").read_text(), Path(__file__).read_text()])
+                         *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")), here.read_text()])
         lib = build(lambda: c_source(source, n_states, n_rec), cc, key=key)
         return CModule(lib, n_states, n_rec)
     except Refused:

@@ -46,45 +46,65 @@ class Sizing:
     notes: list = field(default_factory=list)
     figures: dict = field(default_factory=dict)   # figure name -> data for plots
     parsed: dict = field(default_factory=dict)    # inputs read so far (rules retry across passes)
+    comp: object = None   # whose rules run: its own subsection of inputs, and its neighbours' facts, first
+
+    def _scope(self, key) -> tuple[dict, tuple]:
+        """Where an input is read for the running component: its own subsection (`sizing: {jib_cyl:
+        {max_force: 35 kN}}`, a machine with several functions), else the section's top level."""
+        own = self.raw.get(self.comp.name) if self.comp is not None else None
+        if isinstance(own, dict) and key in own:
+            return own, ("sizing", self.comp.name)
+        return self.raw, ("sizing",)
+
+    def has(self, key) -> bool:
+        """Whether the running component's inputs hold `key`."""
+        return key in self._scope(key)[0]
 
     def input(self, key):
         """A sizing input in SI; Missing (with the equation that needs it) if the section lacks it."""
-        if key not in self.parsed:
-            self.parsed[key] = self._read(key)
-        return self.parsed[key]
+        table, path = self._scope(key)
+        if path + (key,) not in self.parsed:
+            self.parsed[path + (key,)] = self._read(key, table, path)
+        return self.parsed[path + (key,)]
 
-    def _read(self, key):
+    def _read(self, key, table, path):
         spec = INPUTS[key]
-        if key not in self.raw:
+        if key not in table:
             raise Missing(f"sizing input '{key}' ({_what(spec)}), needed by {spec[-1]}")
-        src, value = self.spec.source, self.raw[key]
+        src, value = self.spec.source, table[key]
         if spec[0] is list:
             if not isinstance(value, list) or not value:
-                raise src.error(("sizing", key), f"'{key}' is a list of {spec[1]}s")
-            xs = [si_at(src, ("sizing", key, i), v, spec[1]) for i, v in enumerate(value)]
+                raise src.error((*path, key), f"'{key}' is a list of {spec[1]}s")
+            xs = [si_at(src, (*path, key, i), v, spec[1]) for i, v in enumerate(value)]
             for i, x in enumerate(xs):
                 if not (math.isfinite(x) and x > 0):
-                    raise src.error(("sizing", key, i), f"'{key}' holds positive values only, got {value[i]!r}")
+                    raise src.error((*path, key, i), f"'{key}' holds positive values only, got {value[i]!r}")
             return xs
         if spec[0] is dict:
             if not isinstance(value, dict) or set(value) != set(spec[1]):
-                raise src.error(("sizing", key), f"'{key}' is {{{', '.join(spec[1])}}}")
-            pair = (si_at(src, ("sizing", key, "flow"), value["flow"], "flow"),
-                    si_at(src, ("sizing", key, "pressure_drop"), value["pressure_drop"], "pressure"))
+                raise src.error((*path, key), f"'{key}' is {{{', '.join(spec[1])}}}")
+            pair = (si_at(src, (*path, key, "flow"), value["flow"], "flow"),
+                    si_at(src, (*path, key, "pressure_drop"), value["pressure_drop"], "pressure"))
             if not all(math.isfinite(x) and x > 0 for x in pair):
-                raise src.error(("sizing", key), f"'{key}' needs a positive flow and pressure drop")
+                raise src.error((*path, key), f"'{key}' needs a positive flow and pressure drop")
             return pair
-        x = si_at(src, ("sizing", key), value, spec[0])
+        x = si_at(src, (*path, key), value, spec[0])
         if not (math.isfinite(x) and x > 0) and key not in ("return_pressure",):
-            raise src.error(("sizing", key), f"'{key}' must be positive, got {value!r}")
+            raise src.error((*path, key), f"'{key}' must be positive, got {value!r}")
         return x
 
     def provide(self, comp, name, value) -> None:
         self.facts.setdefault(name, {})[comp.name] = value
 
     def fact(self, name):
-        """A fact one component provided; Missing if none (yet) or several did (say which)."""
+        """A fact one component provided; Missing if none (yet) or several did (say which). Where
+        several did, the one on a net of the running component's is its own (the lift cylinder's
+        equivalent mass is the load on its rod, not the jib's)."""
         have = self.facts.get(name, {})
+        if len(have) > 1 and self.comp is not None:
+            near = {c for ports in self.spec.nets.values() if any(c0 == self.comp.name for c0, _ in ports)
+                    for c, _ in ports}
+            have = {k: v for k, v in have.items() if k in near} or have
         if len(have) == 1:
             return next(iter(have.values()))
         if not have:
@@ -118,15 +138,21 @@ def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
     if not isinstance(sec, dict):
         raise HydroError("no 'sizing:' section; hydro size needs design inputs (see circuits/crane.yaml)",
                          src.filename)
-    for key in sec:
-        if key not in INPUTS:
-            raise src.error(("sizing", key), f"unknown sizing input '{key}'{did_you_mean(key, INPUTS)}")
+    for key, value in sec.items():
+        if key in spec.components and isinstance(value, dict):   # one component's own inputs
+            for k in value:
+                if k not in INPUTS:
+                    raise src.error(("sizing", key, k), f"unknown sizing input '{k}'{did_you_mean(k, INPUTS)}")
+        elif key not in INPUTS:
+            raise src.error(("sizing", key), f"unknown sizing input '{key}'"
+                            f"{did_you_mean(key, [*INPUTS, *spec.components])} (or a component's name with its own inputs)")
     ctx = Sizing(spec, sec)
     pending = [(c, rule) for c in [spec.fluid, *spec.components.values()] for rule in c.sizing_rules()]
     missing: dict = {}
     while pending:
         left = []
         for comp, rule in pending:
+            ctx.comp = comp
             try:
                 rule(ctx)
             except Missing as why:
@@ -139,7 +165,7 @@ def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
     results = dict(sorted(ctx.results.items(), key=lambda kv: ctx.order[kv[0]]))
     why = [f"{c.name} ({c.type}): {rule.__name__.strip('_').replace('_', ' ')} needs {missing[(c.name, rule.__name__)]}"
            for c, rule in pending]
-    return results, ctx.notes, ctx.figures, why
+    return results, list(dict.fromkeys(ctx.notes)), ctx.figures, why   # a note once, for all alike
 
 
 def _judge(r):

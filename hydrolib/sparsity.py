@@ -132,9 +132,13 @@ def lu_structure(base, extras) -> dict[str, np.ndarray]:
     where[perm] = np.arange(n)
     rows = [set(where[np.nonzero(full[perm[i]])[0]].tolist()) for i in range(n)]
     upper: list[list[int]] = []
-    for i in range(n):            # row i gains the upper part of every row k it eliminates with
-        row = rows[i]
-        for k in sorted(c for c in row if c < i):
+    for i in range(n):            # row i gains the upper part of every row k it eliminates with,
+        row, k = rows[i], -1      # the fill that brings in as well (found anew after each k)
+        while True:
+            lower = [c for c in row if k < c < i]
+            if not lower:
+                break
+            k = min(lower)
             row.update(upper[k])
         upper.append(sorted(c for c in row if c > i))
     ptr, col, diag, src = [0], [], [], []

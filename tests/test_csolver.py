@@ -42,6 +42,11 @@ def test_every_bundled_circuit_in_c_is_its_python_twin(path):
     c = simulate(model, values=values, t_end=2.0)
     py = simulate(model, values=values, t_end=2.0, options=SolverOptions(compiled=False))
     assert c.stats["method"] == "RODAS4 (C)" and py.stats["method"] == "RODAS4 (python)"
+    if model.n_states > csolver.SPARSE_MIN:   # sparse L U in C, the dense inverse in the twin: rounding only
+        typical = np.array(model.layout.typical)
+        assert np.max(np.abs(c.y - py.y) / typical) < 1e-3             # loader crane: 1.6e-4
+        assert c.stats["steps"] == pytest.approx(py.stats["steps"], rel=0.02)
+        return
     assert np.array_equal(c.y, py.y) and np.array_equal(c.rec, py.rec)
     assert c.stats["steps"] == py.stats["steps"]
 

@@ -120,3 +120,33 @@ def test_integrator_inverse_matches_numpy(crane):
     np.testing.assert_allclose(inv @ m, np.eye(n), atol=1e-10)
     m[:, 2] = 0.0
     assert not mod.invert(m, inv)
+
+
+def test_the_sparse_lu_structure_holds_every_entry_elimination_makes():
+    """lu_structure's symbolic fill against a plain elimination written here: random patterns
+    (a chain, a tree of blocks, scattered entries) filled with random values, eliminated without
+    pivoting in the structure's order; every entry that comes out nonzero must be in the
+    structure (a missed fill entry is a wrong factor: the loader crane took 80 % more steps)."""
+    from hydrolib.sparsity import lu_structure
+    rng = np.random.default_rng(3)
+    for n, density in ((12, 0.15), (30, 0.08), (40, 0.05), (60, 0.03)):
+        for _ in range(5):
+            pattern = rng.random((n, n)) < density
+            pattern |= np.eye(n, k=1, dtype=bool) & (rng.random((n, n)) < 0.5)
+            base = np.zeros((n, n + 1), bool)
+            base[:, :n] = pattern
+            lu = lu_structure(base, [])
+            perm = lu["PERM"]
+            a = np.where(pattern | np.eye(n, dtype=bool), rng.random((n, n)) + 0.1, 0.0)
+            a[np.diag_indices(n)] += n          # dominant: no pivot is small, none is needed
+            m = a[np.ix_(perm, perm)].copy()
+            for k in range(n):                  # Gaussian elimination, no pivoting
+                for i in range(k + 1, n):
+                    if m[i, k] != 0.0:
+                        f = m[i, k] / m[k, k]
+                        m[i, k] = f
+                        m[i, k + 1:] -= f * m[k, k + 1:]
+            held = np.zeros((n, n), bool)
+            for i in range(n):
+                held[i, lu["LU_COL"][lu["LU_PTR"][i]:lu["LU_PTR"][i + 1]]] = True
+            assert not np.any((m != 0.0) & ~held), (n, density)

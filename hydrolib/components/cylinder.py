@@ -308,7 +308,7 @@ class Cylinder(Component):
 
     def _required_flow(self, ctx):
         # the velocity reference's peak speed, or the sizing section's where no component gives one
-        v = ctx.input("max_velocity") if "max_velocity" in ctx.raw else ctx.fact("max_velocity")
+        v = ctx.input("max_velocity") if ctx.has("max_velocity") else ctx.fact("max_velocity")
         q = max_flow(v, self._areas()[0])
         ctx.add(self, "q_max", Result(q, "flow", "eq. 20", None, None, "required flow"), 4)
         ctx.provide(self, "required_flow", q)

@@ -165,7 +165,7 @@ class Mass(Component):
 
     def _equivalent_mass(self, ctx):
         """A lifted mass is its own equivalent mass; the load cases, if declared, replace it."""
-        loads = ctx.input("load_cases") if "load_cases" in ctx.raw else [self.values["mass"]]
+        loads = ctx.input("load_cases") if ctx.has("load_cases") else [self.values["mass"]]
         ctx.provide(self, "equivalent_mass", (lambda s, m: m, loads))
 
 

@@ -35,6 +35,7 @@ def run_optimization(path, sets, concepts, out_dir, *, min_load=None, search=Fal
     payload = results[0] if len(results) == 1 else {"concepts": results, "O_nom": o_nom, "nominal": nominal}
     payload["circuit"] = model.spec.name
     payload["variables"] = [v.name for v in ospec.variables]
+    payload["variable_units"] = {v.name: _unit_of(model, v.name) for v in ospec.variables}   # best is SI
     payload["table3"] = table3(results)
     payload["simulations"] = ev.simulated
     payload["evaluations_csv"] = str(out / "evaluations.csv")
@@ -175,3 +176,10 @@ def _slug(concept: str) -> str:
 
 def _write(out: Path, results, nominal, ev):
     write_json(out / "optimize.partial.json", {"concepts": results, "nominal": nominal, "simulations": ev.simulated})
+
+
+def _unit_of(model, name: str) -> dict:
+    """A design variable's display unit and its factor (display = factor · SI): cm³/rev, bar."""
+    from ..units import display_unit
+    unit, factor = display_unit(model.spec.parameters[name].quantity)
+    return {"unit": unit, "factor": factor}

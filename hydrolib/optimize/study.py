@@ -149,7 +149,8 @@ def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float |
                      **{**cx_args, "max_evaluations": max(1, left // (searches - k))})
         runs.append(cx.minimize(lambda x: errors([x])[0], f_many=errors))
         left -= len(runs[-1].history)
-    candidates = [(r.x, r.f) for r in runs] + scanned
+    # the best design evaluated: Complex-RF's forgetting may age the best point out of its complex
+    candidates = [(r.x, r.f) for r in runs] + [xe for r in runs for xe in r.history] + scanned
     x_best, f_best = min(candidates, key=lambda xe: xe[1])
     res = ComplexResult(x_best, f_best, 0, all(r.converged for r in runs), [])
     best = designs([res.x])[0]
