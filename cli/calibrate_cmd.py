@@ -104,6 +104,10 @@ def calibrate(
     if payload["candidates"]:   # none where the declared model's residual is already white at the noise
         out.print(ranking)
     out.print(_error_table("error before and after", {"before": payload["error_before"], "after": payload["error_after"]}))
+    hand = payload.get("hand_fit")
+    if hand:   # what the selection bought over the law an engineer fits by hand
+        out.print(_error_table(f"beside the hand fit ({hand['law']})",
+                               {"hand fit": hand["error"], "calibrated": payload["error_after"]}))
     out.print(escape(payload["verdict"]))
     for f, cols in payload["ignored_columns"].items():
         console.print(escape(f"{f}: columns matching nothing in the circuit, ignored: {', '.join(cols)}"))

@@ -154,6 +154,11 @@ class Component:
         declared = self.port(port)
         return declared.quantity if declared is not None else ""
 
+    # the law an engineer fits by hand (calibrate/reference.py prints its fit beside the selection's):
+    # the names of its parameters, and the law in words
+    classical_law = ()          # a class attribute (not a dataclass field)
+    classical_law_doc = ""
+
     def bench_estimates(self, model, experiments) -> dict[str, dict]:
         """Estimates of this component's parameters by a closed formula on bench data, beside the
         model-based fit: name -> {value, unit, samples, doc}; {} where it has none or the data

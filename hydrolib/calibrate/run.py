@@ -103,6 +103,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     payload = {"circuit": model.spec.name, **_results(model, sel, exps, sigma),
                "calibrated_circuit": str(out_yaml), "paper_estimate": _paper_estimate(model, exps),
                "figures": _figures(model, sel, exps, out, cal.threshold)}
+    payload["hand_fit"] = _hand_fit(model, cal, sel, exps, sigma)
     payload["ignored_columns"] = {exp.name: exp.ignored for exp in exps if exp.ignored}
     payload["error_as_written"] = error_summary(model, exps, as_written) if all(p is not None for p in as_written) else None
     payload["reaches_noise"] = _reaches_noise(payload["error_after"], payload["noise"])
@@ -222,7 +223,9 @@ def _trial_json(model, t, exps) -> dict:
             "bic": t.bic, "delta_bic": t.delta_bic, "accepted": t.accepted, "dropped": t.dropped,
             "at_bound": t.at_bound or None,
             "with": None if t.partner is None else f"{t.partner.component}.{t.partner.effect}",
-            "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]}}
+            "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]},
+            "held_out_records": None if t.held_out_records is None else
+            {name: {"without": wo, "with": w} for name, (wo, w) in t.held_out_records.items()}}
 
 
 def _paper_estimate(model, exps) -> dict | None:
@@ -303,7 +306,11 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
     held_txt = "".join(f" {t.candidate.component}.{t.candidate.effect} lowered the BIC but, refitted on half the "
                        f"time blocks, not the error on the other half ({t.held_out[1]:.4g} against "
                        f"{t.held_out[0]:.4g}): it fits these samples, not the process, and is not added."
-                       for t in held)
+                       for t in held if not _failed_records(t))
+    held_txt += "".join(f" {t.candidate.component}.{t.candidate.effect} lowered the BIC and the error on held-out "
+                        f"time blocks, but fitted on the other records it does not predict {', '.join(_failed_records(t))} "
+                        "better than the model without it: it fits these operating points, not another, and is "
+                        "not added." for t in held if _failed_records(t))
     white = sel.white_after_
     if not sel.selected_ and white == 0:
         return (f"The declared model, fitted, leaves total NRMSE {b:.3g}{written} and a residual that is white "
@@ -332,3 +339,22 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
             "tried." if white else "")
     return (f"The declared model, fitted, leaves a structured residual (total NRMSE {b:.3g}{written}); adding "
             f"{names} lowers it to {a:.3g}.{done}{outside}{gap}{tell}{held_txt}")
+
+
+def _failed_records(t) -> list[str]:
+    """The records an effect, fitted on the others, did not predict better than the model without
+    it (a rejected effect's: [] where it passed that check or was not put to it)."""
+    from .select import predicts_records
+    if not t.held_out_records or predicts_records(t.held_out_records):
+        return []
+    return [name for name, (wo, w) in t.held_out_records.items() if w >= wo]
+
+
+def _hand_fit(model, cal, sel, exps, sigma) -> dict | None:
+    """The classical law fitted on the same records (reference.hand_fit), where the selection took
+    an effect on a component that has one: what the selected effects bought over it."""
+    from .reference import hand_fit
+    if not any(model.spec.components[c.component].classical_law for c in sel.selected_
+               if c.component in model.spec.components):
+        return None
+    return hand_fit(model, cal.params, model.theta(), exps, sigma, cal.seed)

@@ -48,6 +48,17 @@ def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end,
     return f
 
 
+def pressure_law_friction(on, p_a, p_b, a_p, phi, v, v0, c, n):
+    """The pressure_law effect [N, along the motion]: C·F_ref·(|F_h|/F_ref)^n·sat(v), eq. 9's
+    C_p·|F_h| with the load growing the friction as a power n: n = 1 is eq. 9 itself, n < 1 a
+    seal whose contact grows slower than the pressure on it (an O-ring's). 0 when off.
+    F_ref = 1 kN (chosen; a kernel's constants are written in it: the generated code has no globals)."""
+    if on < 0.5:
+        return 0.0
+    x = abs((p_a - phi * p_b) * a_p)
+    return c * 1000.0 * (x / 1000.0) ** n * sat(v, v0)
+
+
 # friction_terms: each coefficient in N at the scales 0.1 m/s and 100 bar; the names are what the
 # verdict and the calibrated YAML say
 FRICTION_TERMS = (
@@ -126,6 +137,12 @@ class Cylinder(Component):
         Effect("pressure_friction", "pressure-dependent friction C_p·|F_h| of eq. 9 (beyond the declared)",
                (Param("coefficient", "dimensionless", 0.02, "added C_p", 0.0, 0.5),),
                reveal="run at a second pressure (this friction grows with the load pressure)"),
+        Effect("pressure_law", "pressure-dependent friction growing as a power of the load: "
+               "C·F_ref·(|F_h|/F_ref)^n, F_ref = 1 kN (n = 1: eq. 9's C_p·|F_h|)",
+               (Param("coefficient", "dimensionless", 0.02, "C, eq. 9's C_p at |F_h| = 1 kN", 0.0, 50.0),
+                Param("exponent", "dimensionless", 1.0, "n: how the friction grows with the load (1: linear)",
+                      0.2, 2.0)),
+               reveal="run at three or more pressures (two fix a line, a third its bend)"),
         Effect("leakage", "internal leakage across the piston, Q = C_l (p_A - p_B)",
                (Param("coefficient", "flow_per_pressure", 1e-12, "leakage coefficient C_l", 0.0, 1e-8),)),
         Effect("stribeck", "breakaway: extra friction F_st·exp(-(v/v_s)²) near standstill, lost with speed",
@@ -144,7 +161,9 @@ class Cylinder(Component):
                tuple(Param(n, "flow", 0.0, doc, -1.0, 1.0) for n, doc in LEAKAGE_TERMS),
                reveal="hold at several pressures and measure the drift", candidate=False, sparse=True),
     )
-    kernels = (cylinder_chambers, cylinder_force, friction_terms, leakage_terms)
+    kernels = (cylinder_chambers, cylinder_force, pressure_law_friction, friction_terms, leakage_terms)
+    classical_law = ("static_friction", "pressure_friction", "friction_velocity")
+    classical_law_doc = "F = F_h − (F_s + C_p·|F_h|)·sat(v/v_0), eq. 8-9 (F_s, C_p, v_0 fitted)"
     assumptions = ("Cylinder friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck "
                    "effect. End stops are a stiff spring-damper (reference page).",)
 
@@ -173,6 +192,9 @@ class Cylinder(Component):
                    e.on("pressure_friction"), e.th("pressure_friction.coefficient"), e.on("stribeck"),
                    e.th("stribeck.breakaway"), e.th("stribeck.speed"), e.on("direction_friction"),
                    e.th("direction_friction.difference"))
+        law = e.call(pressure_law_friction, e.on("pressure_law"), p_a, p_b, a_p, phi, v, e.th("friction_velocity"),
+                     e.th("pressure_law.coefficient"), e.th("pressure_law.exponent"))
+        f = e.local("f_law", f"{f} - {law}")
         if e.emits("friction_terms"):   # only a circuit that uses the sum carries its code
             terms = e.call(friction_terms, v, e.th("friction_velocity"), p_a, p_b, "th",
                            e.index("friction_terms.coulomb"))

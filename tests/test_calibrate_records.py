@@ -1,0 +1,57 @@
+"""Calibration judged across operating points (issue 28): with three records or more an effect is
+taken only if, fitted on the others, it predicts each record left out, and the classical law's fit
+is reported beside the result. The records are written here from the physical description of a
+seal bench (own formulas: F = A·p + F_c(p)·clip(ṡ/v_0, ±1), the chamber held at p, the rod
+driven by a sine), with an O-ring's friction growing as √p, not by hydrolib's kernels."""
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+
+from .conftest import CIRCUITS
+
+BORE = 25.1e-3             # m
+V0 = 3e-3                  # m/s, the friction's transition speed
+AMP = 4.0                  # N at 1 bar: F_c = 4 N·√(p/1 bar)
+
+
+def seal_record(path, p_bar: float, seed: int, t_end: float = 8.0):
+    """One record at p_bar: 100 Hz, s = 15 mm·sin(2π·0.4 t), white noise of 0.05 N on F."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, t_end, 0.01)
+    s = 15e-3 * np.sin(2 * math.pi * 0.4 * t)
+    s_dot = 15e-3 * 2 * math.pi * 0.4 * np.cos(2 * math.pi * 0.4 * t)
+    p = np.full_like(t, p_bar * 1e5)
+    f = math.pi / 4 * BORE ** 2 * p + AMP * math.sqrt(p_bar) * np.clip(s_dot / V0, -1.0, 1.0)
+    f += rng.normal(0.0, 0.05, t.size)
+    rows = "\n".join(f"{a:.3f},{b * 1e3:.5f},{c / 1e5:.5f},{d:.5f}" for a, b, c, d in zip(t, s, p, f))
+    path.write_text("time [s],s [mm],p [bar],F [N]\n" + rows + "\n")
+    return path
+
+
+def test_a_square_root_pressure_law_is_taken_across_records_and_predicts_a_fourth(tmp_path):
+    files = [seal_record(tmp_path / f"seal_{p}bar.csv", p, seed) for seed, p in enumerate((1, 4, 7))]
+    r = CliRunner().invoke(app, ["calibrate", str(CIRCUITS / "seal_friction.yaml"), *map(str, files),
+                                 "--out", str(tmp_path / "cal"), "--json", str(tmp_path / "cal.json")])
+    assert r.exit_code == 0, r.output
+    cal = json.loads((tmp_path / "cal.json").read_text())
+    taken = [s["effect"] for s in cal["selected"]]
+    assert taken[0] == "pressure_law", taken
+    n = cal["selected"][0]["params"]["cylinder.pressure_law.exponent"]["value"]
+    assert n == pytest.approx(0.5, abs=0.1)                            # the √p it was made with
+    law = next(c for c in cal["candidates"] if c["effect"] == "pressure_law" and c["accepted"])
+    assert set(law["held_out_records"]) == {f.stem for f in files}     # each record left out in turn
+    assert all(v["with"] < v["without"] for v in law["held_out_records"].values())
+    # the hand fit (eq. 8-9, C_p linear in the load) beside it, on the same records
+    assert cal["hand_fit"] and cal["hand_fit"]["error"]["signals"]["F"]["rms"] > cal["error_after"]["signals"]["F"]["rms"]
+    assert "beside the hand fit" in r.output
+    # a pressure it never saw: 2.5 bar, predicted by the calibrated circuit, within 0.15 N
+    new = seal_record(tmp_path / "seal_2.5bar.csv", 2.5, 9)
+    r = CliRunner().invoke(app, ["compare", cal["calibrated_circuit"], str(new), "--out", str(tmp_path / "cmp"),
+                                 "--json", str(tmp_path / "cmp.json")])
+    assert r.exit_code == 0, r.output
+    assert json.loads((tmp_path / "cmp.json").read_text())["signals"]["F"]["rms"] < 0.15
