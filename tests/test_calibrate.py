@@ -198,7 +198,7 @@ def test_the_error_summary_sets_a_constant_offset_apart():
 def test_every_candidates_small_start_is_a_point_of_its_scan():
     """A candidate's local fit runs from its scans' best point only: the small start (a tenth of
     the typical value) must be on the first scan's grid, so that it is weighed there."""
-    from hydrolib.calibrate.select import SCAN_POINTS, SCAN_POINTS_ALONE, candidates, scan_grid
+    from hydrolib.calibrate.candidates import SCAN_POINTS, SCAN_POINTS_ALONE, candidates, scan_grid
     for name in ("crane.yaml", "cbv_bench.yaml", "seal_friction.yaml"):
         model, _ = load_model(CIRCUITS / name)
         for c in candidates(model, model.theta()):
@@ -212,7 +212,7 @@ def test_the_rounds_stop_only_on_a_residual_that_is_white_at_the_noise():
     samples, what 2 % air absorbed by the declared fit left on the loaded cylinder) or noise 1.2 σ
     wide is not."""
     from hydrolib.calibrate.residual import lag1
-    from hydrolib.calibrate.select import white_at_noise
+    from hydrolib.calibrate.evidence import white_at_noise
     rng = np.random.default_rng(4)
     white = rng.normal(size=2000)
     faint = np.zeros(2000)
@@ -278,7 +278,7 @@ def test_a_dictionary_shape_the_refit_shrank_to_nothing_is_dropped():
     at one common scale): on the clean independent CBV bench with only ψ free, the sum had kept a
     0.0003 l/min seat leak beside a 40 l/min gain, and the verdict named it."""
     from hydrolib.calibrate.fit import FitParam
-    from hydrolib.calibrate.select import _weighty
+    from hydrolib.calibrate.sparse_stage import _weighty
     shapes = [FitParam(f"cbv.flow_terms.{n}", "flow", -1.0, 1.0, 0.0) for n in ("seat_leak", "gain", "bypass")]
     kept = _weighty(shapes, [5.7e-9, 6.7e-4, -2e-5])
     assert [p.name.rsplit(".", 1)[1] for p in kept] == ["gain", "bypass"]

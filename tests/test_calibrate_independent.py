@@ -269,7 +269,8 @@ def test_an_effect_that_only_stood_in_for_a_sum_is_dropped_again(tmp_path, visco
     from hydrolib.calibrate.fit import Residuals, fit
     from hydrolib.calibrate.residual import n_effective
     from hydrolib.calibrate.run import sigmas
-    from hydrolib.calibrate.select import EffectSelection, Trial, candidates
+    from hydrolib.calibrate.candidates import Trial, candidates
+    from hydrolib.calibrate.select import EffectSelection
     from hydrolib.calibrate.spec import read_calibration_spec
     model, _ = load_model(ROOT / "tests" / "circuits" / "orifice_lift.yaml")
     exps = load_experiments(model, [orifice_lift_run(tmp_path / "lift.csv", c_p=0.03, viscous=viscous)])

@@ -1,13 +1,13 @@
 """Candidate fits on a Dask cluster (`hydro calibrate --scheduler ADDRESS`).
 
-A job is plain values (select.Job); each worker loads the circuit and the measured files itself,
+A job is plain values (jobs.Job); each worker loads the circuit and the measured files itself,
 from the same paths (hydrolib.cluster), and runs the same `run_job` as this machine's threads: a
 calibration on the cluster selects the same effects with the same numbers.
 """
 from __future__ import annotations
 
 from ..cluster import client, each_completed, release, task_paths, worker_experiments, worker_model
-from .select import run_job
+from .jobs import run_job
 
 
 def remote_job(path: str, sets: tuple, data_files: tuple, job):

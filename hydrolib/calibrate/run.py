@@ -66,7 +66,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     cluster at `scheduler`."""
     from ..loading import load_model
     from ..simulate import set_workers
-    from .select import LocalJobs
+    from .jobs import LocalJobs
     if workers is not None and workers < 1:
         raise HydroError(f"--workers must be at least 1, got {workers}")
     model, _ = load_model(path, sets)
@@ -279,7 +279,7 @@ def _informative(exps) -> None:
 def _check_effects(model, effects) -> None:
     """--effects names catalogue effects of this circuit (component.effect or effect)."""
     from ..circuit import did_you_mean
-    from .select import candidates, sparse_effects
+    from .candidates import candidates, sparse_effects
     if effects in ("auto", "none"):
         return
     known = {f"{c.component}.{c.effect}" for c in candidates(model, model.theta())} | set(sparse_effects(model))
@@ -344,7 +344,7 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
 def _failed_records(t) -> list[str]:
     """The records an effect, fitted on the others, did not predict better than the model without
     it (a rejected effect's: [] where it passed that check or was not put to it)."""
-    from .select import predicts_records
+    from .heldout import predicts_records
     if not t.held_out_records or predicts_records(t.held_out_records):
         return []
     return [name for name, (wo, w) in t.held_out_records.items() if w >= wo]
