@@ -515,6 +515,32 @@ for name, args, files, says, code, extra in [
 ]:
     case("toolchain", name, args, files, says=says, expect=code, **extra)
 
+# --- this stop's inputs: the machine, per-function sizing, the FMU's interfaces -----------------------
+MACHINE = (CIRCUITS / "loader_crane.yaml").read_text()
+for name, args, files, says, code, extra in [
+    ("flow_sharing_without_its_ls_line", ["simulate", "c.yaml", "--t-end", "0.2", "--out", "out"],
+     {"c.yaml": swap(MACHINE, "slew_valve.LS, ", "")}, "slew_valve", 2, {"errors": 1}),
+    ("unknown_compensator", ["simulate", "c.yaml", "--t-end", "0.2", "--out", "out"],
+     {"c.yaml": swap(MACHINE, "compensator: flow_sharing, centre: closed, rated_flow: 40",
+                     "compensator: flowsharing, centre: closed, rated_flow: 40")}, "flow_sharing", 2, {}),
+    ("sizing_input_unknown_under_a_component", ["size", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(MACHINE, "jib_cyl: {max_force: 35 kN,", "jib_cyl: {max_forse: 35 kN,")},
+     "unknown sizing input 'max_forse'", 2, {}),
+    ("sizing_key_neither_input_nor_component", ["size", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(MACHINE, "  tele_cyl: {max_force: 5 kN,", "  tele_cylinder: {max_force: 5 kN,")},
+     "or a component's name", 2, {}),
+    ("sizing_input_bad_unit_under_a_component", ["size", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(MACHINE, "jib_cyl: {max_force: 35 kN,", "jib_cyl: {max_force: 35 bar,")}, "sizing.jib_cyl.max_force", 2, {}),
+    ("export_unknown_fmi_type", ["export", "m.yaml", "--fmu", "x.fmu", "--fmi-type", "co-simulation"], {"m.yaml": METER},
+     "--fmi-type is me, cs or both", 2, {"absent": ["x.fmu"]}),
+    ("lugre_static_below_coulomb", ["simulate", "c.yaml", "--t-end", "0.2", "--out", "out"],
+     {"c.yaml": "name: l\nfluid: {bulk_modulus: 1.0e9 Pa}\ncomponents:\n  seal: {type: lugre_friction, coulomb_force: 60 N, "
+                "static_force: 30 N}\n  drive: {type: motion_source, velocity: 0.01 m/s}\nconnections:\n"
+                "  rod: [seal.mech, drive.mech]\noutputs:\n  F: {signal: seal.force, unit: N}\n"},
+     "below the Coulomb level", 2, {}),
+]:
+    case("machine", name, args, files, says=says, expect=code, **extra)
+
 # the cases that are valid input: exit 0 with finite results (a warning at most); all others exit 2
 VALID = {"crane_with_bom_runs", "parameter_unused", "description_html", "unit_ok", "bare_si", "component_param",
          "effect_param", "zero_psi", "spaces", "percent", "t_end_short", "out_markup", "resume_empty_folder",
