@@ -36,15 +36,16 @@ def test_crane_cycle_in_c_is_the_numba_cycle_bit_for_bit(crane):
 @needs_cc
 @pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.stem)
 def test_every_bundled_circuit_in_c_is_its_python_twin(path):
-    """The first 2 s of each bundled circuit: C and the plain-Python module (the same source run
+    """The first 2 s of each bundled circuit (1 s of the 40-state machine): C and the plain-Python module (the same source run
     by the interpreter) agree exactly, so the translation and the integrator's C twin hold."""
     model, values = load_model(path)
-    c = simulate(model, values=values, t_end=2.0)
-    py = simulate(model, values=values, t_end=2.0, options=SolverOptions(compiled=False))
+    t_end = 2.0 if model.n_states <= csolver.SPARSE_MIN else 1.0   # the 40-state machine: 1 s, 37 s -> 18 s
+    c = simulate(model, values=values, t_end=t_end)
+    py = simulate(model, values=values, t_end=t_end, options=SolverOptions(compiled=False))
     assert c.stats["method"] == "RODAS4 (C)" and py.stats["method"] == "RODAS4 (python)"
     if model.n_states > csolver.SPARSE_MIN:   # sparse L U in C, the dense inverse in the twin: rounding only
         typical = np.array(model.layout.typical)
-        assert np.max(np.abs(c.y - py.y) / typical) < 1e-3             # loader crane: 1.6e-4
+        assert np.max(np.abs(c.y - py.y) / typical) < 1e-3             # loader crane: 1.6e-4 over 2 s
         assert c.stats["steps"] == pytest.approx(py.stats["steps"], rel=0.02)
         return
     assert np.array_equal(c.y, py.y) and np.array_equal(c.rec, py.rec)
