@@ -70,8 +70,11 @@ def test_every_command_on_every_bundled_circuit(tmp_path, name):
 
 
 def _small_design_space(name) -> list[str]:
-    """A small design space so that the loop stays quick (the crane's: two pilot ratios)."""
-    return ["--variable", "psi=1,1.5"] if name == "crane" else []
+    """A small design space so that the loop stays quick (the crane's: two pilot ratios; the
+    machine's: two pumps at two margins)."""
+    return {"crane": ["--variable", "psi=1,1.5"],
+            "loader_crane": ["--variable", "displacement=45 cm^3/rev,70 cm^3/rev", "--variable", "margin=20 bar,12 bar"],
+            }.get(name, [])
 
 
 def _twin() -> dict:

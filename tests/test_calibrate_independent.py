@@ -209,7 +209,7 @@ def test_a_seat_leak_is_traced_to_the_cbv_as_a_sparse_flow_term(tmp_path, seed):
     assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)
 
 
-@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("seed", [0])   # seed 1 and the other designs: bench/bench_calibrate_independent.py
 def test_a_notched_return_edge_is_traced_to_the_dcv_as_a_sparse_flow_term(tmp_path, seed):
     """The oscillating crane (ψ = 1.5) whose return edge B→T has a metering notch, opening
     0.15·4ξ(1 − ξ) more than its table (a third more at the lowering's opening, nothing closed or
