@@ -17,11 +17,12 @@ from .synthetic import STABLE, cbv_bench_data, crane_data, seal_data
 SEAL = ROOT / "tests" / "data" / "seal_friction"   # a copy of ../shared/data/seal_friction (CC0)
 NOISE = {"p1": 0.5, "p2": 0.5, "p3": 0.5, "s": 0.5, "F": 0.2}   # bar, mm, N: what the generators add
 
+# The crane's entrained air, deadband and hose resistance are traced on independent data in
+# test_calibrate_independent.py (the crane written again from the reference page, each at its true
+# value); the same cases on hydro's own data, a consistency check only, are not repeated here (75 s
+# of CI); bench/bench_calibrate.py times the crane with air on hydro's data.
 CASES = [  # (circuit, component, effect, {parameter: true value}) ; None = no effect in the data
     ("crane", "cylinder", "leakage", {"cylinder.leakage.coefficient": 5e-12}),
-    ("crane", "fluid", "entrained_air", {"fluid.entrained_air.air_fraction": 0.01}),
-    ("crane", "dcv", "deadband", {"dcv.deadband.extra_overlap": 0.05}),
-    ("crane", "line_volume", "resistance", {"line_volume.resistance.coefficient": 5e8}),
     ("crane", None, None, {}),
     ("cbv_bench", "cbv", "flow_force", {"cbv.flow_force.gain": 0.2}),
     ("cbv_bench", "cbv", "hysteresis", {"cbv.hysteresis.band": 10e5}),

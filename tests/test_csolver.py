@@ -33,15 +33,72 @@ def test_crane_cycle_in_c_is_the_numba_cycle_bit_for_bit(crane):
         assert c.stats[k] == nb.stats[k]
 
 
+# two flow-sharing sections on one LS pump, a LuGre seal and a pressure-law cylinder: the kernels of
+# the 40-state loader crane and of issue 28 in a circuit small enough (15 states) for the dense
+# inverse, so C and the plain-Python twin must agree to the last bit (the machine itself factorises
+# sparse: its C and its twin agree to rounding, which test_a_large_circuit_... checks on a line)
+TWO_SECTIONS = """name: two_sections
+fluid: {bulk_modulus: 1.2e9 Pa, laminar_pressure_drop: 0.2 bar}
+components:
+  tank: {type: tank}
+  pump: {type: variable_pump, control: load_sensing, displacement: 20 cm^3/rev, speed: 1500 rpm,
+         margin_pressure: 20 bar, leakage_coefficient: 0.01 l/min/bar, initial_fraction: 0}
+  pump_line: {type: volume, volume: 0.5 l}
+  ls_line: {type: volume, volume: 0.05 l}
+  ls_bleed: {type: orifice, nominal_flow: 0.5 l/min, nominal_pressure_drop: 200 bar}
+  a_valve: {type: valve_4_3, compensator: flow_sharing, rated_flow: 30 l/min, rated_pressure_drop: 20 bar}
+  b_valve: {type: valve_4_3, compensator: flow_sharing, rated_flow: 20 l/min, rated_pressure_drop: 20 bar}
+  a_cyl: {type: cylinder, piston_diameter: 63 mm, rod_diameter: 36 mm, stroke: 500 mm, piston_dead_volume: 0.2 l,
+          rod_dead_volume: 0.2 l, static_friction: 200 N,
+          effects: {pressure_law: {coefficient: 0.02, exponent: 0.6}}}
+  b_cyl: {type: cylinder, piston_diameter: 50 mm, rod_diameter: 28 mm, stroke: 500 mm, piston_dead_volume: 0.2 l,
+          rod_dead_volume: 0.2 l}
+  b_seal: {type: lugre_friction, coulomb_force: 150 N, static_force: 250 N}
+  a_load: {type: mass, mass: 1500 kg, initial_position: 0.05 m}
+  b_load: {type: mass, mass: 800 kg, initial_position: 0.05 m}
+  u_a: {type: profile, points: [[0 s, 0], [0.2 s, 0], [0.4 s, 1], [1.5 s, 1]]}
+  u_b: {type: profile, points: [[0 s, 0], [0.3 s, 0], [0.5 s, 1], [1.5 s, 1]]}
+connections:
+  suction: [tank.t, pump.inlet, ls_bleed.b, a_valve.T, b_valve.T]
+  supply: [pump.outlet, pump_line.a, a_valve.P, b_valve.P]
+  ls: [ls_line.a, ls_bleed.a, pump.load_sense, a_valve.LS, b_valve.LS]
+  a_p: [a_valve.A, a_cyl.piston]
+  a_r: [a_valve.B, a_cyl.rod]
+  a_m: [a_cyl.mech, a_load.mech]
+  b_p: [b_valve.A, b_cyl.piston]
+  b_r: [b_valve.B, b_cyl.rod]
+  b_m: [b_cyl.mech, b_load.mech, b_seal.mech]
+  ca: [u_a.out, a_valve.command]
+  cb: [u_b.out, b_valve.command]
+initial: {a_p: hold, b_p: hold, a_r: 5 bar, b_r: 5 bar, supply: 20 bar, ls: 0 bar}
+outputs:
+  p_pump: {signal: supply.p, unit: bar}
+metrics: {t_end: 2 s}
+"""
+
+
 @needs_cc
-@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.stem)
+def test_flow_sharing_lugre_and_the_pressure_law_in_c_are_their_python_twin(tmp_path):
+    path = tmp_path / "two_sections.yaml"
+    path.write_text(TWO_SECTIONS)
+    model, values = load_model(path)
+    assert model.n_states <= csolver.SPARSE_MIN
+    c = simulate(model, values=values, t_end=1.5)
+    py = simulate(model, values=values, t_end=1.5, options=SolverOptions(compiled=False))
+    assert c.stats["method"] == "RODAS4 (C)" and py.stats["method"] == "RODAS4 (python)"
+    assert np.array_equal(c.y, py.y) and np.array_equal(c.rec, py.rec) and c.stats["steps"] == py.stats["steps"]
+    assert np.ptp(c["a_valve.flow_ls"]) > 0 and np.ptp(c["b_seal.force"]) > 100   # the kernels did run
+
+
+@needs_cc
+@pytest.mark.parametrize("path", [p for p in BUNDLED if p.stem != "loader_crane"], ids=lambda p: p.stem)
 def test_every_bundled_circuit_in_c_is_its_python_twin(path):
-    """The first 2 s of each bundled circuit (1 s of the 40-state machine): C and the plain-Python module (the same source run
+    """The first 2 s of each bundled circuit (but the 40-state machine: its kernels are in the test
+    above, its sparse factor in the line's): C and the plain-Python module (the same source run
     by the interpreter) agree exactly, so the translation and the integrator's C twin hold."""
     model, values = load_model(path)
-    t_end = 2.0 if model.n_states <= csolver.SPARSE_MIN else 1.0   # the 40-state machine: 1 s, 37 s -> 18 s
-    c = simulate(model, values=values, t_end=t_end)
-    py = simulate(model, values=values, t_end=t_end, options=SolverOptions(compiled=False))
+    c = simulate(model, values=values, t_end=2.0)
+    py = simulate(model, values=values, t_end=2.0, options=SolverOptions(compiled=False))
     assert c.stats["method"] == "RODAS4 (C)" and py.stats["method"] == "RODAS4 (python)"
     if model.n_states > csolver.SPARSE_MIN:   # sparse L U in C, the dense inverse in the twin: rounding only
         typical = np.array(model.layout.typical)
