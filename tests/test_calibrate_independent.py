@@ -132,17 +132,17 @@ def test_the_independent_crane_is_hydros_crane(tmp_path, effect):
         assert np.abs(np.interp(d["time_s"], sol.t, sol["s"]) * 1e3 - d["s_mm"]).max() < 0.05
 
 
+# The CBV's flow force and hysteresis are traced on the independent CBV bench below, and in the
+# crane at three designs by bench/bench_calibrate_independent.py (its README table): not again here
+# (55 s of CI)
 @pytest.mark.parametrize("effect, kw, name, truth", [
     (None, {}, None, None),
     ("entrained_air", {"air": 0.015}, "fluid.entrained_air.air_fraction", 0.015),
     ("deadband", {"overlap": 0.04}, "dcv.deadband.extra_overlap", 0.04),
     ("resistance", {"hose": 4e8}, "line_volume.resistance.coefficient", 4e8),
-    ("flow_force", {"flow_force": 0.2}, "cbv.flow_force.gain", 0.2),
-    ("hysteresis", {"band": 10e5}, "cbv.hysteresis.band", 10.0),                       # bar
     ("direction_friction", {"uneven": 2000.0}, "cylinder.direction_friction.difference", 1.0),   # kN
     ("cavitation", {"cavitation": True}, None, None),
-], ids=["no_effect", "entrained_air", "deadband", "resistance", "flow_force", "hysteresis", "direction_friction",
-        "cavitation"])
+], ids=["no_effect", "entrained_air", "deadband", "resistance", "direction_friction", "cavitation"])
 def test_independent_crane_cycle_at_the_issue_design(tmp_path, effect, kw, name, truth):
     """The issue's case: the crane at ψ = 1.5, Cv_BT = 0.85e-6 (O ≈ 12 000 bar²·s: it oscillates
     while lowering) from the independent model, 0.5 bar and 0.5 mm noise. With 1.5 % free air the
