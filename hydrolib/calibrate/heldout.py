@@ -39,18 +39,26 @@ class HeldOutChecks:
         passed = []
         for trial in order:
             res = by_trial[id(trial)]
-            trial.held_out = self._held_out(trial, res, current_res)
-            if trial.held_out[1] >= trial.held_out[0]:
+            if not self._predicts_unseen(trial, res, current_res):
                 continue
             if len(self.experiments) < 3:
                 return trial, res
-            trial.held_out_records = self._held_out_records(trial, res, current_res)
-            if predicts_records(trial.held_out_records):
-                passed.append((sum(w for _, w in trial.held_out_records.values()), trial, res))
+            passed.append((sum(w for _, w in trial.held_out_records.values()), trial, res))
         if not passed:
             return None, None
         _, trial, res = min(passed, key=lambda x: x[0])
         return trial, res
+
+    def _predicts_unseen(self, trial: Trial, res, current_res) -> bool:
+        """Whether the trial lowers the error on the held-out time blocks and, with three records
+        or more, on the records left out (predicts_records); both checks are kept on the trial."""
+        trial.held_out = self._held_out(trial, res, current_res)
+        if trial.held_out[1] >= trial.held_out[0]:
+            return False
+        if len(self.experiments) >= 3:
+            trial.held_out_records = self._held_out_records(trial, res, current_res)
+            return predicts_records(trial.held_out_records)
+        return True
 
     def _held_out(self, best: Trial, res, current_res) -> tuple[float, float]:
         """(RSS without, RSS with the effect) on the held-out time blocks, each model refitted on

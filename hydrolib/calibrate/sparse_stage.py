@@ -10,7 +10,6 @@ import numpy as np
 from .candidates import RIVAL, Candidate, Trial, _wanted, at_bound, bic, with_values
 from .evidence import inclusion_probability
 from .fit import FitParam, Residuals, fit
-from .heldout import predicts_records
 from .jobs import _each, better_start
 
 
@@ -128,13 +127,8 @@ class SparseStage:
             self.progress(f"outside the catalogue: {comp.name}.{eff.name}")
         if trial.at_bound or trial.delta_bic >= -self.threshold:
             return
-        trial.held_out = self._held_out(trial, res, current_res)
-        if trial.held_out[1] >= trial.held_out[0]:
+        if not self._predicts_unseen(trial, res, current_res):   # time blocks, and records left out
             return
-        if len(self.experiments) >= 3:   # and the records left out, each from the others
-            trial.held_out_records = self._held_out_records(trial, res, current_res)
-            if not predicts_records(trial.held_out_records):
-                return
         trial.accepted = True
         trial.inclusion = inclusion_probability(self.after_.segments, r.segments, n_eff, len(chosen),
                                                 self.threshold, self.seed)
