@@ -118,8 +118,15 @@ def main():
         if err <= rodas_err and best is None:
             best = (rtol, wall, err)
     if best:
-        print(f"at hydro's accuracy (DOPRI5 rtol {best[0]:.0e}): RODAS4 is {best[1] / rodas_wall:.2f} times faster "
-              "(goal >= 1.5)")
+        # the ratio from interleaved pairs: this VM's speed drifts by up to 2x between minutes
+        ratios = []
+        for _ in range(15):
+            w_ro = simulate(model, 25.0, values).stats["wall_s"]
+            t0 = time.perf_counter()
+            dopri5(y0, th, tab, t_out, best[0], atol * (best[0] / 5e-6), 0.05, y_out)
+            ratios.append((time.perf_counter() - t0) / w_ro)
+        print(f"at hydro's accuracy (DOPRI5 rtol {best[0]:.0e}): RODAS4 is {statistics.median(ratios):.2f} times "
+              f"faster, median of 15 interleaved pairs ({min(ratios):.2f}-{max(ratios):.2f}; goal >= 1.5)")
     else:
         print("DOPRI5 did not reach hydro's accuracy at the tolerances tried")
 

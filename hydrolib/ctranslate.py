@@ -14,6 +14,14 @@ from .errors import HydroError
 MATH = {"sqrt", "exp", "log", "log10", "tanh", "sinh", "cosh", "sin", "cos", "tan", "asin", "acos", "atan",
         "atan2", "floor", "ceil", "hypot", "fabs", "pow"}
 TABLE = "tab"          # the 2-D input table: (time row + one row per input) × samples
+# Python's (and numba's) min and max: the first argument unless the second is below (above) it.
+# C's fmin/fmax differ where a NaN comes in, and gcc calls them in libm (2 % of the crane's rhs).
+MINMAX = """#ifndef HYDRO_PY_MINMAX
+#define HYDRO_PY_MINMAX
+static inline double py_min(double a, double b) { return b < a ? b : a; }
+static inline double py_max(double a, double b) { return b > a ? b : a; }
+#endif
+"""
 
 
 class Refused(HydroError):
@@ -30,12 +38,14 @@ def returns_of(tree: ast.FunctionDef) -> int:
 
 
 def arrays_of(tree: ast.FunctionDef) -> set[str]:
-    """Parameters used as arrays (subscripted, or passed on where an array goes)."""
+    """Parameters used as arrays (subscripted, annotated `np.ndarray`, or passed on where an array
+    goes)."""
     params = {a.arg for a in tree.args.args}
+    typed = {a.arg for a in tree.args.args if isinstance(a.annotation, ast.Attribute) and a.annotation.attr == "ndarray"}
     used = {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Subscript) and isinstance(n.value, ast.Name)}
     used |= {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name)
              and n.attr == "shape"}
-    return params & used
+    return (params & used) | typed
 
 
 class Translator:
@@ -47,6 +57,9 @@ class Translator:
         self.name = tree.name
         self.mine = arrays[tree.name]
         self.n_out = arities[tree.name]
+        # arrays the function writes (rhs's dy and rec, the L U's lu): the rest are const
+        self.written = {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Subscript)
+                        and isinstance(n.ctx, ast.Store) and isinstance(n.value, ast.Name)}
 
     def refuse(self, node, what):
         raise Refused(f"cannot export kernel '{self.name}' to C: {what} (line {getattr(node, 'lineno', '?')})")
@@ -58,7 +71,7 @@ class Translator:
             if a.arg == TABLE and a.arg in self.mine:
                 args += ["const double *tab", "long tab_cols"]
             elif a.arg in self.mine:
-                args.append(f"{'' if a.arg in ('dy', 'rec') else 'const '}double *{a.arg}")
+                args.append(f"{'' if a.arg in self.written else 'const '}double *{a.arg}")
             else:
                 args.append(f"double {a.arg}")
         if self.n_out > 1:
@@ -230,7 +243,7 @@ class Translator:
         if f.id in ("min", "max") and len(args) >= 2:
             out = args[0]
             for a in args[1:]:
-                out = f"f{f.id}({out}, {a})"
+                out = f"py_{f.id}({out}, {a})"
             return out
         if f.id == "float":
             return f"((double)({args[0]}))"
@@ -298,14 +311,14 @@ def translate(source: str, host_inputs: bool = True) -> str:
     units = [Translator(t, arities, arrays) for t in trees] + \
         [Translator(t, arities, arrays, table_inputs=host_inputs) for t in tops]
     if not host_inputs:
-        return "\n".join(consts + [u.signature() + ";" for u in units]) + "\n\n" + \
+        return MINMAX + "\n".join(consts + [u.signature() + ";" for u in units]) + "\n\n" + \
             "\n\n".join(u.function() for u in units) + "\n"
     rhs_unit = units[-1]
     rhs_sig = rhs_unit.signature()[:-1] + ", const double *u)"   # the host's input values
     protos = [u.signature() + ";" for u in units[:-1]] + [rhs_sig + ";"]
     bodies = [u.function() for u in units[:-1]]
     body = rhs_unit.function().split("\n", 1)[1]
-    return "\n".join(consts + protos) + "\n\n" + "\n\n".join(bodies) + "\n\n" + rhs_sig + " {\n" + body + "\n"
+    return MINMAX + "\n".join(consts + protos) + "\n\n" + "\n\n".join(bodies) + "\n\n" + rhs_sig + " {\n" + body + "\n"
 
 
 def translate_functions(fns, known: str = "") -> str:
@@ -319,4 +332,4 @@ def translate_functions(fns, known: str = "") -> str:
     arities = {t.name: returns_of(t) for t in trees}
     arrays = _propagate(trees, {t.name: arrays_of(t) for t in trees})
     units = [Translator(t, arities, arrays) for t in trees]
-    return "\n".join(u.signature() + ";" for u in units) + "\n\n" + "\n\n".join(u.function() for u in units) + "\n"
+    return MINMAX + "\n".join(u.signature() + ";" for u in units) + "\n\n" + "\n\n".join(u.function() for u in units) + "\n"

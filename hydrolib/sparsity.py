@@ -150,3 +150,61 @@ def lu_structure(base, extras) -> dict[str, np.ndarray]:
         ptr.append(len(col))
     return {"PERM": perm, "LU_PTR": np.array(ptr, np.int64), "LU_COL": np.array(col, np.int64),
             "LU_DIAG": np.array(diag, np.int64), "M_SRC": np.array(src, np.int64)}
+
+
+# Up to this many states the iteration matrix's L U is written out as straight-line code (below):
+# the crane's 10 states factorise in 48 entries, where the dense inverse touches 200 (the cycle
+# 14 % faster, bench/bench_dopri5.py); above it the code would grow with the fill, and the C
+# integrator's indexed sparse L U (csolver.SPARSE_MIN) takes over.
+STRAIGHT_LU_MAX = 16
+PIVOT_MIN = 1e-10   # a pivot below this times the largest entry of its row: fall back (rodas.py)
+
+
+def lu_kernels(base, extras) -> str:
+    """Python text of `lu_factor(jac, g, lu, dinv)` and `lu_solve(lu, dinv, b, x)`: the L U of
+    M = I·g - J (J flat, row-major) on lu_structure's order and fill, one statement per entry.
+
+    The generated module holds them, so numba compiles them and ctranslate.py makes their C
+    (solver/rodas.c): both backends run one text, bit for bit. The pivots are taken in the
+    structure's order, without a search; one that is not above PIVOT_MIN times the largest entry
+    of its row, or not finite, makes lu_factor return 0.0, and the step falls back to the dense
+    inverse with partial pivoting: a hard matrix costs time, never accuracy. lu_solve multiplies by
+    the pivots' inverses (dinv), so a step's six solves divide nothing.
+    Above STRAIGHT_LU_MAX states both are stubs returning 0.0."""
+    n = base.shape[0]
+    if n > STRAIGHT_LU_MAX or n == 0:
+        return ("GEN_LU_NNZ = 1\n\n@jit\ndef lu_factor(jac: np.ndarray, g, lu: np.ndarray, dinv: np.ndarray):\n"
+                "    return 0.0\n\n"
+                "@jit\ndef lu_solve(lu: np.ndarray, dinv: np.ndarray, b: np.ndarray, x: np.ndarray):\n    return 0.0\n")
+    s = lu_structure(base, extras)
+    perm, ptr, col, diag, src = (s[k].tolist() for k in ("PERM", "LU_PTR", "LU_COL", "LU_DIAG", "M_SRC"))
+    at = {(i, col[q]): q for i in range(n) for q in range(ptr[i], ptr[i + 1])}
+    f = ["@jit", "def lu_factor(jac: np.ndarray, g, lu: np.ndarray, dinv: np.ndarray):",
+         f'    """M = I g - J as L U, row by row in the order {perm} (sparsity.lu_kernels)."""']
+    for i in range(n):
+        row = range(ptr[i], ptr[i + 1])
+        for q in row:
+            m = f"-jac[{src[q]}]" if src[q] >= 0 else "0.0"
+            f.append(f"    lu[{q}] = " + ((f"g - jac[{src[q]}]" if src[q] >= 0 else "g") if q == diag[i] else m))
+        f.append(f"    big = abs(lu[{ptr[i]}])")
+        for q in row[1:]:
+            f += [f"    a = abs(lu[{q}])", "    if a > big:", "        big = a"]
+        for q in range(ptr[i], diag[i]):     # eliminate with each earlier row k this row reaches
+            k = col[q]
+            f.append(f"    lu[{q}] = lu[{q}] * dinv[{k}]")
+            f += [f"    lu[{at[i, col[r]]}] = lu[{at[i, col[r]]}] - lu[{q}] * lu[{r}]"
+                  for r in range(diag[k] + 1, ptr[k + 1])]
+        f += [f"    piv = lu[{diag[i]}]",
+              f"    if not (abs(piv) > {PIVOT_MIN!r} * big) or not (abs(piv) < 1e300):",
+              "        return 0.0",
+              f"    dinv[{i}] = 1.0 / piv"]
+    f += ["    return 1.0", ""]
+    z = [f"z{i}" for i in range(n)]
+    v = ["@jit", "def lu_solve(lu: np.ndarray, dinv: np.ndarray, b: np.ndarray, x: np.ndarray):", '    """x = M⁻¹ b from lu_factor\'s L U."""']
+    for i in range(n):
+        v.append(f"    {z[i]} = b[{perm[i]}]" + "".join(f" - lu[{q}] * {z[col[q]]}" for q in range(ptr[i], diag[i])))
+    for i in reversed(range(n)):
+        v.append(f"    {z[i]} = ({z[i]}" + "".join(f" - lu[{q}] * {z[col[q]]}" for q in range(diag[i] + 1, ptr[i + 1]))
+                 + f") * dinv[{i}]")
+    v += [f"    x[{perm[i]}] = {z[i]}" for i in range(n)] + ["    return 0.0", ""]
+    return f"GEN_LU_NNZ = {max(1, len(col))}\n\n" + "\n".join(f + v)

@@ -75,7 +75,7 @@ def test_colored_jacobian_equals_dense(crane, crane_runs):
     tab = input_table(crane, sol.theta.copy(), None)
     f0, tmp, rec = np.empty(n), np.empty(n), np.empty(mod.N_REC)
     mod.rhs(t, y, sol.theta, tab, f0, rec)
-    jac, ft = np.empty((n, n)), np.empty(n)
+    jac, ft = np.empty(n * n), np.empty(n)
     typ = np.array(crane.layout.typical)
     pattern, color, n_color = structure(mod, sol.theta, n)
     calls = mod.jacobian(t, y, f0, sol.theta, tab, typ, jac, ft, tmp, np.empty((2, n + 1)), pattern, color, n_color)
@@ -90,7 +90,7 @@ def test_colored_jacobian_equals_dense(crane, crane_runs):
             d = 1.5e-8 * max(abs(t), 1.0); tj += d
         mod.rhs(tj, yj, sol.theta, tab, tmp, rec)
         ref[:, j] = (tmp - f0) / d
-    assert np.allclose(np.c_[jac, ft], ref, rtol=1e-12, atol=0)
+    assert np.allclose(np.c_[jac.reshape(n, n), ft], ref, rtol=1e-12, atol=0)
 
 
 def test_pattern_of_a_small_body():

@@ -5,7 +5,8 @@
    csolver.py puts before this text: <math.h>, NS (states), NR (records), NG (effect gates), the
    Jacobian pattern as flat indices JAC_BASE_IDX, JAC_GATE_INDEX, JAC_GATE_ON, JAC_GATE_PTR, JAC_GATE_IDX, (for
    NS > csolver.SPARSE_MIN) the sparse L U structure, the tableau RO_* from
-   rodas.py, and the circuit's kernels with k_rhs and k_deriv (ctranslate.py). */
+   rodas.py, and the circuit's kernels with k_rhs, k_deriv and the L U k_lu_factor, k_lu_solve
+   (ctranslate.py). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -174,17 +175,18 @@ static int jacobian(double t, double *y, const double *f0, const double *th, con
 }
 
 static int rodas_step(double t, double h, const double *y, const double *f0, const double *jac, const double *ft,
-                      const double *th, const double *tab, long cols, double *mat, double *jinv, double *ks,
-                      double *ys, double *fs, double *y1, double *lu, double *w) {
+                      const double *th, const double *tab, long cols, double *mat, double *jinv, double *glu,
+                      double *dinv, double *ks, double *ys, double *fs, double *y1, double *lu, double *w) {
     const int n = NS;
     const double g = 1.0 / (h * RO_GAMMA);
+    const int factored = k_lu_factor(jac, g, glu, dinv) > 0.5;   /* the generated straight-line L U */
     int sparse = 0;
 #if SPARSE
-    sparse = sparse_lu(jac, g, lu, w);
+    if (!factored) sparse = sparse_lu(jac, g, lu, w);
 #else
     (void)lu; (void)w;
 #endif
-    if (!sparse) {
+    if (!factored && !sparse) {
         for (int i = 0; i < n; i++) {
             for (int j = 0; j < n; j++) mat[i * n + j] = -jac[i * n + j];
             mat[i * n + i] += g;
@@ -208,6 +210,10 @@ static int rodas_step(double t, double h, const double *y, const double *f0, con
         for (int j = 0; j < s; j++) {
             const double c = RO_C[s][j] * h_inv;
             for (int i = 0; i < n; i++) ys[i] += c * ks[j * n + i];
+        }
+        if (factored) {
+            k_lu_solve(glu, dinv, ys, ks + s * n);
+            continue;
         }
 #if SPARSE
         if (sparse) {
@@ -243,10 +249,10 @@ long hydro_integrate(const double *y0, const double *th, const double *tab, long
                      double *y_out, double *stats, double *y_last) {
     const int n = NS;
     if (n == 0) { stats[4] = t_out[n_out - 1]; return 0; }
-    double *work = malloc(sizeof(double) * (size_t)(15 * n + 3 * n * n + 2 * (n + 1) + LU_NNZ));
+    double *work = malloc(sizeof(double) * (size_t)(16 * n + 3 * n * n + 2 * (n + 1) + LU_NNZ + (long)GEN_LU_NNZ));
     double *y = work, *f0 = y + n, *f1 = f0 + n, *ft = f1 + n, *tmp = ft + n, *ys = tmp + n, *fs = ys + n;
     double *y1 = fs + n, *ks = y1 + n, *jac = ks + 6 * n, *mat = jac + n * n, *jinv = mat + n * n;
-    double *dys = jinv + n * n, *w = dys + 2 * (n + 1), *lu = w + n;
+    double *dys = jinv + n * n, *w = dys + 2 * (n + 1), *lu = w + n, *dinv = lu + LU_NNZ, *glu = dinv + n;
     unsigned char *pattern = malloc((size_t)NSX * (NS + 1));   /* on the heap: n² bytes at 1000 states */
     long color[NS + 1];
     const int n_color = jacobian_structure(th, pattern, color);
@@ -283,7 +289,10 @@ long hydro_integrate(const double *y0, const double *th, const double *tab, long
             njac += 1;
             need_jac = 0;
         }
-        if (!rodas_step(t, h, y, f0, jac, ft, th, tab, cols, mat, jinv, ks, ys, fs, y1, lu, w)) { status = 2; break; }
+        if (!rodas_step(t, h, y, f0, jac, ft, th, tab, cols, mat, jinv, glu, dinv, ks, ys, fs, y1, lu, w)) {
+            status = 2;
+            break;
+        }
         nfev += 5;
         const double err = error_norm(ks + 5 * n, y, y1, rtol, atol);
         if (err <= 1.0) {

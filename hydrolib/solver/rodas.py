@@ -6,7 +6,10 @@ that the integrator and the right-hand side are compiled together (numba) or run
 Python (debugging).
 Why not a library: no maintained stiff integrator calls a numba right-hand side without a Python
 round trip per call, except numbalsoda, which has no wheels and needs a Fortran compiler.
-Why hand-written linear algebra: n is about 10, where a LAPACK call costs more than the work.
+Why hand-written linear algebra: n is about 10, where a LAPACK call costs more than the work. The
+step factorises its matrix with the generated module's `lu_factor` (straight-line code on the
+Jacobian's structure, sparsity.lu_kernels) and falls back to the dense inverse below, with partial
+pivoting, when that meets a small pivot (or the circuit is too large for straight-line code).
 The Jacobian is a column-coloured forward difference (see sparsity.py), reused after a rejected step.
 """
 # ruff: noqa: F821
@@ -140,23 +143,25 @@ def jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, dys, pattern, color, n_color)
             for i in range(n):
                 v = (tmp[i] - f0[i]) / dys[1, j] if pattern[i, j] else 0.0
                 if j < n:
-                    jac[i, j] = v
+                    jac[i * n + j] = v
                 else:
                     ft[i] = v
     return n_color
 
 
 @jit
-def rodas_step(t, h, y, f0, jac, ft, th, tab, mat, jinv, ks, ys, fs, y1):
+def rodas_step(t, h, y, f0, jac, ft, th, tab, mat, jinv, lu, dinv, ks, ys, fs, y1):
     """One RODAS4 step from (t, y) of size h into y1; returns False if the matrix is singular."""
     n = N_STATES
     g = 1.0 / (h * RO_GAMMA)
-    for i in range(n):
-        for j in range(n):
-            mat[i, j] = -jac[i, j]
-        mat[i, i] += g
-    if not invert(mat, jinv):
-        return False
+    factored = lu_factor(jac, g, lu, dinv) > 0.5
+    if not factored:
+        for i in range(n):
+            for j in range(n):
+                mat[i, j] = -jac[i * n + j]
+            mat[i, i] += g
+        if not invert(mat, jinv):
+            return False
     h_inv = 1.0 / h  # multiplied, not divided: 150 divisions a step
     for s in range(6):
         # sums over earlier stages as axpy's along the state vector, which the compiler vectorises
@@ -178,6 +183,9 @@ def rodas_step(t, h, y, f0, jac, ft, th, tab, mat, jinv, ks, ys, fs, y1):
             c = RO_C[s, j] * h_inv
             for i in range(n):
                 ys[i] += c * ks[j, i]
+        if factored:
+            lu_solve(lu, dinv, ys, ks[s])
+            continue
         for i in range(n):
             acc = 0.0
             for j in range(n):
@@ -219,8 +227,8 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
     y = y0.copy()
     f0, f1, ft, tmp = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     ys, fs, y1 = np.empty(n), np.empty(n), np.empty(n)
-    jac, mat = np.empty((n, n)), np.empty((n, n))
-    jinv = np.empty((n, n))
+    jac, mat = np.zeros(n * n), np.empty((n, n))   # jac flat, row-major, as lu_factor reads it
+    jinv, lu, dinv = np.empty((n, n)), np.empty(GEN_LU_NNZ), np.empty(n)
     dys = np.empty((2, n + 1))
     pattern = np.empty((n, n + 1), dtype=np.bool_)
     color = np.empty(n + 1, dtype=np.int64)
@@ -247,7 +255,7 @@ def integrate(y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stat
             nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, dys, pattern, color, n_color)
             njac += 1
             need_jac = False
-        if not rodas_step(t, h, y, f0, jac, ft, th, tab, mat, jinv, ks, ys, fs, y1):
+        if not rodas_step(t, h, y, f0, jac, ft, th, tab, mat, jinv, lu, dinv, ks, ys, fs, y1):
             status = 2
             break
         nfev += 5
