@@ -21,12 +21,15 @@ def _orifice(xi, cv, dp, dp_lin=0.5e5):
     return math.copysign(xi * cv * math.sqrt(dp_lin) * x * (1.5 - 0.5 * x * x), dp)
 
 
-def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seat_leak=0.0, seed=0, noise=0.5, down=True):
+def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seat_leak=0.0, seed=0, noise=0.5, down=True,
+                  input_noise=(0.0, 0.0)):
     """The CBV bench of ../shared/reference/cbv_bench.md: Q ramps 0 → 100 l/min over 20 s from
     t = 1 s, holds 2 s and (down) ramps back to 0; p3 = 25 bar; p1 = 1 bar + 2 bar (Q/100 l/min)².
     Spool friction (band) as a play on the pressure balance with a 5 ms lag; a steady flow force
     K_f·ξ·Δp closing the valve; a laminar leak past the seat, seat_leak·Δp [m³/s/Pa], which no
-    catalogue effect has. Writes the measured-data CSV; p2 with noise [bar]."""
+    catalogue effect has. Writes the measured-data CSV; p2 with noise [bar]; the measured inputs
+    with input_noise = (σ of Q [l/min], σ of p1 and p3 [bar]), white, as a flow meter and two
+    pressure sensors read them (the model is driven by what they read, not by the truth)."""
     psi, p_cr, cv, v_in, beta = 5.0, 180 * BAR, 1.58e-6, 1e-3, 1e9
     t_end = 45.0 if down else 23.0
 
@@ -58,8 +61,11 @@ def cbv_bench_run(path, *, k_s=260 * BAR, flow_force=0.0, band=0.0, seat_leak=0.
     rng = np.random.default_rng(seed)
     p2 = sol.y[0] / BAR + rng.normal(0, noise, t.size)
     q, pl = np.array([q_in(x) for x in t]) / LPM, np.array([p1(x) for x in t]) / BAR
+    q = q + rng.normal(0, input_noise[0], t.size)
+    pl = pl + rng.normal(0, input_noise[1], t.size)
+    p3 = 25.0 + rng.normal(0, input_noise[1], t.size)
     rows = ["time [s],Q [l/min],p1 [bar],p3 [bar],p2 [bar]"]
-    rows += [f"{a:.3f},{b:.5f},{c:.5f},25,{d:.4f}" for a, b, c, d in zip(t, q, pl, p2)]
+    rows += [f"{a:.3f},{b:.5f},{c:.5f},{e:.5f},{d:.4f}" for a, b, c, e, d in zip(t, q, pl, p3, p2)]
     path.write_text("\n".join(rows) + "\n")
     return path
 

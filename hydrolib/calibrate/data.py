@@ -20,6 +20,7 @@ class Experiment:
     inputs: dict[str, tuple[np.ndarray, np.ndarray]]  # drive the circuit (SI, finite samples)
     outputs: dict[str, np.ndarray]                 # compared (SI at t; NaN = missing)
     ignored: list[str] = field(default_factory=list)
+    derived: set = field(default_factory=set)     # inputs made from another column (v from s)
     _tables: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -54,7 +55,7 @@ def load_experiment(model, path) -> Experiment:
     spec, raw = model.spec, read_data(path)
     path = Path(path)
     t = raw["time"][1]
-    used, inputs, outputs = {"time"}, {}, {}
+    used, inputs, outputs, derived = {"time"}, {}, {}, set()
     for name, sig in spec.inputs.items():
         if name in raw:
             _same_dimension(path, name, raw[name][0], sig.unit)
@@ -64,6 +65,7 @@ def load_experiment(model, path) -> Experiment:
         elif sig.derivative_of and sig.derivative_of in raw:
             inputs[name] = (t, derivative(t, raw[sig.derivative_of][1]))
             used.add(sig.derivative_of)
+            derived.add(name)
         elif _driven_by_data_only(model, sig):
             col = sig.derivative_of or name
             raise HydroError(f"missing column '{col}': it drives the input '{name}', which nothing else drives",
@@ -78,7 +80,7 @@ def load_experiment(model, path) -> Experiment:
         raise HydroError(f"no column matches the circuit's outputs ({', '.join(spec.outputs) or 'none declared'})",
                          f"{path}:1")
     ignored = [n for n in raw if n not in used and n not in spec.inputs]
-    return Experiment(path.stem, str(path), t, inputs, outputs, ignored)
+    return Experiment(path.stem, str(path), t, inputs, outputs, ignored, derived)
 
 
 def _driven_by_data_only(model, sig) -> bool:

@@ -12,6 +12,7 @@ from .compare import error_summary, predict
 from .data import load_experiments
 from .figures import overlay_figure, ranking_figure, term_figure
 from .fit import noise_level
+from .inputs import account_for_input_noise, input_noise_json, input_noise_words
 from .residual import analyse
 from .select import EffectSelection
 from .spec import read_calibration_spec
@@ -77,11 +78,12 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
                          "(and --effects none adds no effect)", model.spec.source.filename)
     exps = load_experiments(model, data_files)
     _informative(exps)
+    sigma = sigmas(model, exps, cal.noise)
+    exps, input_noise = account_for_input_noise(model, exps, sigma)
     as_written = [predict(model, x, model.theta())[0] for x in exps]
     far = far_from_data(model, exps, as_written)
     if far:   # a fit would bend the parameters to data of another machine, and call it calibrated
         raise HydroError(f"{far[0]}; nothing is fitted", exps[0].path)
-    sigma = sigmas(model, exps, cal.noise)
     set_workers(workers)
     if scheduler:
         from .remote import DaskJobs
@@ -105,10 +107,11 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
                "figures": _figures(model, sel, exps, out, cal.threshold)}
     payload["hand_fit"] = _hand_fit(model, cal, sel, exps, sigma)
     payload["ignored_columns"] = {exp.name: exp.ignored for exp in exps if exp.ignored}
+    payload["input_noise"] = input_noise_json(model, input_noise)
     payload["error_as_written"] = error_summary(model, exps, as_written) if all(p is not None for p in as_written) else None
     payload["reaches_noise"] = _reaches_noise(payload["error_after"], payload["noise"])
     payload["verdict"] = verdict(sel, payload["error_before"], payload["error_after"], payload["reaches_noise"],
-                                 payload["error_as_written"])
+                                 payload["error_as_written"]) + input_noise_words(payload["input_noise"])
     write_json(out / "calibration.json", payload)
     return payload
 

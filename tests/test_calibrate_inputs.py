@@ -1,0 +1,63 @@
+"""Measured inputs are measurements too (issue 28): the CBV bench of tests/independent.py (the
+reference page's model, written there with its own formulas and solver) with white noise on the
+flow meter (0.3 l/min) and on the two pressure sensors that drive the model (0.3 bar), beside the
+0.3 bar of the p2 sensor. The model is right; its inputs are noisy. Before this, calibration took
+four effects that are not there (p2 at 2.3 σ): the closed volume integrates the flow meter's noise
+into a pressure several bar off, and the pilot pressure's noise passes into p2 times the pilot ratio."""
+import numpy as np
+import pytest
+
+from hydrolib.calibrate.inputs import smooth, smoothing_weight
+from hydrolib.calibrate.run import run_calibration
+
+from .conftest import CIRCUITS
+from .independent import cbv_bench_run
+
+NOISE = (0.3, 0.3)   # l/min on Q, bar on p1 and p3
+
+
+def _calibrate(tmp_path, seed, **kw):
+    data = cbv_bench_run(tmp_path / "bench.csv", seed=seed, noise=0.3, input_noise=NOISE, **kw)
+    return run_calibration(CIRCUITS / "cbv_bench.yaml", [data], {}, lambda n: tmp_path / "out")
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_clean_bench_driven_by_noisy_measured_inputs_gets_no_effect(tmp_path, seed):
+    r = _calibrate(tmp_path, seed)
+    assert r["selected"] == [], r["verdict"]
+    assert r["fit"]["spring_stiffness"]["value"] == pytest.approx(260.0, rel=0.01)
+    assert r["error_after"]["signals"]["p2"]["rms"] < 1.15 * 0.3
+    report = r["input_noise"]["bench"]
+    got = {n: d["noise"]["value"] for n, d in report["inputs"].items()}
+    assert got == pytest.approx({"Q": 0.3, "p1": 0.3, "p3": 0.3}, rel=0.1)   # each sensor's σ, found
+    assert report["reach"]["p2"]["before_smoothing"] > 3 * 0.3                  # what the noise did
+    # the closed volume before the valve cracks (Q ramps from 1 s, the valve opens near 1.3 s)
+    first = report["left_out"]["p2"][0]
+    assert first[0] < 0.2 and 1.2 < first[1] < 1.8, report["left_out"]
+    assert "the inputs the model is driven by are noisy" in r["verdict"]
+
+
+def test_an_effect_is_still_found_through_noisy_inputs(tmp_path):
+    r = _calibrate(tmp_path, 0, flow_force=0.2)
+    assert [s["effect"] for s in r["selected"]] == ["flow_force"], r["verdict"]
+    assert r["fit"]["cbv.flow_force.gain"]["value"] == pytest.approx(0.2, rel=0.2)
+
+
+def test_noise_free_inputs_are_left_as_they_are(tmp_path):
+    data = cbv_bench_run(tmp_path / "bench.csv", seed=0)     # only p2 noisy, as before
+    r = run_calibration(CIRCUITS / "cbv_bench.yaml", [data], {}, lambda n: tmp_path / "out")
+    assert r["input_noise"] == {} and r["selected"] == []
+
+
+def test_the_smoother_keeps_a_line_and_takes_away_only_the_noise():
+    t = np.arange(0.0, 45.0, 0.01)
+    line = 3.0 + 2.0 * t
+    np.testing.assert_allclose(smooth(line, 1e8), line, rtol=1e-6)   # no second difference: no penalty
+    rng = np.random.default_rng(5)
+    truth = 100.0 * np.clip((t - 1.0) / 20.0, 0.0, 1.0) - 100.0 * np.clip((t - 23.0) / 20.0, 0.0, 1.0)
+    x = truth + rng.normal(0.0, 0.3, t.size)
+    z = smooth(x, smoothing_weight(x, 0.3))
+    assert np.sqrt(np.mean((x - z) ** 2)) == pytest.approx(0.3, rel=0.05)    # it takes away the noise
+    assert np.sqrt(np.mean((z - truth) ** 2)) < 0.3 / 4                     # and keeps the ramps
+    flat = 25.0 + rng.normal(0.0, 0.3, t.size)
+    assert np.abs(smooth(flat, smoothing_weight(flat, 0.3)) - 25.0).max() < 0.05
