@@ -2,10 +2,11 @@
 and n cranes in one circuit, each case in its own process with an empty compile cache.
 
 Run:  python bench/bench_scale.py            (the table; about 3 minutes on 2 cores)
-      python bench/bench_scale.py --crossover (dense against sparse L U at 10 ... 100 states)
+      python bench/bench_scale.py --crossover (dense inverse, indexed sparse L U and straight-line
+                                               L U at 5 ... 300 states)
 
 Columns: states, steps, rhs calls, solver wall time per step and per simulated second (median of
-3 runs), the compile time (translation and cc, or numba), and the process's peak memory. Public
+7 runs), the compile time (translation and cc, or numba), and the process's peak memory. Public
 tools only: time.perf_counter and resource.getrusage.
 """
 from __future__ import annotations
@@ -56,14 +57,16 @@ metrics: {{t_end: 1 s}}
 """
 
 
-def case(kind: str, n: int, sparse_min: int | None) -> dict:
+def case(kind: str, n: int, sparse_min: int | None, straight_max: int | None = None) -> dict:
     """One row, measured in this process."""
-    from hydrolib import csolver
+    from hydrolib import csolver, sparsity
     from hydrolib.circuit import loads_circuit
     from hydrolib.compiler import compile_circuit
     from hydrolib.simulate import simulate
     if sparse_min is not None:
         csolver.SPARSE_MIN = sparse_min
+    if straight_max is not None:
+        sparsity.STRAIGHT_LU_MAX = straight_max
     if kind == "line":
         text, t_end = line_yaml(n), 1.0
     elif kind == "hose":
@@ -75,17 +78,22 @@ def case(kind: str, n: int, sparse_min: int | None) -> dict:
     model = compile_circuit(loads_circuit(text, f"{kind}{n}.yaml"))
     simulate(model, t_end=1e-3)   # translation, cc (or numba) and load
     compile_s = time.perf_counter() - t0
-    runs = [simulate(model, t_end=t_end) for _ in range(3)]
-    wall = statistics.median(r.stats["wall_s"] for r in runs)
-    st = runs[0].stats
+    walls = []
+    for _ in range(7):   # only the stats kept: the peak memory is one run's
+        st = simulate(model, t_end=t_end).stats
+        walls.append(st["wall_s"])
+    wall = statistics.median(walls)
+    fastest = min(walls)   # the least disturbed run, for the ratios below
     return {"case": f"{kind} {n}", "states": model.n_states, "steps": st["steps"], "rhs": st["rhs_evals"],
             "per_step_ms": 1e3 * wall / st["steps"], "per_second_s": wall / t_end, "compile_s": compile_s,
+            "fastest_s": fastest,
             "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, "method": st["method"]}
 
 
-def run(kind: str, n: int, sparse_min: int | None = None) -> dict:
+def run(kind: str, n: int, sparse_min: int | None = None, straight_max: int | None = None) -> dict:
     env = {**os.environ, "HYDRO_CACHE_DIR": tempfile.mkdtemp(prefix="hydro_scale_")}
-    args = [sys.executable, __file__, "--case", kind, str(n), "" if sparse_min is None else str(sparse_min)]
+    args = [sys.executable, __file__, "--case", kind, str(n), "" if sparse_min is None else str(sparse_min),
+            "" if straight_max is None else str(straight_max)]
     out = subprocess.run(args, env=env, capture_output=True, text=True, check=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
@@ -100,15 +108,15 @@ def table(rows: list[dict]) -> None:
 
 def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--case":
-        print(json.dumps(case(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]) if sys.argv[4] else None)))
+        opt = [int(a) if a else None for a in sys.argv[4:6]]
+        print(json.dumps(case(sys.argv[2], int(sys.argv[3]), *opt)))
         return
     if len(sys.argv) > 1 and sys.argv[1] == "--crossover":
-        print("dense inverse (SPARSE_MIN above n) against sparse L U (SPARSE_MIN 0), line of N segments:")
-        print(f"  {'N':>5s} {'dense ms/step':>14s} {'sparse ms/step':>15s} {'dense/sparse':>13s}")
-        for n in (5, 10, 15, 20, 30, 50, 100):
-            d, s = run("line", n, 10 ** 6), run("line", n, 0)
-            print(f"  {n:5d} {d['per_step_ms']:14.4f} {s['per_step_ms']:15.4f} {d['per_step_ms'] / s['per_step_ms']:13.2f}",
-                  flush=True)
+        print("ms per step, line of N segments: the dense inverse, the indexed sparse L U, the straight-line L U")
+        print(f"  {'N':>5s} {'dense':>9s} {'indexed':>9s} {'straight':>9s}")
+        for n in (5, 10, 15, 20, 30, 50, 100, 300):
+            d, s, g = run("line", n, 10 ** 6, 0), run("line", n, 0, 0), run("line", n, 10 ** 6, 10 ** 6)
+            print(f"  {n:5d} {d['per_step_ms']:9.4f} {s['per_step_ms']:9.4f} {g['per_step_ms']:9.4f}", flush=True)
         return
     print("a line of N segments, 1 s simulated:")
     lines = [run("line", n) for n in (10, 20, 50, 200, 1000)]
@@ -123,6 +131,17 @@ def main() -> None:
     table(cranes)
     one, ten = cranes[0]["per_second_s"], cranes[-1]["per_second_s"]
     print(f"  10 cranes against 1: {ten / one:.1f} times the solver time (linear: 10)")
+    # this VM's speed drifts by up to 2x between minutes: the goals' ratios again, as interleaved pairs
+    # (each case's fastest of its 7 runs: on a shared VM the least disturbed is the cost)
+    pairs = {"line 200 / line 20, per step": [], "10 cranes / 1 crane, solver time": []}
+    for _ in range(3):
+        a, b = run("line", 20), run("line", 200)
+        pairs["line 200 / line 20, per step"].append((b["fastest_s"] / b["steps"]) / (a["fastest_s"] / a["steps"]))
+        a, b = run("cranes", 1), run("cranes", 10)
+        pairs["10 cranes / 1 crane, solver time"].append(b["fastest_s"] / a["fastest_s"])
+    print("\ninterleaved pairs, each case in its own process, its fastest of 7 runs (median and range of 3):")
+    for name, r in pairs.items():
+        print(f"  {name}: {statistics.median(r):.1f} ({min(r):.1f}-{max(r):.1f})")
 
 
 if __name__ == "__main__":

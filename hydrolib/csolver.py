@@ -25,6 +25,7 @@ import numpy as np
 from .codegen import cache_dir
 from .ctranslate import Refused, translate
 from .errors import HydroError
+from .sparsity import STRAIGHT_LU_MAX
 
 _TEMPLATE = Path(__file__).parent / "solver" / "rodas.c"
 _TABLEAU = Path(__file__).parent / "solver" / "rodas.py"
@@ -90,12 +91,12 @@ def c_source(source: str, n_states: int, n_rec: int, pivot_min: float = 1e-10) -
     return "\n".join(lines) + "\n\n" + translate(source, host_inputs=False) + "\n" + _TEMPLATE.read_text()
 
 
-# Above this many states the integrator factorises its iteration matrix sparse (solver/rodas.c),
+# Above this many states the generated straight-line L U (sparsity.STRAIGHT_LU_MAX) is not written,
+# and the C integrator factorises its iteration matrix sparse on index arrays (solver/rodas.c),
 # pivots in the structure's order; one below PIVOT_MIN (c_source's pivot_min, chosen 1e-10) times
-# the largest entry of its row makes that step fall back to the dense inverse with partial pivoting;
-# below, the dense inverse is as fast or faster and keeps every bundled circuit's numbers, bit for
-# bit, the numba module's (chosen from bench/bench_scale.py: the two cross between 10 and 20).
-SPARSE_MIN = 16
+# the largest entry of its row makes that step fall back to the dense inverse with partial pivoting.
+# Below it the straight-line code does the same faster, in both backends (bench_scale --crossover).
+SPARSE_MIN = STRAIGHT_LU_MAX
 
 
 def _sparse_arrays(jac: dict, n: int) -> list[str]:
@@ -240,11 +241,11 @@ def load(source: str, n_states: int, n_rec: int) -> CModule | None:
     if cc is None:
         return None
     try:
-        # named by what makes the C text: the generated source, both solver files, the translator
-        # and the sparse structure's code
+        # named by what makes the C text: the generated source, the sparse threshold (a test or
+        # bench may set it), both solver files, the translator and the sparse structure's code
         here = Path(__file__)
-        key = "\n".join([source, str(n_states), str(n_rec), _TEMPLATE.read_text(), _TABLEAU.read_text(),
-                         *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")), here.read_text()])
+        key = "\n".join([source, str(n_states), str(n_rec), str(SPARSE_MIN), _TEMPLATE.read_text(),
+                         _TABLEAU.read_text(), *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")), here.read_text()])
         lib = build(lambda: c_source(source, n_states, n_rec), cc, key=key)
         return CModule(lib, n_states, n_rec)
     except Refused:

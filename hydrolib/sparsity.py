@@ -154,9 +154,11 @@ def lu_structure(base, extras) -> dict[str, np.ndarray]:
 
 # Up to this many states the iteration matrix's L U is written out as straight-line code (below):
 # the crane's 10 states factorise in 48 entries, where the dense inverse touches 200 (the cycle
-# 14 % faster, bench/bench_dopri5.py); above it the code would grow with the fill, and the C
-# integrator's indexed sparse L U (csolver.SPARSE_MIN) takes over.
-STRAIGHT_LU_MAX = 16
+# 18.1 -> 15.5 ms, bench/bench_crane.py), and a 200-segment line's step costs half the indexed
+# sparse L U's (bench/bench_scale.py --crossover). Chosen 256: above it the code grows with the fill
+# (gcc -O3 takes seconds more), and the C integrator's indexed sparse L U (csolver.SPARSE_MIN)
+# takes over; the numba twin keeps the dense inverse there.
+STRAIGHT_LU_MAX = 256
 PIVOT_MIN = 1e-10   # a pivot below this times the largest entry of its row: fall back (rodas.py)
 
 

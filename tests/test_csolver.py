@@ -204,14 +204,19 @@ def _chain(n):
 
 
 @needs_cc
-def test_a_large_circuit_factorises_sparse_and_agrees_with_the_dense_twin():
-    """Above SPARSE_MIN states the C integrator solves with its sparse L U (an order from reverse
-    Cuthill-McKee, no fill on a chain). Against the numba module's dense inverse on the same chain:
-    the same trajectory to rounding; and with every pivot declared too small (pivot_min = 1e300),
-    each step falls back to the dense inverse and the numbers are the twin's bit for bit (run as
-    plain Python here, which is the numba module's arithmetic without its compile)."""
+def test_a_large_circuit_factorises_sparse_and_agrees_with_the_dense_twin(monkeypatch):
+    """Above SPARSE_MIN states the C integrator solves with its indexed sparse L U (an order from
+    reverse Cuthill-McKee, no fill on a chain); here SPARSE_MIN is set to 16 and the straight-line
+    L U is not written, so that a 24-state chain is large. Against the numba module's dense inverse
+    on the same chain: the same trajectory to rounding; and with every pivot declared too small
+    (pivot_min = 1e300), each step falls back to the dense inverse and the numbers are the twin's
+    bit for bit (run as plain Python here, which is the numba module's arithmetic without its
+    compile)."""
+    from hydrolib import sparsity
     from hydrolib.circuit import loads_circuit
     from hydrolib.compiler import compile_circuit
+    monkeypatch.setattr(csolver, "SPARSE_MIN", 16)
+    monkeypatch.setattr(sparsity, "STRAIGHT_LU_MAX", 0)
     n = csolver.SPARSE_MIN + 8
     model = compile_circuit(loads_circuit(_chain(n)))
     c_sparse = simulate(model, 1.0)
@@ -234,3 +239,53 @@ def test_a_large_circuit_factorises_sparse_and_agrees_with_the_dense_twin():
     q = (100e5 / (n / cv_r ** 2 + 1 / cv_t ** 2)) ** 0.5
     end = c_sparse.y[-1, model.layout.state_index[f"n{n - 1}.p"]]
     assert end == pytest.approx((q / cv_t) ** 2, rel=1e-3)
+
+
+@needs_cc
+def test_the_straight_line_lu_is_one_text_in_both_backends_and_falls_back_safely(monkeypatch):
+    """Up to STRAIGHT_LU_MAX states the step's L U is straight-line code in the generated module
+    (sparsity.lu_kernels): the C library and the plain-Python twin run that one text, bit for bit.
+    With every pivot refused (PIVOT_MIN = 1e300) each step falls back to the dense inverse with
+    partial pivoting and gives the numbers of a module without the straight-line code, bit for
+    bit; with the L U the same trajectory to rounding."""
+    from hydrolib import sparsity
+    from hydrolib.circuit import loads_circuit
+    from hydrolib.compiler import compile_circuit
+    n = 24
+    text = _chain(n)
+    lu = compile_circuit(loads_circuit(text))
+    c, py = simulate(lu, 1.0), simulate(lu, 1.0, options=SolverOptions(compiled=False))
+    assert "def lu_factor" in lu.source and "lu[" in lu.source
+    assert np.array_equal(c.y, py.y) and c.stats["steps"] == py.stats["steps"]
+    monkeypatch.setattr(sparsity, "PIVOT_MIN", 1e300)
+    refused = simulate(compile_circuit(loads_circuit(text)), 1.0)
+    monkeypatch.setattr(sparsity, "STRAIGHT_LU_MAX", 0)
+    dense = compile_circuit(loads_circuit(text))
+    assert "lu[" not in dense.source
+    d = simulate(dense, 1.0)
+    assert np.array_equal(refused.y, d.y) and refused.stats["steps"] == d.stats["steps"]
+    twin = simulate(dense, 1.0, options=SolverOptions(compiled=False))
+    assert np.array_equal(refused.y, twin.y)   # the fallback is the twin's dense inverse, bit for bit
+    np.testing.assert_allclose(c.y, d.y, rtol=1e-7, atol=1.0)   # Pa: rounding through the step control
+
+
+def test_the_generated_lu_solves_the_iteration_matrix(crane):
+    """lu_factor and lu_solve of the crane's module against numpy's solve, on matrices with the
+    crane's Jacobian pattern (random entries, a diagonal that makes them well posed), and a matrix
+    whose first pivot vanishes is refused, not divided by."""
+    mod, n = crane.module(False), crane.n_states
+    rows, cols = np.nonzero(np.asarray(mod.JAC_BASE)[:, :n])   # the pattern (column n is t)
+    rng = np.random.default_rng(7)
+    lu, dinv, x = np.empty(mod.GEN_LU_NNZ), np.empty(n), np.empty(n)
+    for _ in range(20):
+        jac = np.zeros((n, n))
+        jac[rows, cols] = rng.normal(size=rows.size) * 10.0 ** rng.uniform(-3, 3, rows.size)
+        g = 10.0 ** rng.uniform(2, 6)
+        b = rng.normal(size=n)
+        assert mod.lu_factor(jac.ravel(), g, lu, dinv) > 0.5
+        mod.lu_solve(lu, dinv, b, x)
+        np.testing.assert_allclose(x, np.linalg.solve(g * np.eye(n) - jac, b), rtol=1e-9, atol=1e-15)
+    first = int(mod.lu_factor.__doc__.split("[")[1].split(",")[0])   # the first row in the order
+    jac = np.zeros((n, n))
+    jac[first, first] = 1e3
+    assert mod.lu_factor(jac.ravel(), 1e3, lu, dinv) < 0.5
