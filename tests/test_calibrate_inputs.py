@@ -7,10 +7,12 @@ into a pressure several bar off, and the pilot pressure's noise passes into p2 t
 import numpy as np
 import pytest
 
-from hydrolib.calibrate.inputs import smooth, smoothing_weight
-from hydrolib.calibrate.run import run_calibration
+from hydrolib.calibrate.data import load_experiments
+from hydrolib.calibrate.inputs import account_for_input_noise, smooth, smoothing_weight
+from hydrolib.calibrate.run import run_calibration, sigmas
+from hydrolib.loading import load_model
 
-from .conftest import CIRCUITS
+from .conftest import CIRCUITS, ROOT
 from .independent import cbv_bench_run
 
 NOISE = (0.3, 0.3)   # l/min on Q, bar on p1 and p3
@@ -61,3 +63,13 @@ def test_the_smoother_keeps_a_line_and_takes_away_only_the_noise():
     assert np.sqrt(np.mean((z - truth) ** 2)) < 0.3 / 4                     # and keeps the ramps
     flat = 25.0 + rng.normal(0.0, 0.3, t.size)
     assert np.abs(smooth(flat, smoothing_weight(flat, 0.3)) - 25.0).max() < 0.05
+
+
+def test_white_scatter_of_a_real_pressure_sensor_is_left_alone():
+    """The real O-ring records: the pressure sensor's noise reaches the force by ~0.2 N, ten times
+    the force's own noise, but as white scatter that averages out (its lasting part ~1 σ): the
+    inputs are not smoothed and nothing leaves the fit."""
+    model, _ = load_model(CIRCUITS / "seal_friction.yaml")
+    exps = load_experiments(model, [ROOT / "tests" / "data" / "seal_friction" / f"oring_{p}bar.csv" for p in (1, 5)])
+    new, report = account_for_input_noise(model, exps, sigmas(model, exps, {}))
+    assert report == {} and all(a is b for a, b in zip(new, exps))

@@ -10,7 +10,8 @@ Per record, before any fit:
 1. each measured input's noise σ (`noise_level`, the second difference's MAD);
 2. its reach: the model as written runs REPLICAS times on the inputs with fresh noise of that σ
    added; the spread of each output across the runs is what the inputs' noise alone makes of it;
-3. where that spread reaches REACH times the output's own noise, the noisy inputs are smoothed
+3. where that spread, averaged over PERSIST samples (below), reaches REACH times the output's own
+   noise, the noisy inputs are smoothed
    (`smooth`: a Whittaker smoother whose weight is set so that what it takes away is the
    sensor's noise and no more: a constant pressure stays constant, a ramp stays a ramp), and the
    reach is measured again on the smoothed inputs (each replica smoothed with the same weight);
@@ -30,7 +31,10 @@ from .compare import predict
 from .fit import noise_level
 
 REPLICAS = 8     # runs with fresh input noise: the spread's own error is ~1/sqrt(2·8) = 25 %
-REACH = 0.5      # smooth the inputs where their noise reaches half an output's noise
+REACH = 2.0      # smooth the inputs where their noise moves an output lastingly by twice its own
+                 # noise: a deviation that the selection would take for an effect (the maximum of
+                 # an 8-run spread over thousands of samples overshoots its level by ~1.5, so at 1
+                 # white scatter would trigger it: the real seal records' lasting reach is 0.9-1.2 σ)
 PERSIST = 50     # samples: the window over which an error that persists is told from one that
                  # averages out (the replicas' deviations are averaged over it before their spread)
 MIN_RUN = 20     # samples: a stretch shorter than that is a spike in the spread, not an integration
@@ -56,8 +60,9 @@ def _one_record(model, exp, sigma):
         return exp, None
     rng = np.random.default_rng(SEED)
     spread = _reach(model, exp, noise, rng, None)
-    if spread is None or all(np.nanmax(s) < REACH * sigma[n] for n, s in spread.items()):
-        return exp, None
+    lasting = _reach(model, exp, noise, rng, None, persist=PERSIST)
+    if spread is None or lasting is None or all(np.nanmax(s) < REACH * sigma[n] for n, s in lasting.items()):
+        return exp, None   # white scatter adds to the noise and averages out in a fit: nothing to do
     weights = {n: smoothing_weight(exp.inputs[n][1], s) for n, s in noise.items()}
     smoothed = {n: (exp.inputs[n][0], smooth(exp.inputs[n][1], weights[n])) for n in noise}
     new = _with(exp, inputs={**exp.inputs, **smoothed})
@@ -71,6 +76,7 @@ def _one_record(model, exp, sigma):
     new = _with(new, outputs=outputs)
     rep = {"inputs": {n: {"noise": s, "smoothing_weight": weights[n]} for n, s in noise.items()},
            "reach_before": {n: float(np.nanmax(s)) for n, s in spread.items()},
+           "lasting_before": {n: float(np.nanmax(s)) for n, s in lasting.items()},
            "reach_after": {n: float(np.nanmax(np.where(np.isfinite(new.outputs[n]), s, 0.0))) for n, s in left.items()},
            "left_out": left_out}
     return new, rep
@@ -187,8 +193,8 @@ def input_noise_json(model, report: dict) -> dict:
         reach = {}
         for n in rep["reach_before"]:
             unit, k = signal_unit(model, n)
-            reach[n] = {"before_smoothing": rep["reach_before"][n] * k, "after": rep["reach_after"].get(n, 0.0) * k,
-                        "unit": unit}
+            reach[n] = {"before_smoothing": rep["reach_before"][n] * k, "lasting": rep["lasting_before"][n] * k,
+                        "after": rep["reach_after"].get(n, 0.0) * k, "unit": unit}
         out[record] = {"inputs": inputs, "reach": reach, "left_out": rep["left_out"]}
     return out
 
