@@ -137,6 +137,9 @@ metrics:
   p_slew_peak: {kind: max, signal: p_slew_b, doc: highest slew motor pressure (braking)}
   pump_energy: {kind: energy, signal: p_pump, flow: q_pump, doc: hydraulic energy the pump delivers over the cycle}
 sizing:                             # the machine's inputs; a function's own under its component's name
+  # the pump: without `simultaneous: [...]` it is sized for all three cylinders at once, as the
+  # cycle's last phase commands them; its 45 cm^3/rev fails that on purpose (104 needed): there the
+  # flow-sharing block shares out what is missing (tests/test_machine.py)
   efficiency: 0.9
   inlet_pressure: 200 bar
   return_pressure: 5 bar

@@ -31,6 +31,7 @@ INPUTS = {  # sizing input -> (quantity, what needs it); a list-valued input is 
     "relief_margin": ("pressure", "a relief valve's setting above the working (inlet) pressure"),
     "accumulator_pressures": (list, "pressure", "an accumulator's size: lowest and highest working pressure"),
     "accumulator_oil_volume": ("volume", "an accumulator's size: the oil it must deliver between them"),
+    "simultaneous": (list, "names", "a pump feeding several functions: the ones that run at once"),
 }
 
 
@@ -72,6 +73,14 @@ class Sizing:
         if key not in table:
             raise Missing(f"sizing input '{key}' ({_what(spec)}), needed by {spec[-1]}")
         src, value = self.spec.source, table[key]
+        if spec[0] is list and spec[1] == "names":
+            if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+                raise src.error((*path, key), f"'{key}' is a list of component names")
+            for i, v in enumerate(value):
+                if v not in self.spec.components:
+                    raise src.error((*path, key, i), f"'{v}' is not a component of this circuit"
+                                    + did_you_mean(v, self.spec.components))
+            return list(value)
         if spec[0] is list:
             if not isinstance(value, list) or not value:
                 raise src.error((*path, key), f"'{key}' is a list of {spec[1]}s")
@@ -95,6 +104,10 @@ class Sizing:
 
     def provide(self, comp, name, value) -> None:
         self.facts.setdefault(name, {})[comp.name] = value
+
+    def all_facts(self, name) -> dict:
+        """{component: value} of every component that provided `name` (a pump's functions)."""
+        return dict(self.facts.get(name, {}))
 
     def fact(self, name):
         """A fact one component provided; Missing if none (yet) or several did (say which). Where

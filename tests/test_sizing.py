@@ -85,3 +85,34 @@ def test_unknown_sizing_input_is_an_error_at_its_line(tmp_path):
     bad.write_text((CIRCUITS / "crane.yaml").read_text().replace("  buckling_safety: 4", "  bucling_safety: 4"))
     r = CliRunner().invoke(app, ["size", str(bad)])
     assert r.exit_code == 2 and "c.yaml:" in r.output and "did you mean 'buckling_safety'" in r.output
+
+
+def _loader(extra: str = ""):
+    from hydrolib.circuit import loads_circuit
+    text = (CIRCUITS / "loader_crane.yaml").read_text()
+    if extra:
+        text = text.replace("sizing:                             # the machine's inputs;",
+                            f"sizing:\n  {extra}\n  # the machine's inputs;", 1)
+    return loads_circuit(text, str(CIRCUITS / "loader_crane.yaml"))
+
+
+def test_a_pump_feeding_several_functions_is_sized_for_those_that_run_at_once():
+    """The loader crane's one pump: the sum of its cylinders' flows A·v_max (worked out here from the
+    circuit's bores and speeds), over η_v n; all three by default, the named ones with
+    `simultaneous`."""
+    import math
+    area = {name: math.pi / 4 * d ** 2 for name, d in (("lift_cyl", 0.125), ("jib_cyl", 0.100), ("tele_cyl", 0.063))}
+    q = {"lift_cyl": area["lift_cyl"] * 0.1, "jib_cyl": area["jib_cyl"] * 0.1, "tele_cyl": area["tele_cyl"] * 0.15}
+    n, eta = 1500 * 2 * math.pi / 60, 0.95
+    results, notes, _, _ = size_circuit(_loader())
+    assert results["pump_displacement_min"].value == pytest.approx(sum(q.values()) / (eta * n), rel=1e-9)
+    assert not results["pump_displacement_min"].ok          # 45 cm³/rev: the cycle's flow sharing, on purpose
+    assert any("sized for jib_cyl + lift_cyl + tele_cyl at once" in x for x in notes)
+    results, _, _, _ = size_circuit(_loader("simultaneous: [lift_cyl, jib_cyl]"))
+    assert results["pump_displacement_min"].value == pytest.approx((q["lift_cyl"] + q["jib_cyl"]) / (eta * n), rel=1e-9)
+
+
+def test_simultaneous_names_a_component_of_the_circuit():
+    from hydrolib.errors import HydroError
+    with pytest.raises(HydroError, match=r"loader_crane.yaml:\d+.*'lift_cyll' is not a component"):
+        size_circuit(_loader("simultaneous: [lift_cyll, jib_cyl]"))

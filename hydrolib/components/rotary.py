@@ -163,12 +163,31 @@ class Pump(Component):
 
 
 def pump_displacement_rule(comp, ctx, displacement) -> None:
-    """The pump (its largest displacement) delivers the actuator's required flow at its speed."""
+    """The pump (its largest displacement) delivers the actuators' required flow at its speed.
+
+    A pump that feeds several functions delivers the sum of the flows of those that run at once:
+    the sizing input `simultaneous` names them (under the pump's name or at the top); without it,
+    all of them, the case a duty cycle that commands every function fully reaches (a flow-sharing
+    block shares out what is missing, but the machine then runs slower than commanded)."""
     if "speed" not in comp.given:
         raise Missing(f"'{comp.name}.speed' (the shaft speed is a signal here)")
+    flows = ctx.all_facts("required_flow")
+    if len(flows) > 1:
+        names = ctx.input("simultaneous") if ctx.has("simultaneous") else sorted(flows)
+        lacking = [n for n in names if n not in flows]
+        if lacking:
+            raise Missing(f"a required flow of {', '.join(lacking)} (named in 'simultaneous'), which "
+                          f"only {', '.join(sorted(flows))} provide")
+        q = sum(flows[n] for n in names)
+        ctx.notes.append(f"{comp.name}: sized for {' + '.join(names)} at once ("
+                         f"{' + '.join(f'{flows[n] * 6e4:.1f}' for n in names)} = {q * 6e4:.1f} l/min); "
+                         "`sizing: {simultaneous: [...]}` names the functions the duty cycle runs together.")
+        what = f"pump displacement for {len(names)} functions at once"
+    else:
+        q, what = ctx.fact("required_flow"), "pump displacement for the required flow"
     ctx.add(comp, "pump_displacement_min", Result(
-        pump_displacement_min(ctx.fact("required_flow"), comp.values["speed"], comp.values["volumetric_efficiency"]),
-        "displacement", "Q / (η_v n)", displacement, None, "pump displacement for the required flow", "min"), 14)
+        pump_displacement_min(q, comp.values["speed"], comp.values["volumetric_efficiency"]),
+        "displacement", "Q / (η_v n)", displacement, None, what, "min"), 14)
 
 
 def pump_speed(e, comp) -> str:
