@@ -1,9 +1,11 @@
 """A circuit drawing generated from the netlist, in the spirit of an ISO 1219 schematic.
 
-Every component gets a symbol (pump, tank, valve envelopes, cylinder, ...), placed in columns by
-its distance from the supply through the nets; every net is a junction wired to its ports:
-hydraulic lines solid, mechanical links thick grey, signals dashed. Nets that carry a declared
-input or output are labelled with its name (p1, p2, p3, s, u_ref).
+Every component draws its own symbol (`Component.symbol`, through the Pen below), placed in
+columns by its distance from the supply through the nets. Its ports sit on its box's sides, named,
+where the lines meet it; the lines run orthogonally between the symbols (schematic_route.py),
+never through a symbol or a label: hydraulic lines solid, mechanical links thick grey, signals
+dashed, a dot where a line branches. Every net is labelled, with the declared input or output it
+carries in brackets (p1, p2, p3, s, u_ref).
 """
 from __future__ import annotations
 
@@ -15,12 +17,15 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Ellipse, FancyBboxPatch, Polygon, Rectangle
 
 from .component import HYDRAULIC, MECHANICAL, ROTARY, SIGNAL
-from .plots import subplots
+from .schematic_route import CELL, lay_out
 
 STYLE = {HYDRAULIC: dict(color="tab:blue", lw=1.3, ls="-"), MECHANICAL: dict(color="0.45", lw=2.6, ls="-"),
          ROTARY: dict(color="tab:brown", lw=2.6, ls="-"),
          SIGNAL: dict(color="tab:green", lw=1.0, ls="--")}
 W, H = 1.0, 0.7    # symbol box
+PITCH_X, PITCH_Y = 3.0, 2.4   # between symbols: room for the lines to run between them
+MAX_ROWS = 4       # symbols per column before it wraps
+INCH = 0.5         # inches per drawing unit: labels' room is reckoned at this scale
 
 
 def layout(spec) -> dict[str, tuple[float, float]]:
@@ -41,14 +46,17 @@ def layout(spec) -> dict[str, tuple[float, float]]:
                 depth[n] = depth[c] + 1
                 queue.append(n)
     signal_only = [c for c in comps if c not in depth]
-    pos, rows = {}, {}
+    by_depth: dict = {}
     for c in sorted(depth, key=lambda c: (depth[c], list(comps).index(c))):
-        k = rows.setdefault(depth[c], 0)
-        rows[depth[c]] += 1
-        pos[c] = (2.4 * depth[c], -1.7 * k)
-    top = max(y for _, y in pos.values()) + 2.0 if pos else 0.0
+        by_depth.setdefault(depth[c], []).append(c)
+    pos, column = {}, 0
+    for d in sorted(by_depth):     # a crowded column wraps into the next, so the drawing stays wide
+        for k, c in enumerate(by_depth[d]):
+            pos[c] = (PITCH_X * (column + k // MAX_ROWS), -PITCH_Y * (k % MAX_ROWS))
+        column += (len(by_depth[d]) - 1) // MAX_ROWS + 1
+    top = max(y for _, y in pos.values()) + PITCH_Y if pos else 0.0
     for i, c in enumerate(signal_only):
-        pos[c] = (2.4 * i, top)
+        pos[c] = (PITCH_X * i, top)
     return pos
 
 
@@ -104,39 +112,76 @@ class Pen:
         self.text(0, 0, label, size=6)
 
 
-def schematic_figure(spec, path: Path) -> Path:
-    pos = layout(spec)
-    labels = {sig.ref: name for name, sig in {**spec.inputs}.items()}
+def drawing(spec):
+    """The routed schematic (schematic_route.Drawing) in drawing units."""
+    tags = {sig.ref: name for name, sig in spec.inputs.items()}
     for name, sig in spec.outputs.items():
         net = sig.ref.rsplit(".", 1)[0]
         if net in spec.nets:
-            labels[net] = name
-    xs, ys = zip(*pos.values())
-    fig, ax = subplots(figsize=(max(6.0, 1.15 * (max(xs) - min(xs) + 3)), max(4.0, 1.0 * (max(ys) - min(ys) + 3))))
-    seen: dict[frozenset, int] = {}
-    for net, ports in spec.nets.items():
-        comps = [c for c, _ in ports]
-        domain = spec.components[comps[0]].port(ports[0][1]).domain
-        pts = np.array([pos[c] for c in comps])
-        k = seen.setdefault(frozenset(comps), 0)
-        seen[frozenset(comps)] += 1   # nets between the same components: junctions side by side
-        j = pts.mean(axis=0) + np.array([0.0, 0.55 if len(set(comps)) == 1 else -0.45 * k])
-        for cx, cy in pts:
-            ax.plot([cx, j[0]], [cy, j[1]], zorder=0.5, **STYLE[domain])
-        ax.plot(*j, "o", ms=3.5, color=STYLE[domain]["color"], zorder=3)
-        tag = labels.get(net)
-        ax.text(j[0] + 0.08, j[1] + 0.1, f"{net}" + (f"  [{tag}]" if tag else ""), fontsize=6.5,
-                color=STYLE[domain]["color"], fontweight="bold" if tag else "normal", zorder=4)
-    for name, (x, y) in pos.items():
-        ax.add_patch(Rectangle((x - W / 2, y - H / 2), W, H, color="w", zorder=0.8))
+            tags[net] = name
+    return lay_out(spec, layout(spec), lambda net: net_label(net, tags), text_cells)
+
+
+NAME_PT, LABEL_PT = 6.5, 5.5   # font sizes of a component's name and of a net's label
+
+
+def text_cells(text: str, name: bool) -> int:
+    """Grid cells a text spans when drawn (a component's name, or a net's label in bold), from the
+    font's own metrics: the router keeps that much room clear."""
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextToPath
+    prop = FontProperties(size=NAME_PT if name else LABEL_PT, weight="normal" if name else "bold")
+    width_pt = TextToPath().get_text_width_height_descent(text, prop, ismath=False)[0]
+    return int(width_pt / (72.0 * INCH * CELL)) + 2
+
+
+def net_label(net, tags) -> str:
+    return f"{net}" + (f" [{tags[net]}]" if net in tags else "")
+
+
+def schematic_figure(spec, path: Path) -> Path:
+    from matplotlib.figure import Figure
+    tags = {sig.ref: name for name, sig in spec.inputs.items()}
+    for name, sig in spec.outputs.items():
+        if sig.ref.rsplit(".", 1)[0] in spec.nets:
+            tags[sig.ref.rsplit(".", 1)[0]] = name
+    d = drawing(spec)
+    rects = [*d.boxes.values(), *d.names.values(), *d.labels.values()]
+    lines = [g for segs in d.segments.values() for g in segs]
+    xs = [v for r in rects for v in (r[0], r[2])] + [v for g in lines for v in (g[0], g[2])]
+    ys = [v for r in rects for v in (r[1], r[3])] + [v for g in lines for v in (g[1], g[3])]
+    x0, x1, y0, y1 = min(xs) - 0.6, max(xs) + 0.6, min(ys) - 0.4, max(ys) + 1.0
+    fig = Figure(figsize=((x1 - x0) * INCH, (y1 - y0) * INCH))
+    ax = fig.add_axes((0, 0, 1, 1))
+    for net, segs in d.segments.items():
+        comp, port = spec.nets[net][0]
+        style = STYLE[spec.components[comp].port(port).domain]
+        for sx0, sy0, sx1, sy1 in segs:
+            ax.plot([sx0, sx1], [sy0, sy1], solid_capstyle="butt", zorder=1, **style)
+        for jx, jy in d.junctions.get(net, []):
+            ax.plot(jx, jy, "o", ms=3.0, color=style["color"], zorder=3)
+        if net in d.labels:
+            lx0, ly0, lx1, _ = d.labels[net]
+            up = net in d.upright
+            ax.text(lx1 - 0.03 if up else lx0 + 0.05, ly0 + 0.05 if up else ly0 + 0.02, net_label(net, tags),
+                    fontsize=LABEL_PT, color=style["color"], fontweight="bold" if net in tags else "normal",
+                    ha="right" if up else "left", va="bottom", rotation=90 if up else 0, zorder=4)
+    for name, (bx0, by0, bx1, by1) in d.boxes.items():
+        x, y = (bx0 + bx1) / 2, (by0 + by1) / 2
         spec.components[name].symbol(Pen(ax, x, y))
-        ax.text(x, y - H / 2 - 0.12, name, ha="center", va="top", fontsize=7.5, zorder=5)
-    ax.set_xlim(min(xs) - 1.2, max(xs) + 1.6)
-    ax.set_ylim(min(ys) - 1.2, max(ys) + 1.2)
-    ax.set_aspect("equal")
+        nx0, ny0, nx1, ny1 = d.names[name]
+        ax.text((nx0 + nx1) / 2, ny1 - 0.03, name, ha="center", va="top", fontsize=NAME_PT, zorder=5)
+    for (comp, port), (px, py) in d.ports.items():   # each port named where its line meets the box
+        bx0, by0, bx1, by1 = d.boxes[comp]
+        ha = "left" if px <= bx0 + 1e-9 else ("right" if px >= bx1 - 1e-9 else "center")
+        dx = 0.03 if ha == "left" else (-0.03 if ha == "right" else 0.0)
+        va = "top" if py >= by1 - 1e-9 else "center"
+        ax.text(px + dx, py - (0.03 if va == "top" else 0.0), port, fontsize=3.8, color="0.35", ha=ha, va=va, zorder=6)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
     ax.axis("off")
-    handles = [Line2D([], [], **STYLE[d], label=d) for d in (HYDRAULIC, MECHANICAL, SIGNAL)]
-    ax.legend(handles=handles, loc="lower right", fontsize=7, frameon=False)
-    ax.set_title(f"{spec.name}: generated from the netlist", fontsize=10)
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    handles = [Line2D([], [], **STYLE[k], label=k) for k in (HYDRAULIC, MECHANICAL, SIGNAL)]
+    ax.legend(handles=handles, loc="upper right", fontsize=6, frameon=False, ncol=3)
+    ax.text(x0 + 0.2, y1 - 0.25, f"{spec.name}: generated from the netlist", fontsize=8, va="top")
+    fig.savefig(path, dpi=150)
     return path
