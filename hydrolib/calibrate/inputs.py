@@ -59,14 +59,13 @@ def _one_record(model, exp, sigma):
     if not noise:
         return exp, None
     rng = np.random.default_rng(SEED)
-    spread = _reach(model, exp, noise, rng, None)
-    lasting = _reach(model, exp, noise, rng, None, persist=PERSIST)
-    if spread is None or lasting is None or all(np.nanmax(s) < REACH * sigma[n] for n, s in lasting.items()):
+    spread, lasting = _reach(model, exp, noise, rng, None)
+    if spread is None or all(np.nanmax(s) < REACH * sigma[n] for n, s in lasting.items()):
         return exp, None   # white scatter adds to the noise and averages out in a fit: nothing to do
     weights = {n: smoothing_weight(exp.inputs[n][1], s) for n, s in noise.items()}
     smoothed = {n: (exp.inputs[n][0], smooth(exp.inputs[n][1], weights[n])) for n in noise}
     new = _with(exp, inputs={**exp.inputs, **smoothed})
-    left = _reach(model, new, noise, rng, weights, persist=PERSIST) or {}
+    left = _reach(model, new, noise, rng, weights)[1] or {}
     outputs, left_out = dict(new.outputs), {}
     for name, s in left.items():
         bad = _long_runs(_close_gaps(s > sigma[name], 2 * PERSIST), MIN_RUN)
@@ -82,10 +81,10 @@ def _one_record(model, exp, sigma):
     return new, rep
 
 
-def _reach(model, exp, noise, rng, weights, persist=1) -> dict | None:
+def _reach(model, exp, noise, rng, weights) -> tuple[dict | None, dict | None]:
     """Each output's spread (per sample) over REPLICAS runs with fresh noise on the noisy inputs
-    (smoothed with `weights`, if given, as the record's own inputs were); with persist > 1 the
-    spread of the runs' deviations from their mean averaged over that many samples."""
+    (smoothed with `weights`, if given, as the record's own inputs were), and its lasting part:
+    the spread of the runs' deviations from their mean averaged over PERSIST samples."""
     runs = []
     for _ in range(REPLICAS):
         inputs = dict(exp.inputs)
@@ -97,16 +96,16 @@ def _reach(model, exp, noise, rng, weights, persist=1) -> dict | None:
         if pred is not None:
             runs.append(pred)
     if len(runs) < 3:
-        return None   # the model fails on noisy inputs: nothing to tell from here
-    out = {}
-    box = np.ones(persist) / persist
+        return None, None   # the model fails on noisy inputs: nothing to tell from here
+    spread, lasting = {}, {}
+    box = np.ones(PERSIST) / PERSIST
     for n in exp.outputs:
         dev = np.array([r[n] for r in runs])
         dev -= dev.mean(axis=0)
-        if persist > 1:
-            dev = np.array([np.convolve(d, box, mode="same") for d in dev])
-        out[n] = np.sqrt((dev ** 2).sum(axis=0) / (len(runs) - 1))
-    return out
+        spread[n] = np.sqrt((dev ** 2).sum(axis=0) / (len(runs) - 1))
+        dev = np.array([np.convolve(d, box, mode="same") for d in dev])
+        lasting[n] = np.sqrt((dev ** 2).sum(axis=0) / (len(runs) - 1))
+    return spread, lasting
 
 
 def smooth(x: np.ndarray, lam: float) -> np.ndarray:
