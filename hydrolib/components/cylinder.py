@@ -22,30 +22,44 @@ def cylinder_chambers(s, d_p, d_r, h, v_dead_a, v_dead_b):
     return a_p, phi, v1, v2
 
 
-def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end,
-                   visc_on, visc_b, pf_on, pf_c, st_on, st_f, st_v, dir_on, dir_d):
-    """Rod force along extension [N]: F_h minus friction (eq. 8-9), plus end stops and effects.
-
-    stribeck: extra friction F_st·exp(-(v/v_s)²) that a seal shows near standstill (breakaway) and
-    loses with speed. direction_friction: friction larger by 2Δ when extending than when
-    retracting (F + Δ one way, F − Δ the other) — a term -Δ·|sat(v)|, so it vanishes at rest
-    and does not flip with v. (Checked against tests/independent.py's crane, whose seal is written
-    by its difference: 2 kN between the directions is Δ = 1 kN.)
-    """
+def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end):
+    """Rod force along extension [N]: F_h minus friction (eq. 8-9), plus the end stops. The
+    friction effects are kernels of their own, subtracted after it in the emitted code (each
+    switched by its th entry), so that an effect adds a call and never widens this signature."""
     f_h = (p_a - phi * p_b) * a_p
-    f_fric = f_s + (c_p + pf_on * pf_c) * abs(f_h)
-    if st_on > 0.5:
-        x = v / st_v
-        f_fric += st_f * math.exp(-x * x)
-    direction = sat(v, v0)
-    f = f_h - f_fric * direction - visc_on * visc_b * v
-    if dir_on > 0.5:
-        f -= dir_d * abs(direction)
+    f = f_h - (f_s + c_p * abs(f_h)) * sat(v, v0)
     if s < 0.0:
         f += max(0.0, -k_end * s - c_end * v)
     elif s > h:
         f += min(0.0, -k_end * (s - h) - c_end * v)
     return f
+
+
+def load_friction(on, p_a, p_b, a_p, phi, v, v0, c):
+    """The pressure_friction effect [N along the motion]: c·|F_h|·sat(v/v_0), eq. 9's load-grown
+    friction on top of the declared C_p. 0 when off."""
+    if on < 0.5:
+        return 0.0
+    return c * abs((p_a - phi * p_b) * a_p) * sat(v, v0)
+
+
+def stribeck_friction(on, v, v0, f_st, v_st):
+    """The stribeck effect [N along the motion]: F_st·exp(-(v/v_s)²)·sat(v/v_0), extra friction a
+    seal shows near standstill (breakaway) and loses with speed. 0 when off."""
+    if on < 0.5:
+        return 0.0
+    x = v / v_st
+    return f_st * math.exp(-x * x) * sat(v, v0)
+
+
+def direction_friction(on, v, v0, d):
+    """The direction_friction effect [N against extension]: Δ·|sat(v/v_0)|, friction larger by 2Δ
+    extending than retracting (F + Δ one way, F − Δ the other); it vanishes at rest and does not
+    flip with v. (Checked against tests/independent.py's crane, whose seal is written by its
+    difference: 2 kN between the directions is Δ = 1 kN.) 0 when off."""
+    if on < 0.5:
+        return 0.0
+    return d * abs(sat(v, v0))
 
 
 def pressure_law_friction(on, p_a, p_b, a_p, phi, v, v0, c, n):
@@ -161,7 +175,8 @@ class Cylinder(Component):
                tuple(Param(n, "flow", 0.0, doc, -1.0, 1.0) for n, doc in LEAKAGE_TERMS),
                reveal="hold at several pressures and measure the drift", candidate=False, sparse=True),
     )
-    kernels = (cylinder_chambers, cylinder_force, pressure_law_friction, friction_terms, leakage_terms)
+    kernels = (cylinder_chambers, cylinder_force, load_friction, stribeck_friction, direction_friction,
+               pressure_law_friction, friction_terms, leakage_terms)
     classical_law = ("static_friction", "pressure_friction", "friction_velocity")
     classical_law_doc = "F = F_h − (F_s + C_p·|F_h|)·sat(v/v_0), eq. 8-9 (F_s, C_p, v_0 fitted)"
     assumptions = ("Cylinder friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck "
@@ -186,12 +201,18 @@ class Cylinder(Component):
         e.volume("rod", v2)
         e.flow("piston", f"-{a_p} * {v} - {q_leak}")
         e.flow("rod", f"{phi} * {a_p} * {v} + {q_leak}")
+        v0 = e.th("friction_velocity")
         f = e.call(cylinder_force, p_a, p_b, s, v, a_p, phi, e.th("stroke"), e.th("static_friction"),
-                   e.th("pressure_friction"), e.th("friction_velocity"), e.th("end_stop_stiffness"),
-                   e.th("end_stop_damping"), e.on("viscous_friction"), e.th("viscous_friction.coefficient"),
-                   e.on("pressure_friction"), e.th("pressure_friction.coefficient"), e.on("stribeck"),
-                   e.th("stribeck.breakaway"), e.th("stribeck.speed"), e.on("direction_friction"),
-                   e.th("direction_friction.difference"))
+                   e.th("pressure_friction"), v0, e.th("end_stop_stiffness"), e.th("end_stop_damping"))
+        for effect, term in (   # each friction effect its own kernel, 0 while it is off
+                ("viscous_friction", f"{e.on('viscous_friction')} * {e.th('viscous_friction.coefficient')} * {v}"),
+                ("pressure_friction", e.call(load_friction, e.on("pressure_friction"), p_a, p_b, a_p, phi, v, v0,
+                                             e.th("pressure_friction.coefficient"))),
+                ("stribeck", e.call(stribeck_friction, e.on("stribeck"), v, v0, e.th("stribeck.breakaway"),
+                                    e.th("stribeck.speed"))),
+                ("direction_friction", e.call(direction_friction, e.on("direction_friction"), v, v0,
+                                              e.th("direction_friction.difference")))):
+            f = e.local(f"f_{effect}", f"{f} - {term}")
         law = e.call(pressure_law_friction, e.on("pressure_law"), p_a, p_b, a_p, phi, v, e.th("friction_velocity"),
                      e.th("pressure_law.coefficient"), e.th("pressure_law.exponent"))
         f = e.local("f_law", f"{f} - {law}")
