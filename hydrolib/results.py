@@ -164,6 +164,8 @@ def read_data(path: str | Path) -> dict[str, tuple[str, np.ndarray]]:
     for j, (n, u) in enumerate(zip(names, units)):
         try:
             k = 1.0 if u in ("-", "") else _si_factor(u)
+        except OffsetUnit as exc:
+            raise HydroError(f"column '{n}': {exc}", f"{path}:1") from None
         except ValueError:
             raise HydroError(f"column '{n}': cannot read the unit '{u}'", f"{path}:1") from None
         out[n] = (u, values[:, j] * k)
@@ -233,12 +235,21 @@ def _check_time(t, path) -> None:
         raise HydroError(f"column 'time' spans {t[-1] - t[0]:.3g} s; hydro simulates at most 1e5 s", f"{path}:{len(t) + 1}")
 
 
+class OffsetUnit(ValueError):
+    """A unit whose zero is not SI's (degC, degF): no factor converts it, so it is refused."""
+
+
 def _si_factor(unit: str) -> float:
-    from .units import unit_factor
+    """SI per unit, for values converted by a factor alone (data columns, outputs, figures)."""
+    from .units import base_si, unit_factor
     try:
         k = unit_factor(unit)
+        zero = base_si(f"0 {unit}")
     except Exception as exc:  # pint raises its own errors for unknown or malformed units
         raise ValueError(unit) from exc
     if not math.isfinite(k):
         raise ValueError(unit)
+    if zero != 0.0:   # 20 degC by its factor would be 5483 K: refused, never converted quietly
+        raise OffsetUnit(f"'{unit}' does not start at SI's zero (0 {unit} = {zero:g} in SI): write it in "
+                         "an absolute unit (K for a temperature)")
     return k

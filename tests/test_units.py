@@ -136,6 +136,21 @@ def test_a_data_column_of_a_shaft_speed_in_hz_is_refused(tmp_path):
     np.testing.assert_allclose(exp.outputs["n"], REV * np.arange(20.0))
 
 
+def test_a_unit_with_an_offset_is_refused_not_scaled(tmp_path):
+    """20 degC by pint's factor alone would be 5483 K: a data column or an output in degC is refused
+    with its file and line; K reads as K."""
+    from hydrolib.results import read_data
+    data = tmp_path / "d.csv"
+    data.write_text("time [s],T [degC]\n" + "".join(f"{t / 10},20\n" for t in range(5)))
+    with pytest.raises(HydroError, match=r"d.csv:1: column 'T': 'degC' does not start at SI's zero"):
+        read_data(data)
+    data.write_text("time [s],T [K]\n" + "".join(f"{t / 10},293.15\n" for t in range(5)))
+    assert read_data(data)["T"][1] == pytest.approx(293.15)
+    path = _variant(tmp_path, "outputs:\n", "outputs:\n  p_c: {signal: piston_side.p, unit: degC}\n", "crane.yaml")
+    with pytest.raises(HydroError, match=r"crane.yaml:\d+.*degC"):
+        load_model(path)
+
+
 # --- a value hydro writes is the number it reads back ----------------------------------------------
 
 
