@@ -25,7 +25,7 @@ import numpy as np
 from .codegen import cache_dir
 from .ctranslate import Refused, translate
 from .errors import HydroError
-from .sparsity import STRAIGHT_LU_MAX
+from .sparsity import PIVOT_MIN, STRAIGHT_LU_MAX
 
 _TEMPLATE = Path(__file__).parent / "solver" / "rodas.c"
 _TABLEAU = Path(__file__).parent / "solver" / "rodas.py"
@@ -70,7 +70,7 @@ def _pattern(source: str) -> dict[str, np.ndarray]:
     return out
 
 
-def c_source(source: str, n_states: int, n_rec: int, pivot_min: float = 1e-10) -> str:
+def c_source(source: str, n_states: int, n_rec: int, pivot_min: float = PIVOT_MIN) -> str:
     """The whole C text of one circuit's simulation library."""
     jac = _pattern(source)
     n_gate = int(jac["JAC_GATE_INDEX"].size)
@@ -93,8 +93,9 @@ def c_source(source: str, n_states: int, n_rec: int, pivot_min: float = 1e-10) -
 
 # Above this many states the generated straight-line L U (sparsity.STRAIGHT_LU_MAX) is not written,
 # and the C integrator factorises its iteration matrix sparse on index arrays (solver/rodas.c),
-# pivots in the structure's order; one below PIVOT_MIN (c_source's pivot_min, chosen 1e-10) times
-# the largest entry of its row makes that step fall back to the dense inverse with partial pivoting.
+# pivots in the structure's order; one below PIVOT_MIN (sparsity.PIVOT_MIN, chosen 1e-10, the
+# straight-line L U's too) times the largest entry of its row makes that step fall back to the
+# dense inverse with partial pivoting.
 # Below it the straight-line code does the same faster, in both backends (bench_scale --crossover).
 SPARSE_MIN = STRAIGHT_LU_MAX
 
@@ -245,7 +246,8 @@ def load(source: str, n_states: int, n_rec: int) -> CModule | None:
         # bench may set it), both solver files, the translator and the sparse structure's code
         here = Path(__file__)
         key = "\n".join([source, str(n_states), str(n_rec), str(SPARSE_MIN), _TEMPLATE.read_text(),
-                         _TABLEAU.read_text(), *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")), here.read_text()])
+                         _TABLEAU.read_text(), *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")),
+                         here.read_text()])
         lib = build(lambda: c_source(source, n_states, n_rec), cc, key=key)
         return CModule(lib, n_states, n_rec)
     except Refused:

@@ -112,13 +112,19 @@ class Pen:
         self.text(0, 0, label, size=6)
 
 
-def drawing(spec):
-    """The routed schematic (schematic_route.Drawing) in drawing units."""
+def tags_of(spec) -> dict:
+    """net -> the declared input or output it carries (its label's bracket)."""
     tags = {sig.ref: name for name, sig in spec.inputs.items()}
     for name, sig in spec.outputs.items():
         net = sig.ref.rsplit(".", 1)[0]
         if net in spec.nets:
             tags[net] = name
+    return tags
+
+
+def drawing(spec, tags=None):
+    """The routed schematic (schematic_route.Drawing) in drawing units."""
+    tags = tags_of(spec) if tags is None else tags
     return lay_out(spec, layout(spec), lambda net: net_label(net, tags), text_cells)
 
 
@@ -141,11 +147,8 @@ def net_label(net, tags) -> str:
 
 def schematic_figure(spec, path: Path) -> Path:
     from matplotlib.figure import Figure
-    tags = {sig.ref: name for name, sig in spec.inputs.items()}
-    for name, sig in spec.outputs.items():
-        if sig.ref.rsplit(".", 1)[0] in spec.nets:
-            tags[sig.ref.rsplit(".", 1)[0]] = name
-    d = drawing(spec)
+    tags = tags_of(spec)
+    d = drawing(spec, tags)
     rects = [*d.boxes.values(), *d.names.values(), *d.labels.values()]
     lines = [g for segs in d.segments.values() for g in segs]
     xs = [v for r in rects for v in (r[0], r[2])] + [v for g in lines for v in (g[0], g[2])]

@@ -150,13 +150,18 @@ def _with(exp, **changes):
     return dataclasses.replace(exp, _tables={}, **changes)
 
 
+def _runs(mask) -> list[tuple[int, int]]:
+    """(start, end) of each run of True in mask, end exclusive."""
+    edges = np.flatnonzero(np.diff(np.r_[0, mask.astype(int), 0]))
+    return list(zip(edges[::2], edges[1::2]))
+
+
 def _close_gaps(bad, n) -> np.ndarray:
     """bad with gaps of fewer than n Falses between two runs of Trues filled: the spread of eight
     runs is itself uncertain, and an integrator's stretch is one piece (a closed volume's pressure
     drifts until the valve opens)."""
     out = bad.copy()
-    edges = np.flatnonzero(np.diff(np.r_[1, bad.astype(int), 1]))
-    for a, b in zip(edges[::2], edges[1::2]):   # runs of False, bounded by Trues on both sides
+    for a, b in _runs(~bad):   # runs of False, bounded by Trues on both sides
         if 0 < a and b < bad.size and b - a < n:
             out[a:b] = True
     return out
@@ -165,8 +170,7 @@ def _close_gaps(bad, n) -> np.ndarray:
 def _long_runs(bad, n) -> np.ndarray:
     """bad with its runs of fewer than n Trues cleared."""
     out = np.zeros_like(bad)
-    edges = np.flatnonzero(np.diff(np.r_[0, bad.astype(int), 0]))
-    for a, b in zip(edges[::2], edges[1::2]):
+    for a, b in _runs(bad):
         if b - a >= n:
             out[a:b] = True
     return out
@@ -174,21 +178,19 @@ def _long_runs(bad, n) -> np.ndarray:
 
 def _spans(t, bad) -> list[list[float]]:
     """[[t0, t1], ...] of the runs of True in bad."""
-    edges = np.flatnonzero(np.diff(np.r_[0, bad.astype(int), 0]))
-    return [[float(t[a]), float(t[b - 1])] for a, b in zip(edges[::2], edges[1::2])]
+    return [[float(t[a]), float(t[b - 1])] for a, b in _runs(bad)]
 
 
 def input_noise_json(model, report: dict) -> dict:
     """The report in the inputs' and outputs' own units (bar, l/min, ...)."""
-    from ..units import unit_factor
+    from ..metrics import signal_unit as unit_of_signal   # an input's or output's unit, SI per unit
     from .compare import signal_unit
     out = {}
     for record, rep in report.items():
         inputs = {}
         for n, d in rep["inputs"].items():
-            unit = model.spec.inputs[n].unit
-            k = 1.0 / unit_factor(unit) if unit not in ("", "-") else 1.0
-            inputs[n] = {"noise": {"value": d["noise"] * k, "unit": unit}, "smoothing_weight": d["smoothing_weight"]}
+            unit, si = unit_of_signal(model, n)
+            inputs[n] = {"noise": {"value": d["noise"] / si, "unit": unit}, "smoothing_weight": d["smoothing_weight"]}
         reach = {}
         for n in rep["reach_before"]:
             unit, k = signal_unit(model, n)
