@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from hydrolib.calibrate.data import load_experiments
-from hydrolib.calibrate.inputs import account_for_input_noise, smooth, smoothing_weight
+from hydrolib.calibrate.inputs import (account_for_input_noise, input_noise_json, input_noise_words, smooth,
+                                      smoothing_weight)
 from hydrolib.calibrate.run import run_calibration, sigmas
 from hydrolib.loading import load_model
 
@@ -73,3 +74,22 @@ def test_white_scatter_of_a_real_pressure_sensor_is_left_alone():
     exps = load_experiments(model, [ROOT / "tests" / "data" / "seal_friction" / f"oring_{p}bar.csv" for p in (1, 5)])
     new, report = account_for_input_noise(model, exps, sigmas(model, exps, {}))
     assert report == {} and all(a is b for a, b in zip(new, exps))
+
+
+def test_an_input_sampled_at_an_unsteady_rate_is_left_as_measured_and_said(tmp_path):
+    """The smoother counts samples, not seconds: with a stretch of the flow meter's samples missing,
+    Q is not smoothed, and the report and the verdict say why."""
+    data = cbv_bench_run(tmp_path / "bench.csv", seed=0, noise=0.3, input_noise=NOISE)
+    lines = data.read_text().splitlines()
+    rows = [r.split(",") for r in lines[1:]]
+    for r in rows[2000:2100]:
+        r[1] = ""                                    # 1 s of Q missing
+    data.write_text("\n".join([lines[0]] + [",".join(r) for r in rows]) + "\n")
+    model, _ = load_model(CIRCUITS / "cbv_bench.yaml")
+    exps = load_experiments(model, [data])
+    new, report = account_for_input_noise(model, exps, sigmas(model, exps, {}))
+    assert report["bench"]["unsteady"] == ["Q"] and report["bench"]["inputs"]["Q"]["smoothing_weight"] == 0.0
+    assert np.array_equal(new[0].inputs["Q"][1], exps[0].inputs["Q"][1])           # Q as measured
+    assert not np.array_equal(new[0].inputs["p3"][1], exps[0].inputs["p3"][1])     # p3 smoothed
+    words = input_noise_words(input_noise_json(model, report))
+    assert "Q are sampled at an unsteady rate" in words

@@ -62,8 +62,11 @@ def _one_record(model, exp, sigma):
     spread, lasting = _reach(model, exp, noise, rng, None)
     if spread is None or all(np.nanmax(s) < REACH * sigma[n] for n, s in lasting.items()):
         return exp, None   # white scatter adds to the noise and averages out in a fit: nothing to do
-    weights = {n: smoothing_weight(exp.inputs[n][1], s) for n, s in noise.items()}
-    smoothed = {n: (exp.inputs[n][0], smooth(exp.inputs[n][1], weights[n])) for n in noise}
+    # the smoother counts samples, not seconds: an input sampled at an unsteady rate (gaps where a
+    # sensor dropped out) is left as measured, and the report says so
+    unsteady = sorted(n for n in noise if not _steady(exp.inputs[n][0]))
+    weights = {n: smoothing_weight(exp.inputs[n][1], s) for n, s in noise.items() if n not in unsteady}
+    smoothed = {n: (exp.inputs[n][0], smooth(exp.inputs[n][1], w)) for n, w in weights.items()}
     new = _with(exp, inputs={**exp.inputs, **smoothed})
     left = _reach(model, new, noise, rng, weights)[1] or {}
     outputs, left_out = dict(new.outputs), {}
@@ -73,12 +76,18 @@ def _one_record(model, exp, sigma):
             outputs[name] = np.where(bad, np.nan, outputs[name])
             left_out[name] = _spans(exp.t, bad)
     new = _with(new, outputs=outputs)
-    rep = {"inputs": {n: {"noise": s, "smoothing_weight": weights[n]} for n, s in noise.items()},
+    rep = {"inputs": {n: {"noise": s, "smoothing_weight": weights.get(n, 0.0)} for n, s in noise.items()},
            "reach_before": {n: float(np.nanmax(s)) for n, s in spread.items()},
            "lasting_before": {n: float(np.nanmax(s)) for n, s in lasting.items()},
            "reach_after": {n: float(np.nanmax(np.where(np.isfinite(new.outputs[n]), s, 0.0))) for n, s in left.items()},
-           "left_out": left_out}
+           "left_out": left_out, "unsteady": unsteady}
     return new, rep
+
+
+def _steady(t) -> bool:
+    """Samples at one rate, to within a tenth of a step."""
+    dt = np.diff(t)
+    return dt.size > 0 and float(np.ptp(dt)) <= 0.1 * float(np.median(dt))
 
 
 def _reach(model, exp, noise, rng, weights) -> tuple[dict | None, dict | None]:
@@ -91,7 +100,7 @@ def _reach(model, exp, noise, rng, weights) -> tuple[dict | None, dict | None]:
         for n, s in noise.items():
             t, x = exp.inputs[n]
             x = x + rng.normal(0.0, s, x.size)
-            inputs[n] = (t, smooth(x, weights[n]) if weights else x)
+            inputs[n] = (t, smooth(x, weights[n]) if weights and n in weights else x)
         pred, _ = predict(model, _with(exp, inputs=inputs), model.theta())
         if pred is not None:
             runs.append(pred)
@@ -196,7 +205,8 @@ def input_noise_json(model, report: dict) -> dict:
             unit, k = signal_unit(model, n)
             reach[n] = {"before_smoothing": rep["reach_before"][n] * k, "lasting": rep["lasting_before"][n] * k,
                         "after": rep["reach_after"].get(n, 0.0) * k, "unit": unit}
-        out[record] = {"inputs": inputs, "reach": reach, "left_out": rep["left_out"]}
+        out[record] = {"inputs": inputs, "reach": reach, "left_out": rep["left_out"],
+                       "not_smoothed_unsteady_rate": rep.get("unsteady", [])}
     return out
 
 
@@ -204,6 +214,9 @@ def input_noise_words(report: dict) -> str:
     """A sentence per record for the verdict."""
     words = []
     for record, rep in report.items():
+        if rep["not_smoothed_unsteady_rate"]:
+            words.append(f" In {record}, {', '.join(rep['not_smoothed_unsteady_rate'])} are sampled at an unsteady "
+                         "rate: their noise is neither estimated against the outputs nor smoothed.")
         noisy = ", ".join(f"{n} ({d['noise']['value']:.2g} {d['noise']['unit']})" for n, d in rep["inputs"].items())
         reach = "; ".join(f"{n} {r['before_smoothing']:.2g} {r['unit']} before smoothing, {r['after']:.2g} after"
                           for n, r in rep["reach"].items())
