@@ -22,7 +22,6 @@ from .schematic_route import CELL, lay_out
 STYLE = {HYDRAULIC: dict(color="tab:blue", lw=1.3, ls="-"), MECHANICAL: dict(color="0.45", lw=2.6, ls="-"),
          ROTARY: dict(color="tab:brown", lw=2.6, ls="-"),
          SIGNAL: dict(color="tab:green", lw=1.0, ls="--")}
-W, H = 1.0, 0.7    # symbol box
 PITCH_X, PITCH_Y = 3.0, 2.4   # between symbols: room for the lines to run between them
 MAX_ROWS = 4       # symbols per column before it wraps
 INCH = 0.5         # inches per drawing unit: labels' room is reckoned at this scale
@@ -61,7 +60,7 @@ def layout(spec) -> dict[str, tuple[float, float]]:
 
 
 class Pen:
-    """What a component's `symbol` draws with: shapes in its W × H box, centred at the origin
+    """What a component's `symbol` draws with: shapes in its 1.0 × 0.7 box, centred at the origin
     (x to the right, y up; the box spans ±0.5 by ±0.35). Components never see matplotlib."""
 
     def __init__(self, ax, x: float, y: float):

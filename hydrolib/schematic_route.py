@@ -15,6 +15,9 @@ from heapq import heappop, heappush
 
 CELL = 0.1
 BOX_W, BOX_H = 10, 8            # a symbol's box in cells (drawn 1.0 × 0.7, kept clear 1.0 × 0.8)
+# its cells about its centre cell: columns cx - LEFT ... cx + RIGHT, rows cy - DOWN ... cy + UP
+LEFT, DOWN = BOX_W // 2, BOX_H // 2
+RIGHT, UP = BOX_W - LEFT - 1, BOX_H - DOWN - 1
 STUB = 2                        # a port's stub out of its box, in cells
 BEND, CROSS = 3, 12             # costs of a bend and of crossing another net, against 1 a cell
 NEAR = 2                        # cost of a cell beside another net's parallel line
@@ -134,7 +137,8 @@ def _sides(spec, centre, ports_of) -> dict:
             dy = sum(o[1] for o in others) / len(others) - cy
             side = "top" if dy > 2 * abs(dx) else ("left" if dx < 0 else "right")
             side_of[port] = (side, dy if side != "top" else dx)
-        slots = {"left": [cy + 2 - k for k in range(6)], "right": [cy + 2 - k for k in range(6)],
+        side_rows = [cy + UP - 1 - k for k in range(UP + DOWN - 1)]   # a row clear of each corner
+        slots = {"left": side_rows, "right": side_rows,
                  "top": [cx - 3, cx, cx + 3]}     # three on top: their names need the width
         by_side = {s: sorted((p for p in side_of if side_of[p][0] == s), key=lambda p: -side_of[p][1]
                    if s != "top" else side_of[p][1]) for s in slots}
@@ -153,14 +157,14 @@ def _sides(spec, centre, ports_of) -> dict:
 def _stub(side, slot, cx, cy):
     """(cells of the stub, the terminal cell, the point on the box's edge) of a port."""
     if side == "left":
-        cells = [(cx - 5 - k, slot) for k in range(1, STUB + 1)]
-        edge = ((cx - 5.5) * CELL, slot * CELL)
+        cells = [(cx - LEFT - k, slot) for k in range(1, STUB + 1)]
+        edge = ((cx - LEFT - 0.5) * CELL, slot * CELL)
     elif side == "right":
-        cells = [(cx + 4 + k, slot) for k in range(1, STUB + 1)]
-        edge = ((cx + 4.5) * CELL, slot * CELL)
+        cells = [(cx + RIGHT + k, slot) for k in range(1, STUB + 1)]
+        edge = ((cx + RIGHT + 0.5) * CELL, slot * CELL)
     else:
-        cells = [(slot, cy + 3 + k) for k in range(1, STUB + 1)]
-        edge = (slot * CELL, (cy + 3.5) * CELL)
+        cells = [(slot, cy + UP + k) for k in range(1, STUB + 1)]
+        edge = (slot * CELL, (cy + UP + 0.5) * CELL)
     return cells, cells[-1], edge
 
 
@@ -172,15 +176,17 @@ def lay_out(spec, pos: dict, label_of, cells_of=len) -> Drawing:
     grid = Grid(min(xs) - 30, min(ys) - 20, max(xs) - min(xs) + 60, max(ys) - min(ys) + 40)
     drawing = Drawing()
     for comp, (cx, cy) in centre.items():
-        for i in range(cx - 5, cx + 5):
-            for j in range(cy - 4, cy + 4):
+        for i in range(cx - LEFT, cx + RIGHT + 1):
+            for j in range(cy - DOWN, cy + UP + 1):
                 grid.blocked.add((i, j))
-        drawing.boxes[comp] = ((cx - 5.5) * CELL, (cy - 4.5) * CELL, (cx + 4.5) * CELL, (cy + 3.5) * CELL)
+        drawing.boxes[comp] = ((cx - LEFT - 0.5) * CELL, (cy - DOWN - 0.5) * CELL, (cx + RIGHT + 0.5) * CELL,
+                               (cy + UP + 0.5) * CELL)
         half = cells_of(comp, True) // 2 + 1
         for i in range(cx - half, cx + half + 1):
-            for j in range(cy - 7, cy - 4):
+            for j in range(cy - DOWN - 3, cy - DOWN):   # the name: three rows under the box
                 grid.blocked.add((i, j))
-        drawing.names[comp] = ((cx - half - 0.5) * CELL, (cy - 7.5) * CELL, (cx + half + 0.5) * CELL, (cy - 4.5) * CELL)
+        drawing.names[comp] = ((cx - half - 0.5) * CELL, (cy - DOWN - 3.5) * CELL, (cx + half + 0.5) * CELL,
+                               (cy - DOWN - 0.5) * CELL)
     ports_of: dict = {}
     for net, ports in spec.nets.items():
         for c, p in ports:
