@@ -33,9 +33,9 @@ CASES = [  # (effect, kwargs of the independent model, qualified parameter, true
     ("hysteresis", {"band": 10e5}, "cbv.hysteresis.band", 10.0),                          # bar
     ("direction_friction", {"uneven": 2000.0}, "cylinder.direction_friction.difference", 1.0),  # kN: Δ = 2 kN / 2
     ("cavitation", {"cavitation": True}, None, None),          # a vapour volume at -0.97 bar: no parameter
-    # outside the catalogue: a B→T edge with a metering notch, 0.15·4ξ(1 − ξ) more opening; found as
+    # outside the catalogue: the return edge (the paper's B→T, ISO's A→T) with a metering notch, 0.15·4ξ(1 − ξ) more opening; found as
     # the DCV's edge dictionary, whose notch coefficient is then 0.15·Cv_BT·√(100 bar) [l/min]
-    ("notch", {"notch": 0.15}, "dcv.edge_terms.notch_bt", lambda cv: 0.15 * cv * 1e7 ** 0.5 * 6e4),
+    ("notch", {"notch": 0.15}, "dcv.edge_terms.notch_at", lambda cv: 0.15 * cv * 1e7 ** 0.5 * 6e4),
 ]
 DESIGNS = {"psi=1.5, cv_bt=0.85e-6": (1.5, 0.85e-6), "psi=3, cv_bt=2e-6": (3.0, 2e-6),
            "psi=5, cv_bt=0.7e-6": (5.0, 0.7e-6)}

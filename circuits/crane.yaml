@@ -9,24 +9,25 @@ fluid:
 
 parameters:
   psi: {value: 3, doc: CBV pilot area ratio ψ (Table 2; design variable of section 5)}
-  cv_bt: {value: 2.0e-6 m^3/s/Pa^0.5, doc: DCV return edge B→T flow coefficient (section 5)}
+  cv_bt: {value: 2.0e-6 m^3/s/Pa^0.5, doc: DCV return edge flow coefficient Cv_BT (section 5; ISO's A→T)}
   mass: {value: 5000 kg, doc: mass of boom and load (section 2)}
 
 components:
   supply: {type: supply, pressure: 210 bar}    # section 2, ring line
   tank: {type: tank, pressure: 0 bar}          # section 2
-  dcv:
-    type: directional_valve
+  dcv:                             # the paper's DCV: an ISO 4/3 valve with its inlet compensator.
+    type: valve_4_3                # The paper's Fig. 2 names its ports the other way round: its B
+    compensator: inlet             # (piston side, u > 0 lifts) is ISO's A here, its A ISO's B (eq. 18-19)
     bandwidth: 30 rad/s            # Table 2
     damping: 0.8                   # Table 2
     flow_coefficient: 2.0e-6 m^3/s/Pa^0.5   # eq. 6, 100 l/min at p_0 (section 4)
-    flow_coefficient_bt: $cv_bt
+    flow_coefficient_at: $cv_bt    # the paper's return edge B→T: the piston side's, ISO's A→T
     compensator_pressure: 7 bar    # Table 2, p_0
-    edges:
-      PB: {overlap: 0.1}           # 10 % overlap (Table 2)
-      PA: {overlap: 0.1}
-      AT: {points: [[-0.02, 0], [0.10, 0.03], [1.0, 1.0]]}     # (ref) underlapped return edge
-      BT: {points: [[-1.0, 1.0], [-0.10, 0.03], [0.02, 0]]}    # (ref) ξ_BT(y) = ξ_AT(-y)
+    edges:                         # ISO: PA and BT open for y > 0 (lifting), PB and AT for y < 0
+      PA: {overlap: 0.1}           # 10 % overlap (Table 2)
+      PB: {overlap: 0.1}
+      BT: {points: [[-0.02, 0], [0.10, 0.03], [1.0, 1.0]]}     # (ref) underlapped return edge
+      AT: {points: [[-1.0, 1.0], [-0.10, 0.03], [0.02, 0]]}    # (ref) ξ_AT(y) = ξ_BT(-y)
   line_volume: {type: line, volume: 1.5 l}     # (ref) 3 m, 25 mm hose DCV B → CBV (one node as declared)
   cbv:
     type: counterbalance_valve
@@ -76,10 +77,10 @@ components:
 connections:
   supply_line: [supply.p, dcv.P]
   return_line: [tank.t, dcv.T]
-  line: [dcv.B, line_volume.a]                        # p1
+  line: [dcv.A, line_volume.a]                        # p1 (the paper's DCV port B)
   cbv_port: [line_volume.b, cbv.valve]                # the hose's CBV end (= p1 unless resistance is on)
   piston_side: [cbv.load, cylinder.piston]            # p2
-  rod_side: [dcv.A, cylinder.rod, cbv.pilot]          # p3, also the CBV pilot
+  rod_side: [dcv.B, cylinder.rod, cbv.pilot]          # p3, also the CBV pilot (the paper's A)
   rod: [cylinder.mech, boom.mech]
   position: [cylinder.position, controller.position]
   v_ref: [reference.velocity, controller.velocity_ref]

@@ -10,15 +10,17 @@ components:
   supply: {type: supply, pressure: 160 bar}
   tank: {type: tank}
   valve:
-    type: directional_valve
+    type: valve_4_3
+    compensator: inlet             # holds p_0 across the metering edge (eq. 18-19)
     bandwidth: 60 rad/s
     damping: 0.8
     rated_flow: 40 l/min            # at the compensator pressure (eq. 6)
-    flow_coefficient_bt: 3.4e-7 m^3/s/Pa^0.5
+    rated_pressure_drop: 7 bar       # the datasheet's point: its compensator's p_0
+    flow_coefficient_at: 3.4e-7 m^3/s/Pa^0.5
     compensator_pressure: 7 bar
     edges:
-      PB: {overlap: 0.1}
       PA: {overlap: 0.1}
+      PB: {overlap: 0.1}
       AT: {overlap: 0.05}
       BT: {overlap: 0.05}
   cylinder:
@@ -36,8 +38,8 @@ components:
 connections:
   supply_line: [supply.p, valve.P]
   return_line: [tank.t, valve.T]
-  piston_side: [valve.B, cylinder.piston]
-  rod_side: [valve.A, cylinder.rod]
+  piston_side: [valve.A, cylinder.piston]       # ISO: u > 0 feeds A
+  rod_side: [valve.B, cylinder.rod]
   rod: [cylinder.mech, load.mech]
   u: [command.out, valve.command]
 initial:

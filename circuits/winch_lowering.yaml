@@ -11,15 +11,17 @@ components:
   supply: {type: supply, pressure: 200 bar}
   tank: {type: tank}
   valve:
-    type: directional_valve
+    type: valve_4_3
+    compensator: inlet             # holds p_0 across the metering edge (eq. 18-19)
     bandwidth: 40 rad/s
     damping: 0.8
     rated_flow: 60 l/min
-    flow_coefficient_bt: 1.5e-6 m^3/s/Pa^0.5
+    rated_pressure_drop: 7 bar       # the datasheet's point: its compensator's p_0
+    flow_coefficient_at: 1.5e-6 m^3/s/Pa^0.5
     compensator_pressure: 7 bar
     edges:
-      PB: {overlap: 0.1}
       PA: {overlap: 0.1}
+      PB: {overlap: 0.1}
       AT: {overlap: 0.05}
       BT: {overlap: 0.05}
   hoist_line: {type: volume, volume: 0.5 l}
@@ -40,9 +42,9 @@ components:
 connections:
   supply_line: [supply.p, valve.P]
   return_line: [tank.t, valve.T]
-  valve_b: [valve.B, hoist_line.a, brake.valve]        # the hoist side, behind the brake valve
+  hoist_side: [valve.A, hoist_line.a, brake.valve]        # the hoist side (ISO: fed for u > 0), behind the brake
   load_side: [brake.load, motor.A, load_line.a]          # holds the load's torque
-  lower_side: [valve.A, lower_line.a, motor.B, brake.pilot]
+  lower_side: [valve.B, lower_line.a, motor.B, brake.pilot]
   shaft: [motor.shaft, drum.shaft]
   u: [command.out, valve.command]
 initial: {load_side: hold}

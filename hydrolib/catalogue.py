@@ -18,7 +18,8 @@ def describe(type_: str) -> dict:
     if cls is None:
         raise HydroError(f"unknown component type '{type_}'{did_you_mean(type_, REGISTRY)}")
     ports = [(p.name, p.domain, p.role or "-", "optional" if p.optional else "required", p.doc) for p in cls.ports]
-    params = [(p.name, display_unit(p.quantity)[0] or "-", "required" if p.default is None else fmt(p.default, p.quantity),
+    params = [(p.name, display_unit(p.quantity)[0] or "-", "required" if p.default is None else
+               f"as {p.default}" if isinstance(p.default, str) else fmt(p.default, p.quantity),
                p.group, p.doc) for p in cls.all_params()]
     for t in cls.tables:
         params.append((t.name if t.name == cls.table_key else f"{cls.table_key}.{t.name}", "table", "required", "tables",

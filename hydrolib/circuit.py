@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from . import components  # noqa: F401  (fills the registry)
-from .component import REGISTRY, Component, Param
+from .component import REGISTRY, RETIRED, Component, Param
 from .errors import HydroError, HydroWarning
 from .rules import did_you_mean, si_at  # noqa: F401  (both are read from here too)
 from .units import QUANTITIES, _dims, base_si, describe_dims, quantity_of_text, same_quantity, text_dims, to_si
@@ -239,6 +239,9 @@ class _Builder:
     def component(self, name, body, params, path) -> Component | None:
         type_ = body.get("type")
         cls = REGISTRY.get(type_) if isinstance(type_, str) else None
+        if isinstance(type_, str) and type_ in RETIRED:
+            self.err(path + ("type",), RETIRED[type_])
+            return None
         if cls is None:
             self.err(path + ("type",), f"unknown component type '{type_}'"
                      f"{did_you_mean(type_, [t for t, c in REGISTRY.items() if c.in_components])}")
@@ -282,7 +285,9 @@ class _Builder:
                 comp.values[cv_name] = q / dp ** 0.5  # eq. 6: Cv = Q_nom / sqrt(dp_nom)
         misspelt = {k for k in body if k not in known}
         for p in cls.params:
-            if p.name not in comp.values:
+            if p.name not in comp.values and isinstance(p.default, str):   # as another parameter
+                comp.values[p.name] = comp.values[comp.follows(p.name)]
+            elif p.name not in comp.values:
                 # a misspelling of it is already reported: one mistake, one error line
                 if p.default is None and not difflib.get_close_matches(p.name, misspelt, n=1, cutoff=0.6):
                     self.err(path, f"missing parameter '{p.name}' ({p.doc})")

@@ -261,7 +261,9 @@ class Emitter:
         return self._net(port).name
 
     def th(self, param) -> str:
-        return f"th[{self.layout.param_index[f'{self.comp.name}.{param}']}]"
+        """A parameter's theta read; one that follows another (Param.default a name) reads that one,
+        so a fit or an optimisation of the other moves both."""
+        return f"th[{self.layout.param_index[f'{self.comp.name}.{self.comp.follows(param)}']}]"
 
     def on(self, effect) -> str:
         return f"th[{self.layout.param_index[f'{self.comp.name}.{effect}.on']}]"

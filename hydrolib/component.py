@@ -33,7 +33,7 @@ class Port:
 class Param:
     name: str
     quantity: str
-    default: float | None
+    default: float | str | None   # None: required; a name: that parameter's value (until given)
     doc: str
     lo: float = float("-inf")
     hi: float = float("inf")
@@ -210,6 +210,15 @@ class Component:
             out[k] = v.name if isinstance(v, _Named) else float(v)
         return out
 
+    def follows(self, param: str) -> str:
+        """The parameter whose value `param` takes: itself if the file gave it or it has a number as
+        default, else the parameter its default names (a valve's return edge, its metering Cv)."""
+        p = next((q for q in self.params if q.name == param), None)
+        while p is not None and isinstance(p.default, str) and p.name not in self.given:
+            param = p.default
+            p = next((q for q in self.params if q.name == param), None)
+        return param
+
     @classmethod
     def port(cls, name: str) -> Port | None:
         return next((p for p in cls.ports if p.name == name), None)
@@ -225,6 +234,9 @@ class Component:
 
 
 REGISTRY: dict[str, type[Component]] = {}
+# types a circuit file may still name, with what to write now (a file written for a retired type
+# is refused with that sentence, never read with another convention)
+RETIRED: dict[str, str] = {}
 
 
 def register(cls: type[Component]) -> type[Component]:
@@ -232,6 +244,11 @@ def register(cls: type[Component]) -> type[Component]:
         raise RuntimeError(f"component type {cls.type!r} registered twice")
     REGISTRY[cls.type] = cls
     return cls
+
+
+def retire(type_: str, instead: str) -> None:
+    """A type that is no longer read: `instead` says, in one sentence, how to write it now."""
+    RETIRED[type_] = instead
 
 
 def state(name, quantity, doc) -> State:

@@ -214,7 +214,7 @@ def test_a_notched_return_edge_is_traced_to_the_dcv_as_a_sparse_flow_term(tmp_pa
     """The oscillating crane (ψ = 1.5) whose return edge B→T has a metering notch, opening
     0.15·4ξ(1 − ξ) more than its table (a third more at the lowering's opening, nothing closed or
     fully open): no catalogue effect describes it. With the whole catalogue, what is taken is the
-    DCV's edge dictionary, the notch on edge BT alone, at its true size (0.15·Cv_BT·√100 bar =
+    DCV's edge dictionary, the notch on edge AT (ISO; the paper's BT) alone, at its true size (0.15·Cv_BT·√100 bar =
     24.2 l/min) within 2 %, the error at the noise; the calibrated circuit runs as is to the same
     error."""
     from hydrolib.calibrate.run import run_compare
@@ -224,9 +224,9 @@ def test_a_notched_return_edge_is_traced_to_the_dcv_as_a_sparse_flow_term(tmp_pa
     term = r["new_term"]
     assert term["accepted"] and (term["component"], term["effect"]) == ("dcv", "edge_terms"), r["verdict"]
     assert [s["effect"] for s in r["selected"]] == ["edge_terms"]
-    assert list(term["terms"]) == ["notch_bt"]
-    assert term["terms"]["notch_bt"]["value"] == pytest.approx(0.15 * 0.85e-6 * 1e7 ** 0.5 * 6e4, rel=0.02)   # l/min
-    assert r["reaches_noise"] and "edge BT passes more part-open (a metering notch)" in r["verdict"]
+    assert list(term["terms"]) == ["notch_at"]      # the paper's B→T edge: ISO's A→T
+    assert term["terms"]["notch_at"]["value"] == pytest.approx(0.15 * 0.85e-6 * 1e7 ** 0.5 * 6e4, rel=0.02)   # l/min
+    assert r["reaches_noise"] and "edge AT passes more part-open (a metering notch)" in r["verdict"]
     again = run_compare(r["calibrated_circuit"], [data], sets, lambda n: tmp_path / "compare")
     assert again["total_nrmse"] == pytest.approx(r["error_after"]["total_nrmse"], rel=0.02)
 

@@ -97,9 +97,9 @@ def test_crane_holds_at_rest_before_lifting(crane_runs):
 def test_line_volume_balance_over_the_whole_run(crane_runs, case):
     """∫ (Q_in - Q_out) dt of the line over the whole cycle equals its stored oil change V/β Δp1 (eq. 7)."""
     sol = crane_runs[case]
-    net = sol["cbv.flow"] - sol["cbv.check_flow"] + sol["dcv.flow_pb"] - sol["dcv.flow_bt"]
+    net = sol["cbv.flow"] - sol["cbv.check_flow"] + sol["dcv.flow_pa"] - sol["dcv.flow_at"]
     stored = 1.5e-3 / 1e9 * (sol["p1"][-1] - sol["p1"][0])
-    through = np.trapezoid(np.abs(sol["dcv.flow_pb"]) + np.abs(sol["dcv.flow_bt"]), sol.t)
+    through = np.trapezoid(np.abs(sol["dcv.flow_pa"]) + np.abs(sol["dcv.flow_at"]), sol.t)
     assert np.trapezoid(net, sol.t) == pytest.approx(stored, abs=1e-4 * through)
 
 

@@ -360,6 +360,29 @@ def test_4_3_valve_u_positive_opens_p_to_a_and_b_to_t_compensated():
     assert unc["valve.flow_pa"][-1] == pytest.approx(xi * cv * math.sqrt(150e5), rel=1e-3)
 
 
+def test_4_3_valve_return_edges_follow_the_metering_cv_until_given():
+    """flow_coefficient_at/_bt take flow_coefficient's value unless the file gives them (the crane's
+    machined return edge), and follow it when it is set after loading (a fit, an optimisation)."""
+    xi, cv = 0.5 / 0.9, 40 / 60000 / math.sqrt(7e5)
+    model = compile_circuit(loads_circuit(V43.replace("CENTRE", "closed").replace("COMP", "inlet").replace("U", "0.6")))
+    sol = simulate(model, values={"valve.flow_coefficient": 2 * cv})
+    assert sol["valve.flow_bt"][-1] == pytest.approx(2 * xi * cv * math.sqrt(10e5), rel=1e-3)
+    own = V43.replace("compensator: COMP,", "compensator: COMP, flow_coefficient_bt: 1e-7 m^3/s/Pa^0.5,")
+    sol = simulate(compile_circuit(loads_circuit(own.replace("CENTRE", "closed").replace("COMP", "inlet")
+                                                 .replace("U", "0.6"))), values={"valve.flow_coefficient": 2 * cv})
+    assert sol["valve.flow_bt"][-1] == pytest.approx(xi * 1e-7 * math.sqrt(10e5), rel=1e-3)
+    assert sol["valve.flow_pa"][-1] == pytest.approx(2 * xi * 40 / 60000, rel=1e-3)   # p0 across, 2 Cv
+
+
+def test_4_3_valve_u_negative_mirrors_u_positive():
+    """ISO's mirror: u < 0 opens P→B and A→T by the same law (B at 10 bar, A at 50 bar)."""
+    sol = _v43(-0.6)
+    xi, cv = 0.5 / 0.9, 40 / 60000 / math.sqrt(7e5)
+    assert sol["valve.flow_pb"][-1] == pytest.approx(xi * 40 / 60000, rel=1e-3)
+    assert sol["valve.flow_at"][-1] == pytest.approx(xi * cv * math.sqrt(50e5), rel=1e-3)
+    assert abs(sol["valve.flow_pa"][-1]) < 1e-12 and abs(sol["valve.flow_bt"][-1]) < 1e-12
+
+
 @pytest.mark.parametrize("centre, pt, at, bt", [("closed", 0, 0, 0), ("open", 1, 1, 1), ("tandem", 1, 0, 0),
                                                  ("float", 0, 1, 1)])
 def test_4_3_valve_centres_connect_what_iso_1219_says(centre, pt, at, bt):

@@ -10,7 +10,7 @@ import pytest
 
 from hydrolib.circuit import loads_circuit
 from hydrolib.compiler import compile_circuit
-from hydrolib.components.dcv import delayed_edge, overlap_table
+from hydrolib.components.valve43 import delayed_edge, overlap_table
 from hydrolib.components.fluid import effective_bulk_modulus
 from hydrolib.components.valves import cbv_flow
 from hydrolib.simulate import simulate
@@ -150,7 +150,7 @@ def test_a_load_held_by_a_cbv_with_hysteresis_does_not_drift():
 
 def test_deadband_delays_every_edge_and_vanishes_at_full_stroke():
     n = 2
-    for edge, positive in (("PB", 1.0), ("AT", 1.0), ("PA", 0.0), ("BT", 0.0)):
+    for edge, positive in (("PA", 1.0), ("BT", 1.0), ("PB", 0.0), ("AT", 0.0)):   # ISO
         xs, ys = overlap_table(edge, 0.1)
         v = np.array(xs + ys)
         full = 1.0 if positive else -1.0
@@ -161,14 +161,14 @@ def test_deadband_delays_every_edge_and_vanishes_at_full_stroke():
 
 def test_extra_overlap_equals_a_wider_declared_overlap():
     """10 % declared + 4 % extra is exactly the 14 % spool (the independent model of issue 12)."""
-    v10 = np.array(sum(overlap_table("PB", 0.10), []))
-    v14 = np.array(sum(overlap_table("PB", 0.14), []))
+    v10 = np.array(sum(overlap_table("PA", 0.10), []))
+    v14 = np.array(sum(overlap_table("PA", 0.14), []))
     for y in np.linspace(-1, 1, 41):
         assert delayed_edge(y, v10, 0, 2, 1.0, 0.04) == pytest.approx(delayed_edge(y, v14, 0, 2, 1.0, 0.0), abs=1e-12)
 
 
 def test_deadband_closes_an_underlapped_return_edge_at_neutral():
-    xs, ys = [-0.02, 0.10, 1.0], [0.0, 0.03, 1.0]     # the crane's A→T edge: open at y = 0
+    xs, ys = [-0.02, 0.10, 1.0], [0.0, 0.03, 1.0]     # the crane's B→T edge (ISO): open at y = 0
     v = np.array(xs + ys)
     assert delayed_edge(0.0, v, 0, 3, 1.0, 0.0) > 0
     assert delayed_edge(0.0, v, 0, 3, 1.0, 0.04) == 0.0
@@ -349,7 +349,7 @@ def test_dcv_edge_terms_carry_no_flow_without_a_pressure_drop_and_each_shape_has
     the coefficients and the opening; a gain only where the edge is open, a notch only part-open
     (nothing closed or fully open), a leak only where it is closed; the roots are the edge's own
     orifice law, laminar below Δp_t."""
-    from hydrolib.components.dcv import EDGE_TERMS, edge_term
+    from hydrolib.components.valve43 import EDGE_TERMS, edge_term
     dp_t = 0.2e5
     rng = np.random.default_rng(7)
     for _ in range(20):
@@ -376,7 +376,7 @@ def test_dcv_edge_terms_carry_no_flow_without_a_pressure_drop_and_each_shape_has
 
 
 def test_an_edge_sum_that_would_reverse_an_edge_is_refused_as_implausible():
-    """The DCV judges a fitted edge_terms sum on a run: a return edge B→T passing less than nothing
+    """The DCV judges a fitted edge_terms sum on a run: a return edge A→T (the paper's B→T) passing less than nothing
     (a gain below −Cv_BT: the oil would flow from tank into the line) is refused; the same gain
     positive, or a small negative one, is physical."""
     from hydrolib.api import load_model
@@ -386,9 +386,9 @@ def test_an_edge_sum_that_would_reverse_an_edge_is_refused_as_implausible():
     full = 2.0e-6 * 1e7 ** 0.5                      # the crane's Cv_BT at 100 bar [m³/s]
     dcv = model.spec.components["dcv"]
     for gain, physical in ((-2.0 * full, False), (-0.3 * full, True), (0.5 * full, True)):
-        th = {**values, "dcv.edge_terms.on": 1.0, "dcv.edge_terms.gain_bt": gain}
+        th = {**values, "dcv.edge_terms.on": 1.0, "dcv.edge_terms.gain_at": gain}
         sol = simulate(model, 14.0, values=th)
         why = dcv.implausible("edge_terms", lambda n: th.get(f"dcv.edge_terms.{n}", 0.0), sol)
         assert (why == "") == physical, (gain, why)
         if not physical:
-            assert "edge BT would flow from low to high pressure" in why
+            assert "edge AT would flow from low to high pressure" in why

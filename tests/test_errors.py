@@ -16,6 +16,9 @@ CRANE = (CIRCUITS / "crane.yaml").read_text()
 
 BROKEN = {
     "unknown_type": (("type: counterbalance_valve", "type: counterbalanse_valve"), r":\d+:\d+: components.cbv.type: .*did you mean"),
+    # a file written for the paper's port naming is refused, never read with ISO's (A and B flipped)
+    "retired_type": (("type: valve_4_3 ", "type: directional_valve "),
+                     r":\d+:\d+: components.dcv.type: 'directional_valve' is now 'valve_4_3' .*exchange A and B"),
     "misspelt_param": (("    crack_pressure: 235 bar", "    crack_presure: 235 bar"),
                        r":\d+:\d+: components.cbv.crack_presure: .*did you mean 'crack_pressure'"),
     "no_unit": (("    piston_dead_volume: 0.5 l", "    piston_dead_volume: 0.5"), r"piston_dead_volume: .0.5. has no unit"),
@@ -23,7 +26,7 @@ BROKEN = {
     "unknown_port": (("[cbv.load, cylinder.piston]", "[cbv.lode, cylinder.piston]"), r"has no port 'lode'.*did you mean 'load'"),
     "port_in_two_nets": (("[tank.t, dcv.T]", "[tank.t, dcv.T, dcv.P]"), r"port 'dcv.P' is already in net"),
     "port_in_none": (("  rod: [cylinder.mech, boom.mech]\n", "  rod: [boom.mech]\n"), r"port 'cylinder.mech' .* is in no net"),
-    "net_without_volume": (("[dcv.B, line_volume.a]", "[dcv.B]\n  spare: [line_volume.a]"),
+    "net_without_volume": (("[dcv.A, line_volume.a]", "[dcv.A]\n  spare: [line_volume.a]"),
                            r"net 'line' has no volume"),
     "duplicate_key": (("  tank: {type: tank, pressure: 0 bar}", "  tank: {type: tank, pressure: 0 bar}\n  tank: {type: tank}"),
                       r":\d+:\d+: components.tank: duplicate key"),
@@ -31,9 +34,9 @@ BROKEN = {
                     r":\d+:\d+: YAML syntax error"),
     # a section whose only line is deleted reads as nothing (hypothesis found the traceback)
     "empty_section": (("  piston_side: hold                # the closed CBV holds the boom at rest at s = 0\n", ""),
-                      r":89:1: initial: must be a mapping of names to values, got nothing"),
+                      r":90:1: initial: must be a mapping of names to values, got nothing"),
     "section_not_a_mapping": (("  piston_side: hold                # the closed CBV holds the boom at rest at s = 0\n",
-                               "  - piston_side\n"), r":89:1: initial: must be a mapping of names to values, got list"),
+                               "  - piston_side\n"), r":90:1: initial: must be a mapping of names to values, got list"),
 }
 
 

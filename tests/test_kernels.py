@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from hydrolib.components.dcv import compensated_pressure, dcv_flows, overlap_table, spool_acceleration
+from hydrolib.components.valve43 import (compensated_pressure, edge_drops, edge_flow, overlap_openings, overlap_table,
+                                         spool_acceleration, table_openings)
 from hydrolib.components.fluid import effective_bulk_modulus
 from hydrolib.components.mechanics import boom_angle, boom_kinematics, static_force
 from hydrolib.components.restrictors import orifice_flow
@@ -76,9 +77,9 @@ def test_reference_edges_and_pwl():
     tab = table([-0.02, 0.10, 1.0], [0.0, 0.03, 1.0])
     assert pwl(0.0, *tab) == pytest.approx(0.005)   # 0.5 % open at neutral (reference page)
     assert pwl(-0.5, *tab) == 0.0 and pwl(2.0, *tab) == 1.0
-    tab = table(*overlap_table("PB", 0.1))
+    tab = table(*overlap_table("PA", 0.1))          # ISO: P→A opens for y > 0
     assert pwl(0.1, *tab) == 0.0 and pwl(0.55, *tab) == pytest.approx(0.5)
-    tab = table(*overlap_table("PA", 0.1))
+    tab = table(*overlap_table("PB", 0.1))
     assert pwl(-0.55, *tab) == pytest.approx(0.5) and pwl(0.3, *tab) == 0.0
 
 
@@ -105,22 +106,38 @@ def test_table_lookup_walks_a_sample_or_two():
 
 
 def test_compensator_cases_eq18_19():
-    # normal: p_LS + p0; saturated: p_S; load above supply: p_LS (no reverse flow)
-    assert compensated_pressure(0.5, 210e5, 0.0, 100e5, 7e5) == (107e5, 100e5)
-    assert compensated_pressure(0.5, 210e5, 0.0, 205e5, 7e5)[0] == 210e5
-    assert compensated_pressure(0.5, 210e5, 0.0, 220e5, 7e5)[0] == 220e5
-    assert compensated_pressure(-0.5, 210e5, 50e5, 0.0, 7e5)[1] == 50e5   # LS = p3 when lowering
+    # normal: p_LS + p0; saturated: p_S; load above supply: p_LS (no reverse flow). ISO: y > 0 feeds A
+    assert compensated_pressure(0.5, 210e5, 100e5, 0.0, 7e5) == (107e5, 100e5)
+    assert compensated_pressure(0.5, 210e5, 205e5, 0.0, 7e5)[0] == 210e5
+    assert compensated_pressure(0.5, 210e5, 220e5, 0.0, 7e5)[0] == 220e5
+    assert compensated_pressure(-0.5, 210e5, 0.0, 50e5, 7e5)[1] == 50e5   # LS = B's when y < 0
     assert compensated_pressure(0.0, 210e5, 50e5, 80e5, 7e5)[1] == 0.0
 
 
+def test_the_three_compensators_drops_across_the_inlet_edges():
+    """none: the supply's drop; inlet: p0 across the fed edge whatever the load (eq. 18), nothing
+    back from a load above the supply; flow sharing: p_P - max(p_port, p_LS), never negative."""
+    assert edge_drops(0.5, 200e5, 50e5, 10e5, 0.0, 7e5, 0.0)[:2] == (150e5, 190e5)
+    assert edge_drops(0.5, 200e5, 50e5, 10e5, 1.0, 7e5, 0.0)[0] == pytest.approx(7e5)
+    assert edge_drops(-0.5, 200e5, 50e5, 10e5, 1.0, 7e5, 0.0)[1] == pytest.approx(7e5)
+    assert edge_drops(0.5, 200e5, 220e5, 10e5, 1.0, 7e5, 0.0)[0] == 0.0
+    assert edge_drops(0.5, 200e5, 50e5, 10e5, 2.0, 7e5, 120e5)[:2] == (80e5, 80e5)
+    assert edge_drops(0.5, 100e5, 50e5, 10e5, 2.0, 7e5, 120e5)[:2] == (0.0, 0.0)
+
+
+def test_tables_of_linear_edges_equal_the_overlap_law():
+    """`edges:` written as {overlap: o} and no edges at all (linear past `overlap`) open alike."""
+    n = 2
+    v = np.concatenate([np.concatenate(overlap_table(e, 0.1)) for e in ("PA", "PB", "AT", "BT")])
+    for y in np.linspace(-1, 1, 41):
+        assert table_openings(y, v, 0, 2 * n, 4 * n, 6 * n, n, 0.0, 0.0) == pytest.approx(overlap_openings(y, 0.1),
+                                                                                         abs=1e-15)
+
+
 def test_compensated_flow_is_load_independent():
-    edges = [overlap_table(e, 0.1) for e in ("PA", "PB")]
-    n = len(edges[0][0])
-    closed = (np.linspace(-1.0, 1.0, n), np.zeros(n))
-    v = np.concatenate([np.concatenate(t) for t in (*edges, closed, closed)])
-    offsets = (0, 2 * n, 4 * n, 6 * n)
-    q1 = dcv_flows(0.55, 210e5, 0.0, 0.0, 50e5, 7e5, CV, CV, DPT, v, *offsets, n, 0.0, 0.0)[1]
-    q2 = dcv_flows(0.55, 210e5, 0.0, 0.0, 150e5, 7e5, CV, CV, DPT, v, *offsets, n, 0.0, 0.0)[1]
+    xi = overlap_openings(0.55, 0.1)[0]
+    q1 = edge_flow(xi, CV, edge_drops(0.55, 210e5, 50e5, 0.0, 1.0, 7e5, 0.0)[0], DPT)
+    q2 = edge_flow(xi, CV, edge_drops(0.55, 210e5, 150e5, 0.0, 1.0, 7e5, 0.0)[0], DPT)
     assert q1 == pytest.approx(q2) == pytest.approx(0.5 * CV * signed_sqrt(7e5, DPT))
 
 

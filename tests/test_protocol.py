@@ -2,7 +2,7 @@
 
 Read from the source with ast, so that a new special case fails here before it spreads:
 - nothing outside hydrolib/components/ compares a component's type with a registered type name
-  (`comp.type == "directional_valve"`, `kind in ("supply", ...)`) or imports a component module;
+  (`comp.type == "valve_4_3"`, `kind in ("supply", ...)`) or imports a component module;
 - the module graph of hydrolib, imports inside functions counted, has no cycle.
 """
 import ast
@@ -54,7 +54,7 @@ def test_no_code_outside_the_components_tests_a_type_by_name():
 def test_the_guard_finds_a_type_test_where_there_is_one(tmp_path):
     """The guard itself can fail: the schematic's old branch and the loader's old DCV test are found."""
     sample = tmp_path / "sample.py"
-    sample.write_text('def f(c, kind):\n    if c.type == "directional_valve":\n        pass\n'
+    sample.write_text('def f(c, kind):\n    if c.type == "valve_4_3":\n        pass\n'
                       '    return kind in ("supply", "pressure_source")\n')
     sample = sample.rename(ROOT / "tests" / "_protocol_sample.py")
     try:
