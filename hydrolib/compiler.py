@@ -15,11 +15,11 @@ import numpy as np
 from .circuit import CircuitSpec
 from .component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, Component
 from .errors import HydroError
-from .regularize import clip01, follow_band, pwl, sat, signed_sqrt, table_bracket, table_lerp
+from .regularize import clip01, follow_band, metered_flow, pwl, sat, signed_sqrt, table_bracket, table_lerp
 from .model import CompiledModel, Layout
 from .sparsity import jacobian_pattern, lu_kernels
 
-SHARED_KERNELS = (signed_sqrt, clip01, sat, pwl, table_bracket, table_lerp, follow_band)
+SHARED_KERNELS = (signed_sqrt, metered_flow, clip01, sat, pwl, table_bracket, table_lerp, follow_band)
 
 
 def compile_circuit(spec: CircuitSpec, emit: frozenset[str] = frozenset()) -> CompiledModel:

@@ -11,6 +11,11 @@ def signed_sqrt(dp, dp_t):
     return dp / math.sqrt(math.sqrt(dp * dp + dp_t * dp_t))
 
 
+def metered_flow(xi, cv, dp, dp_t):
+    """Flow [m³/s] through an orifice at opening ξ: Q = ξ·Cv·√Δp (eq. 4), laminar below dp_t."""
+    return xi * cv * signed_sqrt(dp, dp_t)
+
+
 def clip01(x):
     """A relative opening ξ limited to [0, 1] (eq. 4)."""
     return min(1.0, max(0.0, x))

@@ -4,14 +4,14 @@ import math
 import numpy as np
 import pytest
 
-from hydrolib.components.valve43 import (compensated_pressure, edge_drops, edge_flow, overlap_openings, overlap_table,
+from hydrolib.components.valve43 import (compensated_pressure, edge_drops, overlap_openings, overlap_table,
                                          spool_acceleration, table_openings)
 from hydrolib.components.fluid import effective_bulk_modulus
 from hydrolib.components.mechanics import boom_angle, boom_kinematics, static_force
 from hydrolib.components.restrictors import orifice_flow
 from hydrolib.components.signals import lift_pause_lower
 from hydrolib.components.valves import cbv_flow, check_valve_flow
-from hydrolib.regularize import follow_band, pwl, signed_sqrt, table_bracket, table_lerp
+from hydrolib.regularize import follow_band, metered_flow, pwl, signed_sqrt, table_bracket, table_lerp
 from hydrolib.simulate import lookup_row
 
 CV, DPT = 2e-6, 0.2e5
@@ -136,8 +136,8 @@ def test_tables_of_linear_edges_equal_the_overlap_law():
 
 def test_compensated_flow_is_load_independent():
     xi = overlap_openings(0.55, 0.1)[0]
-    q1 = edge_flow(xi, CV, edge_drops(0.55, 210e5, 50e5, 0.0, 1.0, 7e5, 0.0)[0], DPT)
-    q2 = edge_flow(xi, CV, edge_drops(0.55, 210e5, 150e5, 0.0, 1.0, 7e5, 0.0)[0], DPT)
+    q1 = metered_flow(xi, CV, edge_drops(0.55, 210e5, 50e5, 0.0, 1.0, 7e5, 0.0)[0], DPT)
+    q2 = metered_flow(xi, CV, edge_drops(0.55, 210e5, 150e5, 0.0, 1.0, 7e5, 0.0)[0], DPT)
     assert q1 == pytest.approx(q2) == pytest.approx(0.5 * CV * signed_sqrt(7e5, DPT))
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, retire, state
 from ..design_rules import flow_coefficient, next_rated
-from ..regularize import clip01, pwl, signed_sqrt
+from ..regularize import clip01, metered_flow, pwl, signed_sqrt
 from ..rules import Result
 from ..units import to_si
 
@@ -51,11 +51,6 @@ def edge_drops(y, p_p, p_a, p_b, comp, p0, p_ls):
         p_comp, p_sense = compensated_pressure(y, p_p, p_a, p_b, p0)
         return p_comp - p_a, p_comp - p_b, p_comp
     return p_p - p_a, p_p - p_b, p_p
-
-
-def edge_flow(xi, cv, dp, dp_t):
-    """Flow [m³/s] of one edge at opening ξ: the orifice law Q = ξ·Cv·√Δp (eq. 4)."""
-    return xi * cv * signed_sqrt(dp, dp_t)
 
 
 def overlap_openings(y, o):
@@ -174,7 +169,7 @@ class Valve43(Component):
                tuple(Param(n, "flow", 0.0, doc, -1.0, 1.0) for n, doc in EDGE_TERMS),
                reveal="step the spool to a few fixed openings and measure each edge's flow and pressure drop",
                candidate=False, sparse=True))
-    kernels = (spool_acceleration, compensated_pressure, edge_drops, edge_flow, overlap_openings, centre_opening,
+    kernels = (spool_acceleration, compensated_pressure, edge_drops, overlap_openings, centre_opening,
                edge_start, delayed_edge, table_openings, load_sense_flow, edge_term)
     figure_signals = (("spool", "spool y", "openings"),)
     assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
@@ -259,7 +254,7 @@ class Valve43(Component):
         dp = {"PA": dp_pa, "PB": dp_pb, "AT": f"{p['A']} - {p['T']}", "BT": f"{p['B']} - {p['T']}"}
         cv = {"PA": e.th("flow_coefficient"), "PB": e.th("flow_coefficient"),
               "AT": e.th("flow_coefficient_at"), "BT": e.th("flow_coefficient_bt")}
-        q = {edge: e.call(edge_flow, xi[edge], cv[edge], dp[edge], e.dp_t()) for edge in EDGES}
+        q = {edge: e.call(metered_flow, xi[edge], cv[edge], dp[edge], e.dp_t()) for edge in EDGES}
         q_pt = self._centre(e, y, p, q)
         if e.emits("edge_terms"):   # only a circuit that uses the sum carries its code
             on = e.on("edge_terms")
@@ -293,9 +288,9 @@ class Valve43(Component):
         cv_c = e.th("centre_flow_coefficient")
         for edge, port, open_ in (("AT", "A", at), ("BT", "B", bt)):
             if open_:
-                passage = e.call(edge_flow, c, cv_c, f"{p[port]} - {p['T']}", e.dp_t())
+                passage = e.call(metered_flow, c, cv_c, f"{p[port]} - {p['T']}", e.dp_t())
                 q[edge] = e.local(f"q_{edge.lower()}_centre", f"{q[edge]} + {passage}")
-        return e.call(edge_flow, c, cv_c, f"{p['P']} - {p['T']}", e.dp_t()) if pt else ""
+        return e.call(metered_flow, c, cv_c, f"{p['P']} - {p['T']}", e.dp_t()) if pt else ""
 
     # --- edge_terms: its scale, its curve and its limit, for the calibration's sparse stage --------
     def term_scale(self, effect) -> float:

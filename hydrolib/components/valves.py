@@ -2,7 +2,7 @@
 import numpy as np
 
 from ..component import HYDRAULIC, Component, Effect, Param, Port, register, state
-from ..regularize import clip01, follow_band, signed_sqrt
+from ..regularize import clip01, follow_band, metered_flow, signed_sqrt
 from ..design_rules import crack_pressure_min, flow_coefficient, pilot_ratio_max
 from ..rules import Result
 
@@ -13,26 +13,39 @@ def check_valve_flow(p_in, p_out, p_cr, k_s, cv, dp_t):
     return clip01((dp - p_cr) / k_s) * cv * signed_sqrt(dp, dp_t)
 
 
-def cbv_flow(p_load, p_valve, p_pilot, psi, p_cr, k_s, cv, dp_t, ff_on, ff_gain, hy_on, hy_band, hy_tau, xi_mem):
-    """CBV flow load→valve [m^3/s], opening ξ and d(ξ_mem)/dt (eq. 13, with optional effects).
+def cbv_stiffness(k_s, dp, ff_on, ff_gain):
+    """The spring's normalised stiffness, with the flow_force effect: the balance p_load + ψ·p_pilot
+    − p_cr = ξ·(k_s + K_f·Δp) (eq. 13), so a steady flow force proportional to ξ·Δp closes the
+    valve (ff_on 0: k_s)."""
+    return k_s + ff_on * ff_gain * max(dp, 0.0)
 
-    flow_force: the balance p_load + ψ·p_pilot - p_cr = ξ·(k_s + K_f·Δp), solved for ξ, so a
-    steady flow force proportional to ξ·Δp closes the valve.
-    hysteresis: spool friction as a play (backlash) operator on the *unclipped* balance b: the
-    spool moves only when b leaves ±band/2 around it, and the seat and the stop bound it to [0, 1].
+
+def cbv_balance(p_load, p_pilot, psi, p_cr, stiffness):
+    """The pressure balance of eq. 13 over the stiffness: the opening before the seat and the stop."""
+    return (p_load + psi * p_pilot - p_cr) / stiffness
+
+
+def cbv_played(balance, xi_mem, hy_on, hy_band, hy_tau, stiffness):
+    """(ξ, d(ξ_mem)/dt): the opening, clipped to [0, 1], and with the hysteresis effect its memory.
+
+    Spool friction as a play (backlash) operator on the *unclipped* balance: the spool moves only
+    when the balance leaves ±band/2 around it, and the seat and the stop bound it to [0, 1].
     Played on the clipped opening instead, a closed valve would stay open by band/2 (the leak of
     issue 12); on the unclipped balance a valve whose balance is below -band/2 is shut and one
     above 1 + band/2 is fully open, whatever the band. hy_tau: a short lag of the freed spool.
     """
-    dp = p_load - p_valve
-    stiffness = k_s + ff_on * ff_gain * max(dp, 0.0)
-    balance = (p_load + psi * p_pilot - p_cr) / stiffness
-    xi = clip01(balance)
-    d_mem = 0.0
     if hy_on > 0.5:
-        xi = clip01(xi_mem)
-        d_mem = (clip01(follow_band(balance, xi_mem, hy_band / stiffness)) - xi_mem) / hy_tau
-    return xi * cv * signed_sqrt(dp, dp_t), xi, d_mem
+        return clip01(xi_mem), (clip01(follow_band(balance, xi_mem, hy_band / stiffness)) - xi_mem) / hy_tau
+    return clip01(balance), 0.0
+
+
+def cbv_flow(p_load, p_valve, p_pilot, psi, p_cr, k_s, cv, dp_t, ff_on, ff_gain, hy_on, hy_band, hy_tau, xi_mem):
+    """(Q load→valve [m³/s], ξ, d(ξ_mem)/dt): the kernels above composed as `emit` composes them,
+    for a caller outside the right-hand side (a static characteristic, a test)."""
+    dp = p_load - p_valve
+    stiffness = cbv_stiffness(k_s, dp, ff_on, ff_gain)
+    xi, d_mem = cbv_played(cbv_balance(p_load, p_pilot, psi, p_cr, stiffness), xi_mem, hy_on, hy_band, hy_tau, stiffness)
+    return metered_flow(xi, cv, dp, dp_t), xi, d_mem
 
 
 @register
@@ -122,7 +135,7 @@ class CounterbalanceValve(Component):
                reveal="hold below the crack pressure and measure the leak, then the flow against Δp at a few "
                       "openings (a seat leak stops as the valve opens, a bypass does not)", candidate=False, sparse=True),
     )
-    kernels = (check_valve_flow, cbv_flow, cbv_flow_terms)
+    kernels = (check_valve_flow, cbv_stiffness, cbv_balance, cbv_played, cbv_flow_terms)
     figure_signals = (("opening", "ξ_cbv", "openings"),)
     assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
                    "CBV opening follows the static pressure balance of eq. 13 (no spool dynamics), as in the paper.")
@@ -136,15 +149,16 @@ class CounterbalanceValve(Component):
     def emit(self, e):
         # the memory is passed times its switch (1.0 * y when on), which the kernel ignores when
         # off anyway: so the Jacobian's pattern (sparsity.py) knows that it matters only when on
-        q, xi, d_mem = e.call(
-            cbv_flow, e.p("load"), e.p("valve"), e.p("pilot"), e.th("pilot_ratio"),
-            e.th("crack_pressure"), e.th("spring_stiffness"), e.th("flow_coefficient"), e.dp_t(),
-            e.on("flow_force"), e.th("flow_force.gain"), e.on("hysteresis"), e.th("hysteresis.band"),
-            e.th("hysteresis.time_constant"), f"{e.on('hysteresis')} * {e.state('opening_memory')}", n=3)
+        dp = f"{e.p('load')} - {e.p('valve')}"
+        stiffness = e.call(cbv_stiffness, e.th("spring_stiffness"), dp, e.on("flow_force"), e.th("flow_force.gain"))
+        balance = e.call(cbv_balance, e.p("load"), e.p("pilot"), e.th("pilot_ratio"), e.th("crack_pressure"), stiffness)
+        xi, d_mem = e.call(cbv_played, balance, f"{e.on('hysteresis')} * {e.state('opening_memory')}",
+                           e.on("hysteresis"), e.th("hysteresis.band"), e.th("hysteresis.time_constant"), stiffness, n=2)
+        q = e.call(metered_flow, xi, e.th("flow_coefficient"), dp, e.dp_t())
         q_cv = e.call(check_valve_flow, e.p("valve"), e.p("load"), e.th("check_crack_pressure"),
                       e.th("check_spring_stiffness"), e.th("check_flow_coefficient"), e.dp_t())
         if e.emits("flow_terms"):   # only a circuit that uses the sum carries its code
-            terms = e.call(cbv_flow_terms, f"{e.p('load')} - {e.p('valve')}", xi, "th",
+            terms = e.call(cbv_flow_terms, dp, xi, "th",
                            e.index("flow_terms.seat_leak"))
             q = e.local("q_terms", f"{q} + {e.on('flow_terms')} * {terms}")
         e.flow("load", f"{q_cv} - {q}")
