@@ -19,7 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hydrolib.calibrate.run import run_calibration  # noqa: E402
+from hydrolib.analyses.calibrate.run import run_calibration  # noqa: E402
 from tests.independent import crane_run  # noqa: E402
 
 CASES = [  # (effect, kwargs of the independent model, qualified parameter, true value in the JSON unit)

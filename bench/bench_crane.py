@@ -18,10 +18,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from hydrolib.api import load_model  # noqa: E402
-from hydrolib.circuit import loads_circuit  # noqa: E402
-from hydrolib.compiler import compile_circuit  # noqa: E402
-from hydrolib.metrics import solution_metrics  # noqa: E402
-from hydrolib.simulate import Solution, SolverOptions, initial_state, input_table, simulate, simulate_batch  # noqa: E402
+from hydrolib.read.circuit import loads_circuit  # noqa: E402
+from hydrolib.compile.compiler import compile_circuit  # noqa: E402
+from hydrolib.analyses.metrics import solution_metrics  # noqa: E402
+from hydrolib.solve.simulate import Solution, SolverOptions, initial_state, input_table, simulate, simulate_batch  # noqa: E402
 
 CASES = {"psi=3": {"psi": 3.0}, "psi=1.5, cv_bt=0.85e-6": {"psi": 1.5, "cv_bt": 0.85e-6}}
 

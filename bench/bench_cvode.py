@@ -4,7 +4,7 @@ order) on the same generated C right-hand side as hydro's RODAS4, dense and with
 Needs Debian's libsundials-dev (SUNDIALS 6, with KLU):  apt install libsundials-dev
 Run:  python bench/bench_cvode.py
 
-The circuit's C text (hydrolib.csolver.c_source: its kernels, k_deriv and the RODAS4 twin) is
+The circuit's C text (hydrolib.compile.csolver.c_source: its kernels, k_deriv and the RODAS4 twin) is
 compiled once more with a small CVODE driver appended; the driver's Jacobian for KLU is the same
 coloured forward difference RODAS4 uses (rodas.c's jacobian(), on the same pattern), stored CSC.
 Each solver is timed in the same process, medians of 5; the error is the largest |Δp2| against
@@ -28,9 +28,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from hydrolib import csolver  # noqa: E402
+from hydrolib.compile import csolver  # noqa: E402
 from hydrolib.loading import load_model  # noqa: E402
-from hydrolib.simulate import SolverOptions, initial_state, input_table, simulate  # noqa: E402
+from hydrolib.solve.simulate import SolverOptions, initial_state, input_table, simulate  # noqa: E402
 
 DRIVER = r"""
 #include <cvode/cvode.h>
@@ -188,8 +188,8 @@ def crane() -> None:
 
 def line(n: int = 1000) -> None:
     from bench_scale import line_yaml
-    from hydrolib.circuit import loads_circuit
-    from hydrolib.compiler import compile_circuit
+    from hydrolib.read.circuit import loads_circuit
+    from hydrolib.compile.compiler import compile_circuit
     model = compile_circuit(loads_circuit(line_yaml(n), f"line{n}.yaml"))
     simulate(model, 1e-3)
     t_out = np.linspace(0.0, 1.0, 1001)

@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from hydrolib.api import load_model  # noqa: E402
-from hydrolib.simulate import SolverOptions, _grid, initial_state, input_table, simulate  # noqa: E402
+from hydrolib.solve.simulate import SolverOptions, _grid, initial_state, input_table, simulate  # noqa: E402
 
 C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
 A = np.array([[0, 0, 0, 0, 0, 0],

@@ -15,10 +15,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from hydrolib.api import load_model  # noqa: E402
-from hydrolib.optimize.evaluate import Evaluator  # noqa: E402
-from hydrolib.optimize.problem import read_optimize_spec  # noqa: E402
-from hydrolib.metrics import read_metrics  # noqa: E402
-from hydrolib.optimize.study import grid_map, nominal_metrics, optimize  # noqa: E402
+from hydrolib.analyses.optimize.evaluate import Evaluator  # noqa: E402
+from hydrolib.analyses.optimize.problem import read_optimize_spec  # noqa: E402
+from hydrolib.analyses.metrics import read_metrics  # noqa: E402
+from hydrolib.analyses.optimize.study import grid_map, nominal_metrics, optimize  # noqa: E402
 
 
 def whole_command(*args) -> float:

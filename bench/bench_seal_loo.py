@@ -23,7 +23,7 @@ from scipy.signal import savgol_filter
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hydrolib.calibrate.run import run_calibration, run_compare  # noqa: E402
+from hydrolib.analyses.calibrate.run import run_calibration, run_compare  # noqa: E402
 
 PRESSURES = (1, 3, 5, 7)
 

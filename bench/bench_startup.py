@@ -45,8 +45,8 @@ import resource, sys
 sys.path.insert(0, {root!r})
 import numpy as np
 from hydrolib.api import load_model
-from hydrolib.metrics import read_metrics, signals_of
-from hydrolib.simulate import simulate_batch
+from hydrolib.analyses.metrics import read_metrics, signals_of
+from hydrolib.solve.simulate import simulate_batch
 model, values = load_model({crane!r})
 grid = [{{**values, "psi": p, "cv_bt": c}} for p in (1, 1.5, 2, 2.5, 3, 4, 5) for c in np.linspace(0.5e-6, 2e-6, 16)]
 simulate_batch(model, grid[:2])

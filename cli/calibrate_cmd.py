@@ -54,7 +54,7 @@ def compare(
     json_: Optional[Path] = typer.Option(None, "--json", help="write E as JSON here"),
 ):
     """Simulate the circuit driven by the data; RMS and NRMSE per signal, overlay and residual plots."""
-    from hydrolib.calibrate.run import run_compare
+    from hydrolib.analyses.calibrate.run import run_compare
     payload = run_compare(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "compare"))
     out.print(_error_table("model against data", {"": payload}))
     for f, cols in payload["ignored_columns"].items():
@@ -76,7 +76,7 @@ def calibrate(
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs the extra: pip install 'hydro\\[dask]')"),
 ):
     """Fit, analyse the residual, add the missing effects the data ask for; before and after."""
-    from hydrolib.calibrate.run import run_calibration
+    from hydrolib.analyses.calibrate.run import run_calibration
     chosen = effects if effects in ("auto", "none") else [e.strip() for e in effects.split(",") if e.strip()]
     with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
                   console=console, transient=True) as bar:

@@ -15,7 +15,7 @@ from .main import app
 @user_errors
 def components(type_: Optional[str] = typer.Argument(None, metavar="TYPE", help="one component type")):
     """List component types, or one type's ports, parameters and effects."""
-    from hydrolib.catalogue import describe, types
+    from hydrolib.read.catalogue import describe, types
 
     if type_ is None:
         table = Table(title="hydro components")

@@ -35,8 +35,8 @@ def optimize(
 ):
     """Optimise the declared design variables (the crane: ψ and Cv_BT by eq. 32-34); write evaluations.csv, figures, optimize.json."""
     from hydrolib.errors import HydroError
-    from hydrolib.optimize.run import run_optimization
-    from hydrolib.optimize.study import METHODS
+    from hydrolib.analyses.optimize.run import run_optimization
+    from hydrolib.analyses.optimize.study import METHODS
 
     if workers is not None and workers < 1:
         raise HydroError(f"--workers must be at least 1, got {workers}")

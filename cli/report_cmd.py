@@ -20,7 +20,7 @@ def report(
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/report/)"),
 ):
     """Sizing, simulation and any optimisation/calibration results in one offline HTML page."""
-    from hydrolib.circuit import load_circuit
+    from hydrolib.read.circuit import load_circuit
     from reports.render import build_report
     folder = out_ or out_dir(None, load_circuit(circuit).name, "report")
     page = build_report(circuit, Path(folder), with_, parse_sets(set_))

@@ -3,18 +3,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .circuit import load_circuit
+from .read.circuit import load_circuit
 from .errors import HydroError
 from .jsonio import write_json
 from .loading import load_model  # noqa: F401  (the API's first call; its own module, see loading.py)
-from .simulate import SolverOptions, default_t_end, simulate
+from .solve.simulate import SolverOptions, default_t_end, simulate
 
 
 def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv") -> dict:
-    from .metrics import check_windows, evaluate, read_metrics
-    from .plots import simulation_figures
-    from .results import FORMATS, write_results
-    from .validity import read_ratings, validity_warnings
+    from .analyses.metrics import check_windows, evaluate, read_metrics
+    from .results.plots import simulation_figures
+    from .results.files import FORMATS, write_results
+    from .analyses.validity import read_ratings, validity_warnings
 
     model, values = load_model(path, sets)
     metrics = read_metrics(model)
@@ -53,8 +53,8 @@ MARGIN = ("margin = declared / required − 1: a minimum (D_p, D_r, crack pressu
 
 
 def run_sizing(path, out_dir) -> dict:
-    from .plots import natural_frequency_figure
-    from .sizing import size_circuit
+    from .results.plots import natural_frequency_figure
+    from .analyses.sizing import size_circuit
     from .units import fmt, si_unit
 
     spec = load_circuit(path)
@@ -80,8 +80,8 @@ def run_sizing(path, out_dir) -> dict:
 def run_linearization(path, sets, at, out_dir, param=None, output=None, grid=False) -> dict:
     """`hydro linearize`: the modes at a time of a simulation from rest, and a Bode plot from a
     parameter to a declared output if both are named. Writes linearize.json (and bode.png)."""
-    from .linearize import frequency_response, linearize
-    from .plots import bode_figure
+    from .analyses.linearize import frequency_response, linearize
+    from .results.plots import bode_figure
     model, values = load_model(path, sets)
     lin = linearize(model, values, at)
     out = out_dir(model.spec.name)
@@ -120,9 +120,9 @@ def run_robustness(path, sets, samples, out_dir, *, workers=None, scheduler=None
                    progress=None) -> dict:
     """`hydro robustness`: the declared tolerances drawn by quasi-Monte Carlo, each sample simulated
     and logged as it finishes, then the probability of leaving each limit and the sensitivities."""
-    from .metrics import read_metrics
-    from .optimize.evaluate import DaskBackend, Evaluator, LocalBackend
-    from .robustness import draw, read_robustness_spec, summarise
+    from .analyses.metrics import read_metrics
+    from .analyses.optimize.evaluate import DaskBackend, Evaluator, LocalBackend
+    from .analyses.robustness import draw, read_robustness_spec, summarise
     if not 1 <= samples <= MAX_SAMPLES:
         raise HydroError(f"--samples must be 1 ... {MAX_SAMPLES} (2^20: a million simulations is a study of days "
                          f"on one machine), got {samples}")
@@ -175,10 +175,10 @@ def held_by_sets(model, rspec, sets: dict):
 
 def _damping_map(model, values, at, out) -> dict:
     """The least damping ratio at the operating point over the first two optimize: variables."""
-    from .linearize import damping_map
-    from .metrics import read_metrics
-    from .optimize.problem import read_optimize_spec
-    from .plots import damping_map_figure
+    from .analyses.linearize import damping_map
+    from .analyses.metrics import read_metrics
+    from .analyses.optimize.problem import read_optimize_spec
+    from .results.plots import damping_map_figure
     ospec = read_optimize_spec(model.spec, read_metrics(model))
     axes = {v.name: np.array(v.values) if v.values else np.linspace(v.lo, v.hi, 16) for v in ospec.variables[:2]}
     dm = damping_map(model, values, at, axes)
@@ -191,7 +191,7 @@ def run_export(path, sets, fmu_path, fmi_type: str = "both") -> dict:
     interfaces fmi_type names (me, cs or both)."""
     from pathlib import Path
 
-    from .fmu import export_fmu
+    from .results.fmu import export_fmu
     kinds = {"me": ("me",), "cs": ("cs",), "both": ("me", "cs")}
     if fmi_type not in kinds:
         raise HydroError(f"--fmi-type is me, cs or both, got '{fmi_type}'")

@@ -3,8 +3,8 @@ worker, which loads the circuit itself). Kept apart from `api` so that the modul
 can load a model without importing `api` back."""
 from __future__ import annotations
 
-from .circuit import load_circuit
-from .compiler import compile_circuit
+from .read.circuit import load_circuit
+from .compile.compiler import compile_circuit
 
 
 def load_model(path, sets: dict[str, str] | None = None):

@@ -76,7 +76,7 @@ def _memo() -> dict:
     import importlib.util
     import json
     import os
-    from .codegen import cache_dir
+    from .cache import cache_dir
     spec = importlib.util.find_spec("pint")
     origin = spec.origin if spec and spec.origin else ""
     memo = {"pint": f"{origin}:{os.stat(origin).st_mtime_ns if origin else 0}", "answers": {}, "new": False}
@@ -298,3 +298,34 @@ def fmt(value: float, quantity: str, digits: int = 4) -> str:
 
 def si_unit(quantity: str) -> str:
     return "-" if quantity == "any" else QUANTITIES[quantity][0] or "-"
+
+
+# --- units of values converted by a factor alone (data columns, outputs, figures) ---------------
+CSV_UNIT = {"pressure": "bar", "flow": "l/min", "length": "m", "angle": "rad", "force": "N"}
+
+
+def column_unit(quantity: str, override: str = "") -> tuple[str, float]:
+    """(unit, factor): value_in_unit = factor * value_SI."""
+    unit = override or CSV_UNIT.get(quantity) or (display_unit(quantity)[0] if quantity != "any" else "")
+    if unit in ("", "-"):
+        return "-", 1.0
+    return unit, 1.0 / si_factor(unit)
+
+
+class OffsetUnit(ValueError):
+    """A unit whose zero is not SI's (degC, degF): no factor converts it, so it is refused."""
+
+
+def si_factor(unit: str) -> float:
+    """SI per unit, for values converted by a factor alone (data columns, outputs, figures)."""
+    try:
+        k = unit_factor(unit)
+        zero = base_si(f"0 {unit}")
+    except Exception as exc:  # pint raises its own errors for unknown or malformed units
+        raise ValueError(unit) from exc
+    if not math.isfinite(k):
+        raise ValueError(unit)
+    if zero != 0.0:   # 20 degC by its factor would be 5483 K: refused, never converted quietly
+        raise OffsetUnit(f"'{unit}' does not start at SI's zero (0 {unit} = {zero:g} in SI): write it in "
+                         "an absolute unit (K for a temperature)")
+    return k

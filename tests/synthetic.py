@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 
 from hydrolib.api import load_model
-from hydrolib.calibrate.data import derivative
-from hydrolib.simulate import simulate
+from hydrolib.analyses.calibrate.data import derivative
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS
 

@@ -10,8 +10,8 @@ from typer.testing import CliRunner
 
 from cli.main import app
 from hydrolib.api import load_model
-from hydrolib.metrics import solution_metrics
-from hydrolib.simulate import simulate
+from hydrolib.analyses.metrics import solution_metrics
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS, ROOT
 

@@ -7,9 +7,9 @@ from typer.testing import CliRunner
 
 from cli.main import app
 from hydrolib.api import load_model
-from hydrolib.calibrate.run import run_calibration
+from hydrolib.analyses.calibrate.run import run_calibration
 from hydrolib.errors import HydroError
-from hydrolib.simulate import simulate
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS, ROOT
 from .synthetic import STABLE, cbv_bench_data, crane_data, seal_data
@@ -165,7 +165,7 @@ def test_fit_bounds_outside_the_parameter_range_are_refused(tmp_path):
 
 
 def test_noise_level_estimate_on_a_smooth_signal():
-    from hydrolib.calibrate.fit import noise_level
+    from hydrolib.analyses.calibrate.fit import noise_level
     t = np.linspace(0, 10, 5001)
     x = 100 * np.sin(t) + np.random.default_rng(0).normal(0, 0.5, t.size)
     assert noise_level(x) == pytest.approx(0.5, rel=0.05)
@@ -185,8 +185,8 @@ def test_selection_raises_no_error_on_unknown_effect_list(tmp_path):
 def test_the_error_summary_sets_a_constant_offset_apart():
     """model − measured = 0.8 N everywhere plus ±0.3 N alternating: bias 0.8 N, RMS about it 0.3 N,
     RMS sqrt(0.8² + 0.3²) (a sensor's zero is not a dynamic effect: hydro compare shows it apart)."""
-    from hydrolib.calibrate.compare import error_summary
-    from hydrolib.calibrate.data import Experiment
+    from hydrolib.analyses.calibrate.compare import error_summary
+    from hydrolib.analyses.calibrate.data import Experiment
     model, _ = load_model(CIRCUITS / "seal_friction.yaml")
     meas = np.linspace(50.0, 150.0, 1000)
     pred = meas + 0.8 + 0.3 * np.where(np.arange(1000) % 2, 1.0, -1.0)
@@ -199,7 +199,7 @@ def test_the_error_summary_sets_a_constant_offset_apart():
 def test_every_candidates_small_start_is_a_point_of_its_scan():
     """A candidate's local fit runs from its scans' best point only: the small start (a tenth of
     the typical value) must be on the first scan's grid, so that it is weighed there."""
-    from hydrolib.calibrate.candidates import SCAN_POINTS, SCAN_POINTS_ALONE, candidates, scan_grid
+    from hydrolib.analyses.calibrate.candidates import SCAN_POINTS, SCAN_POINTS_ALONE, candidates, scan_grid
     for name in ("crane.yaml", "cbv_bench.yaml", "seal_friction.yaml"):
         model, _ = load_model(CIRCUITS / name)
         for c in candidates(model, model.theta()):
@@ -212,8 +212,8 @@ def test_the_rounds_stop_only_on_a_residual_that_is_white_at_the_noise():
     """White unit-variance noise: nothing to explain. A faint AR(1) (lag-1 0.08-0.09 over 2 000
     samples, what 2 % air absorbed by the declared fit left on the loaded cylinder) or noise 1.2 σ
     wide is not."""
-    from hydrolib.calibrate.residual import lag1
-    from hydrolib.calibrate.evidence import white_at_noise
+    from hydrolib.analyses.calibrate.residual import lag1
+    from hydrolib.analyses.calibrate.evidence import white_at_noise
     rng = np.random.default_rng(4)
     white = rng.normal(size=2000)
     faint = np.zeros(2000)
@@ -227,7 +227,7 @@ def test_the_rounds_stop_only_on_a_residual_that_is_white_at_the_noise():
 
 def test_candidate_fits_on_a_dask_cluster_give_the_same_calibration(tmp_path, monkeypatch):
     distributed = pytest.importorskip("distributed", reason="Dask is the optional extra hydro[dask]")
-    from hydrolib.calibrate import remote
+    from hydrolib.analyses.calibrate import remote
     path = cbv_bench_data(tmp_path / "b.csv", {"spring_stiffness": 260e5, "cbv.flow_force.on": 1.0,
                                                "cbv.flow_force.gain": 0.2})
     here = run_calibration(CIRCUITS / "cbv_bench.yaml", [path], {}, lambda n: tmp_path / "here", workers=1)
@@ -252,7 +252,7 @@ def test_candidate_fits_on_a_dask_cluster_give_the_same_calibration(tmp_path, mo
 
 def test_calibrate_workers_and_scheduler_errors_are_one_line(tmp_path, monkeypatch):
     pytest.importorskip("distributed", reason="Dask is the optional extra hydro[dask]")
-    from hydrolib import cluster
+    from hydrolib.analyses import cluster
     monkeypatch.setattr(cluster, "CONNECT_TIMEOUT", "1s")
     path = cbv_bench_data(tmp_path / "b.csv", {"spring_stiffness": 260e5})
     base = ["calibrate", str(CIRCUITS / "cbv_bench.yaml"), str(path), "--out", str(tmp_path)]
@@ -265,7 +265,7 @@ def test_calibrate_workers_and_scheduler_errors_are_one_line(tmp_path, monkeypat
 
 def test_overlay_lines_break_where_the_record_has_a_gap():
     """A 2.7 s pause in a 100 Hz record (as the 3 bar seal file has) is not drawn as a straight line."""
-    from hydrolib.calibrate.figures import broken_at_gaps
+    from hydrolib.analyses.calibrate.figures import broken_at_gaps
     t = np.concatenate([np.arange(0, 0.12, 0.01), 2.77 + np.arange(0, 0.5, 0.01)])
     y = np.sin(t)
     tb, yb = broken_at_gaps(t, y)
@@ -278,8 +278,8 @@ def test_a_dictionary_shape_the_refit_shrank_to_nothing_is_dropped():
     """A sum of shapes is refitted without any coefficient below 1 % of its largest (all are sizes
     at one common scale): on the clean independent CBV bench with only ψ free, the sum had kept a
     0.0003 l/min seat leak beside a 40 l/min gain, and the verdict named it."""
-    from hydrolib.calibrate.fit import FitParam
-    from hydrolib.calibrate.sparse_stage import _weighty
+    from hydrolib.analyses.calibrate.fit import FitParam
+    from hydrolib.analyses.calibrate.sparse_stage import _weighty
     shapes = [FitParam(f"cbv.flow_terms.{n}", "flow", -1.0, 1.0, 0.0) for n in ("seat_leak", "gain", "bypass")]
     kept = _weighty(shapes, [5.7e-9, 6.7e-4, -2e-5])
     assert [p.name.rsplit(".", 1)[1] for p in kept] == ["gain", "bypass"]

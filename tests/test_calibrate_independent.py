@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from hydrolib.calibrate.run import run_calibration
+from hydrolib.analyses.calibrate.run import run_calibration
 
 from .conftest import CIRCUITS, ROOT
 from .independent import BAR, cbv_bench_run, crane_run, orifice_lift_run
@@ -80,7 +80,7 @@ def test_a_friction_law_outside_the_catalogue_becomes_a_sparse_term(tmp_path, se
     dictionary of shapes: the sum taken is led by the square-of-speed shape at k·(0.1 m/s)² = 5 kN
     (within 20 %), it predicts the held-out time blocks, the error falls to the noise, the verdict
     says it is outside the catalogue, and the calibrated circuit runs as is to the same error."""
-    from hydrolib.calibrate.run import run_compare
+    from hydrolib.analyses.calibrate.run import run_compare
     data = orifice_lift_run(tmp_path / "lift.csv", seed=seed, drag=5e5)
     r = run_calibration(ROOT / "tests" / "circuits" / "orifice_lift.yaml", [data], {}, lambda n: tmp_path / "out",
                         effects=["friction_terms"])
@@ -120,7 +120,7 @@ def test_the_independent_crane_is_hydros_crane(tmp_path, effect):
     import numpy as np
 
     from hydrolib.api import load_model
-    from hydrolib.simulate import simulate
+    from hydrolib.solve.simulate import simulate
     kw, switched = EFFECTS_BOTH_WAYS[effect]
     for psi, cv in ((1.5, 0.85e-6), (3.0, 2e-6)) if effect == "none" else ((1.5, 0.85e-6), (5.0, 0.7e-6)):
         path = crane_run(tmp_path / f"crane_{psi}.csv", psi=psi, cv_bt=cv, noise=(0.0, 0.0), **kw)
@@ -189,7 +189,7 @@ def test_a_seat_leak_is_traced_to_the_cbv_as_a_sparse_flow_term(tmp_path, seed):
     dictionary, led by the closed-seat leak at its true size (within 10 %), with a lower held-out
     error and the error at the noise; a bypass, which the data cannot tell from it, is named beside
     it; the calibrated circuit runs as is to the same error."""
-    from hydrolib.calibrate.run import run_compare
+    from hydrolib.analyses.calibrate.run import run_compare
     data = cbv_bench_run(tmp_path / "bench.csv", seed=seed, seat_leak=6.7e-12)
     r = run_calibration(CIRCUITS / "cbv_bench.yaml", [data], {}, lambda n: tmp_path / "out")
     term = r["new_term"]
@@ -217,7 +217,7 @@ def test_a_notched_return_edge_is_traced_to_the_dcv_as_a_sparse_flow_term(tmp_pa
     DCV's edge dictionary, the notch on edge AT (ISO; the paper's BT) alone, at its true size (0.15·Cv_BT·√100 bar =
     24.2 l/min) within 2 %, the error at the noise; the calibrated circuit runs as is to the same
     error."""
-    from hydrolib.calibrate.run import run_compare
+    from hydrolib.analyses.calibrate.run import run_compare
     data = crane_run(tmp_path / "crane.csv", seed=seed, notch=0.15)
     sets = {"psi": "1.5", "cv_bt": "0.85e-6"}
     r = run_calibration(CIRCUITS / "crane.yaml", [data], sets, lambda n: tmp_path / "out")
@@ -240,7 +240,7 @@ def test_a_pilot_ratio_bound_to_a_circuit_parameter_is_fitted_through_it(tmp_pat
 
     from cli.main import app
     from hydrolib.api import load_model
-    from hydrolib.simulate import simulate
+    from hydrolib.solve.simulate import simulate
     data = crane_run(tmp_path / "crane.csv", psi=3.3, cv_bt=2e-6, cavitation=True)
     out = tmp_path / "out"
     r = CliRunner().invoke(app, ["calibrate", str(CIRCUITS / "crane.yaml"), str(data), "--fit", "cbv.pilot_ratio=1:6",
@@ -265,13 +265,13 @@ def test_an_effect_that_only_stood_in_for_a_sum_is_dropped_again(tmp_path, visco
     where the data have no viscous friction it is dropped, and the fit refitted without it; where
     they have 2e4 N·s/m it stays."""
     from hydrolib.api import load_model
-    from hydrolib.calibrate.data import load_experiments
-    from hydrolib.calibrate.fit import Residuals, fit
-    from hydrolib.calibrate.residual import n_effective
-    from hydrolib.calibrate.run import sigmas
-    from hydrolib.calibrate.candidates import Trial, candidates
-    from hydrolib.calibrate.select import EffectSelection
-    from hydrolib.calibrate.spec import read_calibration_spec
+    from hydrolib.analyses.calibrate.data import load_experiments
+    from hydrolib.analyses.calibrate.fit import Residuals, fit
+    from hydrolib.analyses.calibrate.residual import n_effective
+    from hydrolib.analyses.calibrate.run import sigmas
+    from hydrolib.analyses.calibrate.candidates import Trial, candidates
+    from hydrolib.analyses.calibrate.select import EffectSelection
+    from hydrolib.analyses.calibrate.spec import read_calibration_spec
     model, _ = load_model(ROOT / "tests" / "circuits" / "orifice_lift.yaml")
     exps = load_experiments(model, [orifice_lift_run(tmp_path / "lift.csv", c_p=0.03, viscous=viscous)])
     sigma, base = sigmas(model, exps, {}), read_calibration_spec(model).params

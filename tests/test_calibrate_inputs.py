@@ -7,10 +7,10 @@ into a pressure several bar off, and the pilot pressure's noise passes into p2 t
 import numpy as np
 import pytest
 
-from hydrolib.calibrate.data import load_experiments
-from hydrolib.calibrate.inputs import (account_for_input_noise, input_noise_json, input_noise_words, smooth,
+from hydrolib.analyses.calibrate.data import load_experiments
+from hydrolib.analyses.calibrate.inputs import (account_for_input_noise, input_noise_json, input_noise_words, smooth,
                                       smoothing_weight)
-from hydrolib.calibrate.run import run_calibration, sigmas
+from hydrolib.analyses.calibrate.run import run_calibration, sigmas
 from hydrolib.loading import load_model
 
 from .conftest import CIRCUITS, ROOT

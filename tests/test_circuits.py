@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from hydrolib.metrics import solution_metrics
-from hydrolib.simulate import SolverOptions, simulate, initial_state, input_table
+from hydrolib.analyses.metrics import solution_metrics
+from hydrolib.solve.simulate import SolverOptions, simulate, initial_state, input_table
 
 from .conftest import model_of
 
@@ -166,7 +166,7 @@ def test_data_driven_command_reproduces_the_controller(crane, crane_runs):
 
 def test_batch_on_all_cores_gives_the_single_runs_numbers(crane):
     """simulate_batch (numba prange, strided lanes) is the same integrator: identical results."""
-    from hydrolib.simulate import simulate, simulate_batch
+    from hydrolib.solve.simulate import simulate, simulate_batch
     designs = [{"psi": 1.0}, {"psi": 3.0}, {"psi": 5.0, "cv_bt": 0.7e-6}]
     for one, many in zip((simulate(crane, values=d) for d in designs), simulate_batch(crane, designs)):
         assert np.array_equal(one["p2"], many["p2"]) and np.array_equal(one.rec, many.rec)

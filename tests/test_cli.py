@@ -25,7 +25,7 @@ def test_simulate_crane_writes_results_figures_and_summary(tmp_path):
 
 
 def test_results_read_back_like_measured_data(tmp_path):
-    from hydrolib.results import read_data
+    from hydrolib.read.data import read_data
     r = CliRunner().invoke(app, ["simulate", str(CIRCUITS / "cbv_bench.yaml"), "--out", str(tmp_path)])
     assert r.exit_code == 0, r.output
     data = read_data(tmp_path / "results.csv")

@@ -1,7 +1,7 @@
 """The Complex method on functions with known optima (continuous, constrained, discrete)."""
 import numpy as np
 
-from hydrolib.optimize import Complex
+from hydrolib.analyses.optimize import Complex
 
 
 def test_quadratic_minimum_found():
@@ -53,7 +53,7 @@ def test_scan_then_complex_per_discrete_setting_finds_a_shallow_valley_at_a_clif
     cliff for every seed, where one random complex often settles on another ψ."""
     from types import SimpleNamespace
 
-    from hydrolib.optimize.study import refine_from_scan
+    from hydrolib.analyses.optimize.study import refine_from_scan
 
     allowed = [1, 1.5, 2, 2.5, 3, 4, 5]
     free = [SimpleNamespace(values=allowed, lo=1, hi=5), SimpleNamespace(values=None, lo=0.0, hi=1.0)]

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from hydrolib.circuit import loads_circuit
-from hydrolib.compiler import compile_circuit
-from hydrolib.simulate import simulate
+from hydrolib.read.circuit import loads_circuit
+from hydrolib.compile.compiler import compile_circuit
+from hydrolib.solve.simulate import simulate
 
 RELIEF = """
 name: relief_test

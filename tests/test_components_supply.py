@@ -7,10 +7,10 @@ import math
 import pytest
 from scipy.optimize import brentq
 
-from hydrolib.circuit import loads_circuit
-from hydrolib.compiler import compile_circuit
+from hydrolib.read.circuit import loads_circuit
+from hydrolib.compile.compiler import compile_circuit
 from hydrolib.errors import HydroError
-from hydrolib.simulate import simulate
+from hydrolib.solve.simulate import simulate
 
 from . import test_components as TC
 

@@ -1,14 +1,14 @@
-"""The C library (csolver.py, solver/rodas.c) is the same integrator as the numba and the plain-Python
+"""The C library (csolver.py, solve/rodas.c) is the same integrator as the numba and the plain-Python
 modules: the same numbers to the last bit, the same step counts, the same failures."""
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from hydrolib import csolver
+from hydrolib.compile import csolver
 from hydrolib.api import load_model
 from hydrolib.errors import SolverError
-from hydrolib.simulate import SolverOptions, simulate
+from hydrolib.solve.simulate import SolverOptions, simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 BUNDLED = sorted((ROOT / "circuits").glob("*.yaml"))
@@ -113,8 +113,8 @@ def test_every_bundled_circuit_in_c_is_its_python_twin(path):
 def test_a_circuit_driven_by_data_in_c_is_its_python_twin_and_reads_the_data():
     """The seal bench driven by its measured s, v and p (uneven samples, gaps): C, plain Python and
     a C batch agree exactly, and every input is np.interp of its data at the output times."""
-    from hydrolib.calibrate.data import load_experiments
-    from hydrolib.simulate import simulate_batch
+    from hydrolib.analyses.calibrate.data import load_experiments
+    from hydrolib.solve.simulate import simulate_batch
     model, _ = load_model(ROOT / "circuits" / "seal_friction.yaml")
     exp = load_experiments(model, [ROOT / "tests" / "data" / "seal_friction" / "oring_1bar.csv"])[0]
     t_out = np.concatenate([exp.t[:400], [exp.t[400] + 0.003, exp.t[-1] + 1.0]])   # between samples, beyond
@@ -135,7 +135,7 @@ def test_a_circuit_driven_by_data_in_c_is_its_python_twin_and_reads_the_data():
 
 
 def _table(model, sol, exp):
-    from hydrolib.simulate import input_table
+    from hydrolib.solve.simulate import input_table
     return input_table(model, sol.theta.copy(), exp.inputs)
 
 
@@ -175,7 +175,7 @@ def test_a_forked_child_runs_batches_on_threads_of_its_own(crane):
     """The batch threads are kept between calls; a child forked after they started must not wait
     on its parent's threads (they do not exist in the child)."""
     import multiprocessing as mp
-    from hydrolib.simulate import simulate_batch
+    from hydrolib.solve.simulate import simulate_batch
     th = np.array([crane.theta({"psi": 3.0})] * 2)
     first = simulate_batch(crane, thetas=th, t_end=1.0, keep=["p2"])[0]["p2"]
     ctx = mp.get_context("fork")
@@ -185,7 +185,7 @@ def test_a_forked_child_runs_batches_on_threads_of_its_own(crane):
 
 
 def _batch_p2(th):
-    from hydrolib.simulate import simulate_batch
+    from hydrolib.solve.simulate import simulate_batch
     model, _ = load_model(ROOT / "circuits" / "crane.yaml")
     return simulate_batch(model, thetas=th, t_end=1.0, keep=["p2"])[0]["p2"]
 
@@ -212,9 +212,9 @@ def test_a_large_circuit_factorises_sparse_and_agrees_with_the_dense_twin(monkey
     (pivot_min = 1e300), each step falls back to the dense inverse and the numbers are the twin's
     bit for bit (run as plain Python here, which is the numba module's arithmetic without its
     compile)."""
-    from hydrolib import sparsity
-    from hydrolib.circuit import loads_circuit
-    from hydrolib.compiler import compile_circuit
+    from hydrolib.compile import sparsity
+    from hydrolib.read.circuit import loads_circuit
+    from hydrolib.compile.compiler import compile_circuit
     monkeypatch.setattr(csolver, "SPARSE_MIN", 16)
     monkeypatch.setattr(sparsity, "STRAIGHT_LU_MAX", 0)
     n = csolver.SPARSE_MIN + 8
@@ -248,9 +248,9 @@ def test_the_straight_line_lu_is_one_text_in_both_backends_and_falls_back_safely
     With every pivot refused (PIVOT_MIN = 1e300) each step falls back to the dense inverse with
     partial pivoting and gives the numbers of a module without the straight-line code, bit for
     bit; with the L U the same trajectory to rounding."""
-    from hydrolib import sparsity
-    from hydrolib.circuit import loads_circuit
-    from hydrolib.compiler import compile_circuit
+    from hydrolib.compile import sparsity
+    from hydrolib.read.circuit import loads_circuit
+    from hydrolib.compile.compiler import compile_circuit
     n = 24
     text = _chain(n)
     lu = compile_circuit(loads_circuit(text))

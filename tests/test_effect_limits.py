@@ -8,12 +8,12 @@ has no pressure drop.
 import numpy as np
 import pytest
 
-from hydrolib.circuit import loads_circuit
-from hydrolib.compiler import compile_circuit
+from hydrolib.read.circuit import loads_circuit
+from hydrolib.compile.compiler import compile_circuit
 from hydrolib.components.valve43 import delayed_edge, overlap_table
 from hydrolib.components.fluid import effective_bulk_modulus
 from hydrolib.components.valves import cbv_flow
-from hydrolib.simulate import simulate
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS
 
@@ -380,7 +380,7 @@ def test_an_edge_sum_that_would_reverse_an_edge_is_refused_as_implausible():
     (a gain below −Cv_BT: the oil would flow from tank into the line) is refused; the same gain
     positive, or a small negative one, is physical."""
     from hydrolib.api import load_model
-    from hydrolib.compiler import compile_circuit
+    from hydrolib.compile.compiler import compile_circuit
     model, values = load_model(CIRCUITS / "crane.yaml")
     model = compile_circuit(model.spec, emit=frozenset({"dcv.edge_terms"}))
     full = 2.0e-6 * 1e7 ** 0.5                      # the crane's Cv_BT at 100 bar [m³/s]

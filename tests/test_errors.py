@@ -93,8 +93,8 @@ def test_mutated_circuits_load_or_raise_user_error(i, how, junk):
         lines[i] = "  " + lines[i]
     else:
         lines[i] = lines[i].replace(" bar", " " + (junk or "m"))
-    from hydrolib.circuit import loads_circuit
-    from hydrolib.compiler import compile_circuit
+    from hydrolib.read.circuit import loads_circuit
+    from hydrolib.compile.compiler import compile_circuit
     try:
         compile_circuit(loads_circuit("\n".join(lines), "mutant.yaml"))
     except HydroError as exc:
@@ -140,7 +140,7 @@ def test_unused_parameter_warns_with_its_line(tmp_path):
 
 
 def test_two_kernels_with_one_name_are_an_error():
-    from hydrolib.compiler import unique_kernels
+    from hydrolib.compile.compiler import unique_kernels
 
     def orifice_flow(a):       # same name as the orifice's kernel, another function
         return a

@@ -7,8 +7,8 @@ import pytest
 from typer.testing import CliRunner
 
 from cli.main import app
-from hydrolib.metrics import read_metrics, solution_metrics
-from hydrolib.simulate import simulate
+from hydrolib.analyses.metrics import read_metrics, solution_metrics
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS, model_of
 
@@ -73,7 +73,7 @@ def test_cbv_holds_then_lowers_at_the_pressure_balance_of_eq_13():
 
 def test_metrics_against_hand_computed_values():
     """Each metric kind on one solution, recomputed here from its definition."""
-    from hydrolib.metrics import Metric, evaluate
+    from hydrolib.analyses.metrics import Metric, evaluate
     sol = simulate(model_of("valve_lift"))
     t, v = sol.t, sol["v"]
     w = (t >= 0.5) & (t <= 2.5)
@@ -123,7 +123,7 @@ def test_winch_holds_its_load_then_lowers_at_the_metered_flow():
 
 
 def r_warnings(sol):
-    from hydrolib.validity import validity_warnings
+    from hydrolib.analyses.validity import validity_warnings
     return validity_warnings(sol)
 
 
@@ -156,8 +156,8 @@ def test_load_sensing_pump_lifts_at_the_margin_speed_whatever_the_load():
 def test_sizing_rules_of_the_supply_parts(tmp_path):
     """Relief ≥ p_S + margin; pump D ≥ Q/(η_v n) with Q = v_max A_p (eq. 20); motor D ≥ T/(η_hm Δp)
     with T = m g r of the drum; accumulator V0 from the polytropic law, all computed here."""
-    from hydrolib.circuit import load_circuit, loads_circuit
-    from hydrolib.sizing import size_circuit
+    from hydrolib.read.circuit import load_circuit, loads_circuit
+    from hydrolib.analyses.sizing import size_circuit
     results = size_circuit(load_circuit(CIRCUITS / "ls_lift.yaml"))[0]
     assert results["relief_setting_min"].value == pytest.approx(230e5)
     q = 0.1 * math.pi / 4 * 0.063 ** 2

@@ -1,9 +1,9 @@
-"""The eq. 30 low-pass written out (hydrolib/filters.py) against scipy.signal, the reference."""
+"""The eq. 30 low-pass written out (hydrolib/analyses/filters.py) against scipy.signal, the reference."""
 import numpy as np
 import pytest
 from scipy.signal import butter, savgol_filter, sosfiltfilt
 
-from hydrolib.filters import butter2, lowpass_filtfilt, savgol_slope
+from hydrolib.analyses.filters import butter2, lowpass_filtfilt, savgol_slope
 
 
 @pytest.mark.parametrize("cutoff, fs", [(0.5, 1000.0), (2.0, 1000.0), (5.0, 200.0), (40.0, 100.0)])

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from cli.main import app
 from hydrolib.api import load_model
-from hydrolib.simulate import simulate
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS
 
@@ -128,7 +128,7 @@ def test_every_bundled_circuit_as_a_co_simulation_fmu_follows_hydro_simulate(tmp
     the circuit's own run (the default experiment) against hydro simulate: within 1e-3 of the
     output's size (measured 1e-7 .. 7e-5; the stateless benches exactly)."""
     from fmpy import simulate_fmu
-    from hydrolib.fmu import export_fmu
+    from hydrolib.results.fmu import export_fmu
     for path in sorted(CIRCUITS.glob("*.yaml")):
         model, values = load_model(path, {})
         fmu = tmp_path / f"{path.stem}.fmu"

@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from hydrolib.circuit import loads_circuit
-from hydrolib.compiler import compile_circuit
+from hydrolib.read.circuit import loads_circuit
+from hydrolib.compile.compiler import compile_circuit
 from hydrolib.errors import HydroError
-from hydrolib.linearize import linearize
-from hydrolib.simulate import simulate
+from hydrolib.analyses.linearize import linearize
+from hydrolib.solve.simulate import simulate
 
 BETA, RHO, L, D = 1.0e9, 870.0, 10.0, 0.012
 C = math.sqrt(BETA / RHO)                       # 1072 m/s

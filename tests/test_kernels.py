@@ -12,7 +12,7 @@ from hydrolib.components.restrictors import orifice_flow
 from hydrolib.components.signals import lift_pause_lower
 from hydrolib.components.valves import cbv_flow, check_valve_flow
 from hydrolib.regularize import follow_band, metered_flow, pwl, signed_sqrt, table_bracket, table_lerp
-from hydrolib.simulate import lookup_row
+from hydrolib.solve.simulate import lookup_row
 
 CV, DPT = 2e-6, 0.2e5
 
@@ -188,7 +188,7 @@ def test_entrained_air_softens_only_at_low_pressure():
 
 
 def test_a_batch_that_keeps_some_signals_gives_the_same_numbers_and_only_those():
-    from hydrolib.simulate import simulate_batch
+    from hydrolib.solve.simulate import simulate_batch
     from .conftest import model_of
     model = model_of("meter_out")
     values = [{"cv": 2e-7}, {"cv": 3e-7}, {"cv": 4e-7}]

@@ -9,10 +9,10 @@ from typer.testing import CliRunner
 
 from cli.main import app
 from hydrolib.api import load_model
-from hydrolib.circuit import load_circuit, loads_circuit
-from hydrolib.compiler import compile_circuit
-from hydrolib.linearize import frequency_response, linearize
-from hydrolib.sizing import size_circuit
+from hydrolib.read.circuit import load_circuit, loads_circuit
+from hydrolib.compile.compiler import compile_circuit
+from hydrolib.analyses.linearize import frequency_response, linearize
+from hydrolib.analyses.sizing import size_circuit
 
 from . import test_components as TC
 from .conftest import CIRCUITS
@@ -66,9 +66,9 @@ def test_the_damping_screen_says_which_crane_designs_oscillate_by_themselves():
     """At the constant-speed lowering's operating point (t = 18 s, geometry frozen), the paper's
     initial design ψ = 3, Cv_BT = 2e-6 is unstable (ζ < 0: a limit cycle, O = 133 864 bar²·s), a
     narrow return edge or ψ = 1 is stable (ζ > 0) and oscillates several times less (eq. 31)."""
-    from hydrolib.linearize import least_damping
-    from hydrolib.metrics import solution_metrics
-    from hydrolib.simulate import simulate as run
+    from hydrolib.analyses.linearize import least_damping
+    from hydrolib.analyses.metrics import solution_metrics
+    from hydrolib.solve.simulate import simulate as run
     model, values = load_model(CIRCUITS / "crane.yaml")
     designs = {"paper": {"psi": 3.0, "cv_bt": 2e-6}, "dcv": {"psi": 5.0, "cv_bt": 0.7e-6},
                "classical": {"psi": 1.0, "cv_bt": 2e-6}}

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from hydrolib.api import load_model
-from hydrolib.simulate import simulate
+from hydrolib.solve.simulate import simulate
 
 F_C, F_S, V_S, SIGMA0, SIGMA1, SIGMA2 = 60.0, 100.0, 0.01, 1e6, 1e3, 200.0
 

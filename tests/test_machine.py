@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from hydrolib.api import load_model
-from hydrolib.simulate import simulate
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS
 

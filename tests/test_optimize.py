@@ -10,10 +10,10 @@ import pytest
 from typer.testing import CliRunner
 
 from cli.main import app
-from hydrolib.optimize.evaluate import Evaluator
-from hydrolib.metrics import read_metrics
-from hydrolib.optimize.problem import design_error, load_error, read_optimize_spec, works
-from hydrolib.optimize.study import grid_map, nominal_metrics, optimize
+from hydrolib.analyses.optimize.evaluate import Evaluator
+from hydrolib.analyses.metrics import read_metrics
+from hydrolib.analyses.optimize.problem import design_error, load_error, read_optimize_spec, works
+from hydrolib.analyses.optimize.study import grid_map, nominal_metrics, optimize
 
 from .conftest import CIRCUITS, ROOT
 
@@ -48,7 +48,7 @@ def test_objectives_follow_eq_32_to_34(problem):
 def test_nominal_design_is_the_paper_initial_one(problem, crane_runs):
     ospec, _, nominal = problem
     assert ospec.initial["psi"] == 3.0 and ospec.initial["cv_bt"] == 2e-6 and ospec.max_load == 5000.0
-    from hydrolib.metrics import solution_metrics
+    from hydrolib.analyses.metrics import solution_metrics
     assert nominal["oscillation"] == pytest.approx(solution_metrics(crane_runs["psi3"])["oscillation"], rel=1e-9)
 
 
@@ -105,7 +105,7 @@ def test_resume_after_a_killed_run_gives_the_same_result(tmp_path):
 
 def test_dask_local_cluster_gives_the_same_metrics(problem, crane):
     distributed = pytest.importorskip("distributed", reason="Dask is the optional extra hydro[dask]")
-    from hydrolib.optimize.evaluate import DaskBackend
+    from hydrolib.analyses.optimize.evaluate import DaskBackend
     ospec, ev, _ = problem
     designs = [({"psi": 1.5, "cv_bt": 0.85e-6}, 5000.0), ({"psi": 5.0, "cv_bt": 0.7e-6}, 3000.0)]
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
@@ -129,7 +129,7 @@ def test_cli_errors_name_the_concept_and_the_yaml_line(tmp_path):
 
 
 def test_command_line_overrides_the_design_variables(problem, crane):
-    from hydrolib.optimize.problem import override_variables
+    from hydrolib.analyses.optimize.problem import override_variables
     ospec, _, _ = problem
     new = override_variables(crane.spec, ospec, ["psi=1,2", "cv_bt=0.6e-6:1e-6"])
     assert [v.values for v in new.variables] == [(1.0, 2.0), None]

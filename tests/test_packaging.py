@@ -19,6 +19,6 @@ def test_wheel_holds_every_package_and_the_templates(tmp_path):
     names = set(zipfile.ZipFile(next(tmp_path.glob("hydro-*.whl"))).namelist())
     for pkg in [p for top in ("hydrolib", "cli", "reports") for p in (ROOT / top).rglob("__init__.py")]:
         assert pkg.relative_to(ROOT).as_posix() in names, pkg
-    for f in ("reports/templates/report.html.j2", "reports/templates/report.css", "hydrolib/solver/rodas.py",
-              "hydrolib/solver/rodas.c"):
+    for f in ("reports/templates/report.html.j2", "reports/templates/report.css", "hydrolib/solve/rodas.py",
+              "hydrolib/solve/rodas.c"):
         assert f in names, f

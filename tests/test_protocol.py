@@ -113,6 +113,55 @@ def test_the_module_graph_has_no_cycle_with_lazy_imports_counted():
     assert not cycles, cycles
 
 
+STAGES = ("read", "compile", "solve", "analyses", "results")   # hydrolib/'s folders, in the data's order
+
+
+def _stage(module: str) -> int | None:
+    parts = module.split(".")
+    return STAGES.index(parts[1]) if len(parts) > 1 and parts[1] in STAGES else None
+
+
+def test_the_folders_are_the_stages_and_no_stage_imports_a_later_one():
+    """hydrolib/ by the stages data flows through (circuit in, compile, solve, analyses, results
+    out): a module imports its own stage, earlier ones and the leaves, never a later stage, so the
+    folder names tell a newcomer the architecture and each stage can be read without the next."""
+    files = {_module(p): p for p in LIBRARY.rglob("*.py")}
+    assert {m.split(".")[1] for m in files if m.count(".") > 1} >= set(STAGES)
+    late = [f"{m} imports {n}" for m, p in files.items() if _stage(m) is not None
+            for n in _imports(p, set(files)) if _stage(n) is not None and _stage(n) > _stage(m)]
+    assert not late, late
+    # beside the stages: the entry points, and the leaves every stage and component may use
+    entries, leaves = {"api", "loading"}, {"component", "errors", "units", "rules", "regularize", "design_rules",
+                                           "jsonio", "canvas", "cache"}
+    top = {m.split(".")[1] for m in files if m.count(".") == 1 and (LIBRARY / f"{m.split('.')[1]}.py").exists()}
+    assert top <= entries | leaves, sorted(top - entries - leaves)
+    above = [f"{m} imports {n}" for m in files if m.count(".") == 1 and m.split(".")[1] in leaves
+             for n in _imports(files[m], set(files)) if _stage(n) is not None or n.split(".")[1] in entries]
+    assert not above, above
+
+
+def test_a_script_written_before_the_stages_still_imports_the_same_modules():
+    """`from hydrolib.simulate import simulate` (the README's API before the layout) is the stage's
+    module itself, and says where it is now; hydrolib.results still offers write_results and read_data."""
+    import importlib
+    import sys
+    import warnings
+
+    import hydrolib
+    for old, new in hydrolib.MOVED.items():
+        sys.modules.pop(f"hydrolib.{old}", None)
+        with warnings.catch_warnings(record=True) as said:
+            warnings.simplefilter("always")
+            module = importlib.import_module(f"hydrolib.{old}")
+        assert module is importlib.import_module(f"hydrolib.{new}"), old
+        assert any(f"is now hydrolib.{new}" in str(w.message) for w in said), old
+    from hydrolib.analyses.calibrate import run as new_run
+    from hydrolib.calibrate import run as old_run   # a submodule of a moved package
+    assert old_run is new_run
+    from hydrolib.results import read_data, write_results
+    assert read_data.__module__ == "hydrolib.read.data" and write_results.__module__ == "hydrolib.results.files"
+
+
 def test_the_readmes_component_is_one_file_and_charges_a_volume_as_a_laminar_leak(tmp_path):
     """The README's 'how to add a component' code, run as the one file it says it is: a supply
     charging a volume through it follows p(t) = p_S (1 - exp(-β G t / V)) (own formula)."""
@@ -120,9 +169,9 @@ def test_the_readmes_component_is_one_file_and_charges_a_volume_as_a_laminar_lea
     import math
     import re
 
-    from hydrolib.circuit import loads_circuit
-    from hydrolib.compiler import compile_circuit
-    from hydrolib.simulate import simulate
+    from hydrolib.read.circuit import loads_circuit
+    from hydrolib.compile.compiler import compile_circuit
+    from hydrolib.solve.simulate import simulate
     readme = (ROOT / "README.md").read_text()
     code = re.search(r"### How to add a component.*?```python\n(.*?)```", readme, re.S).group(1)
     (tmp_path / "_readme_part.py").write_text(code)   # a file: the compiler reads its kernels' source

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from hydrolib.api import load_model
-from hydrolib.results import read_data
-from hydrolib.simulate import simulate
+from hydrolib.read.data import read_data
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS, ROOT
 

@@ -106,7 +106,7 @@ def test_report_lays_out_optimisation_and_calibration_results(tmp_path):
 
 
 def test_parameter_sources_are_read_from_the_circuit_file(crane):
-    from hydrolib.inventory import classify, parameter_rows
+    from hydrolib.results.inventory import classify, parameter_rows
     rows = {(r["component"], r["parameter"]): r for r in parameter_rows(crane, fitted={"fluid.bulk_modulus": "1.2 GPa"})}
     assert rows[("dcv", "bandwidth")]["source"] == "paper"                 # "# Table 2"
     assert rows[("boom", "gyration_radius")]["source"] == "reference page"  # "# (ref) k_G"
@@ -122,7 +122,7 @@ def test_parameter_sources_are_read_from_the_circuit_file(crane):
 
 def test_a_datasheet_cv_is_labelled_datasheet(tmp_path):
     from hydrolib.api import load_model
-    from hydrolib.inventory import parameter_rows
+    from hydrolib.results.inventory import parameter_rows
     bench = load_model(CIRCUITS / "cbv_bench.yaml")[0]
     rows = {(r["component"], r["parameter"]): r for r in parameter_rows(bench)}
     row = rows[("cbv", "flow_coefficient")]
@@ -130,7 +130,7 @@ def test_a_datasheet_cv_is_labelled_datasheet(tmp_path):
 
 
 def test_schematic_draws_every_component(crane, tmp_path):
-    from hydrolib.schematic import layout, schematic_figure
+    from hydrolib.results.schematic import layout, schematic_figure
     pos = layout(crane.spec)
     assert set(pos) == set(crane.spec.components)
     assert len(set(pos.values())) == len(pos)                             # no two symbols on one spot

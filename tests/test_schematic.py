@@ -9,9 +9,9 @@ import subprocess
 
 import pytest
 
-from hydrolib.circuit import load_circuit
+from hydrolib.read.circuit import load_circuit
 from hydrolib.component import SIGNAL, Component
-from hydrolib.schematic import drawing, schematic_figure
+from hydrolib.results.schematic import drawing, schematic_figure
 
 from .conftest import CIRCUITS
 

@@ -5,8 +5,8 @@ import pytest
 from typer.testing import CliRunner
 
 from cli.main import app
-from hydrolib.circuit import load_circuit
-from hydrolib.sizing import piston_diameter_min, pilot_ratio_max, rod_diameter_min, size_circuit
+from hydrolib.read.circuit import load_circuit
+from hydrolib.analyses.sizing import piston_diameter_min, pilot_ratio_max, rod_diameter_min, size_circuit
 
 from .conftest import CIRCUITS
 
@@ -88,7 +88,7 @@ def test_unknown_sizing_input_is_an_error_at_its_line(tmp_path):
 
 
 def _loader(extra: str = ""):
-    from hydrolib.circuit import loads_circuit
+    from hydrolib.read.circuit import loads_circuit
     text = (CIRCUITS / "loader_crane.yaml").read_text()
     if extra:
         text = text.replace("sizing:                             # the machine's inputs;",

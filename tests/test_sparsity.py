@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from hydrolib.simulate import input_table, simulate
-from hydrolib.sparsity import jacobian_pattern, runtime_pattern
+from hydrolib.solve.simulate import input_table, simulate
+from hydrolib.compile.sparsity import jacobian_pattern, runtime_pattern
 
 
 def structure(mod, th, n):
@@ -127,7 +127,7 @@ def test_the_sparse_lu_structure_holds_every_entry_elimination_makes():
     (a chain, a tree of blocks, scattered entries) filled with random values, eliminated without
     pivoting in the structure's order; every entry that comes out nonzero must be in the
     structure (a missed fill entry is a wrong factor: the loader crane took 80 % more steps)."""
-    from hydrolib.sparsity import lu_structure
+    from hydrolib.compile.sparsity import lu_structure
     rng = np.random.default_rng(3)
     for n, density in ((12, 0.15), (30, 0.08), (40, 0.05), (60, 0.03)):
         for _ in range(5):

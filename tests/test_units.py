@@ -10,9 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hydrolib.api import load_model
-from hydrolib.calibrate.writer import format_value
+from hydrolib.analyses.calibrate.writer import format_value
 from hydrolib.errors import HydroError
-from hydrolib.simulate import simulate
+from hydrolib.solve.simulate import simulate
 from hydrolib.units import to_si
 
 from .conftest import CIRCUITS
@@ -90,7 +90,7 @@ def test_a_motor_displacement_that_is_a_bare_volume_is_refused(tmp_path):
 
 def test_ls_lift_at_25_hz_is_the_1500_rpm_result_exactly(tmp_path):
     """The issue's case: a shaft speed of 25 Hz gave 0.0168 m/s instead of 0.0929 m/s."""
-    from hydrolib.metrics import evaluate, read_metrics
+    from hydrolib.analyses.metrics import evaluate, read_metrics
     found = {}
     for speed in ("1500 rpm", "25 Hz"):
         path = _variant(tmp_path, "speed: 1500 rpm", f"speed: {speed}", "ls_lift.yaml")
@@ -124,7 +124,7 @@ def test_a_bound_displacement_per_revolution_is_read_per_revolution(tmp_path):
 
 
 def test_a_data_column_of_a_shaft_speed_in_hz_is_refused(tmp_path):
-    from hydrolib.calibrate.data import load_experiment
+    from hydrolib.analyses.calibrate.data import load_experiment
     path = _variant(tmp_path, "outputs:\n", "outputs:\n  n: {signal: drum.speed, unit: rpm}\n", "winch_lowering.yaml")
     model, _ = load_model(path)
     data = tmp_path / "d.csv"
@@ -139,7 +139,7 @@ def test_a_data_column_of_a_shaft_speed_in_hz_is_refused(tmp_path):
 def test_a_unit_with_an_offset_is_refused_not_scaled(tmp_path):
     """20 degC by pint's factor alone would be 5483 K: a data column or an output in degC is refused
     with its file and line; K reads as K."""
-    from hydrolib.results import read_data
+    from hydrolib.read.data import read_data
     data = tmp_path / "d.csv"
     data.write_text("time [s],T [degC]\n" + "".join(f"{t / 10},20\n" for t in range(5)))
     with pytest.raises(HydroError, match=r"d.csv:1: column 'T': 'degC' does not start at SI's zero"):

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from hydrolib.api import load_model, run_simulation
-from hydrolib.metrics import solution_metrics
-from hydrolib.simulate import simulate
+from hydrolib.analyses.metrics import solution_metrics
+from hydrolib.solve.simulate import simulate
 
 from .conftest import CIRCUITS
 

@@ -1,0 +1,335 @@
+"""The generated right-hand side and its kernels as C, for a self-contained FMU.
+
+The kernels are a small subset of Python (float arithmetic, math functions, if/while/for over a
+range, tuple returns, 1-D arrays and the 2-D input table), so a direct translation of their syntax
+tree is enough; anything outside the subset is refused with the kernel's name, never guessed.
+Every scalar is a double; array indices are cast to long where they are used.
+"""
+from __future__ import annotations
+
+import ast
+
+from ..errors import HydroError
+
+MATH = {"sqrt", "exp", "log", "log10", "tanh", "sinh", "cosh", "sin", "cos", "tan", "asin", "acos", "atan",
+        "atan2", "floor", "ceil", "hypot", "fabs", "pow"}
+TABLE = "tab"          # the 2-D input table: (time row + one row per input) × samples
+# Python's (and numba's) min and max: the first argument unless the second is below (above) it.
+# C's fmin/fmax differ where a NaN comes in, and gcc calls them in libm (2 % of the crane's rhs).
+MINMAX = """#ifndef HYDRO_PY_MINMAX
+#define HYDRO_PY_MINMAX
+static inline double py_min(double a, double b) { return b < a ? b : a; }
+static inline double py_max(double a, double b) { return b > a ? b : a; }
+#endif
+"""
+
+
+class Refused(HydroError):
+    pass
+
+
+def returns_of(tree: ast.FunctionDef) -> int:
+    """How many values the function returns (1, or the length of its returned tuples)."""
+    sizes = {len(r.value.elts) if isinstance(r.value, ast.Tuple) else 1 for r in ast.walk(tree)
+             if isinstance(r, ast.Return) and r.value is not None}
+    if len(sizes) > 1:
+        raise Refused(f"kernel '{tree.name}' returns tuples of different lengths")
+    return sizes.pop() if sizes else 1
+
+
+def arrays_of(tree: ast.FunctionDef) -> set[str]:
+    """Parameters used as arrays (subscripted, annotated `np.ndarray`, or passed on where an array
+    goes)."""
+    params = {a.arg for a in tree.args.args}
+    typed = {a.arg for a in tree.args.args if isinstance(a.annotation, ast.Attribute) and a.annotation.attr == "ndarray"}
+    used = {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Subscript) and isinstance(n.value, ast.Name)}
+    used |= {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name)
+             and n.attr == "shape"}
+    return (params & used) | typed
+
+
+class Translator:
+    """One Python function (a kernel, or rhs) into one C function."""
+
+    def __init__(self, tree: ast.FunctionDef, arities: dict[str, int], arrays: dict[str, set[str]],
+                 table_inputs: bool = False):
+        self.tree, self.arities, self.arrays, self.table_inputs = tree, arities, arrays, table_inputs
+        self.name = tree.name
+        self.mine = arrays[tree.name]
+        self.n_out = arities[tree.name]
+        # arrays the function writes (rhs's dy and rec, the L U's lu): the rest are const
+        self.written = {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Subscript)
+                        and isinstance(n.ctx, ast.Store) and isinstance(n.value, ast.Name)}
+
+    def refuse(self, node, what):
+        raise Refused(f"cannot export kernel '{self.name}' to C: {what} (line {getattr(node, 'lineno', '?')})")
+
+    # --- the function ------------------------------------------------------------------------
+    def signature(self) -> str:
+        args = []
+        for a in self.tree.args.args:
+            if a.arg == TABLE and a.arg in self.mine:
+                args += ["const double *tab", "long tab_cols"]
+            elif a.arg in self.mine:
+                args.append(f"{'' if a.arg in self.written else 'const '}double *{a.arg}")
+            else:
+                args.append(f"double {a.arg}")
+        if self.n_out > 1:
+            args += [f"double *out_{i}" for i in range(self.n_out)]
+        ret = "double" if self.n_out == 1 and self.name not in ("rhs", "deriv") else "void"
+        return f"static {ret} k_{self.name}({', '.join(args) or 'void'})"
+
+    def function(self) -> str:
+        params = {a.arg for a in self.tree.args.args}
+        local = sorted({t for n in ast.walk(self.tree) for t in _targets(n)} - params)
+        body = [s for s in self.tree.body if not _is_docstring(s)]
+        lines = [self.signature() + " {"]
+        if local:
+            lines.append("    double " + ", ".join(local) + ";")
+        lines += self.block(body, 1)
+        lines.append("}")
+        return "\n".join(lines)
+
+    # --- statements --------------------------------------------------------------------------
+    def block(self, stmts, depth) -> list[str]:
+        out = []
+        for s in stmts:
+            out += self.stmt(s, depth)
+        return out
+
+    def stmt(self, s, depth) -> list[str]:
+        pad = "    " * depth
+        if isinstance(s, ast.Assign):
+            if len(s.targets) != 1:
+                self.refuse(s, "chained assignment")
+            target = s.targets[0]
+            if isinstance(target, ast.Tuple) and isinstance(s.value, ast.Tuple) and \
+                    len(target.elts) == len(s.value.elts):   # a, b = x, y: both sides read first
+                tmp = ", ".join(f"_t{i} = {self.expr(v)}" for i, v in enumerate(s.value.elts))
+                sets = " ".join(f"{self.lvalue(t)} = _t{i};" for i, t in enumerate(target.elts))
+                return [f"{pad}{{ double {tmp}; {sets} }}"]
+            if isinstance(target, ast.Tuple):
+                call = s.value
+                if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name)
+                        and self.arities.get(call.func.id, 1) == len(target.elts)):
+                    self.refuse(s, "a tuple assigned from something other than a kernel returning as many")
+                outs = ", ".join(f"&{self.lvalue(t)}" for t in target.elts)
+                return [f"{pad}k_{call.func.id}({self.call_args(call)}, {outs});"]
+            return [f"{pad}{self.lvalue(target)} = {self.expr(s.value)};"]
+        if isinstance(s, ast.AugAssign):
+            op = self.binop(s.op, self.lvalue(s.target), self.expr(s.value))
+            return [f"{pad}{self.lvalue(s.target)} = {op};"]
+        if isinstance(s, ast.Return):
+            if self.n_out > 1:
+                vals = s.value.elts
+                return [f"{pad}*out_{i} = {self.expr(v)};" for i, v in enumerate(vals)] + [f"{pad}return;"]
+            return [f"{pad}return {self.expr(s.value)};"] if s.value is not None else [f"{pad}return;"]
+        if isinstance(s, ast.If):
+            out = [f"{pad}if ({self.expr(s.test)}) {{"] + self.block(s.body, depth + 1)
+            if s.orelse:
+                out += [f"{pad}}} else {{"] + self.block(s.orelse, depth + 1)
+            return out + [f"{pad}}}"]
+        if isinstance(s, ast.While):
+            return [f"{pad}while ({self.expr(s.test)}) {{"] + self.block(s.body, depth + 1) + [f"{pad}}}"]
+        if isinstance(s, ast.For):
+            it = s.iter
+            if not (isinstance(it, ast.Call) and isinstance(it.func, ast.Name) and it.func.id in ("range", "prange")
+                    and isinstance(s.target, ast.Name) and not s.orelse):
+                self.refuse(s, "a loop that is not over range()")
+            a = [self.expr(x) for x in it.args]
+            lo, hi, step = ("0", a[0], "1") if len(a) == 1 else (a[0], a[1], a[2] if len(a) > 2 else "1")
+            v = s.target.id
+            return [f"{pad}for ({v} = {lo}; ({step}) > 0 ? {v} < {hi} : {v} > {hi}; {v} += {step}) {{"] + \
+                self.block(s.body, depth + 1) + [f"{pad}}}"]
+        if isinstance(s, ast.Pass):
+            return []
+        if isinstance(s, ast.Expr) and _is_docstring(s):
+            return []
+        if isinstance(s, ast.Break):
+            return [f"{pad}break;"]
+        self.refuse(s, f"a {type(s).__name__} statement")
+
+    def lvalue(self, t) -> str:
+        if isinstance(t, ast.Name):
+            return t.id
+        if isinstance(t, ast.Subscript):
+            return self.subscript(t)
+        self.refuse(t, "an assignment target that is not a name or an array element")
+
+    # --- expressions -------------------------------------------------------------------------
+    def expr(self, e) -> str:
+        if isinstance(e, ast.Constant):
+            if isinstance(e.value, bool):
+                return "1.0" if e.value else "0.0"
+            if isinstance(e.value, (int, float)):
+                return repr(float(e.value))
+            self.refuse(e, f"the constant {e.value!r}")
+        if isinstance(e, ast.Name):
+            return e.id
+        if isinstance(e, ast.BinOp):
+            return self.binop(e.op, self.expr(e.left), self.expr(e.right))
+        if isinstance(e, ast.UnaryOp):
+            v = self.expr(e.operand)
+            return {ast.USub: f"(-{v})", ast.UAdd: v, ast.Not: f"(!({v}))"}.get(type(e.op)) or self.refuse(e, "operator")
+        if isinstance(e, ast.BoolOp):
+            op = " && " if isinstance(e.op, ast.And) else " || "
+            return "(" + op.join(self.expr(v) for v in e.values) + ")"
+        if isinstance(e, ast.Compare):
+            ops = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==", ast.NotEq: "!="}
+            parts, left = [], e.left
+            for op, right in zip(e.ops, e.comparators):
+                if type(op) not in ops:
+                    self.refuse(e, "a comparison other than < <= > >= == !=")
+                parts.append(f"({self.expr(left)} {ops[type(op)]} {self.expr(right)})")
+                left = right
+            return "(" + " && ".join(parts) + ")"
+        if isinstance(e, ast.IfExp):
+            return f"(({self.expr(e.test)}) ? ({self.expr(e.body)}) : ({self.expr(e.orelse)}))"
+        if isinstance(e, ast.Subscript):
+            return self.subscript(e)
+        if isinstance(e, ast.Attribute):
+            if isinstance(e.value, ast.Name) and e.value.id == "math" and e.attr == "pi":
+                return "3.141592653589793"
+            self.refuse(e, f"the attribute {ast.unparse(e)}")
+        if isinstance(e, ast.Call):
+            return self.call(e)
+        self.refuse(e, f"a {type(e).__name__} expression")
+
+    def binop(self, op, a, b) -> str:
+        simple = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/"}
+        if type(op) in simple:
+            return f"({a} {simple[type(op)]} {b})"
+        if isinstance(op, ast.Pow):
+            return f"pow({a}, {b})"
+        if isinstance(op, ast.Mod):
+            return f"fmod({a}, {b})"
+        if isinstance(op, ast.FloorDiv):
+            return f"floor({a} / {b})"
+        self.refuse(op, "an operator")
+
+    def subscript(self, e) -> str:
+        if isinstance(e.value, ast.Attribute) and e.value.attr == "shape":   # tab.shape[1]
+            if ast.unparse(e) == f"{TABLE}.shape[1]":
+                return "(double)tab_cols"
+            self.refuse(e, "an array shape other than tab.shape[1]")
+        if not isinstance(e.value, ast.Name):
+            self.refuse(e, "a subscript of an expression")
+        name, index = e.value.id, e.slice
+        if name == TABLE:
+            if not (isinstance(index, ast.Tuple) and len(index.elts) == 2):
+                self.refuse(e, "the input table indexed other than tab[row, column]")
+            r, c = (self.expr(x) for x in index.elts)
+            return f"tab[(long)({r}) * tab_cols + (long)({c})]"
+        return f"{name}[(long)({self.expr(index)})]"
+
+    def call_args(self, call) -> str:
+        out = []
+        for a in call.args:
+            if isinstance(a, ast.Name) and a.id == TABLE:
+                out += ["tab", "tab_cols"]
+            else:
+                out.append(self.expr(a))
+        return ", ".join(out)
+
+    def call(self, e) -> str:
+        f = e.func
+        if isinstance(f, ast.Attribute) and isinstance(f.value, ast.Name) and f.value.id == "math" and f.attr in MATH:
+            return f"{f.attr}({', '.join(self.expr(a) for a in e.args)})"
+        if not isinstance(f, ast.Name):
+            self.refuse(e, f"a call of {ast.unparse(f)}")
+        args = [self.expr(a) for a in e.args]
+        if f.id == "abs":
+            return f"fabs({args[0]})"
+        if f.id in ("min", "max") and len(args) >= 2:
+            out = args[0]
+            for a in args[1:]:
+                out = f"py_{f.id}({out}, {a})"
+            return out
+        if f.id == "float":
+            return f"((double)({args[0]}))"
+        if f.id == "int":
+            return f"((double)(long)({args[0]}))"
+        if f.id == "table_lerp" and self.table_inputs:   # in the FMU an input is the host's value
+            return f"u[(long)({args[1]}) - 2]"   # rows 0 and 1: time and its lookup index
+        if f.id in self.arities:
+            if self.arities[f.id] != 1:
+                self.refuse(e, f"kernel '{f.id}' returns a tuple inside an expression")
+            return f"k_{f.id}({self.call_args(e)})"
+        self.refuse(e, f"a call of '{f.id}'")
+
+
+def _propagate(trees, arrays) -> dict[str, set[str]]:
+    """A parameter passed on where a callee takes an array is an array too (v in delayed_edge)."""
+    params = {t.name: [a.arg for a in t.args.args] for t in trees}
+    changed = True
+    while changed:
+        changed = False
+        for t in trees:
+            for call in (n for n in ast.walk(t) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)):
+                callee = call.func.id
+                for i, a in enumerate(call.args):
+                    if callee in params and i < len(params[callee]) and params[callee][i] in arrays[callee] \
+                            and isinstance(a, ast.Name) and a.id in params[t.name] and a.id not in arrays[t.name]:
+                        arrays[t.name].add(a.id)
+                        changed = True
+    return arrays
+
+
+def _targets(node) -> list[str]:
+    if isinstance(node, (ast.Assign, ast.AugAssign, ast.For)):
+        ts = node.targets if isinstance(node, ast.Assign) else [node.target]
+        out = []
+        for t in ts:
+            out += [x.id for x in ([t] if isinstance(t, ast.Name) else getattr(t, "elts", [])) if isinstance(x, ast.Name)]
+        return out
+    return []
+
+
+def _is_docstring(s) -> bool:
+    return isinstance(s, ast.Expr) and isinstance(s.value, ast.Constant) and isinstance(s.value.value, str)
+
+
+def translate(source: str, host_inputs: bool = True) -> str:
+    """C source of every kernel of a generated module and of its rhs, prototypes first (`source` is
+    CompiledModel.source: the kernels, rhs and deriv).
+
+    host_inputs (the FMU): rhs(t, y, th, tab, tab_cols, dy, rec, u) takes each input's value from
+    the host's u. Otherwise (the simulation library, csolver.py) inputs come from the table as in
+    Python, and deriv(t, y, th, tab, tab_cols, dy), rhs without the records, is translated too.
+    """
+    tree = ast.parse(source)
+    defs = [n for n in tree.body if isinstance(n, ast.FunctionDef)]
+    trees = [n for n in defs if n.name not in ("rhs", "deriv")]
+    tops = [next(n for n in defs if n.name == "rhs")] + ([] if host_inputs else [next(n for n in defs if n.name == "deriv")])
+    arities = {t.name: returns_of(t) for t in trees}
+    arities.update({t.name: 1 for t in tops})
+    arrays = _propagate(trees, {t.name: arrays_of(t) for t in trees})
+    arrays.update(rhs={"y", "th", "tab", "dy", "rec"}, deriv={"y", "th", "tab", "dy"})
+    consts = [f"static const double {n.targets[0].id} = {float(n.value.value)!r};" for n in tree.body
+              if isinstance(n, ast.Assign) and len(n.targets) == 1 and isinstance(n.targets[0], ast.Name)
+              and isinstance(n.value, ast.Constant) and isinstance(n.value.value, (int, float))]
+    units = [Translator(t, arities, arrays) for t in trees] + \
+        [Translator(t, arities, arrays, table_inputs=host_inputs) for t in tops]
+    if not host_inputs:
+        return MINMAX + "\n".join(consts + [u.signature() + ";" for u in units]) + "\n\n" + \
+            "\n\n".join(u.function() for u in units) + "\n"
+    rhs_unit = units[-1]
+    rhs_sig = rhs_unit.signature()[:-1] + ", const double *u)"   # the host's input values
+    protos = [u.signature() + ";" for u in units[:-1]] + [rhs_sig + ";"]
+    bodies = [u.function() for u in units[:-1]]
+    body = rhs_unit.function().split("\n", 1)[1]
+    return MINMAX + "\n".join(consts + protos) + "\n\n" + "\n\n".join(bodies) + "\n\n" + rhs_sig + " {\n" + body + "\n"
+
+
+def translate_functions(fns, known: str = "") -> str:
+    """C of kernels outside a generated module (a component's initial_kernels, for the FMU's start
+    state): each as k_<name>, prototypes first; those already defined in `known` (C text holding
+    the module's kernels) are left out, so one kernel is never defined twice."""
+    import inspect
+    import textwrap
+    trees = [ast.parse(textwrap.dedent(inspect.getsource(fn))).body[0] for fn in fns]
+    trees = [t for t in {t.name: t for t in trees}.values() if f" k_{t.name}(" not in known]
+    arities = {t.name: returns_of(t) for t in trees}
+    arrays = _propagate(trees, {t.name: arrays_of(t) for t in trees})
+    units = [Translator(t, arities, arrays) for t in trees]
+    return MINMAX + "\n".join(u.signature() + ";" for u in units) + "\n\n" + "\n\n".join(u.function() for u in units) + "\n"

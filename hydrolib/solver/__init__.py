@@ -1,1 +1,0 @@
-"""Solvers: the Rosenbrock integrator template compiled with each circuit, and the run driver."""
