@@ -8,7 +8,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from .common import out, user_errors
-from .main import app
+from .app import app
 
 
 @app.command()

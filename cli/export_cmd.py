@@ -8,7 +8,7 @@ import typer
 from rich.markup import escape
 
 from .common import out, parse_sets, user_errors, write_json
-from .main import app
+from .app import app
 
 
 @app.command()

@@ -1,36 +1,10 @@
-"""`hydro`: the command line. Each command is one thin file over one library call."""
+"""`hydro`: the command line. Each command is one thin file over one library call, registered on
+cli/app.py's `app`; importing this module imports them all."""
 from __future__ import annotations
 
-import typer
-
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="hydro: declare, size, simulate, optimise, calibrate and report electro-hydraulic circuits (Bak & Hansen 2013).")
-
-from . import components_cmd, simulate_cmd  # noqa: E402,F401
-
-for optional in ("size_cmd", "optimize_cmd", "calibrate_cmd", "report_cmd", "show_code_cmd", "linearize_cmd",
-                 "robustness_cmd", "export_cmd"):
-    try:
-        __import__(f"cli.{optional}")
-    except ModuleNotFoundError as exc:  # a command not written yet
-        if exc.name != f"cli.{optional}":
-            raise
-
-
-def _version(value: bool) -> None:
-    if value:
-        from importlib import metadata
-        try:
-            print(f"hydro {metadata.version('hydro')}")
-        except metadata.PackageNotFoundError:
-            print("hydro (not installed)")
-        raise typer.Exit()
-
-
-@app.callback()
-def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
-                                       help="print the version and exit")) -> None:
-    """hydro: declare, size, simulate, optimise, calibrate and report electro-hydraulic circuits."""
+from . import (components_cmd, simulate_cmd, size_cmd, optimize_cmd, calibrate_cmd, report_cmd,  # noqa: F401
+               show_code_cmd, linearize_cmd, robustness_cmd, export_cmd)   # in --help's order
+from .app import app  # noqa: F401  (what the tests and scripts invoke)
 
 
 def main() -> None:

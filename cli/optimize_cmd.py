@@ -10,7 +10,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from .common import console, out, out_dir, parse_sets, user_errors, write_json
-from .main import app
+from .app import app
 
 
 @app.command()

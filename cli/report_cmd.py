@@ -8,7 +8,7 @@ import typer
 from rich.markup import escape
 
 from .common import out, out_dir, parse_sets, user_errors
-from .main import app
+from .app import app
 
 
 @app.command()

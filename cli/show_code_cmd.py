@@ -6,7 +6,7 @@ from pathlib import Path
 import typer
 
 from .common import user_errors
-from .main import app
+from .app import app
 
 
 @app.command("show-code")

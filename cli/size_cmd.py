@@ -9,7 +9,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from .common import out, out_dir, user_errors, write_json
-from .main import app
+from .app import app
 
 
 @app.command()

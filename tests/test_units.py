@@ -163,3 +163,16 @@ def test_a_calibrated_value_reads_back_as_the_same_float(value, quantity):
     exactly (the fresh-clone failure: 3.299344741 written as 3.29934)."""
     text = format_value(value, quantity)
     assert (text if isinstance(text, float) else to_si(text, quantity)) == value
+
+
+@pytest.mark.parametrize("unit, says", [("nan", "not a unit hydro can convert by a factor"),
+                                        ("degC", "does not start at SI's zero")])
+def test_an_input_unit_that_does_not_convert_is_refused_when_the_circuit_compiles(tmp_path, unit, says):
+    """An input's unit is checked with the circuit, as an output's: 'nan' there once reached the
+    result file's writer as a traceback, after the whole run (hypothesis found it)."""
+    import re
+    text = (CIRCUITS / "cbv_bench.yaml").read_text().replace("  Q: {net: Q, unit: l/min}", f"  Q: {{net: Q, unit: {unit}}}")
+    path = tmp_path / "bench.yaml"
+    path.write_text(text)
+    with pytest.raises(HydroError, match=rf"bench.yaml:\d+:\d+: inputs.Q.unit: .*{re.escape(says)}"):
+        load_model(path)

@@ -62,7 +62,14 @@ def check_signals(spec: CircuitSpec, layout: Layout) -> None:
                               f"{did_you_mean(ref, [*layout.states, *layout.records])} (a net's .p, a "
                               "mechanical net's .s/.v/.F, or component.quantity)"))
                 continue
-            if sig.unit in ("", "-") or key == "inputs":
+            if sig.unit in ("", "-"):
+                continue
+            if key == "inputs":   # its quantity is the data's: the unit must at least convert by a factor
+                try:
+                    si_factor(sig.unit)
+                except ValueError as exc:
+                    why = str(exc) if str(exc) != sig.unit else "not a unit hydro can convert by a factor"
+                    errors.append(spec.source.error((key, sig.name, "unit"), f"'{sig.unit}': {why}"))
                 continue
             q = layout.record_quantity[layout.records.index(ref)] if ref in layout.records else \
                 layout.state_quantity[layout.state_index[ref]]
