@@ -4,9 +4,9 @@ order) on the same generated C right-hand side as hydro's RODAS4, dense and with
 Needs Debian's libsundials-dev (SUNDIALS 6, with KLU):  apt install libsundials-dev
 Run:  python bench/bench_cvode.py
 
-The circuit's C text (hydrolib.compile.csolver.c_source: its kernels, k_deriv and the RODAS4 twin) is
+The circuit's C text (hydrolib.compile.csolver.c_source: its kernels, k_deriv and RODAS4, translated) is
 compiled once more with a small CVODE driver appended; the driver's Jacobian for KLU is the same
-coloured forward difference RODAS4 uses (rodas.c's jacobian(), on the same pattern), stored CSC.
+coloured forward difference RODAS4 uses (rodas.py's jacobian, translated, on the same pattern), stored CSC.
 Each solver is timed in the same process, medians of 5; the error is the largest |Δp2| against
 RODAS4 at rtol 1e-9, as bench_crane.py measures it, and CVODE's rtol is swept to find the one
 that reaches hydro's own accuracy.
@@ -42,7 +42,7 @@ DRIVER = r"""
 
 typedef struct {
     const double *th, *tab, *typ; long cols; long nfev;
-    unsigned char *pattern; long *color; int n_color; long *col_ptr; int *col_row;
+    unsigned char *pattern, *used; long *color, *order, *count; long n_color; long *col_ptr, *col_row;
     double *jac, *ft, *tmp, *dys, *f0;
 } UD;
 
@@ -58,8 +58,8 @@ static int jac_fn(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data, 
     UD *u = (UD *)data;
     const int n = NS;
     double *yy = N_VGetArrayPointer(y), *f = N_VGetArrayPointer(fy);
-    u->nfev += jacobian(t, yy, f, u->th, u->tab, u->cols, u->typ, u->jac, u->ft, u->tmp, u->dys,
-                        u->col_ptr, u->col_row, u->color, u->n_color);
+    u->nfev += k_jacobian(t, yy, f, u->th, u->tab, u->cols, u->typ, u->jac, u->ft, u->tmp, u->dys,
+                          u->col_ptr, u->col_row, u->color, u->n_color);
     sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
     realtype *v = SUNSparseMatrix_Data(J);
     long q = 0;
@@ -80,15 +80,13 @@ long cvode_run(const double *y0, const double *th, const double *tab, long cols,
     N_Vector y = N_VNew_Serial(n, ctx), av = N_VNew_Serial(n, ctx);
     for (int i = 0; i < n; i++) { NV_Ith_S(y, i) = y0[i]; NV_Ith_S(av, i) = atol[i]; }
     UD u = {th, tab, typ, cols, 0};
-    u.pattern = malloc((size_t)n * (n + 1)); u.color = malloc(sizeof(long) * (n + 1));
-    u.n_color = jacobian_structure(th, u.pattern, u.color);
+    u.pattern = malloc((size_t)n * (n + 1)); u.used = malloc((size_t)n * (n + 1));
+    u.color = malloc(sizeof(long) * (n + 1)); u.order = malloc(sizeof(long) * (n + 1));
+    u.count = malloc(sizeof(long) * (n + 1));
+    u.n_color = k_jacobian_structure(th, u.pattern, u.color, u.order, u.count, u.used);
     u.col_ptr = malloc(sizeof(long) * (n + 2));
-    long nnz = 0;
-    for (int j = 0; j <= n; j++) for (int i = 0; i < n; i++) nnz += u.pattern[i * (n + 1) + j];
-    u.col_row = malloc(sizeof(int) * (nnz + 1));
-    nnz = 0;
-    for (int j = 0; j <= n; j++) { u.col_ptr[j] = nnz; for (int i = 0; i < n; i++) if (u.pattern[i * (n + 1) + j]) u.col_row[nnz++] = i; }
-    u.col_ptr[n + 1] = nnz;
+    u.col_row = malloc(sizeof(long) * (size_t)n * (n + 1));
+    k_pattern_columns(u.pattern, u.col_ptr, u.col_row);
     u.jac = calloc((size_t)n * n, sizeof(double)); u.ft = calloc(n, sizeof(double)); u.tmp = malloc(sizeof(double) * n);
     u.dys = malloc(sizeof(double) * 2 * (n + 1)); u.f0 = malloc(sizeof(double) * n);
     void *mem = CVodeCreate(CV_BDF, ctx);
@@ -120,7 +118,7 @@ long cvode_run(const double *y0, const double *th, const double *tab, long cols,
     CVodeGetNumLinRhsEvals(mem, &nfeLS);
     stats[0] = (double)(u.nfev + nfeLS); stats[1] = (double)nst; stats[2] = (double)nje;
     CVodeFree(&mem); SUNLinSolFree(LS); SUNMatDestroy(A); N_VDestroy(y); N_VDestroy(av); SUNContext_Free(&ctx);
-    free(u.pattern); free(u.color); free(u.col_ptr); free(u.col_row); free(u.jac); free(u.ft); free(u.tmp);
+    free(u.pattern); free(u.used); free(u.color); free(u.order); free(u.count); free(u.col_ptr); free(u.col_row); free(u.jac); free(u.ft); free(u.tmp);
     free(u.dys); free(u.f0);
     return status;
 }

@@ -59,13 +59,12 @@ metrics: {{t_end: 1 s}}
 
 def case(kind: str, n: int, sparse_min: int | None, straight_max: int | None = None) -> dict:
     """One row, measured in this process."""
-    from hydrolib.compile import csolver
     from hydrolib.compile import sparsity
     from hydrolib.read.circuit import loads_circuit
     from hydrolib.compile.compiler import compile_circuit
     from hydrolib.solve.simulate import simulate
     if sparse_min is not None:
-        csolver.SPARSE_MIN = sparse_min
+        sparsity.SPARSE_MIN = sparse_min
     if straight_max is not None:
         sparsity.STRAIGHT_LU_MAX = straight_max
     if kind == "line":

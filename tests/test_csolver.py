@@ -1,11 +1,12 @@
-"""The C library (csolver.py, solve/rodas.c) is the same integrator as the numba and the plain-Python
-modules: the same numbers to the last bit, the same step counts, the same failures."""
+"""The C library (csolver.py: the circuit and solve/rodas.py translated, with rodas.c's glue) is the
+same integrator as the numba and the plain-Python modules: the same numbers to the last bit, the
+same step counts, the same failures."""
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from hydrolib.compile import csolver
+from hydrolib.compile import csolver, sparsity
 from hydrolib.api import load_model
 from hydrolib.errors import SolverError
 from hydrolib.solve.simulate import SolverOptions, simulate
@@ -82,7 +83,7 @@ def test_flow_sharing_lugre_and_the_pressure_law_in_c_are_their_python_twin(tmp_
     path = tmp_path / "two_sections.yaml"
     path.write_text(TWO_SECTIONS)
     model, values = load_model(path)
-    assert model.n_states <= csolver.SPARSE_MIN
+    assert model.n_states <= sparsity.SPARSE_MIN
     c = simulate(model, values=values, t_end=1.5)
     py = simulate(model, values=values, t_end=1.5, options=SolverOptions(compiled=False))
     assert c.stats["method"] == "RODAS4 (C)" and py.stats["method"] == "RODAS4 (python)"
@@ -95,16 +96,11 @@ def test_flow_sharing_lugre_and_the_pressure_law_in_c_are_their_python_twin(tmp_
 def test_every_bundled_circuit_in_c_is_its_python_twin(path):
     """The first 2 s of each bundled circuit (but the 40-state machine: its kernels are in the test
     above, its sparse factor in the line's): C and the plain-Python module (the same source run
-    by the interpreter) agree exactly, so the translation and the integrator's C twin hold."""
+    by the interpreter) agree exactly, so the translation of the circuit and of the integrator hold."""
     model, values = load_model(path)
     c = simulate(model, values=values, t_end=2.0)
     py = simulate(model, values=values, t_end=2.0, options=SolverOptions(compiled=False))
     assert c.stats["method"] == "RODAS4 (C)" and py.stats["method"] == "RODAS4 (python)"
-    if model.n_states > csolver.SPARSE_MIN:   # sparse L U in C, the dense inverse in the twin: rounding only
-        typical = np.array(model.layout.typical)
-        assert np.max(np.abs(c.y - py.y) / typical) < 1e-3             # loader crane: 1.6e-4 over 2 s
-        assert c.stats["steps"] == pytest.approx(py.stats["steps"], rel=0.02)
-        return
     assert np.array_equal(c.y, py.y) and np.array_equal(c.rec, py.rec)
     assert c.stats["steps"] == py.stats["steps"]
 
@@ -204,35 +200,32 @@ def _chain(n):
 
 
 @needs_cc
-def test_a_large_circuit_factorises_sparse_and_agrees_with_the_dense_twin(monkeypatch):
-    """Above SPARSE_MIN states the C integrator solves with its indexed sparse L U (an order from
+def test_a_large_circuit_factorises_sparse_in_both_backends_and_falls_back_safely(monkeypatch):
+    """Above SPARSE_MIN states the integrator solves with its indexed sparse L U (an order from
     reverse Cuthill-McKee, no fill on a chain); here SPARSE_MIN is set to 16 and the straight-line
-    L U is not written, so that a 24-state chain is large. Against the numba module's dense inverse
-    on the same chain: the same trajectory to rounding; and with every pivot declared too small
-    (pivot_min = 1e300), each step falls back to the dense inverse and the numbers are the twin's
-    bit for bit (run as plain Python here, which is the numba module's arithmetic without its
-    compile)."""
-    from hydrolib.compile import sparsity
+    L U is not written, so that a 24-state chain is large. The C library and the plain-Python
+    module (numba's arithmetic without its compile) run that one text, bit for bit. With every
+    pivot declared too small (PIVOT_MIN = 1e300) each step falls back to the dense inverse and
+    gives the numbers of a module without the sparse structure, bit for bit; against that, the
+    sparse trajectory agrees to rounding."""
     from hydrolib.read.circuit import loads_circuit
     from hydrolib.compile.compiler import compile_circuit
-    monkeypatch.setattr(csolver, "SPARSE_MIN", 16)
+    monkeypatch.setattr(sparsity, "SPARSE_MIN", 16)
     monkeypatch.setattr(sparsity, "STRAIGHT_LU_MAX", 0)
-    n = csolver.SPARSE_MIN + 8
+    n = sparsity.SPARSE_MIN + 8
     model = compile_circuit(loads_circuit(_chain(n)))
+    assert "SPARSE = 1" in model.source and "LU_NNZ = " in model.source
     c_sparse = simulate(model, 1.0)
-    source = csolver.c_source(model.source, n, len(model.layout.records))
-    assert "#define SPARSE 1" in source and "#define LU_NNZ" in source
-    saved = model._modules["c"]
-    try:
-        lib = csolver.build(csolver.c_source(model.source, n, len(model.layout.records), pivot_min=1e300),
-                            csolver.compiler(), stem="hydro_fallback")
-        model._modules["c"] = csolver.CModule(lib, n, len(model.layout.records))
-        c_dense = simulate(model, 1.0)
-    finally:
-        model._modules["c"] = saved
-    nb = simulate(model, 1.0, options=SolverOptions(compiled=False))   # the twin as plain Python: numba's numbers
-    assert np.array_equal(c_dense.y, nb.y) and c_dense.stats["steps"] == nb.stats["steps"]
-    np.testing.assert_allclose(c_sparse.y, nb.y, rtol=1e-7, atol=1.0)   # Pa: rounding through the step control
+    py_sparse = simulate(model, 1.0, options=SolverOptions(compiled=False))
+    assert np.array_equal(c_sparse.y, py_sparse.y) and c_sparse.stats["steps"] == py_sparse.stats["steps"]
+    monkeypatch.setattr(sparsity, "PIVOT_MIN", 1e300)
+    refused = simulate(compile_circuit(loads_circuit(_chain(n))), 1.0)
+    monkeypatch.setattr(sparsity, "SPARSE_MIN", 10 ** 6)
+    dense = compile_circuit(loads_circuit(_chain(n)))
+    assert "SPARSE = 0" in dense.source
+    d = simulate(dense, 1.0)
+    assert np.array_equal(refused.y, d.y) and refused.stats["steps"] == d.stats["steps"]
+    np.testing.assert_allclose(c_sparse.y, d.y, rtol=1e-7, atol=1.0)   # Pa: rounding through the step control
     # the steady chain: every segment's orifice passes the throttle's flow, turbulent (Δp ≫ Δp_t),
     # Σ (q/Cv)² = p_S (own formula, eq. 4-6)
     cv_r, cv_t = 5 / 6e4 / 1e5 ** 0.5, 5 / 6e4 / 50e5 ** 0.5
@@ -289,3 +282,23 @@ def test_the_generated_lu_solves_the_iteration_matrix(crane):
     jac = np.zeros((n, n))
     jac[first, first] = 1e3
     assert mod.lu_factor(jac.ravel(), 1e3, lu, dinv) < 0.5
+
+
+def test_the_integrator_is_one_text_and_rodas_c_only_its_glue(crane):
+    """RODAS4 is written once (solve/rodas.py): every function above its `# --- Python only ---`
+    line is translated into the C library, and rodas.c holds none of the method's arithmetic
+    (no tableau, no step, no Jacobian, no error norm), only allocation, batches and observation."""
+    import ast
+    solve = ROOT / "hydrolib" / "solve"
+    text = (solve / "rodas.py").read_text().split("# --- template begins ---", 1)[1]
+    shared, python_only = text.split("# --- Python only ---", 1)
+    names = [n.name for n in ast.parse(shared).body if isinstance(n, ast.FunctionDef)]
+    assert {"rodas_step", "jacobian", "jacobian_structure", "error_norm", "sparse_lu", "invert",
+            "integrate_core"} <= set(names)
+    model = crane
+    c = csolver.c_source(model.source, model.n_states, len(model.layout.records))
+    assert all(f"k_{name}(" in c for name in names)
+    glue = (solve / "rodas.c").read_text()
+    for mark in ("RO_", "pow(", "k_jacobian", "k_lu_", "sqrt(", "k_rodas_step"):
+        assert mark not in glue, mark
+    assert "integrate_core(" in python_only and "def rodas_step" not in python_only

@@ -7,8 +7,11 @@ from hydrolib.compile.sparsity import jacobian_pattern, runtime_pattern
 
 
 def structure(mod, th, n):
-    pattern, color = np.empty((n, n + 1), dtype=np.bool_), np.empty(n + 1, dtype=np.int64)
-    return pattern, color, mod.jacobian_structure(th, pattern, color)
+    """The integrator's pattern (n × (n + 1), flat in its buffers) and colouring, as arrays."""
+    pattern, used = np.empty(n * (n + 1), dtype=np.uint8), np.empty(n * (n + 1), dtype=np.uint8)
+    color, order, count = (np.empty(n + 1, dtype=np.int64) for _ in range(3))
+    n_color = mod.jacobian_structure(th, pattern, color, order, count, used)
+    return pattern.reshape(n, n + 1).astype(bool), color, n_color
 
 
 def dense_fd(mod, t, y, th, tab, n_rec):
@@ -78,7 +81,11 @@ def test_colored_jacobian_equals_dense(crane, crane_runs):
     jac, ft = np.empty(n * n), np.empty(n)
     typ = np.array(crane.layout.typical)
     pattern, color, n_color = structure(mod, sol.theta, n)
-    calls = mod.jacobian(t, y, f0, sol.theta, tab, typ, jac, ft, tmp, np.empty((2, n + 1)), pattern, color, n_color)
+    col_ptr, col_row = np.empty(n + 2, dtype=np.int64), np.empty(n * (n + 1), dtype=np.int64)
+    mod.pattern_columns(pattern.ravel().astype(np.uint8), col_ptr, col_row)
+    jac[:], ft[:] = 0.0, 0.0   # the integrator's: entries outside the pattern stay zero
+    calls = mod.jacobian(t, y, f0, sol.theta, tab, typ, jac, ft, tmp, np.empty(2 * (n + 1)), col_ptr, col_row,
+                         color, n_color)
     assert calls < n + 1
     assert np.allclose(y, sol.y[k])  # state restored
     ref = np.zeros((n, n + 1))
@@ -115,11 +122,11 @@ def test_integrator_inverse_matches_numpy(crane):
     mod, n = crane.module(True), crane.n_states
     rng = np.random.default_rng(3)
     m = np.diag(rng.uniform(1, 1e6, n)) + rng.normal(size=(n, n)) * (rng.random((n, n)) < 0.3) * 1e3
-    inv = np.empty((n, n))
-    assert mod.invert(m.copy(), inv)
-    np.testing.assert_allclose(inv @ m, np.eye(n), atol=1e-10)
+    inv = np.empty(n * n)   # flat, row-major, as every array of the integrator
+    assert mod.invert(m.ravel().copy(), inv)
+    np.testing.assert_allclose(inv.reshape(n, n) @ m, np.eye(n), atol=1e-10)
     m[:, 2] = 0.0
-    assert not mod.invert(m, inv)
+    assert not mod.invert(m.ravel().copy(), inv)
 
 
 def test_the_sparse_lu_structure_holds_every_entry_elimination_makes():

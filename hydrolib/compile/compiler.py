@@ -17,7 +17,7 @@ from ..component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, C
 from ..errors import HydroError
 from ..regularize import clip01, follow_band, metered_flow, pwl, sat, signed_sqrt, table_bracket, table_lerp
 from .model import CompiledModel, Layout
-from .sparsity import jacobian_pattern, lu_kernels
+from .sparsity import jacobian_pattern, lu_kernels, structure_source
 
 SHARED_KERNELS = (signed_sqrt, metered_flow, clip01, sat, pwl, table_bracket, table_lerp, follow_band)
 
@@ -459,9 +459,9 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
              "# the Jacobian's structure (sparsity.py): always, and per effect switch (index, on?),",
              "# written as the flat indices of its entries (a dense literal grows with n²)",
              f"JAC_BASE = {_flat_pattern(base)}",
-             f"JAC_GATE_INDEX = np.array({[g[0] for g in gates]}, dtype=np.int64)",
-             f"JAC_GATE_ON = np.array({[bool(g[1]) for g in gates]}, dtype=np.bool_)",
-             f"JAC_GATE_EXTRA = {_flat_pattern(extra.astype(bool))}", "",
+             f"JAC_GATE_EXTRA = {_flat_pattern(extra.astype(bool))}",
+             "# the same as the integrator reads it, and the sparse L U's structure",
+             structure_source(base, gates), "",
              "# the iteration matrix's L U on that structure, one statement per entry",
              lu_kernels(base, [g[2] for g in gates]), ""]
     for fn in kernels:

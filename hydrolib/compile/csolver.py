@@ -2,10 +2,10 @@
 
 Why: numba compiles the integrator anew with every circuit's right-hand side (about 13 s of CPU
 for the crane, on every structural edit) and costs about 0.4 s to import. The same generated
-source, translated to C (ctranslate.py) and put before the C twin of the integrator
-(solve/rodas.c), compiles with cc in a fraction of a second and loads through ctypes, with no
-import cost. The numbers are the numba module's to the last bit (tests/test_csolver.py); without
-a compiler, or with HYDRO_BACKEND=numba, the numba module runs as before.
+source and the same integrator (solve/rodas.py), both translated to C (ctranslate.py), with the
+C glue that allocates and runs batches (solve/rodas.c), compile with cc in a fraction of a second
+and load through ctypes, with no import cost. The numbers are the numba module's to the last bit
+(tests/test_csolver.py); without a compiler, or with HYDRO_BACKEND=numba, the numba module runs.
 
 The library is cached beside the numba cache under the hash of its C text and the compiler line,
 written under a temporary name and renamed, so parallel runs never load half a file.
@@ -23,9 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from ..cache import cache_dir
-from .ctranslate import Refused, translate
+from .ctranslate import Refused, translate, translate_integrator
 from ..errors import HydroError
-from .sparsity import PIVOT_MIN, STRAIGHT_LU_MAX
 
 _TEMPLATE = Path(__file__).parents[1] / "solve" / "rodas.c"
 _TABLEAU = Path(__file__).parents[1] / "solve" / "rodas.py"
@@ -60,56 +59,31 @@ def _tableau() -> dict[str, np.ndarray]:
     return {k: v for k, v in ns.items() if k.startswith("RO_")}
 
 
-def _pattern(source: str) -> dict[str, np.ndarray]:
-    """The generated module's Jacobian pattern arrays (numbers only: written by the compiler)."""
+# what the integrator reads of the generated module's structure (sparsity.structure_source)
+STRUCTURE = ("JAC_BASE_IDX", "JAC_GATE_INDEX", "JAC_GATE_ON", "JAC_GATE_PTR", "JAC_GATE_IDX",
+             "PERM", "LU_PTR", "LU_COL", "LU_DIAG", "M_SRC")
+_CTYPE = {"int64": "long", "bool": "unsigned char", "float64": "double"}
+
+
+def _arrays(source: str) -> dict[str, np.ndarray]:
+    """The generated module's structure arrays (numbers only: written by the compiler)."""
     out = {}
     for node in ast.parse(source).body:
-        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name) \
-                and node.targets[0].id.startswith("JAC_"):
-            out[node.targets[0].id] = eval(compile(ast.Expression(node.value), "<pattern>", "eval"), {"np": np})  # noqa: S307
+        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name) and node.targets[0].id in STRUCTURE:
+            out[node.targets[0].id] = eval(compile(ast.Expression(node.value), "<structure>", "eval"), {"np": np})  # noqa: S307
     return out
 
 
-def c_source(source: str, n_states: int, n_rec: int, pivot_min: float = PIVOT_MIN) -> str:
-    """The whole C text of one circuit's simulation library."""
-    jac = _pattern(source)
-    n_gate = int(jac["JAC_GATE_INDEX"].size)
-    extra = jac["JAC_GATE_EXTRA"].reshape(n_gate, -1) if n_gate else np.zeros((0, 1), bool)
-    gate_idx = [np.flatnonzero(e) for e in extra]
-    base_idx = np.flatnonzero(jac["JAC_BASE"])
-    tab = _tableau()
-    lines = ["#include <math.h>", f"#define NS {n_states}", f"#define NR {max(1, n_rec)}", f"#define NG {n_gate}",
-             f"#define JAC_BASE_NNZ {base_idx.size}",   # the pattern as flat indices (dense: n² text)
-             _c_array("JAC_BASE_IDX", base_idx, "long"),
-             _c_array("JAC_GATE_INDEX", jac["JAC_GATE_INDEX"], "long"),
-             _c_array("JAC_GATE_ON", jac["JAC_GATE_ON"].astype(int), "unsigned char"),
-             _c_array("JAC_GATE_PTR", np.cumsum([0] + [g.size for g in gate_idx]), "long"),
-             _c_array("JAC_GATE_IDX", np.concatenate(gate_idx) if gate_idx else np.zeros(0, int), "long"),
-             f"#define RO_GAMMA {float(tab.pop('RO_GAMMA'))!r}"]
-    lines += [_c_array(k, v, "double") for k, v in tab.items()]
-    lines += _sparse_arrays(jac, n_states) + [f"#define PIVOT_MIN {pivot_min!r}"]
-    return "\n".join(lines) + "\n\n" + translate(source, host_inputs=False) + "\n" + _TEMPLATE.read_text()
-
-
-# Above this many states the generated straight-line L U (sparsity.STRAIGHT_LU_MAX) is not written,
-# and the C integrator factorises its iteration matrix sparse on index arrays (solve/rodas.c),
-# pivots in the structure's order; one below PIVOT_MIN (sparsity.PIVOT_MIN, chosen 1e-10, the
-# straight-line L U's too) times the largest entry of its row makes that step fall back to the
-# dense inverse with partial pivoting.
-# Below it the straight-line code does the same faster, in both backends (bench_scale --crossover).
-SPARSE_MIN = STRAIGHT_LU_MAX
-
-
-def _sparse_arrays(jac: dict, n: int) -> list[str]:
-    if n <= SPARSE_MIN:
-        return ["#define SPARSE 0", "#define LU_NNZ 0"]
-    from .sparsity import lu_structure
-    extras = list(jac["JAC_GATE_EXTRA"]) if jac["JAC_GATE_INDEX"].size else []
-    lu = lu_structure(np.asarray(jac["JAC_BASE"], bool), [np.asarray(e, bool) for e in extras])
-    return ["#define SPARSE 1", f"#define LU_NNZ {lu['LU_COL'].size}",
-            _c_array("PERM", lu["PERM"], "int"), _c_array("LU_PTR", lu["LU_PTR"], "long"),
-            _c_array("LU_COL", lu["LU_COL"], "int"), _c_array("LU_DIAG", lu["LU_DIAG"], "long"),
-            _c_array("M_SRC", lu["M_SRC"], "long")]
+def c_source(source: str, n_states: int, n_rec: int) -> str:
+    """The whole C text of one circuit's simulation library: the structure and tableau arrays,
+    the circuit's kernels and rhs, the integrator (both translated), and the glue (rodas.c)."""
+    arrays = {**_arrays(source), **_tableau()}
+    arrays.pop("RO_GAMMA")   # a scalar: the translated template's constant
+    lines = ["#include <math.h>", f"#define NS {n_states}", f"#define NR {max(1, n_rec)}"]
+    lines += [_c_array(k, v, _CTYPE[str(np.asarray(v).dtype)]) for k, v in arrays.items()]
+    template = _TABLEAU.read_text()
+    return "\n".join(lines) + "\n\n" + translate(source, host_inputs=False) + "\n" + \
+        translate_integrator(template, source) + "\n" + _TEMPLATE.read_text()
 
 
 def build(text, cc: str, stem: str = "hydro_c", key: str | None = None) -> Path:
@@ -242,10 +216,10 @@ def load(source: str, n_states: int, n_rec: int) -> CModule | None:
     if cc is None:
         return None
     try:
-        # named by what makes the C text: the generated source, the sparse threshold (a test or
-        # bench may set it), both solver files, the translator and the sparse structure's code
+        # named by what makes the C text: the generated source (the sparse structure is in it),
+        # both solver files, the translator and this file
         here = Path(__file__)
-        key = "\n".join([source, str(n_states), str(n_rec), str(SPARSE_MIN), _TEMPLATE.read_text(),
+        key = "\n".join([source, str(n_states), str(n_rec), _TEMPLATE.read_text(),
                          _TABLEAU.read_text(), *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")),
                          here.read_text()])
         lib = build(lambda: c_source(source, n_states, n_rec), cc, key=key)

@@ -12,7 +12,7 @@ import ast
 from ..errors import HydroError
 
 MATH = {"sqrt", "exp", "log", "log10", "tanh", "sinh", "cosh", "sin", "cos", "tan", "asin", "acos", "atan",
-        "atan2", "floor", "ceil", "hypot", "fabs", "pow"}
+        "atan2", "floor", "ceil", "hypot", "fabs", "pow", "isfinite"}
 TABLE = "tab"          # the 2-D input table: (time row + one row per input) × samples
 # Python's (and numba's) min and max: the first argument unless the second is below (above) it.
 # C's fmin/fmax differ where a NaN comes in, and gcc calls them in libm (2 % of the crane's rhs).
@@ -52,20 +52,25 @@ class Translator:
     """One Python function (a kernel, or rhs) into one C function."""
 
     def __init__(self, tree: ast.FunctionDef, arities: dict[str, int], arrays: dict[str, set[str]],
-                 table_inputs: bool = False):
+                 table_inputs: bool = False, written: set[str] | None = None, typed: bool = False):
         self.tree, self.arities, self.arrays, self.table_inputs = tree, arities, arrays, table_inputs
         self.name = tree.name
         self.mine = arrays[tree.name]
         self.n_out = arities[tree.name]
         # arrays the function writes (rhs's dy and rec, the L U's lu): the rest are const
-        self.written = {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Subscript)
-                        and isinstance(n.ctx, ast.Store) and isinstance(n.value, ast.Name)}
+        self.written = _stored(tree) if written is None else written
+        # typed (the integrator): `int` and `int[]` annotations are long and long *, loop counters
+        # are long, a local assigned a slice is a pointer, and / always divides doubles
+        self.typed = typed
+        self.ints, self.pointers = (_int_locals(tree), _pointer_locals(tree)) if typed else (set(), {})
 
     def refuse(self, node, what):
         raise Refused(f"cannot export kernel '{self.name}' to C: {what} (line {getattr(node, 'lineno', '?')})")
 
     # --- the function ------------------------------------------------------------------------
     def signature(self) -> str:
+        if self.typed:
+            return self.typed_signature()
         args = []
         for a in self.tree.args.args:
             if a.arg == TABLE and a.arg in self.mine:
@@ -79,11 +84,37 @@ class Translator:
         ret = "double" if self.n_out == 1 and self.name not in ("rhs", "deriv") else "void"
         return f"static {ret} k_{self.name}({', '.join(args) or 'void'})"
 
+    def typed_signature(self) -> str:
+        args = []
+        for a in self.tree.args.args:
+            kind = _annotation(a.annotation)
+            const = "" if a.arg in self.written else "const "
+            if a.arg == TABLE and a.arg in self.mine:
+                args += ["const double *tab", "long tab_cols"]
+            elif kind in ("int[]", "byte[]"):
+                args.append(f"{const}{'long' if kind == 'int[]' else 'unsigned char'} *{a.arg}")
+            elif a.arg in self.mine:
+                args.append(f"{const}double *{a.arg}")
+            else:
+                args.append(f"{'long' if kind == 'int' else 'double'} {a.arg}")
+        valued = any(isinstance(n, ast.Return) and n.value is not None for n in ast.walk(self.tree))
+        ret = {"int": "long"}.get(_annotation(self.tree.returns), "double") if valued else "void"
+        return f"static {ret} k_{self.name}({', '.join(args) or 'void'})"
+
     def function(self) -> str:
         params = {a.arg for a in self.tree.args.args}
         local = sorted({t for n in ast.walk(self.tree) for t in _targets(n)} - params)
         body = [s for s in self.tree.body if not _is_docstring(s)]
         lines = [self.signature() + " {"]
+        if self.typed:
+            for kind, star, names in (("long", "", [v for v in local if v in self.ints]),
+                                      ("double", "*", [v for v in local if self.pointers.get(v) == "double"]),
+                                      ("long", "*", [v for v in local if self.pointers.get(v) == "long"]),
+                                      ("unsigned char", "*",
+                                       [v for v in local if self.pointers.get(v) == "unsigned char"])):
+                if names:
+                    lines.append(f"    {kind} " + ", ".join(star + v for v in names) + ";")
+            local = [v for v in local if v not in self.ints and v not in self.pointers]
         if local:
             lines.append("    double " + ", ".join(local) + ";")
         lines += self.block(body, 1)
@@ -116,6 +147,12 @@ class Translator:
                 outs = ", ".join(f"&{self.lvalue(t)}" for t in target.elts)
                 return [f"{pad}k_{call.func.id}({self.call_args(call)}, {outs});"]
             return [f"{pad}{self.lvalue(target)} = {self.expr(s.value)};"]
+        if isinstance(s, ast.AnnAssign) and self.typed and s.value is not None:
+            return [f"{pad}{self.lvalue(s.target)} = {self.expr(s.value)};"]
+        if isinstance(s, ast.Expr) and isinstance(s.value, ast.Call) and self.typed:
+            return [f"{pad}{self.expr(s.value)};"]
+        if isinstance(s, ast.Continue) and self.typed:
+            return [f"{pad}continue;"]
         if isinstance(s, ast.AugAssign):
             op = self.binop(s.op, self.lvalue(s.target), self.expr(s.value))
             return [f"{pad}{self.lvalue(s.target)} = {op};"]
@@ -161,6 +198,8 @@ class Translator:
         if isinstance(e, ast.Constant):
             if isinstance(e.value, bool):
                 return "1.0" if e.value else "0.0"
+            if isinstance(e.value, int) and self.typed:   # an integer (loop bounds and steps, indices)
+                return str(e.value)
             if isinstance(e.value, (int, float)):
                 return repr(float(e.value))
             self.refuse(e, f"the constant {e.value!r}")
@@ -197,6 +236,8 @@ class Translator:
 
     def binop(self, op, a, b) -> str:
         simple = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/"}
+        if isinstance(op, ast.Div) and self.typed:   # Python's /: a double's quotient even of two ints
+            return f"((double)({a}) / {b})"
         if type(op) in simple:
             return f"({a} {simple[type(op)]} {b})"
         if isinstance(op, ast.Pow):
@@ -215,6 +256,10 @@ class Translator:
         if not isinstance(e.value, ast.Name):
             self.refuse(e, "a subscript of an expression")
         name, index = e.value.id, e.slice
+        if isinstance(index, ast.Slice) and self.typed:   # a[k:]: the tail, passed on as a pointer
+            if index.upper is not None or index.step is not None or index.lower is None:
+                self.refuse(e, "a slice other than a[k:]")
+            return f"({name} + (long)({self.expr(index.lower)}))"
         if name == TABLE:
             if not (isinstance(index, ast.Tuple) and len(index.elts) == 2):
                 self.refuse(e, "the input table indexed other than tab[row, column]")
@@ -275,7 +320,37 @@ def _propagate(trees, arrays) -> dict[str, set[str]]:
     return arrays
 
 
+def _annotation(a) -> str | None:
+    return a.value if isinstance(a, ast.Constant) and isinstance(a.value, str) else getattr(a, "id", None)
+
+
+def _stored(tree) -> set[str]:
+    return {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Subscript)
+            and isinstance(n.ctx, ast.Store) and isinstance(n.value, ast.Name)}
+
+
+def _int_locals(tree) -> set[str]:
+    """Loop counters and names annotated `int` where first assigned."""
+    loops = {n.target.id for n in ast.walk(tree) if isinstance(n, ast.For) and isinstance(n.target, ast.Name)}
+    return loops | {n.target.id for n in ast.walk(tree) if isinstance(n, ast.AnnAssign)
+                    and isinstance(n.target, ast.Name) and _annotation(n.annotation) == "int"}
+
+
+def _pointer_locals(tree) -> dict[str, str]:
+    """Locals assigned a slice of an array (work[k:]), with the element type of that array."""
+    kinds = {a.arg: {"int[]": "long", "byte[]": "unsigned char"}.get(_annotation(a.annotation), "double")
+             for a in tree.args.args}
+    out = {}
+    for n in ast.walk(tree):
+        if isinstance(n, ast.Assign) and isinstance(n.targets[0], ast.Name) and isinstance(n.value, ast.Subscript) \
+                and isinstance(n.value.slice, ast.Slice) and isinstance(n.value.value, ast.Name):
+            out[n.targets[0].id] = kinds.get(n.value.value.id, "double")
+    return out
+
+
 def _targets(node) -> list[str]:
+    if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+        return [node.target.id]
     if isinstance(node, (ast.Assign, ast.AugAssign, ast.For)):
         ts = node.targets if isinstance(node, ast.Assign) else [node.target]
         out = []
@@ -333,3 +408,53 @@ def translate_functions(fns, known: str = "") -> str:
     arrays = _propagate(trees, {t.name: arrays_of(t) for t in trees})
     units = [Translator(t, arities, arrays) for t in trees]
     return MINMAX + "\n".join(u.signature() + ";" for u in units) + "\n\n" + "\n\n".join(u.function() for u in units) + "\n"
+
+
+def translate_integrator(template: str, source: str) -> str:
+    """C of the integrator (solve/rodas.py, the part above `# --- Python only ---`) for the
+    generated module `source`, whose kernels, deriv and L U it calls: each function as k_<name>,
+    in the typed subset (Translator.typed). The template's scalar constants come with it; its
+    arrays and the module's are the caller's (csolver.c_source)."""
+    text = template.split("# --- template begins ---", 1)[1].split("# --- Python only ---", 1)[0]
+    tree, module = ast.parse(text), ast.parse(source)
+    own = [n for n in tree.body if isinstance(n, ast.FunctionDef)]
+    others = [n for n in module.body if isinstance(n, ast.FunctionDef)]
+    clash = {t.name for t in own} & {t.name for t in others}
+    if clash:
+        raise Refused(f"a kernel has the name of an integrator function: {', '.join(sorted(clash))}")
+    arities = {t.name: returns_of(t) for t in own + others}
+    arrays = {t.name: arrays_of(t) for t in others}
+    arrays.update(rhs={"y", "th", "tab", "dy", "rec"}, deriv={"y", "th", "tab", "dy"})
+    arrays.update({t.name: arrays_of(t) | {a.arg for a in t.args.args
+                                           if _annotation(a.annotation) in ("int[]", "byte[]")} for t in own})
+    arrays = _propagate(own + others, arrays)
+    written = _written(own, others)
+    consts = [f"static const double {n.targets[0].id} = {float(n.value.value)!r};" for n in tree.body
+              if isinstance(n, ast.Assign) and len(n.targets) == 1 and isinstance(n.targets[0], ast.Name)
+              and isinstance(n.value, ast.Constant) and isinstance(n.value.value, (int, float))]
+    units = [Translator(t, arities, arrays, written=written[t.name], typed=True) for t in own]
+    return "\n".join(consts + [u.signature() + ";" for u in units]) + "\n\n" + \
+        "\n\n".join(u.function() for u in units) + "\n"
+
+
+def _written(own, others) -> dict[str, set[str]]:
+    """Each function's parameters it writes: stored into, or passed (whole or as a[k:]) where a
+    callee writes (a fixpoint over the calls), so that the rest can be const."""
+    params = {t.name: [a.arg for a in t.args.args] for t in own + others}
+    out = {t.name: (_stored(t) | {n.value.value.id for n in ast.walk(t) if isinstance(n, ast.Assign)
+                                  and isinstance(n.value, ast.Subscript) and isinstance(n.value.slice, ast.Slice)
+                                  and isinstance(n.value.value, ast.Name)}) & set(params[t.name])
+           for t in own + others}
+    changed = True
+    while changed:
+        changed = False
+        for t in own:
+            for call in (n for n in ast.walk(t) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)):
+                for i, a in enumerate(call.args):
+                    callee = params.get(call.func.id, [])
+                    base = a.value if isinstance(a, ast.Subscript) and isinstance(a.slice, ast.Slice) else a
+                    if i < len(callee) and callee[i] in out[call.func.id] and isinstance(base, ast.Name) \
+                            and base.id in params[t.name] and base.id not in out[t.name]:
+                        out[t.name].add(base.id)
+                        changed = True
+    return out

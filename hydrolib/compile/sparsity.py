@@ -111,13 +111,13 @@ def _dense(n: int) -> np.ndarray:
 
 
 def lu_structure(base, extras) -> dict[str, np.ndarray]:
-    """The structure of M = I/(h γ) - J for the C integrator's sparse L U (solve/rodas.c): an
+    """The structure of M = I/(h γ) - J for the integrator's sparse L U (solve/rodas.py): an
     order that keeps the fill small, and the fill itself, found once at compile time.
 
     The pattern is the union of every switch's (the structure must hold whatever theta sets), with
     the diagonal. The order is scipy's reverse Cuthill-McKee on its symmetric part (a kept library:
     a hose's chain stays a band, ten cranes stay ten blocks); the fill is the symbolic elimination
-    in that order, without pivoting (the C code falls back to the dense inverse on a small pivot).
+    in that order, without pivoting (a step falls back to the dense inverse on a small pivot).
     Returns PERM (position -> state), LU_PTR, LU_COL (row-wise, sorted), LU_DIAG and M_SRC (the
     dense index of J each entry comes from, -1 for fill)."""
     from scipy.sparse import csr_matrix
@@ -156,10 +156,40 @@ def lu_structure(base, extras) -> dict[str, np.ndarray]:
 # the crane's 10 states factorise in 48 entries, where the dense inverse touches 200 (the cycle
 # 18.1 -> 15.5 ms, bench/bench_crane.py), and a 200-segment line's step costs half the indexed
 # sparse L U's (bench/bench_scale.py --crossover). Chosen 256: above it the code grows with the fill
-# (gcc -O3 takes seconds more), and the C integrator's indexed sparse L U (csolver.SPARSE_MIN)
-# takes over; the numba twin keeps the dense inverse there.
+# (gcc -O3 takes seconds more), and the integrator's indexed sparse L U (SPARSE_MIN) takes over.
 STRAIGHT_LU_MAX = 256
 PIVOT_MIN = 1e-10   # a pivot below this times the largest entry of its row: fall back (rodas.py)
+# Above this many states the integrator factorises its iteration matrix sparse on index arrays
+# (solve/rodas.py's sparse_lu, in every backend); below it the straight-line code does the same
+# faster (bench_scale --crossover).
+SPARSE_MIN = STRAIGHT_LU_MAX
+
+
+def _ints(name: str, a) -> str:
+    return f"{name} = np.array({np.asarray(a, dtype=np.int64).ravel().tolist()}, dtype=np.int64)"
+
+
+def structure_source(base, gates) -> str:
+    """Python text of what the integrator reads of the structure (solve/rodas.py): the pattern as
+    flat indices (JAC_BASE_IDX, and per effect switch JAC_GATE_INDEX/ON with its entries
+    JAC_GATE_IDX[JAC_GATE_PTR[g]..JAC_GATE_PTR[g+1])), and above SPARSE_MIN states the sparse
+    L U's structure (lu_structure); below it SPARSE = 0 and one-entry placeholders, so that the
+    integrator's text is the same for every circuit."""
+    n = base.shape[0]
+    extras = [np.asarray(g[2], bool) for g in gates]
+    idx = [np.flatnonzero(e) for e in extras]
+    lines = [f"JAC_BASE_NNZ = {int(np.count_nonzero(base))}", _ints("JAC_BASE_IDX", np.flatnonzero(base)),
+             f"JAC_N_GATES = {len(gates)}", _ints("JAC_GATE_INDEX", [g[0] for g in gates]),
+             f"JAC_GATE_ON = np.array({[bool(g[1]) for g in gates]}, dtype=np.bool_)",
+             _ints("JAC_GATE_PTR", np.cumsum([0] + [i.size for i in idx])),
+             _ints("JAC_GATE_IDX", np.concatenate(idx) if idx else []),
+             f"PIVOT_MIN = {PIVOT_MIN!r}"]
+    if n <= SPARSE_MIN:
+        return "\n".join(lines + ["SPARSE = 0", "LU_NNZ = 1"] + [_ints(k, [0]) for k in
+                                                              ("PERM", "LU_PTR", "LU_COL", "LU_DIAG", "M_SRC")])
+    s = lu_structure(np.asarray(base, bool), extras)
+    return "\n".join(lines + ["SPARSE = 1", f"LU_NNZ = {s['LU_COL'].size}"] +
+                     [_ints(k, s[k]) for k in ("PERM", "LU_PTR", "LU_COL", "LU_DIAG", "M_SRC")])
 
 
 def lu_kernels(base, extras) -> str:
@@ -167,7 +197,7 @@ def lu_kernels(base, extras) -> str:
     M = I·g - J (J flat, row-major) on lu_structure's order and fill, one statement per entry.
 
     The generated module holds them, so numba compiles them and ctranslate.py makes their C
-    (solve/rodas.c): both backends run one text, bit for bit. The pivots are taken in the
+    (csolver.py): both backends run one text, bit for bit. The pivots are taken in the
     structure's order, without a search; one that is not above PIVOT_MIN times the largest entry
     of its row, or not finite, makes lu_factor return 0.0, and the step falls back to the dense
     inverse with partial pivoting: a hard matrix costs time, never accuracy. lu_solve multiplies by
