@@ -219,3 +219,11 @@ def test_every_bundled_components_initial_kernels_give_its_initial_state():
                     got = rule if isinstance(rule, float) else value(rule) if isinstance(rule, str) \
                         else rule[0](*(value(n) for n in rule[1]))
                     assert got == start[state], f"{path.stem}: {comp.name}.{state}"
+
+
+def test_every_output_group_has_its_figure_and_every_figure_its_group():
+    """The quantities outputs are grouped by (compile/model.py) and the figures drawn for them
+    (results/plots.py) are one list: a group without a figure would fall into 'other outputs'."""
+    from hydrolib.compile.model import OUTPUT_GROUPS
+    from hydrolib.results.plots import GROUPS
+    assert set(OUTPUT_GROUPS) == set(GROUPS)

@@ -4,7 +4,7 @@ co-simulation, or both (one binary each, one modelDescription).
 The right-hand side and its kernels are translated to C (ctranslate.py) and compiled with the
 system's C compiler into the FMU's binary, with a small FMI wrapper; hydro is not needed where the
 FMU runs. In model exchange the host's solver integrates the states; in co-simulation hydro's own
-simulation library (csolver.c_source: the rhs and solve/rodas.c) integrates each communication
+simulation library (csolver.c_source: the rhs and solve/rodas.py in C) integrates each communication
 step. Circuit parameters ($parameters) and every component parameter (`cbv.crack_pressure`) are
 FMU parameters by their names; declared outputs are outputs and declared inputs are inputs, by
 their names. In initialisation mode the start state is computed from the host's parameters as
@@ -19,8 +19,6 @@ import uuid
 import zipfile
 from pathlib import Path
 from xml.sax.saxutils import escape
-
-import numpy as np
 
 from ..compile.csolver import FLAGS, c_source
 from ..compile.ctranslate import translate, translate_functions
@@ -259,7 +257,7 @@ void hydro_rhs(double t, const double *y, const double *th, double *dy, double *
 }
 """
 
-# Co-simulation: hydro's RODAS4 (solve/rodas.c, as hydro simulate runs it) integrates each
+# Co-simulation: hydro's RODAS4 (solve/rodas.py in C, as hydro simulate runs it) integrates each
 # communication step with its own variable steps, the inputs held over the step (FMI 2.0's
 # default), a new Jacobian at every step's start, so an input's jump at a boundary is an event.
 CS_PART = r"""
@@ -315,7 +313,7 @@ INTERFACES = {"me": "model exchange", "cs": "co-simulation"}
 
 def export_fmu(model, values: dict, path: Path, compiler: str = "cc", interfaces=("me", "cs")) -> dict:
     """Write the FMU, with a binary per interface asked for ("me", "cs"); returns what it holds."""
-    spec, lay = model.spec, model.layout
+    spec = model.spec
     if not spec.outputs and not spec.inputs:
         raise HydroError("an FMU needs declared inputs or outputs; the circuit declares neither (add an "
                          "outputs: section)", spec.source.where(("outputs",)))
