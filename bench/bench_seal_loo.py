@@ -4,7 +4,11 @@ compare` of its calibrated circuit on the one left out, beside the hand fit (the
 F = A·p + (c0 + c1·p)·tanh(v/v0), fitted by least squares on the same three records) and the floor
 (that law fitted on the left-out record itself). The hand fit and the floor are written here with
 scipy and the record's own columns (the rod speed by Savitzky-Golay on s, as the circuit takes it),
-not with hydrolib. Too slow for the tests (a calibration on three records takes 10-60 s).
+not with hydrolib. Each prediction is made both ways: the sensor as zeroed (offset 0), and with
+the force offset read where the left-out record starts at rest (hydro: `hydro compare`'s
+standstill; the hand fit: the rows before s leaves its first value by 0.05 mm, less 0.1 s,
+written here; "-" where that leaves under 5 rows). Too slow for the tests (a calibration on
+three records takes 10-60 s).
 
 Run:  python bench/bench_seal_loo.py [--data ../shared/data/seal_friction]
 """
@@ -43,6 +47,14 @@ def classical(th, rec):
     return a * p + (c0 + c1 * p / 1e5) * np.tanh(v / v0) - f
 
 
+def rest_rows(path: Path) -> int:
+    """The rows before s leaves its first value by 0.05 mm, less the 0.1 s the speed filter sees ahead."""
+    d = np.genfromtxt(path, delimiter=",", names=True)
+    moved = np.flatnonzero(np.abs(d["s_mm"] - d["s_mm"][0]) > 0.05)
+    end = moved[0] if moved.size else len(d)
+    return int(np.searchsorted(d["time_s"], d["time_s"][min(end, len(d) - 1)] - 0.1))
+
+
 def hand_fit(recs):
     lo, hi = [3e-4, -50.0, -50.0, 1e-5], [7e-4, 50.0, 50.0, 0.05]
     return least_squares(lambda th: np.concatenate([classical(th, r) for r in recs]),
@@ -61,8 +73,9 @@ def main() -> None:
     files = {p: args.data / f"{args.prefix}_{p}bar.csv" for p in PRESSURES}
     recs = {p: record(f) for p, f in files.items()}
     circuit = ROOT / "circuits" / "seal_friction.yaml"
-    print("| left out | hydro calibrate → its RMS | effects taken | hand fit | floor | hydro / hand | time |")
-    print("|---|---|---|---|---|---|---|")
+    print("| left out | hydro calibrate → its RMS | effects taken | hand fit | floor | hydro / hand | "
+          "hydro, offset at rest | hand fit, offset at rest | sensor offsets | time |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     ratios, hydros, hands = [], [], []
     for held in PRESSURES:
         train = [p for p in PRESSURES if p != held]
@@ -72,13 +85,22 @@ def main() -> None:
             cmp = run_compare(Path(cal["calibrated_circuit"]), [files[held]], {}, lambda name: Path(tmp) / "cmp")
         took = time.perf_counter() - t0
         hydro = cmp["signals"]["F"]["rms"]
-        hand = rms(classical(hand_fit([recs[p] for p in train]), recs[held]))
+        still = cmp["files"][files[held].stem]["standstill"]["F"]
+        hydro_rest = "-" if still["offset"] is None else f"{still['rms']:.3f} N ({still['offset']:+.2f} N)"
+        e_hand = classical(hand_fit([recs[p] for p in train]), recs[held])
+        hand = rms(e_hand)
+        rest = rest_rows(files[held])
+        hand_rest = "-" if rest < 5 else f"{rms(e_hand - e_hand[:rest].mean()):.3f} N ({-e_hand[:rest].mean():+.2f} N)"
+        sensor = cal["sensor"].get("F", {})
+        offsets = "taken" if sensor.get("taken") else ("confounded with " + ", ".join(sensor["confounded_with"])
+                                                        if sensor.get("confounded_with") else "not taken")
         floor = rms(classical(hand_fit([recs[held]]), recs[held]))
         effects = ", ".join(s["effect"] for s in cal["selected"]) or "none"
         ratios.append(hydro / hand)
         hydros.append(hydro)
         hands.append(hand)
-        print(f"| {held} bar | {hydro:.3f} N | {effects} | {hand:.3f} N | {floor:.3f} N | {hydro / hand:.2f} | {took:.0f} s |")
+        print(f"| {held} bar | {hydro:.3f} N | {effects} | {hand:.3f} N | {floor:.3f} N | {hydro / hand:.2f} | "
+              f"{hydro_rest} | {hand_rest} | {offsets} | {took:.0f} s |")
     print(f"\nmean: hydro {np.mean(hydros):.3f} N, hand fit {np.mean(hands):.3f} N; hydro / hand: mean "
           f"{np.mean(ratios):.2f}, worst {max(ratios):.2f}")
 

@@ -57,6 +57,12 @@ def compare(
     from hydrolib.analyses.calibrate.run import run_compare
     payload = run_compare(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "compare"))
     out.print(_error_table("model against data", {"": payload}))
+    for f, per in payload["files"].items():   # the second way: the sensor's offset read at rest
+        for name, st in per.get("standstill", {}).items():
+            console.print(escape(f"{f} {name}: " + (
+                f"with the offset read at rest ({st['offset']:+.3g} {st['unit']} over {st['seconds']:.2g} s, "
+                f"{st['rows']} samples) {st['rms']:.4g} {st['unit']} RMS" if st["offset"] is not None
+                else st["why"])))
     for f, cols in payload["ignored_columns"].items():
         console.print(escape(f"{f}: columns matching nothing in the circuit, ignored: {', '.join(cols)}"))
     write_json(json_, payload)

@@ -8,13 +8,14 @@ import numpy as np
 from ...errors import HydroError
 from ...jsonio import write_json
 from ...units import display_unit
-from .compare import error_summary, predict
+from .compare import error_summary, predict, signal_unit
 from .data import load_experiments
 from .figures import overlay_figure, ranking_figure, term_figure
 from .fit import noise_level
 from .inputs import account_for_input_noise, input_noise_json, input_noise_words
 from .residual import analyse
 from .select import EffectSelection
+from .sensor import MIN_REST_ROWS, MIN_REST_S, account_for_sensor_offsets, sensor_words, standstill
 from .spec import read_calibration_spec
 from .writer import calibrated_circuit
 
@@ -40,11 +41,30 @@ def run_compare(path, data_files, sets, out_dir) -> dict:
         import warnings
         from ...errors import HydroWarning
         warnings.warn(HydroWarning(text))
-    per_file = {exp.name: error_summary(model, [exp], [p]) for exp, p in zip(exps, preds)}
+    per_file = {exp.name: {**error_summary(model, [exp], [p]), "standstill": _standstill(model, exp, p)}
+                for exp, p in zip(exps, preds)}
     payload = {**e, "files": per_file, "figures": figures,
                "ignored_columns": {exp.name: exp.ignored for exp in exps if exp.ignored}}
     write_json(out / "compare.json", payload)
     return payload
+
+
+def _standstill(model, exp, pred) -> dict:
+    """Each signal predicted the second way: with the sensor's offset read where the record starts
+    at rest (sensor.standstill), beside the first (the sensor as zeroed: `rms` of the file)."""
+    out = {}
+    for name, meas in exp.outputs.items():
+        got = standstill(exp, pred[name], name)
+        unit, k = signal_unit(model, name)
+        if got is None:
+            out[name] = {"offset": None, "why": f"{exp.name} does not start at rest for {MIN_REST_ROWS} samples "
+                                                 f"and {MIN_REST_S:g} s: no offset can be read there"}
+            continue
+        ok = np.isfinite(meas)
+        r = pred[name][ok] + got["value"] - meas[ok]
+        out[name] = {"offset": got["value"] * k, "unit": unit, "rows": got["rows"], "seconds": got["seconds"],
+                     "rms": float(np.sqrt(np.mean(r ** 2))) * k}
+    return out
 
 
 def sigmas(model, exps, declared: dict) -> dict[str, float]:
@@ -80,6 +100,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     _informative(exps)
     sigma = sigmas(model, exps, cal.noise)
     exps, input_noise = account_for_input_noise(model, exps, sigma)
+    exps, sensor = account_for_sensor_offsets(model, exps, cal.params, model.theta(), sigma, cal.threshold, cal.seed)
     as_written = [predict(model, x, model.theta())[0] for x in exps]
     far = far_from_data(model, exps, as_written)
     if far:   # a fit would bend the parameters to data of another machine, and call it calibrated
@@ -108,10 +129,12 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     payload["hand_fit"] = _hand_fit(model, cal, sel, exps, sigma)
     payload["ignored_columns"] = {exp.name: exp.ignored for exp in exps if exp.ignored}
     payload["input_noise"] = input_noise_json(model, input_noise)
+    payload["sensor"] = sensor
     payload["error_as_written"] = error_summary(model, exps, as_written) if all(p is not None for p in as_written) else None
     payload["reaches_noise"] = _reaches_noise(payload["error_after"], payload["noise"])
     payload["verdict"] = verdict(sel, payload["error_before"], payload["error_after"], payload["reaches_noise"],
-                                 payload["error_as_written"]) + input_noise_words(payload["input_noise"])
+                                 payload["error_as_written"]) + input_noise_words(payload["input_noise"]) + \
+        sensor_words(sensor)
     write_json(out / "calibration.json", payload)
     return payload
 
