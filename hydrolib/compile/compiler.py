@@ -451,16 +451,13 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
     n = len(e.layout.states)
     switches = frozenset(i for name, i in e.layout.param_index.items() if name.endswith(".on"))
     base, gates = jacobian_pattern(e.lines, n, switches)
-    m = len(gates)
-    extra = np.array([g[2] for g in gates], dtype=int).reshape(m, n, n + 1)
     parts = [f"N_REC = {max(1, len(e.layout.records))}", "P_ATM = 1e5",
              "# a compile-time constant, so that the integrator's small loops are unrolled",
              f"N_STATES = {n}",
-             "# the Jacobian's structure (sparsity.py): always, and per effect switch (index, on?),",
-             "# written as the flat indices of its entries (a dense literal grows with n²)",
+             "# the Jacobian's structure (sparsity.py), for a reader: dy[i] may depend on y[j] (column n: t)",
              f"JAC_BASE = {_flat_pattern(base)}",
-             f"JAC_GATE_EXTRA = {_flat_pattern(extra.astype(bool))}",
-             "# the same as the integrator reads it, and the sparse L U's structure",
+             "# as the integrator reads it: flat indices, always and per effect switch (index, on?),",
+             "# and the sparse L U's structure",
              structure_source(base, gates), "",
              "# the iteration matrix's L U on that structure, one statement per entry",
              lu_kernels(base, [g[2] for g in gates]), ""]
