@@ -3,6 +3,7 @@ written): C made from a small Python text gives what Python itself gives on it (
 / of two integers, a[k:] tails written by a callee, integer and byte arrays, while/break/continue,
 a swap), and what lies outside the subset is refused with the function and the line."""
 import ctypes
+import re
 import shutil
 import subprocess
 
@@ -84,5 +85,5 @@ def test_the_typed_subset_in_c_does_what_python_does_on_it(tmp_path):
                                         ("    t = a[1:3]", "a slice other than a[k:]")])
 def test_what_lies_outside_the_subset_is_refused_with_the_function_and_its_line(line, what):
     text = "# --- template begins ---\ndef f(a):\n" + line + "\n    return 0\n# --- Python only ---\n"
-    with pytest.raises(Refused, match=f"kernel 'f' to C: {what} \\(line 3\\)"):
+    with pytest.raises(Refused, match=re.escape(f"kernel 'f' to C: {what} (line 3)")):
         translate_integrator(text, "")
