@@ -55,3 +55,26 @@ def test_a_square_root_pressure_law_is_taken_across_records_and_predicts_a_fourt
                                  "--json", str(tmp_path / "cmp.json")])
     assert r.exit_code == 0, r.output
     assert json.loads((tmp_path / "cmp.json").read_text())["signals"]["F"]["rms"] < 0.15
+
+
+def test_the_verdict_says_why_an_effect_that_passed_the_held_out_checks_was_not_taken():
+    """Two laws that both lower the error on held-out blocks and on left-out records: the one that
+    predicts the left-out records better is taken, and the verdict says that of the other, not that
+    it failed the blocks (it said so before, with the numbers showing the opposite)."""
+    from types import SimpleNamespace
+
+    from hydrolib.analyses.calibrate.candidates import Candidate, Trial
+    from hydrolib.analyses.calibrate.run import verdict
+
+    def trial(effect, records, accepted):
+        t = Trial(Candidate("cylinder", "cylinder", effect, ()), None, 0.0, -300.0, 1, accepted=accepted)
+        t.held_out, t.held_out_records = (6.0e7, 1.6e7), records
+        return t
+    won = trial("pressure_friction", {"a": (9.0, 2.0), "b": (9.0, 3.0), "c": (9.0, 1.0)}, True)
+    lost = trial("pressure_law", {"a": (9.0, 2.5), "b": (9.0, 3.0), "c": (9.0, 1.5)}, False)
+    sel = SimpleNamespace(trials_=[won, lost], selected_=[won.candidate], white_after_=None, model=None)
+    e = {"total_nrmse": 0.01, "signals": {"F": {"nrmse": 0.01, "rms": 1.0, "unit": "N"}}}
+    text = verdict(sel, e, e)
+    assert "cylinder.pressure_law also lowered the error on held-out time blocks and on the records left " \
+           "out, but cylinder.pressure_friction predicted those records better (6 against 7)" in text
+    assert "not the error on the other half" not in text

@@ -332,7 +332,8 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
     held_txt = "".join(f" {t.candidate.component}.{t.candidate.effect} lowered the BIC but, refitted on half the "
                        f"time blocks, not the error on the other half ({t.held_out[1]:.4g} against "
                        f"{t.held_out[0]:.4g}): it fits these samples, not the process, and is not added."
-                       for t in held if not _failed_records(t))
+                       for t in held if t.held_out[1] >= t.held_out[0])
+    held_txt += "".join(_outpredicted(sel, t) for t in held if t.held_out[1] < t.held_out[0] and not _failed_records(t))
     held_txt += "".join(f" {t.candidate.component}.{t.candidate.effect} lowered the BIC and the error on held-out "
                         f"time blocks, but fitted on the other records it does not predict {', '.join(_failed_records(t))} "
                         "better than the model without it: it fits these operating points, not another, and is "
@@ -365,6 +366,18 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
             "tried." if white else "")
     return (f"The declared model, fitted, leaves a structured residual (total NRMSE {b:.3g}{written}); adding "
             f"{names} lowers it to {a:.3g}.{done}{outside}{gap}{tell}{held_txt}")
+
+
+def _outpredicted(sel, t) -> str:
+    """A trial that passed both held-out checks and was not taken: the one of its round that
+    predicted the left-out records better was (HeldOutChecks._predicts)."""
+    won = next((w for w in sel.trials_ if w.accepted and w.round == t.round and w.held_out_records), None)
+    if won is None or not t.held_out_records:
+        return ""
+    mine, theirs = (sum(w for _, w in x.held_out_records.values()) for x in (t, won))
+    return (f" {t.candidate.component}.{t.candidate.effect} also lowered the error on held-out time blocks and "
+            f"on the records left out, but {won.candidate.component}.{won.candidate.effect} predicted those "
+            f"records better ({theirs:.4g} against {mine:.4g}) and was taken instead.")
 
 
 def _failed_records(t) -> list[str]:
