@@ -130,3 +130,22 @@ def test_two_runs_at_one_pressure_show_the_sensor_and_two_pressures_cannot(tmp_p
     sensor = cal["sensor"]["F"]
     assert not sensor["taken"] and sensor["follows"]["input"] == "p"
     assert "follow p" in cal["verdict"]
+
+
+def test_a_fitted_parameter_that_moves_no_output_is_refused_at_its_line(tmp_path):
+    """A LuGre friction beside the bench's cylinder: the rod's motion is prescribed by the data, so
+    the drive takes the seal's force and the compared F (the cylinder's) never sees it. Fitting its
+    Coulomb force would let it wander and make every standard error unknown: refused, exit 2, at
+    its line in calibration.fit."""
+    text = (CIRCUITS / "seal_friction.yaml").read_text()
+    text = text.replace("  drive:\n", "  seal: {type: lugre_friction, coulomb_force: 4 N, static_force: 5 N}\n  drive:\n")
+    text = text.replace("  rod: [cylinder.mech, drive.mech]", "  rod: [cylinder.mech, drive.mech, seal.mech]")
+    text = text.replace("  fit:\n", "  fit:\n    seal.coulomb_force: {min: 0 N, max: 50 N}\n")
+    circuit = tmp_path / "seal_lugre.yaml"
+    circuit.write_text(text)
+    line = text.splitlines().index("    seal.coulomb_force: {min: 0 N, max: 50 N}") + 1
+    data = seal_record(tmp_path / "seal_3bar.csv", 3.0, 0.0, 1, t_end=3.0)
+    r = CliRunner().invoke(app, ["calibrate", str(circuit), str(data), "--out", str(tmp_path / "cal")])
+    assert r.exit_code == 2, r.output
+    assert f"seal_lugre.yaml:{line}:" in r.output and "fit 'seal.coulomb_force' moves no compared output (F)" in r.output
+    assert "Traceback" not in r.output

@@ -100,6 +100,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     _informative(exps)
     sigma = sigmas(model, exps, cal.noise)
     exps, input_noise = account_for_input_noise(model, exps, sigma)
+    _moves_outputs(model, cal.params, exps)
     exps, sensor = account_for_sensor_offsets(model, exps, cal.params, model.theta(), sigma, cal.threshold, cal.seed)
     as_written = [predict(model, x, model.theta())[0] for x in exps]
     far = far_from_data(model, exps, as_written)
@@ -288,6 +289,23 @@ def display_unit_of(model, name):
     from ..metrics import signal_unit
     unit, si_per_unit = signal_unit(model, name)
     return unit, 1.0 / si_per_unit
+
+
+def _moves_outputs(model, params, exps) -> None:
+    """Every fitted parameter moves a compared output somewhere in its range. One that moves none
+    (a friction on a rod whose motion the data prescribe: the drive takes its force) leaves the fit
+    free to wander it, and makes every standard error unknown; it is refused at its line."""
+    from .fit import Residuals
+    res = Residuals(model, exps, list(params), model.theta(), {n: 1.0 for e in exps for n in e.outputs})
+    start = [p.start for p in params]
+    for j, p in enumerate(params):
+        points = [start[:j] + [v] + start[j + 1:] for v in (p.start, p.lo, p.hi) if np.isfinite(v)]
+        r = res.batch(points)
+        if all(np.array_equal(r[0], x) for x in r[1:]):
+            unit, k = display_unit(p.quantity)
+            raise HydroError(f"fit '{p.name}' moves no compared output ({', '.join(sorted(res.masks[0]))}) anywhere "
+                             f"from {p.lo * k:g} to {p.hi * k:g} {unit}: nothing can fit it; take it out of the fit",
+                             model.spec.source.where(("calibration", "fit", p.name)))
 
 
 def _informative(exps) -> None:
