@@ -1,9 +1,14 @@
-"""The generated right-hand side and its kernels as C, for a self-contained FMU.
+"""The generated right-hand side and its kernels as C (the simulation library, the FMU), and the
+integrator of solve/rodas.py (translate_integrator).
 
 The kernels are a small subset of Python (float arithmetic, math functions, if/while/for over a
 range, tuple returns, 1-D arrays and the 2-D input table), so a direct translation of their syntax
 tree is enough; anything outside the subset is refused with the kernel's name, never guessed.
 Every scalar is a double; array indices are cast to long where they are used.
+The integrator is written in a typed subset of that (Translator.typed): `int`, `int[]` and
+`byte[]` annotations give long, long * and unsigned char *, loop counters and integer constants
+are integers, `/` divides doubles as Python's does, `a[k:]` passes an array's tail as a pointer,
+and a call may stand as a statement.
 """
 from __future__ import annotations
 
