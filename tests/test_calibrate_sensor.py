@@ -149,3 +149,4 @@ def test_a_fitted_parameter_that_moves_no_output_is_refused_at_its_line(tmp_path
     assert r.exit_code == 2, r.output
     assert f"seal_lugre.yaml:{line}:" in r.output and "fit 'seal.coulomb_force' moves no compared output (F)" in r.output
     assert "Traceback" not in r.output
+

@@ -77,11 +77,12 @@ def _offset_residuals(res: Residuals, signal: str) -> OffsetResiduals:
 
 
 def record_offsets(res: Residuals, preds, signal: str) -> list[float]:
-    """b_k [SI] per record: how much more the sensor reads than the model (mean of measured − model)."""
-    out = []
+    """b_k [SI] per record: how much more the sensor reads than the model (mean of measured − model);
+    0 for a record that does not measure `signal`."""
+    out = [0.0] * len(res.experiments)
     for k, name, r in Residuals.segments(res, preds):
-        if name == signal:
-            out.append(float(-np.mean(r) * res.sigma[name]) if r.size else 0.0)
+        if name == signal and r.size:
+            out[k] = float(-np.mean(r) * res.sigma[name])
     return out
 
 
@@ -130,7 +131,8 @@ def _one_signal(model, exps, params, theta, sigma, threshold, seed, signal):
         return {"unit": unit, "taken": False, "why": "a simulation of the declared model failed on these records"}, None
     offsets = record_offsets(plain, got.preds, signal)
     k = 1.0 / si_factor(unit) if unit not in ("", "-") else 1.0
-    rep = {"unit": unit, "offsets": {e.name: b * k for e, b in zip(exps, offsets)}, "taken": False,
+    measured = [signal in e.outputs and np.isfinite(e.outputs[signal]).any() for e in exps]
+    rep = {"unit": unit, "offsets": {e.name: b * k for e, b, m in zip(exps, offsets, measured) if m}, "taken": False,
            "quantity": signal_quantity(model, model.spec.outputs[signal].ref) if signal in model.spec.outputs else ""}
     tied = confounded_with(plain, base, signal)   # the plain residual's sensitivities: levels and all
     if tied:
@@ -142,12 +144,12 @@ def _one_signal(model, exps, params, theta, sigma, threshold, seed, signal):
                       "fixed by a measurement, would separate them)")
         return rep, None
     n_eff = n_effective(base.segments)
-    d_bic = bic(got.rss, got.n, n_eff, len(params) + len(exps)) - bic(base.rss, base.n, n_eff, len(params))
+    d_bic = bic(got.rss, got.n, n_eff, len(params) + sum(measured)) - bic(base.rss, base.n, n_eff, len(params))
     rep["delta_bic"] = float(d_bic)
     if d_bic >= -threshold:
         rep["why"] = f"the records' levels differ by no more than the noise explains (ΔBIC {d_bic:+.1f})"
         return rep, None
-    follows = _follows(exps, offsets)
+    follows = _follows([e for e, m in zip(exps, measured) if m], [b for b, m in zip(offsets, measured) if m])
     if follows:
         name, r2 = follows
         rep["follows"] = {"input": name, "r2": r2}
