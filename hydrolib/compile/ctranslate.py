@@ -310,19 +310,24 @@ class Translator:
 
 def _propagate(trees, arrays) -> dict[str, set[str]]:
     """A parameter passed on where a callee takes an array is an array too (v in delayed_edge)."""
-    params = {t.name: [a.arg for a in t.args.args] for t in trees}
+    return _spread(trees, {t.name: [a.arg for a in t.args.args] for t in trees}, arrays)
+
+
+def _spread(callers, params: dict[str, list[str]], marked: dict[str, set[str]], tails: bool = False) -> dict:
+    """The fixpoint over calls: a caller's parameter passed (by name, or with `tails` as a[k:]) where
+    a callee's parameter is marked is marked too (an array; a written array)."""
     changed = True
     while changed:
         changed = False
-        for t in trees:
+        for t in callers:
             for call in (n for n in ast.walk(t) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)):
-                callee = call.func.id
-                for i, a in enumerate(call.args):
-                    if callee in params and i < len(params[callee]) and params[callee][i] in arrays[callee] \
-                            and isinstance(a, ast.Name) and a.id in params[t.name] and a.id not in arrays[t.name]:
-                        arrays[t.name].add(a.id)
+                for name, a in zip(params.get(call.func.id, []), call.args):
+                    base = a.value if tails and isinstance(a, ast.Subscript) and isinstance(a.slice, ast.Slice) else a
+                    if name in marked[call.func.id] and isinstance(base, ast.Name) and base.id in params[t.name] \
+                            and base.id not in marked[t.name]:
+                        marked[t.name].add(base.id)
                         changed = True
-    return arrays
+    return marked
 
 
 def _annotation(a) -> str | None:
@@ -443,23 +448,11 @@ def translate_integrator(template: str, source: str) -> str:
 
 
 def _written(own, others) -> dict[str, set[str]]:
-    """Each function's parameters it writes: stored into, or passed (whole or as a[k:]) where a
-    callee writes (a fixpoint over the calls), so that the rest can be const."""
+    """Each function's parameters it writes: stored into, sliced into a local, or passed (whole or
+    as a[k:]) where a callee writes, so that the rest can be const."""
     params = {t.name: [a.arg for a in t.args.args] for t in own + others}
     out = {t.name: (_stored(t) | {n.value.value.id for n in ast.walk(t) if isinstance(n, ast.Assign)
                                   and isinstance(n.value, ast.Subscript) and isinstance(n.value.slice, ast.Slice)
                                   and isinstance(n.value.value, ast.Name)}) & set(params[t.name])
            for t in own + others}
-    changed = True
-    while changed:
-        changed = False
-        for t in own:
-            for call in (n for n in ast.walk(t) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)):
-                for i, a in enumerate(call.args):
-                    callee = params.get(call.func.id, [])
-                    base = a.value if isinstance(a, ast.Subscript) and isinstance(a.slice, ast.Slice) else a
-                    if i < len(callee) and callee[i] in out[call.func.id] and isinstance(base, ast.Name) \
-                            and base.id in params[t.name] and base.id not in out[t.name]:
-                        out[t.name].add(base.id)
-                        changed = True
-    return out
+    return _spread(own, params, out, tails=True)
