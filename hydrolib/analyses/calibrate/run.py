@@ -298,10 +298,14 @@ def _moves_outputs(model, params, exps) -> None:
     from .fit import Residuals
     res = Residuals(model, exps, list(params), model.theta(), {n: 1.0 for e in exps for n in e.outputs})
     start = [p.start for p in params]
-    for j, p in enumerate(params):
-        points = [start[:j] + [v] + start[j + 1:] for v in (p.start, p.lo, p.hi) if np.isfinite(v)]
-        r = res.batch(points)
-        if all(np.array_equal(r[0], x) for x in r[1:]):
+    ends = [[v for v in (p.lo, p.hi) if np.isfinite(v)] for p in params]
+    # one batch: the start once, then each parameter at its minimum and maximum, the others at the start
+    r = res.batch([start] + [start[:j] + [v] + start[j + 1:] for j, vs in enumerate(ends) for v in vs])
+    at = 1
+    for p, vs in zip(params, ends):
+        moved = [r[i] for i in range(at, at + len(vs))]
+        at += len(vs)
+        if all(np.array_equal(r[0], x) for x in moved):
             unit, k = display_unit(p.quantity)
             raise HydroError(f"fit '{p.name}' moves no compared output ({', '.join(sorted(res.masks[0]))}) anywhere "
                              f"from {p.lo * k:g} to {p.hi * k:g} {unit}: nothing can fit it; take it out of the fit",
