@@ -78,3 +78,21 @@ def test_the_verdict_says_why_an_effect_that_passed_the_held_out_checks_was_not_
     assert "cylinder.pressure_law also lowered the error on held-out time blocks and on the records left " \
            "out, but cylinder.pressure_friction predicted those records better (6 against 7)" in text
     assert "not the error on the other half" not in text
+
+
+def test_effects_that_cannot_reach_the_force_are_named_and_not_tried(tmp_path):
+    """On the seal bench the data impose the chamber pressure and the rod's motion, so air in the oil,
+    cavitation and leakage across the piston (which act through the chamber pressures) cannot move
+    the rod force: they are named as not tried, and neither fitted nor paired. The friction
+    effects, which do act, are tried."""
+    files = [seal_record(tmp_path / f"seal_{p}bar.csv", p, seed) for seed, p in enumerate((1, 4))]
+    r = CliRunner().invoke(app, ["calibrate", str(CIRCUITS / "seal_friction.yaml"), *map(str, files),
+                                 "--out", str(tmp_path / "cal"), "--json", str(tmp_path / "cal.json")])
+    assert r.exit_code == 0, r.output
+    cal = json.loads((tmp_path / "cal.json").read_text())
+    dead = {"fluid.entrained_air", "fluid.cavitation", "cylinder.leakage"}
+    assert set(cal["inert"]) == dead
+    tried = {f"{c['component']}.{c['effect']}" for c in cal["candidates"]}
+    assert not tried & dead
+    assert {"cylinder.viscous_friction", "cylinder.stribeck", "cylinder.direction_friction"} <= tried
+    assert "Not tried: " in cal["verdict"] and "no compared output" in cal["verdict"]

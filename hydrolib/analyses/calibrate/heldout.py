@@ -60,6 +60,11 @@ class HeldOutChecks:
             return predicts_records(trial.held_out_records)
         return True
 
+    def _round_key(self, current_res) -> tuple:
+        """The model without the candidate is the same for every candidate of a round: its fit's
+        parameters and values name it (an id alone could be a freed round's, reused)."""
+        return tuple(p.name for p in current_res.params), self.after_.values.tobytes()
+
     def _held_out(self, best: Trial, res, current_res) -> tuple[float, float]:
         """(RSS without, RSS with the effect) on the held-out time blocks, each model refitted on
         the other blocks from its fit on all the data."""
@@ -71,8 +76,12 @@ class HeldOutChecks:
             test = Residuals(r.model, self.experiments, params, r.theta0, self.sigma, rows="test")
             v = test.vector(test.predictions(got.values))
             return float(v @ v)
+        key = self._round_key(current_res)
+        if self._without_blocks.get("key") == key:
+            return self._without_blocks["rss"], held_out_rss((res, best.result.values))
         out = _each(held_out_rss, [(current_res, self.after_.values), (res, best.result.values)],
                     self.runner.workers)
+        self._without_blocks = {"key": key, "rss": out[0]}
         return out[0], out[1]
 
     def _held_out_records(self, trial: Trial, res, current_res) -> dict:
@@ -88,7 +97,7 @@ class HeldOutChecks:
             test = Residuals(r.model, [exps[k]], params, r.theta0, self.sigma)
             v = test.vector(test.predictions(got.values))
             return float(v @ v)
-        key = id(current_res)   # the model without it is the same for every candidate of a round
+        key = self._round_key(current_res)
         if self._without_records.get("key") != key:
             base = _each(predicted, [((current_res, self.after_.values), k) for k in range(len(exps))],
                          self.runner.workers)

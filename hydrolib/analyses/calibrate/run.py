@@ -133,9 +133,10 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     payload["sensor"] = sensor
     payload["error_as_written"] = error_summary(model, exps, as_written) if all(p is not None for p in as_written) else None
     payload["reaches_noise"] = _reaches_noise(payload["error_after"], payload["noise"])
+    payload["inert"] = [f"{c.component}.{c.effect}" for c in sel.inert_]
     payload["verdict"] = verdict(sel, payload["error_before"], payload["error_after"], payload["reaches_noise"],
                                  payload["error_as_written"]) + input_noise_words(payload["input_noise"]) + \
-        sensor_words(sensor)
+        sensor_words(sensor) + inert_words(payload["inert"])
     write_json(out / "calibration.json", payload)
     return payload
 
@@ -341,6 +342,16 @@ def _check_effects(model, effects) -> None:
 def _reaches_noise(e_after, noise) -> bool:
     """The fit reaches the data: every signal's RMS within twice its noise level σ."""
     return all(s["rms"] <= 2.0 * noise[n]["value"] for n, s in e_after["signals"].items() if n in noise)
+
+
+def inert_words(names: list[str]) -> str:
+    """The candidates not tried because nothing they act on reaches a compared output."""
+    if not names:
+        return ""
+    return (f" Not tried: {', '.join(names)} move{'s' if len(names) == 1 else ''} no compared output on these data, "
+            "anywhere in {} range (what {} act{} on is imposed by the data or never reaches the outputs).".format(
+                "its" if len(names) == 1 else "their", "it" if len(names) == 1 else "they",
+                "s" if len(names) == 1 else ""))
 
 
 def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import itertools
 
-from .candidates import RIVAL, THRESHOLD, Candidate, Trial, _wanted, at_bound, bic, candidates, with_values
+from .candidates import RIVAL, THRESHOLD, Candidate, Trial, _wanted, at_bound, bic, candidates, inert, with_values
 from .evidence import inclusion_probability, structured, white_at_noise
 from .fit import FitParam, Residuals, fit
 from .heldout import HeldOutChecks
@@ -34,7 +34,8 @@ class EffectSelection(HeldOutChecks, SparseStage):
     Configuration in the constructor, work in `fit(experiments)`, results with a trailing
     underscore: before_/after_ (FitResult), theta_before_/theta_after_, selected_ (Candidates),
     trials_ (every refit, all rounds), bic_before_, n_eff_before_, white_after_ (the rounds after
-    which every residual was white at the noise, None if they ended otherwise).
+    which every residual was white at the noise, None if they ended otherwise), inert_ (the
+    candidates that move no compared output on these data: not tried).
     effects: "auto" (the whole catalogue), "none", or a list of "component.effect" to try.
     """
 
@@ -61,15 +62,21 @@ class EffectSelection(HeldOutChecks, SparseStage):
         self.theta_before_ = self.theta_after_ = res.theta(base.values)
         self.bic_before_, self.n_eff_before_ = bic(base.rss, base.n, n_eff, len(self.params)), n_eff
         self.selected_, self.trials_ = [], []
-        self._without_records = {}
+        self._without_records, self._without_blocks = {}, {}
         self._first = {p.name: p.start for p in self.params}   # declared (or small-effect) starts
         current_res, current_bic = res, self.bic_before_
         self.white_after_ = None
+        # effects that cannot act on these data are named, not tried (the circuit's structure, not a
+        # round's fit, makes them inert: probed once)
+        self.inert_ = inert(res, base.values, [c for c in candidates(self.model, self.theta_after_)
+                                               if _wanted(c, self.effects)])
+        skip = {c.switch for c in self.inert_}
         for rnd in range(1, 20):
             if white_at_noise(self.after_.segments):
                 self.white_after_ = rnd - 1     # rounds it took: nothing is left for an effect to explain
                 break
-            pool = [c for c in candidates(self.model, self.theta_after_) if _wanted(c, self.effects)]
+            pool = [c for c in candidates(self.model, self.theta_after_)
+                    if _wanted(c, self.effects) and c.switch not in skip]
             if not pool:
                 break
             trials = self._try_all([self._try(c, current_res, n_eff, current_bic, rnd) for c in pool])
