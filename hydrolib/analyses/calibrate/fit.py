@@ -125,10 +125,12 @@ class FitResult:
 
 
 def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = None,
-        also_from: list | None = None, loss: str = "soft_l1") -> FitResult:
+        also_from: list | None = None, loss: str = "soft_l1", parallel: bool = False) -> FitResult:
     """Best of `starts` robust fits: the declared values first, then random points in the bounds,
     then any parameter sets in `also_from` (SI). loss="linear": plain least squares, the estimator
-    the BIC's RSS judges (the sparse term uses it: a robust loss may trade RSS for its own cost)."""
+    the BIC's RSS judges (the sparse term uses it: a robust loss may trade RSS for its own cost).
+    parallel: the starts on threads of their own (each is deterministic and the first best is kept,
+    so the result is the serial one); for a fit that no other thread pool is running."""
     if not res.params:
         preds = res.predictions([])
         r = res.vector(preds)
@@ -136,6 +138,28 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
     scale = np.array([p.scale for p in res.params])
     lo, hi = np.array([p.lo for p in res.params]) / scale, np.array([p.hi for p in res.params]) / scale
     x0s = _starts(res.params, scale, lo, hi, starts, seed, also_from)
+    one = lambda x0: _local_fit(res, x0, scale, lo, hi, loss)   # noqa: E731
+    if parallel and len(x0s) > 1:
+        import os
+        from ...compile.csolver import map_threads
+        runs = map_threads(one, x0s, os.cpu_count() or 1, pool="starts")
+    else:
+        runs = [one(x0) for x0 in x0s]
+    best, nfev = None, 0
+    for r, rss, jac, n in runs:
+        nfev += n
+        if best is None or rss < best[1]:
+            best = (r, rss, jac)
+    r, rss, jac = best
+    values = r.x * scale
+    preds = res.predictions(values)
+    j = jac(r.x)
+    return FitResult(res.params, values, _stderr(j, rss, res.n, n_eff) * scale, rss, res.n, nfev,
+                     bool(r.success), preds, res.segments(preds), j, scale)
+
+
+def _local_fit(res: Residuals, x0, scale, lo, hi, loss):
+    """One robust local fit from x0 (scaled): (scipy's result, its RSS, its Jacobian, evaluations)."""
     memo: dict[bytes, np.ndarray] = {}
 
     def fun(x):
@@ -152,21 +176,10 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
         cols = res.batch([(x + h[j] * np.eye(len(x))[j]) * scale for j in range(len(x))])
         return np.column_stack([(c - f0) / h[j] for j, c in enumerate(cols)])
 
-    best, nfev = None, 0
-    for x0 in x0s:
-        r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=loss, f_scale=3.0,
-                          x_scale="jac", xtol=1e-8, ftol=1e-8, gtol=1e-8, max_nfev=60)
-        raw = fun(r.x)
-        rss = float(raw @ raw)
-        nfev += int(r.nfev) + int(r.njev or 0) * len(x0)
-        if best is None or rss < best[1]:
-            best = (r, rss)
-    r, rss = best
-    values = r.x * scale
-    preds = res.predictions(values)
-    j = jac(r.x)
-    return FitResult(res.params, values, _stderr(j, rss, res.n, n_eff) * scale, rss, res.n, nfev,
-                     bool(r.success), preds, res.segments(preds), j, scale)
+    r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=loss, f_scale=3.0,
+                      x_scale="jac", xtol=1e-8, ftol=1e-8, gtol=1e-8, max_nfev=60)
+    raw = fun(r.x)
+    return r, float(raw @ raw), jac, int(r.nfev) + int(r.njev or 0) * len(x0)
 
 
 def _starts(params, scale, lo, hi, starts, seed, also_from) -> list[np.ndarray]:

@@ -55,7 +55,7 @@ class EffectSelection(HeldOutChecks, SparseStage):
     def _fit(self, experiments) -> "EffectSelection":
         self.experiments = experiments
         res = Residuals(self.model, experiments, self.params, self.theta0.copy(), self.sigma)
-        base = fit(res, starts=self.starts, seed=self.seed)
+        base = fit(res, starts=self.starts, seed=self.seed, parallel=True)
         n_eff = n_effective(base.segments)
         base.with_n_eff(n_eff)
         self.before_ = self.after_ = base
@@ -168,7 +168,7 @@ class EffectSelection(HeldOutChecks, SparseStage):
         k = len(best.candidate.params)
         declared = self._declared(res.params)
         mixed = declared[:len(declared) - k] + list(best.result.values[len(declared) - k:])
-        polished = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=[declared, mixed])
+        polished = fit(res, starts=1, seed=self.seed, n_eff=n_eff, also_from=[declared, mixed], parallel=True)
         if polished.rss < best.result.rss:
             best.result = polished
             best.bic = bic(polished.rss, polished.n, n_eff, len(res.params))

@@ -125,7 +125,7 @@ def _one_signal(model, exps, params, theta, sigma, threshold, seed, signal):
     plain = Residuals(model, exps, params, theta.copy(), sigma)
     base = fit(plain, starts=1, seed=seed)
     shifted = _offset_residuals(plain, signal)
-    got = fit(shifted, starts=1, seed=seed, also_from=[base.values])
+    got = fit(shifted, starts=1, seed=seed, also_from=[base.values], parallel=True)
     unit = model.spec.outputs[signal].unit if signal in model.spec.outputs else ""
     if any(p is None for p in base.preds + got.preds):   # a run failed: nothing to read offsets from
         return {"unit": unit, "taken": False, "why": "a simulation of the declared model failed on these records"}, None
