@@ -96,3 +96,34 @@ def test_effects_that_cannot_reach_the_force_are_named_and_not_tried(tmp_path):
     assert not tried & dead
     assert {"cylinder.viscous_friction", "cylinder.stribeck", "cylinder.direction_friction"} <= tried
     assert "Not tried: " in cal["verdict"] and "no compared output" in cal["verdict"]
+
+
+def test_a_seal_declared_with_a_smooth_transition_gives_the_tanh_law_and_the_ramp_at_its_limits(tmp_path):
+    """transition: tanh (the bundled seal bench's) gives F = A·p + F_s·tanh(ṡ/v_0), written here, on
+    a driven rod; transition: ramp (eq. 8, the default) gives F_s·clip(ṡ/v_0, ±1). Both are ±F_s
+    once |ṡ| ≫ v_0 and rise as F_s·ṡ/v_0 from rest."""
+    import re as _re
+
+    from hydrolib.analyses.calibrate.data import load_experiments
+    from hydrolib.analyses.calibrate.compare import predict
+    from hydrolib.loading import load_model
+    rec = seal_record(tmp_path / "seal.csv", 3.0, 0)
+    text = (CIRCUITS / "seal_friction.yaml").read_text()
+    for law, shape in (("tanh", np.tanh), ("ramp", lambda x: np.clip(x, -1.0, 1.0))):
+        path = tmp_path / f"{law}.yaml"
+        path.write_text(_re.sub(r"transition: tanh", f"transition: {law}", text))
+        model = load_model(path)[0]
+        exp = load_experiments(model, [rec])[0]
+        pred, _ = predict(model, exp, model.theta())
+        d = np.genfromtxt(rec, delimiter=",", names=True)
+        v = exp.inputs["v"][1]                       # the speed the circuit is driven by
+        area = math.pi / 4 * 25e-3 ** 2
+        f_s, v0 = 5.0, 1e-3                          # the file's static friction and v_0
+        own = area * d["p_bar"] * 1e5 + f_s * shape(v / v0)   # the drive runs the laser's s inwards:
+        assert np.max(np.abs(pred["F"] - own)) < 1e-6 * np.max(np.abs(own))   # orientation -1 in the file
+        fast = np.abs(v) > 20 * v0
+        assert np.allclose(np.abs(pred["F"][fast] - area * d["p_bar"][fast] * 1e5), f_s, atol=1e-6)
+        slow = np.abs(v) < 0.05 * v0                 # from rest: F_s·ṡ/v_0 within 0.1 % (tanh x ≈ x)
+        assert slow.sum() > 5
+        assert np.allclose(pred["F"][slow] - area * d["p_bar"][slow] * 1e5, f_s * v[slow] / v0,
+                           atol=1e-3 * f_s * 0.05 + 1e-9)

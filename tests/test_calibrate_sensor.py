@@ -3,8 +3,9 @@ record of a force sensor is proposed, fitted, reported and taken out of the data
 effect is chosen; it is refused where a fitted parameter makes the same level (a piston area at a
 record's constant pressure); `hydro compare` predicts a new record as zeroed and with the offset
 read at its standstill. The records are written here from the physical description of a seal
-bench (own formulas: F = A·p + F_c·clip(ṡ/v_0, ±1) + b, the chamber held at p, the rod driven by a
-sine after a rest), not by hydrolib's kernels."""
+bench (own formulas: F = A·p + F_c·tanh(ṡ/v_0) + b, the chamber held at p, the rod driven by a
+sine after a rest; tanh as the bundled seal bench declares its friction's transition), not by
+hydrolib's kernels."""
 import json
 import math
 import re
@@ -34,7 +35,7 @@ def seal_record(path, p_bar: float, offset: float, seed: int, rest: float = 0.5,
     s = np.where(moving, 15e-3 * (1.0 - np.cos(w * (t - rest))), 0.0)
     s_dot = np.where(moving, 15e-3 * w * np.sin(w * (t - rest)), 0.0)
     p = np.full_like(t, p_bar * 1e5)
-    f = math.pi / 4 * BORE ** 2 * p + F_C * np.clip(s_dot / V0, -1.0, 1.0) + offset + rng.normal(0.0, NOISE, t.size)
+    f = math.pi / 4 * BORE ** 2 * p + F_C * np.tanh(s_dot / V0) + offset + rng.normal(0.0, NOISE, t.size)
     rows = "\n".join(f"{a:.3f},{b * 1e3:.5f},{c / 1e5:.5f},{d:.5f}" for a, b, c, d in zip(t, s, p, f))
     path.write_text("time [s],s [mm],p [bar],F [N]\n" + rows + "\n")
     return path

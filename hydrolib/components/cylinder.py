@@ -22,12 +22,27 @@ def cylinder_chambers(s, d_p, d_r, h, v_dead_a, v_dead_b):
     return a_p, phi, v1, v2
 
 
-def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end):
-    """Rod force along extension [N]: F_h minus friction (eq. 8-9), plus the end stops. The
-    friction effects are kernels of their own, subtracted after it in the emitted code (each
-    switched by its th entry), so that an effect adds a call and never widens this signature."""
+TRANSITIONS = ("ramp", "tanh")   # how friction turns through zero speed: eq. 8's ramp, or smoothly
+
+
+def friction_direction(v, v0, smooth):
+    """The friction's direction, ±1 once the rod moves faster than about v_0: eq. 8's ramp
+    sat(v/v_0) (smooth = 0), or tanh(v/v_0) (smooth = 1). The paper's v_0 is a numerical device
+    (eq. 8: "to avoid computation difficulties"); a real seal turns its friction through zero speed
+    smoothly (its lips deform before they slide), and on the O-ring bench's records the smooth
+    law predicts other pressures better (README). Every friction term takes this one value."""
+    if smooth > 0.5:
+        return math.tanh(v / v0)
+    return sat(v, v0)
+
+
+def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, d, k_end, c_end):
+    """Rod force along extension [N]: F_h minus friction (eq. 8-9) in the direction d
+    (friction_direction), plus the end stops. The friction effects are kernels of their own,
+    subtracted after it in the emitted code (each switched by its th entry), so that an effect
+    adds a call and never widens this signature."""
     f_h = (p_a - phi * p_b) * a_p
-    f = f_h - (f_s + c_p * abs(f_h)) * sat(v, v0)
+    f = f_h - (f_s + c_p * abs(f_h)) * d
     if s < 0.0:
         f += max(0.0, -k_end * s - c_end * v)
     elif s > h:
@@ -35,42 +50,42 @@ def cylinder_force(p_a, p_b, s, v, a_p, phi, h, f_s, c_p, v0, k_end, c_end):
     return f
 
 
-def load_friction(on, p_a, p_b, a_p, phi, v, v0, c):
-    """The pressure_friction effect [N along the motion]: c·|F_h|·sat(v/v_0), eq. 9's load-grown
-    friction on top of the declared C_p. 0 when off."""
+def load_friction(on, p_a, p_b, a_p, phi, d, c):
+    """The pressure_friction effect [N along the motion]: c·|F_h|·d, eq. 9's load-grown friction
+    on top of the declared C_p. 0 when off."""
     if on < 0.5:
         return 0.0
-    return c * abs((p_a - phi * p_b) * a_p) * sat(v, v0)
+    return c * abs((p_a - phi * p_b) * a_p) * d
 
 
-def stribeck_friction(on, v, v0, f_st, v_st):
-    """The stribeck effect [N along the motion]: F_st·exp(-(v/v_s)²)·sat(v/v_0), extra friction a
-    seal shows near standstill (breakaway) and loses with speed. 0 when off."""
+def stribeck_friction(on, v, d, f_st, v_st):
+    """The stribeck effect [N along the motion]: F_st·exp(-(v/v_s)²)·d, extra friction a seal
+    shows near standstill (breakaway) and loses with speed. 0 when off."""
     if on < 0.5:
         return 0.0
     x = v / v_st
-    return f_st * math.exp(-x * x) * sat(v, v0)
+    return f_st * math.exp(-x * x) * d
 
 
-def direction_friction(on, v, v0, d):
-    """The direction_friction effect [N against extension]: Δ·|sat(v/v_0)|, friction larger by 2Δ
+def direction_friction(on, d, delta):
+    """The direction_friction effect [N against extension]: Δ·|d|, friction larger by 2Δ
     extending than retracting (F + Δ one way, F − Δ the other); it vanishes at rest and does not
     flip with v. (Checked against tests/independent.py's crane, whose seal is written by its
     difference: 2 kN between the directions is Δ = 1 kN.) 0 when off."""
     if on < 0.5:
         return 0.0
-    return d * abs(sat(v, v0))
+    return delta * abs(d)
 
 
-def pressure_law_friction(on, p_a, p_b, a_p, phi, v, v0, c, n):
-    """The pressure_law effect [N, along the motion]: C·F_ref·(|F_h|/F_ref)^n·sat(v), eq. 9's
+def pressure_law_friction(on, p_a, p_b, a_p, phi, d, c, n):
+    """The pressure_law effect [N, along the motion]: C·F_ref·(|F_h|/F_ref)^n·d, eq. 9's
     C_p·|F_h| with the load growing the friction as a power n: n = 1 is eq. 9 itself, n < 1 a
     seal whose contact grows slower than the pressure on it (an O-ring's). 0 when off.
     F_ref = 1 kN (chosen; a kernel's constants are written in it: the generated code has no globals)."""
     if on < 0.5:
         return 0.0
     x = abs((p_a - phi * p_b) * a_p)
-    return c * 1000.0 * (x / 1000.0) ** n * sat(v, v0)
+    return c * 1000.0 * (x / 1000.0) ** n * d
 
 
 # friction_terms: each coefficient in N at the scales 0.1 m/s and 100 bar; the names are what the
@@ -89,10 +104,10 @@ FRICTION_TERMS = (
 )
 
 
-def friction_terms(v, v0, p_a, p_b, c, k):
+def friction_terms(v, d, p_a, p_b, c, k):
     """The friction_terms effect: Σ c_k·shape_k(v, p̄) [N] along the motion (subtracted from the rod
-    force like any friction); c[k:k+10] are the coefficients in FRICTION_TERMS order."""
-    d = sat(v, v0)
+    force like any friction), sat(v) in the shapes being the friction's direction d;
+    c[k:k+10] are the coefficients in FRICTION_TERMS order."""
     x = v / 0.1                      # speed at the 0.1 m/s scale
     pm = 0.5 * (p_a + p_b) / 1e7     # mean chamber pressure at the 100 bar scale
     a1 = v / 0.001
@@ -124,7 +139,9 @@ def leakage_terms(dp, v, v0, c, k):
 @register
 class Cylinder(Component):
     type = "cylinder"
-    doc = "Double-acting cylinder; piston side A, rod side B (eq. 8-11). s from fully retracted."
+    doc = ("Double-acting cylinder; piston side A, rod side B (eq. 8-11). s from fully retracted. "
+           "transition: ramp (eq. 8, the default) or tanh (friction turning smoothly through zero speed).")
+    choices = {"transition": TRANSITIONS}
     ports = (
         Port("piston", HYDRAULIC, "piston-side chamber (p2 in the paper)"),
         Port("rod", HYDRAULIC, "rod-side chamber (p3)"),
@@ -175,10 +192,10 @@ class Cylinder(Component):
                tuple(Param(n, "flow", 0.0, doc, -1.0, 1.0) for n, doc in LEAKAGE_TERMS),
                reveal="hold at several pressures and measure the drift", candidate=False, sparse=True),
     )
-    kernels = (cylinder_chambers, cylinder_force, load_friction, stribeck_friction, direction_friction,
+    kernels = (cylinder_chambers, friction_direction, cylinder_force, load_friction, stribeck_friction, direction_friction,
                pressure_law_friction, friction_terms, leakage_terms)
     classical_law = ("static_friction", "pressure_friction", "friction_velocity")
-    classical_law_doc = "F = F_h − (F_s + C_p·|F_h|)·sat(v/v_0), eq. 8-9 (F_s, C_p, v_0 fitted)"
+    classical_law_doc = "F = F_h − (F_s + C_p·|F_h|)·d(v/v_0), eq. 8-9 (F_s, C_p, v_0 fitted; d the file's transition)"
     assumptions = ("Cylinder friction as eq. 8-9: static plus pressure-dependent, smoothed over v_0; no Stribeck "
                    "effect. End stops are a stiff spring-damper (reference page).",)
 
@@ -201,24 +218,24 @@ class Cylinder(Component):
         e.volume("rod", v2)
         e.flow("piston", f"-{a_p} * {v} - {q_leak}")
         e.flow("rod", f"{phi} * {a_p} * {v} + {q_leak}")
-        v0 = e.th("friction_velocity")
+        smooth = "1.0" if self.choice.get("transition") == "tanh" else "0.0"   # a word of the file
+        d = e.call(friction_direction, v, e.th("friction_velocity"), smooth)
         f = e.call(cylinder_force, p_a, p_b, s, v, a_p, phi, e.th("stroke"), e.th("static_friction"),
-                   e.th("pressure_friction"), v0, e.th("end_stop_stiffness"), e.th("end_stop_damping"))
+                   e.th("pressure_friction"), d, e.th("end_stop_stiffness"), e.th("end_stop_damping"))
         for effect, term in (   # each friction effect its own kernel, 0 while it is off
                 ("viscous_friction", f"{e.on('viscous_friction')} * {e.th('viscous_friction.coefficient')} * {v}"),
-                ("pressure_friction", e.call(load_friction, e.on("pressure_friction"), p_a, p_b, a_p, phi, v, v0,
+                ("pressure_friction", e.call(load_friction, e.on("pressure_friction"), p_a, p_b, a_p, phi, d,
                                              e.th("pressure_friction.coefficient"))),
-                ("stribeck", e.call(stribeck_friction, e.on("stribeck"), v, v0, e.th("stribeck.breakaway"),
+                ("stribeck", e.call(stribeck_friction, e.on("stribeck"), v, d, e.th("stribeck.breakaway"),
                                     e.th("stribeck.speed"))),
-                ("direction_friction", e.call(direction_friction, e.on("direction_friction"), v, v0,
+                ("direction_friction", e.call(direction_friction, e.on("direction_friction"), d,
                                               e.th("direction_friction.difference")))):
             f = e.local(f"f_{effect}", f"{f} - {term}")
-        law = e.call(pressure_law_friction, e.on("pressure_law"), p_a, p_b, a_p, phi, v, e.th("friction_velocity"),
+        law = e.call(pressure_law_friction, e.on("pressure_law"), p_a, p_b, a_p, phi, d,
                      e.th("pressure_law.coefficient"), e.th("pressure_law.exponent"))
         f = e.local("f_law", f"{f} - {law}")
         if e.emits("friction_terms"):   # only a circuit that uses the sum carries its code
-            terms = e.call(friction_terms, v, e.th("friction_velocity"), p_a, p_b, "th",
-                           e.index("friction_terms.coulomb"))
+            terms = e.call(friction_terms, v, d, p_a, p_b, "th", e.index("friction_terms.coulomb"))
             f = e.local("f_terms", f"{f} - {e.on('friction_terms')} * {terms}")
         e.force("mech", f)
         e.sig_out("position", s)
@@ -226,6 +243,10 @@ class Cylinder(Component):
         e.record("force", f, "force")
         e.record("position", s, "length")
         e.record("velocity", v, "velocity")
+
+    def _direction(self, v: float) -> float:
+        """friction_direction at speed v, as this cylinder's file declares its transition."""
+        return friction_direction(v, self.values["friction_velocity"], float(self.choice.get("transition") == "tanh"))
 
     def term_scale(self, effect) -> float:
         """friction_terms: the declared static friction, or the force of 1 bar on the piston.
@@ -256,7 +277,7 @@ class Cylinder(Component):
         pm = float(np.median(0.5 * (self.port_pressure(sol, "piston") + self.port_pressure(sol, "rod"))))
         c = [value(n) for n, _ in FRICTION_TERMS]
         v = np.linspace(np.min(vs), np.max(vs), 401)
-        g = np.array([friction_terms(x, self.values["friction_velocity"], pm, pm, c, 0) for x in v])
+        g = np.array([friction_terms(x, self._direction(x), pm, pm, c, 0) for x in v])
         return "velocity", v, g, f"{self.name} speed v [m/s]", "friction beyond the catalogue [N]", "force"
 
     def implausible(self, effect, value, sol) -> str:
@@ -282,7 +303,7 @@ class Cylinder(Component):
         if moving.size == 0:
             return ""
         p = 0.0   # the pressure shapes at zero pressure: the least friction they give
-        g = np.array([friction_terms(x, v0, p, p, c, 0) for x in moving]) * np.sign(moving)
+        g = np.array([friction_terms(x, self._direction(x), p, p, c, 0) for x in moving]) * np.sign(moving)
         worst = int(np.argmin(g))
         if self.values["static_friction"] + g[worst] < 0:
             return (f"the friction would push along the motion at {moving[worst]:.3g} m/s "
