@@ -123,7 +123,7 @@ def test_a_seal_declared_with_a_smooth_transition_gives_the_tanh_law_and_the_ram
         assert np.max(np.abs(pred["F"] - own)) < 1e-6 * np.max(np.abs(own))   # orientation -1 in the file
         fast = np.abs(v) > 20 * v0
         assert np.allclose(np.abs(pred["F"][fast] - area * d["p_bar"][fast] * 1e5), f_s, atol=1e-6)
-        slow = np.abs(v) < 0.05 * v0                 # from rest: F_s·ṡ/v_0 within 0.1 % (tanh x ≈ x)
+        slow = np.abs(v) < v0                        # from rest both rise as F_s·ṡ/v_0 (tanh x = x − x³/3 …)
         assert slow.sum() > 5
-        assert np.allclose(pred["F"][slow] - area * d["p_bar"][slow] * 1e5, f_s * v[slow] / v0,
-                           atol=1e-3 * f_s * 0.05 + 1e-9)
+        x = v[slow] / v0
+        assert np.all(np.abs(pred["F"][slow] - area * d["p_bar"][slow] * 1e5 - f_s * x) <= f_s * np.abs(x) ** 3 / 3 + 1e-6)

@@ -246,7 +246,11 @@ def test_friction_terms_vanish_at_rest_and_the_symmetric_shapes_turn_with_the_mo
     symmetric shapes flip with v, the two direction shapes do not; each reads its own coefficient."""
     import numpy as np
 
-    from hydrolib.components.cylinder import FRICTION_TERMS, friction_terms
+    from hydrolib.components.cylinder import FRICTION_TERMS, friction_terms as terms
+    from hydrolib.regularize import sat
+
+    def friction_terms(v, v0, p_a, p_b, c, k):   # as the cylinder emits it: the direction of eq. 8
+        return terms(v, sat(v, v0), p_a, p_b, c, k)
     rng = np.random.default_rng(3)
     th = np.concatenate([[7.0, 7.0], rng.normal(0, 100, len(FRICTION_TERMS))])   # read from offset 2
     for p in (0.0, 50e5, 200e5):
@@ -265,13 +269,15 @@ def test_friction_terms_vanish_at_rest_and_the_symmetric_shapes_turn_with_the_mo
 def _rod_force(v, p_a=80e5, p_b=10e5, **on):
     """The rod force at mid stroke, a 63/36 mm cylinder, F_s 500 N, C_p 0.02, as the cylinder emits
     it: cylinder_force less each friction effect's own kernel; effects given by name."""
-    from hydrolib.components.cylinder import cylinder_force, direction_friction, load_friction, stribeck_friction
+    from hydrolib.components.cylinder import (cylinder_force, direction_friction, friction_direction, load_friction,
+                                              stribeck_friction)
     e = {"visc_on": 0.0, "visc_b": 2e4, "pf_on": 0.0, "pf_c": 0.03, "st_on": 0.0, "st_f": 2e3, "st_v": 0.02,
          "dir_on": 0.0, "dir_d": 1e3, **on}
     a_p, phi, v0 = 0.25 * np.pi * 0.063 ** 2, 1 - (36 / 63) ** 2, 0.005
-    f = cylinder_force(p_a, p_b, 0.5, v, a_p, phi, 1.0, 500.0, 0.02, v0, 1e9, 1e6)
-    return (f - e["visc_on"] * e["visc_b"] * v - load_friction(e["pf_on"], p_a, p_b, a_p, phi, v, v0, e["pf_c"])
-            - stribeck_friction(e["st_on"], v, v0, e["st_f"], e["st_v"]) - direction_friction(e["dir_on"], v, v0, e["dir_d"]))
+    d = friction_direction(v, v0, 0.0)     # eq. 8's ramp, the default transition
+    f = cylinder_force(p_a, p_b, 0.5, v, a_p, phi, 1.0, 500.0, 0.02, d, 1e9, 1e6)
+    return (f - e["visc_on"] * e["visc_b"] * v - load_friction(e["pf_on"], p_a, p_b, a_p, phi, d, e["pf_c"])
+            - stribeck_friction(e["st_on"], v, d, e["st_f"], e["st_v"]) - direction_friction(e["dir_on"], d, e["dir_d"]))
 
 
 FRICTION_EFFECTS = [{"visc_on": 1.0}, {"pf_on": 1.0}, {"st_on": 1.0}, {"dir_on": 1.0}]
