@@ -348,6 +348,8 @@ PRESS = (CIRCUITS / "press.yaml").read_text()
 for name, text in {
     "centre_unknown": swap(LS, "centre: closed", "centre: tandom"),
     "centre_not_a_word": swap(LS, "centre: closed", "centre: [closed]"),
+    "transition_unknown": swap(SEAL, "transition: tanh", "transition: smooth"),
+    "transition_not_a_word": swap(SEAL, "transition: tanh", "transition: 1"),
     "control_unknown": swap(LS, "control: load_sensing", "control: load_sense"),
     "ls_pump_without_ls_line": swap(LS, "ls_line.a, pump.load_sense]", "ls_line.a]"),
     "pump_without_speed": swap(PRESS, " speed: 1500 rpm,", ""),
