@@ -218,8 +218,7 @@ class Cylinder(Component):
         e.volume("rod", v2)
         e.flow("piston", f"-{a_p} * {v} - {q_leak}")
         e.flow("rod", f"{phi} * {a_p} * {v} + {q_leak}")
-        smooth = "1.0" if self.choice.get("transition") == "tanh" else "0.0"   # a word of the file
-        d = e.call(friction_direction, v, e.th("friction_velocity"), smooth)
+        d = e.call(friction_direction, v, e.th("friction_velocity"), repr(self._smooth()))
         f = e.call(cylinder_force, p_a, p_b, s, v, a_p, phi, e.th("stroke"), e.th("static_friction"),
                    e.th("pressure_friction"), d, e.th("end_stop_stiffness"), e.th("end_stop_damping"))
         for effect, term in (   # each friction effect its own kernel, 0 while it is off
@@ -244,9 +243,14 @@ class Cylinder(Component):
         e.record("position", s, "length")
         e.record("velocity", v, "velocity")
 
+    def _smooth(self) -> float:
+        """friction_direction's switch: 1.0 where the file says transition: tanh (a word of the file,
+        written into the generated code as a constant), 0.0 for eq. 8's ramp."""
+        return 1.0 if self.choice.get("transition") == "tanh" else 0.0
+
     def _direction(self, v: float) -> float:
         """friction_direction at speed v, as this cylinder's file declares its transition."""
-        return friction_direction(v, self.values["friction_velocity"], float(self.choice.get("transition") == "tanh"))
+        return friction_direction(v, self.values["friction_velocity"], self._smooth())
 
     def term_scale(self, effect) -> float:
         """friction_terms: the declared static friction, or the force of 1 bar on the piston.

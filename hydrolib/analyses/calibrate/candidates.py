@@ -58,22 +58,27 @@ def candidates(model, theta) -> list[Candidate]:
 INERT = 1e-9   # a candidate that moves no residual by more than this (in σ) anywhere in its range is inert
 
 
+def probe_points(params) -> list[list[float]]:
+    """Each parameter at its start, then at its (finite) minimum and maximum with the others at
+    their starts: where a parameter that moves nothing shows it, in one batch."""
+    start = [p.start for p in params]
+    return [start] + [start[:j] + [v] + start[j + 1:] for j, p in enumerate(params)
+                      for v in (p.lo, p.hi) if np.isfinite(v)]
+
+
 def inert(res: Residuals, values, cands: list[Candidate]) -> list[Candidate]:
     """The candidates that move no compared output on these data, switched on at their start,
     minimum and maximum (the others at `values`): an effect on what the circuit imposes (air in a
     chamber whose pressure the data set, leakage between two imposed pressures). Fitting one
     leaves its parameters free to wander, costs a scan and a fit, and in a pair takes the place of
     one that acts. One batch of simulations per candidate."""
-    base = res.vector(res.predictions(values))
+    base, th0 = res.vector(res.predictions(values)), res.theta(values)
     out = []
     for c in cands:
-        th = res.theta(values)
+        th = th0.copy()
         th[res.model.layout.param_index[c.switch]] = 1.0
         on = Residuals(res.model, res.experiments, list(c.params), th, res.sigma, res.rows)
-        start = [p.start for p in c.params]
-        points = [start] + [start[:j] + [v] + start[j + 1:] for j, p in enumerate(c.params)
-                            for v in (p.lo, p.hi) if np.isfinite(v)]
-        if all(np.max(np.abs(r - base), initial=0.0) <= INERT for r in on.batch(points)):
+        if all(np.max(np.abs(r - base), initial=0.0) <= INERT for r in on.batch(probe_points(c.params))):
             out.append(c)
     return out
 

@@ -296,12 +296,11 @@ def _moves_outputs(model, params, exps) -> None:
     """Every fitted parameter moves a compared output somewhere in its range. One that moves none
     (a friction on a rod whose motion the data prescribe: the drive takes its force) leaves the fit
     free to wander it, and makes every standard error unknown; it is refused at its line."""
+    from .candidates import probe_points
     from .fit import Residuals
     res = Residuals(model, exps, list(params), model.theta(), {n: 1.0 for e in exps for n in e.outputs})
-    start = [p.start for p in params]
     ends = [[v for v in (p.lo, p.hi) if np.isfinite(v)] for p in params]
-    # one batch: the start once, then each parameter at its minimum and maximum, the others at the start
-    r = res.batch([start] + [start[:j] + [v] + start[j + 1:] for j, vs in enumerate(ends) for v in vs])
+    r = res.batch(probe_points(params))   # one batch: the start, then each parameter at its ends
     at = 1
     for p, vs in zip(params, ends):
         moved = [r[i] for i in range(at, at + len(vs))]
@@ -348,10 +347,10 @@ def inert_words(names: list[str]) -> str:
     """The candidates not tried because nothing they act on reaches a compared output."""
     if not names:
         return ""
-    return (f" Not tried: {', '.join(names)} move{'s' if len(names) == 1 else ''} no compared output on these data, "
-            "anywhere in {} range (what {} act{} on is imposed by the data or never reaches the outputs).".format(
-                "its" if len(names) == 1 else "their", "it" if len(names) == 1 else "they",
-                "s" if len(names) == 1 else ""))
+    one = len(names) == 1
+    return (f" Not tried: {', '.join(names)} {'moves' if one else 'move'} no compared output on these data, anywhere "
+            f"in {'its' if one else 'their'} range (what {'it acts' if one else 'they act'} on is imposed by the data "
+            "or never reaches the outputs).")
 
 
 def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
