@@ -137,8 +137,9 @@ class Component:
         """(parameter, message) for values that are each in range but impossible together."""
         return []
 
-    def required_ports(self) -> dict[str, str]:
-        """Optional ports that this instance's choices need connected: port -> why."""
+    def port_rules(self) -> dict[str, tuple[bool, str]]:
+        """Optional ports that this instance's choices need connected (True) or leave unused, so
+        that a connection would be ignored (False): port -> (needed, why)."""
         return {}
 
     def sizing_rules(self) -> list:

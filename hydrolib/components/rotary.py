@@ -259,10 +259,10 @@ class VariablePump(Component):
             return [("margin_pressure", "a load-sensing pump needs its margin pressure")]
         return []
 
-    def required_ports(self):
+    def port_rules(self):
         control = self.choice.get("control", "signal")
         need = {"signal": "command", "load_sensing": "load_sense"}.get(control)
-        return {need: f"control '{control}' reads it"} if need else {}
+        return {need: (True, f"control '{control}' reads it")} if need else {}
 
     schematic_source = True
 

@@ -21,6 +21,9 @@ CENTRES = ("closed", "open", "tandem", "float")                      # ISO 1219 
 # the centre's passages: (P→T, A→T, B→T), open (1) where the centre type has them
 CENTRE_PATHS = {"closed": (0, 0, 0), "open": (1, 1, 1), "tandem": (1, 0, 0), "float": (0, 1, 1)}
 COMPENSATORS = {"none": 0.0, "inlet": 1.0, "flow_sharing": 2.0}      # edge_drops' comp
+# how the LS sense passage opens: fixed (its Cv whatever the spool's opening, the default: the LS
+# line sits (Q_bleed/Cv_s)² under the highest load at every opening) or with the spool (Cv_s·ξ)
+SENSE_PASSAGES = ("fixed", "with_spool")
 
 
 def spool_acceleration(u, y, y_dot, omega, zeta):
@@ -100,11 +103,26 @@ def table_openings(y, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra):
     return pwl(y, v, a_pa, n), pwl(y, v, a_pb, n), pwl(y, v, a_at, n), pwl(y, v, a_bt, n)
 
 
-def load_sense_flow(xi_pa, xi_pb, p_a, p_b, p_ls, cv_s, dp_t):
-    """Flow [m³/s] a flow-sharing section feeds its LS line: from between its inlet edge and its
-    compensator, where the pressure is the fed work port's if that is above p_ls, through a check
-    (so the LS line carries the highest load of the open sections, the way a shuttle chain does)."""
-    return cv_s * (xi_pa * signed_sqrt(max(p_a - p_ls, 0.0), dp_t) + xi_pb * signed_sqrt(max(p_b - p_ls, 0.0), dp_t))
+def load_sense_side(comp, q_e, xi, p_p, p_w, p_ls, cv_s, dp_t, with_spool):
+    """(q_s, q_x) [m³/s] of one side of a load-sensing section (A with ξ_PA, or B with ξ_PB): the
+    flow q_s it feeds its LS line, and what its edge passes beyond its own law q_e for it.
+
+    The sense passage (Cv_s) leaves the fed side after the metering edge, through a check, so the
+    LS line carries the highest load of the open sections, as a shuttle chain does. Flow sharing
+    (comp 2): it leaves between the edge and the compensator, where the pressure is the work
+    port's p_w while the pump is above it, else the pump's (the compensator is shut, a check: that
+    is how the LS line picks a load up from standby). Its flow passes the edge, so the work port
+    gets q_e − q_s, and at least q_s passes the edge (q_x). Uncompensated (comp 0): it leaves the
+    work port itself. The passage opens fully within the first 2 % of the edge's opening (chosen:
+    an LS drilling opens as the spool leaves centre), so the LS line sits (Q_bleed/Cv_s)² under
+    the highest load at every opening; with_spool 1: its Cv is Cv_s·ξ (a family whose LS drilling
+    is metered by the spool, so that drop grows as 1/ξ²).
+    """
+    k = xi if with_spool > 0.5 else min(1.0, max(0.0, 50.0 * xi))
+    p_i = min(p_p, p_w) if comp > 1.5 else p_w
+    q_s = k * cv_s * signed_sqrt(max(p_i - p_ls, 0.0), dp_t)
+    q_x = max(q_e, q_s) - q_e if comp > 1.5 else 0.0
+    return q_s, q_x
 
 
 # edge_terms: each coefficient a flow [m³/s] at the scale Δp = 100 bar across its edge; three shapes
@@ -134,7 +152,9 @@ class Valve43(Component):
         Port("A", HYDRAULIC, "work port A (fed for u > 0)"), Port("B", HYDRAULIC, "work port B (fed for u < 0)"),
         Port("command", SIGNAL, "normalised spool command u in [-1, 1] (eq. 17)", role="in",
              quantity="dimensionless"),
-        Port("LS", HYDRAULIC, "load-sense line of a flow-sharing block (compensator flow_sharing)", optional=True),
+        Port("LS", HYDRAULIC, "load-sense line: fed from the side the spool opens, after its metering edge "
+             "(compensator flow_sharing: needed; none: optional; inlet: refused, it senses its own port)",
+             optional=True),
     )
     params = (
         Param("flow_coefficient", "flow_coefficient", None, "Cv of each edge fully open (eq. 4-6)", 0, 1e-2, "sizing"),
@@ -148,13 +168,14 @@ class Valve43(Component):
               0, 1e-2),
         Param("compensator_pressure", "pressure", 7e5, "p_0 held across the inlet edge by the inlet compensator "
               "(eq. 18)", 0, 1e8),
-        Param("sense_flow_coefficient", "flow_coefficient", 3e-8, "Cv of the passage from a flow-sharing "
-              "section to its LS line (chosen: 0.5 l/min at 1 bar, against an LS bleed of about 0.5 l/min at "
-              "200 bar the LS line sits about 1 bar under the highest load)", 0, 1e-4),
+        Param("sense_flow_coefficient", "flow_coefficient", 3e-8, "Cv_s of the passage from the fed side "
+              "(after the metering edge) to the LS line (chosen: 0.5 l/min at 1 bar; against an LS bleed of "
+              "about 0.5 l/min at 200 bar the LS line sits about 1 bar under the highest load, at every "
+              "opening with sense_passage: fixed)", 0, 1e-4),
         Param("bandwidth", "angular_frequency", 50.0, "spool bandwidth ω_v (eq. 17)", 0.1, 1e4),
         Param("damping", "dimensionless", 0.8, "spool damping ratio ζ (eq. 17)", 0.01, 10),
     )
-    choices = {"centre": CENTRES, "compensator": tuple(COMPENSATORS)}
+    choices = {"centre": CENTRES, "compensator": tuple(COMPENSATORS), "sense_passage": SENSE_PASSAGES}
     datasheet = {"flow_coefficient": ("rated_flow", "rated_pressure_drop")}
     table_key = "edges"
     tables = tuple(Table(edge, EDGE_POINTS, "dimensionless", "dimensionless",
@@ -170,15 +191,19 @@ class Valve43(Component):
                reveal="step the spool to a few fixed openings and measure each edge's flow and pressure drop",
                candidate=False, sparse=True))
     kernels = (spool_acceleration, compensated_pressure, edge_drops, overlap_openings, centre_opening,
-               edge_start, delayed_edge, table_openings, load_sense_flow, edge_term)
+               edge_start, delayed_edge, table_openings, load_sense_side, edge_term)
     figure_signals = (("spool", "spool y", "openings"),)
     assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",
                    "Spool as a 2nd-order system (eq. 17); an inlet compensator holds p_0 across the metering "
                    "edge (eq. 18-19).")
 
-    def required_ports(self):
-        if self.choice.get("compensator") == "flow_sharing":
-            return {"LS": "compensator 'flow_sharing' holds its edges' outlets at the LS line's pressure"}
+    def port_rules(self):
+        compensator = self.choice.get("compensator")
+        if compensator == "flow_sharing":
+            return {"LS": (True, "compensator 'flow_sharing' holds its edges' outlets at the LS line's pressure")}
+        if compensator == "inlet":
+            return {"LS": (False, "compensator 'inlet' senses its own work port (eq. 19) and feeds no LS line; "
+                                  "use compensator: flow_sharing or none on a load-sensing block")}
         return {}
 
     def validate(self):
@@ -266,17 +291,30 @@ class Valve43(Component):
         e.flow("A", f"{q['PA']} - {q['AT']}")
         e.flow("B", f"{q['PB']} - {q['BT']}")
         e.flow("T", f"{q['AT']} + {q['BT']}{' + ' + q_pt if q_pt else ''}")
-        if comp == 2.0 and e.connected("LS"):   # its share of the LS signal, drawn from P
-            q_ls = e.call(load_sense_flow, xi["PA"], xi["PB"], p["A"], p["B"], p_ls,
-                          e.th("sense_flow_coefficient"), e.dp_t())
-            e.flow("P", f"-{q_ls}")
-            e.flow("LS", q_ls)
-            e.record("flow_ls", q_ls, "flow")
+        if e.connected("LS"):   # its share of the LS signal, passed by the fed edge
+            self._sense(e, comp, q, xi, p, p_ls)
         for edge in EDGES:
             e.record(f"flow_{edge.lower()}", q[edge], "flow")
         e.record("flow_pt", q_pt or "0.0", "flow")
         e.record("compensated_pressure", p_comp, "pressure")
         e.record("command", u, "dimensionless")
+
+    def _sense(self, e, comp, q, xi, p, p_ls) -> None:
+        """The LS line's feed from the side the spool opens (load_sense_side), taken from that side's
+        work port and, beyond the edge's law, from P."""
+        with_spool = f"{float(self.choice['sense_passage'] == 'with_spool'):.1f}"
+        q_s = []
+        for edge, port in (("PA", "A"), ("PB", "B")):
+            s, x = e.call(load_sense_side, f"{comp:.1f}", q[edge], xi[edge], p["P"], p[port], p_ls,
+                          e.th("sense_flow_coefficient"), e.dp_t(), with_spool, n=2)
+            if comp == 2.0:
+                e.flow("P", f"-{x}")
+                e.flow(port, f"{x} - {s}")
+            else:
+                e.flow(port, f"-{s}")
+            q_s.append(s)
+        e.flow("LS", " + ".join(q_s))
+        e.record("flow_ls", " + ".join(q_s), "flow")
 
     def _centre(self, e, y, p, q) -> str:
         """The open centre's passages (A→T, B→T added to the return edges in place); P→T's flow,

@@ -414,9 +414,11 @@ class _Builder:
             for port in comp.ports:
                 if not port.optional and (name, port.name) not in seen:
                     self.err(("components", name), f"port '{name}.{port.name}' ({port.doc}) is in no net")
-            for port, why in ({} if name in self.bad_choice else comp.required_ports()).items():
-                if (name, port) not in seen:
+            for port, (needed, why) in ({} if name in self.bad_choice else comp.port_rules()).items():
+                if needed and (name, port) not in seen:
                     self.err(("components", name), f"port '{name}.{port}' is in no net, and {why}")
+                elif not needed and (name, port) in seen:
+                    self.err(("connections", seen[(name, port)]), f"port '{name}.{port}' is connected, but {why}")
         return nets
 
     def port_ref(self, ref, comps, path):
