@@ -35,8 +35,10 @@ def user_errors(fn):
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         warnings.showwarning = _show_warning
+        from hydrolib.results.folder_lock import release_all
         try:
             check_json_path(kwargs.get("json_"))   # before the work, not after it
+            check_not_an_input(kwargs)
             return fn(*args, **kwargs)
         except HydroError as exc:
             for line in str(exc).splitlines():
@@ -46,7 +48,20 @@ def user_errors(fn):
             where = f"{exc.filename}: " if exc.filename else ""
             print(f"error: {where}cannot write or read ({exc.strerror or exc})", file=sys.stderr)
             raise typer.Exit(2)
+        finally:
+            release_all()
     return wrapper
+
+
+def check_not_an_input(kwargs) -> None:
+    """No file a run writes (--json, --fmu) may be a file it reads (the circuit, the data): a
+    slip of the shell would overwrite the input with the result."""
+    inputs = [kwargs.get("circuit"), *(kwargs.get("data") or [])]
+    inputs = {Path(p).resolve(): p for p in inputs if p is not None and Path(p).exists()}
+    for option, path in (("--json", kwargs.get("json_")), ("--fmu", kwargs.get("fmu"))):
+        if path is not None and Path(path).resolve() in inputs:
+            raise HydroError(f"{option} names an input of this run ({inputs[Path(path).resolve()]}); "
+                             "give another file, the input is not overwritten", str(path))
 
 
 def parse_sets(items: list[str] | None) -> dict[str, str]:
@@ -69,6 +84,8 @@ def out_dir(explicit: Path | None, circuit_name: str, sub: str = "") -> Path:
         raise HydroError(f"cannot make the output folder ({exc.strerror})", str(d)) from None
     if not os.access(d, os.W_OK):
         raise HydroError("the output folder is not writable", str(d))
+    from hydrolib.results.folder_lock import folder_lock
+    folder_lock(d)   # held until the command ends (user_errors lets it go): a second run is refused
     return d
 
 

@@ -39,6 +39,9 @@ class Param:
     hi: float = float("inf")
     group: str = "dynamics"
     fit: bool = True      # calibration may fit it (False: a chosen value that data cannot tell)
+    # read when the circuit compiles (a segment count): it fixes the structure, so a value that
+    # arrives after compiling (a tolerance, a variable, an FMU parameter) is refused, never ignored
+    structural: bool = False
 
 
 @dataclass(frozen=True)
@@ -229,8 +232,8 @@ class Component:
         """Own parameters, then every effect's, named `effect.param`, then the effect switches."""
         out = list(cls.params)
         for eff in cls.effects:
-            out += [Param(f"{eff.name}.{p.name}", p.quantity, p.default, p.doc, p.lo, p.hi, "effect", p.fit)
-                    for p in eff.params]
+            out += [Param(f"{eff.name}.{p.name}", p.quantity, p.default, p.doc, p.lo, p.hi, "effect", p.fit,
+                          p.structural) for p in eff.params]
         return out
 
 

@@ -151,3 +151,22 @@ def test_a_fitted_parameter_that_moves_no_output_is_refused_at_its_line(tmp_path
     assert f"seal_lugre.yaml:{line}:" in r.output and "fit 'seal.coulomb_force' moves no compared output (F)" in r.output
     assert "Traceback" not in r.output
 
+
+
+def test_offsets_at_one_pressure_are_told_from_the_bore_by_what_it_does_across_the_records(tmp_path):
+    """Three runs of one stroke at one pressure (3 bar), the bore fitted: the bore's A·p moves
+    every record by the same level, which an offset per record would take whole. Read as the
+    records' differences (offsets that sum to zero), they are the sensor's, and the common level
+    is the bore's: the differences come back within 0.02 N (before, the offsets were refused as
+    'cannot be told from cylinder.piston_diameter')."""
+    offsets = (0.8, -0.3, 0.2)
+    files = [seal_record(tmp_path / f"run_{k}.csv", 3.0, b, seed=10 + k) for k, b in enumerate(offsets)]
+    cal, out = calibrate(tmp_path, bench(tmp_path, fit_diameter=True), files)
+    sensor = cal["sensor"]["F"]
+    assert sensor["taken"], sensor.get("why")
+    assert sensor["common_level"]["with"] == ["cylinder.piston_diameter"]
+    got = [sensor["offsets"][f"run_{k}"] for k in range(3)]
+    assert sum(got) == pytest.approx(0.0, abs=1e-9)
+    mean = sum(offsets) / 3
+    for g, b in zip(got, offsets):
+        assert g == pytest.approx(b - mean, abs=0.02)

@@ -120,3 +120,36 @@ def savgol_slope(x: np.ndarray, n: int, dt: float) -> np.ndarray:
         c2, c1, _ = np.polyfit(tau, window, 2)
         out[rows] = 2.0 * c2 * at + c1
     return out
+
+
+SPIKE_WINDOW = 7      # samples of the running median a spike stands out of (3 either side)
+SPIKE_NOISE = 50.0    # (chosen) times the record's own scatter about that median
+SPIKE_RANGE = 2.0     # (chosen) and twice the signal's robust range (1st to 99th percentile): a real
+                      # peak, however sharp, stays within the range the record spans
+
+
+def worst_spike(x: np.ndarray) -> tuple[int, float] | None:
+    """(index, ratio) of the sample that stands furthest out of its neighbours, where the record's
+    own noise cannot explain it; None where none does.
+
+    A sample is a spike when it leaves the running median of SPIKE_WINDOW samples by more than
+    SPIKE_NOISE times the scatter of the whole record about that median (1.4826·MAD, floored at
+    the record's quantisation step) and by more than SPIKE_RANGE times the signal's robust range:
+    a step or a ramp follows its running median, and a peak however sharp stays within the range
+    the record spans; a torn or corrupt field does neither. ratio is its distance over that scatter."""
+    ok = np.nonzero(np.isfinite(x))[0]
+    v = x[ok]
+    if v.size < 2 * SPIKE_WINDOW:
+        return None
+    h = SPIKE_WINDOW // 2
+    padded = np.concatenate([np.full(h, v[0]), v, np.full(h, v[-1])])
+    med = np.median(np.lib.stride_tricks.sliding_window_view(padded, SPIKE_WINDOW), axis=1)
+    r = np.abs(v - med)
+    steps = np.abs(np.diff(v))
+    quantum = float(steps[steps > 0].min()) if (steps > 0).any() else 0.0
+    scatter = max(1.4826 * float(np.median(r)), quantum, 1e-300)
+    lo, hi = np.percentile(v, [1, 99])
+    k = int(np.argmax(r))
+    if r[k] > SPIKE_NOISE * scatter and r[k] > SPIKE_RANGE * max(hi - lo, 1e-300):
+        return int(ok[k]), float(r[k] / scatter)
+    return None

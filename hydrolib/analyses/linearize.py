@@ -126,6 +126,9 @@ def frequency_response(lin: Linearisation, param: str, output: str, omegas: np.n
     if not targets:
         raise HydroError(f"--input {param!r} is not a parameter of the circuit (a source's value, e.g. "
                          f"'load.force', or a $parameter)", spec.source.filename)
+    if spec.fixed_at_compile(param):
+        raise HydroError(f"--input {param}: a frequency response cannot perturb it: {spec.fixed_at_compile(param)}",
+                         spec.source.filename)
     if output not in spec.outputs:
         raise HydroError(f"--output {output!r} is not a declared output ({', '.join(spec.outputs)})",
                          spec.source.where(("outputs",)))

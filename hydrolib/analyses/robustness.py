@@ -112,6 +112,9 @@ def _tolerance(model, name, body) -> Tolerance:
     info = _param(model, name)
     if info is None:
         raise src.error(path, f"no parameter '{name}' in the circuit (a $parameter or component.param)")
+    fixed = model.spec.fixed_at_compile(name)
+    if fixed:
+        raise src.error(path, f"a tolerance cannot vary it: {fixed}")
     if not isinstance(body, dict) or "distribution" not in body:
         kinds = "; ".join(f"{d} {{{', '.join(a)}}}" for d, a in DISTRIBUTIONS.items())
         raise src.error(path, f"tolerance '{name}' needs a distribution: {kinds}")

@@ -80,6 +80,8 @@ class Sizing:
                 if v not in self.spec.components:
                     raise src.error((*path, key, i), f"'{v}' is not a component of this circuit"
                                     + did_you_mean(v, self.spec.components))
+                if v in value[:i]:
+                    raise src.error((*path, key, i), f"'{v}' is named twice in '{key}': a function runs once")
             return list(value)
         if spec[0] is list:
             if not isinstance(value, list) or not value:
@@ -160,6 +162,7 @@ def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
             raise src.error(("sizing", key), f"unknown sizing input '{key}'"
                             f"{did_you_mean(key, [*INPUTS, *spec.components])} (or a component's name with its own inputs)")
     ctx = Sizing(spec, sec)
+    _read_all(ctx, sec)
     pending = [(c, rule) for c in [spec.fluid, *spec.components.values()] for rule in c.sizing_rules()]
     missing: dict = {}
     while pending:
@@ -179,6 +182,16 @@ def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
     why = [f"{c.name} ({c.type}): {rule.__name__.strip('_').replace('_', ' ')} needs {missing[(c.name, rule.__name__)]}"
            for c, rule in pending]
     return results, list(dict.fromkeys(ctx.notes)), ctx.figures, why   # a note once, for all alike
+
+
+def _read_all(ctx, sec) -> None:
+    """Every input the section gives, read now for its unit and meaning, whether a rule of this
+    circuit reads it or not (a wrong unit is a mistake either way)."""
+    for key, value in sec.items():
+        scoped = key in ctx.spec.components and isinstance(value, dict)
+        for k in (value if scoped else [key]):
+            path = ("sizing", key) if scoped else ("sizing",)
+            ctx.parsed[path + (k,)] = ctx._read(k, value if scoped else sec, path)
 
 
 def _judge(r):

@@ -33,32 +33,76 @@ def read_ratings(model) -> dict[str, float]:
     return out
 
 
-def validity_warnings(sol) -> list[str]:
-    model = sol.model
+CAVITATION_HINT = ("the fluid cannot hold tension; the model has no cavitation, as in the paper: switch on the "
+                   "fluid's cavitation effect (fluid: {effects: {cavitation: {}}})")
+
+
+def _state_pressures(sol):
+    """Per component, its states that are pressures but no net's (a segmented line's inner nodes):
+    (component, [(state name, doc)], pressures over the run, one column each)."""
+    model, lay = sol.model, sol.model.layout
+    groups: dict[str, list[int]] = {}
+    for k, name in enumerate(lay.states):
+        if lay.state_quantity[k] == "pressure" and name not in lay.records:
+            groups.setdefault(name.partition(".")[0], []).append(k)
+    for comp, ks in groups.items():
+        c = model.spec.components.get(comp)
+        docs = {s.name: s.doc for s in (c.states if c is not None else ())}
+        names = [(lay.states[k], docs.get(lay.states[k].partition(".")[2], "")) for k in ks]
+        yield comp, names, sol.y[:, ks]
+
+
+def _net_warnings(sol, ratings) -> list[str]:
     out = []
-    ratings = read_ratings(model)
-    aliases = {sig.ref: name for name, sig in model.spec.outputs.items()}
-    for i, name in enumerate(model.layout.records):
-        if not (name.endswith(".p") and model.layout.record_quantity[i] == "pressure"):
+    aliases = {sig.ref: name for name, sig in sol.model.spec.outputs.items()}
+    for i, name in enumerate(sol.model.layout.records):
+        if not (name.endswith(".p") and sol.model.layout.record_quantity[i] == "pressure"):
             continue
         p = sol.rec[:, i]
         label = f"{name[:-2]} ({aliases[name]})" if name in aliases else name[:-2]
-        bad = p < TENSION
-        if bad.any():
-            t0, t1 = spans(sol.t, bad)
-            out.append(f"{label} below -1 bar from {t0:.1f} s to {t1:.1f} s, minimum {p.min() / 1e5:.0f} bar: "
-                       "the fluid cannot hold tension; the model has no cavitation, as in the paper: switch on "
-                       "the fluid's cavitation effect")
+        out += _tension(sol.t, label, p) + _burst(sol.t, label, p)
         rated = ratings.get(name[:-2])
         if rated is not None and (p > rated).any():
             t0, t1 = spans(sol.t, p > rated)
             out.append(f"{label} above its rating of {rated / 1e5:g} bar from {t0:.1f} s to {t1:.1f} s, maximum "
                        f"{p.max() / 1e5:.4g} bar: what is on that net is overloaded (ratings: in the circuit)")
-        high = p > BURST
-        if high.any():
-            t0, t1 = spans(sol.t, high)
-            out.append(f"{label} above 2000 bar from {t0:.1f} s to {t1:.1f} s, maximum {p.max() / 1e5:.3g} bar: "
-                       "beyond any component's rating; a closed volume keeps being filled, or a stop is hit")
+    return out
+
+
+def _tension(t, label, p) -> list[str]:
+    bad = p < TENSION
+    if not bad.any():
+        return []
+    t0, t1 = spans(t, bad)
+    return [f"{label} below -1 bar from {t0:.1f} s to {t1:.1f} s, minimum {p.min() / 1e5:.0f} bar: {CAVITATION_HINT}"]
+
+
+def _burst(t, label, p) -> list[str]:
+    high = p > BURST
+    if not high.any():
+        return []
+    t0, t1 = spans(t, high)
+    return [f"{label} above 2000 bar from {t0:.1f} s to {t1:.1f} s, maximum {p.max() / 1e5:.3g} bar: "
+            "beyond any component's rating; a closed volume keeps being filled, or a stop is hit"]
+
+
+def _node_warnings(sol) -> list[str]:
+    """One warning per component for its inner pressures: the worst node, and how many more."""
+    out = []
+    for comp, names, p in _state_pressures(sol):
+        for series, worst, test, check in ((p.min(axis=1), int(np.argmin(p.min(axis=0))), p < TENSION, _tension),
+                                           (p.max(axis=1), int(np.argmax(p.max(axis=0))), p > BURST, _burst)):
+            name, doc = names[worst]
+            more = int(test.any(axis=0).sum()) - 1
+            label = f"{name} ({doc})" if doc else name
+            label += f" and {more} more of {comp}'s {len(names)} inner nodes" if more > 0 else ""
+            out += check(sol.t, label, series)
+    return out
+
+
+def validity_warnings(sol) -> list[str]:
+    model = sol.model
+    out = _net_warnings(sol, read_ratings(model)) + _node_warnings(sol)
     for comp in model.spec.components.values():
         out += comp.check(sol)
     return out

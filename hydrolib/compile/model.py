@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import codegen
+from ..errors import HydroError
 
 
 @dataclass
@@ -118,7 +119,10 @@ class CompiledModel:
         th = np.array(self.layout.theta0 if base is None else base, dtype=float)
         for name, v in (values or {}).items():
             for q in self.layout.targets(name):
-                th[self.layout.param_index[q]] = v
+                k = self.layout.param_index[q]
+                if v != self.layout.theta0[k] and getattr(self.layout.params.get(q), "structural", False):
+                    raise HydroError(f"{name} = {v:g}: {self.spec.fixed_at_compile(name)}")
+                th[k] = v
             if name not in self.layout.bindings and name not in self.layout.param_index \
                     and name not in self.spec.parameters:   # a declared parameter no component uses: no-op
                 raise KeyError(f"no parameter '{name}'")

@@ -20,7 +20,9 @@ class _SegmentStates:
     def __get__(self, comp, cls):
         n = 1 if comp is None else int(comp.values.get("segments", 1))
         flows = tuple(State(f"flow_{k}", "flow", f"flow through segment {k} (a→b)", 1e-9, 1e-3) for k in range(n))
-        nodes = tuple(State(f"p_{k}", "pressure", f"pressure between segments {k - 1} and {k}", 10.0, 1e6)
+        where = (lambda k: "") if comp is None or "length" not in comp.values else \
+            (lambda k: f", {k * comp.values['length'] / n:.3g} m from a")
+        nodes = tuple(State(f"p_{k}", "pressure", f"pressure between segments {k - 1} and {k}{where(k)}", 10.0, 1e6)
                       for k in range(1, n))
         return flows + nodes
 
@@ -34,7 +36,7 @@ class TransmissionLine(Component):
         Param("length", "length", None, "length L", 1e-3, 1e4, "sizing"),
         Param("inner_diameter", "length", None, "inner diameter d", 1e-4, 1.0, "sizing"),
         Param("segments", "dimensionless", 1, f"segments N (1 ... {SEGMENTS_MAX}: about 10 per shortest wave to "
-              "resolve; read when the circuit compiles)", 1, SEGMENTS_MAX, fit=False),
+              "resolve; read when the circuit compiles)", 1, SEGMENTS_MAX, fit=False, structural=True),
         Param("kinematic_viscosity", "kinematic_viscosity", 46e-6, "ν of the oil in the line (chosen: ISO VG 46 "
               "at 40 °C) for the laminar friction", 0.0, 1e-2, fit=False),
         Param("initial_pressure", "pressure", 0.0, "pressure along the line at t = 0", -1e5, 1e9, "initial"),

@@ -70,6 +70,23 @@ class CircuitSpec:
     sections: dict[str, Any] = field(default_factory=dict)
     path: Path | None = None
 
+    def fixed_at_compile(self, name: str) -> str:
+        """Why a value for `name` (a circuit parameter or component.param) cannot arrive after the
+        circuit is compiled ("" if it can): it sets a parameter the compiler reads (a structural one)."""
+        if name in self.parameters:
+            quals = [(c, p) for (c, p), cp in self.bindings.items() if cp == name]
+        else:
+            comp, _, param = name.partition(".")
+            quals = [(comp, param)]
+        for comp, param in quals:
+            c = self.fluid if comp == "fluid" else self.components.get(comp)
+            p = next((q for q in c.all_params() if q.name == param), None) if c is not None else None
+            if p is not None and p.structural:
+                via = f" (through {comp}.{param})" if name in self.parameters else ""
+                return (f"'{name}'{via} fixes the circuit's structure when it compiles ({p.doc.split(' (')[0]}); a value "
+                        f"after that would be ignored: give it in the file or with --set, which recompile")
+        return ""
+
 
 def load_circuit(path: str | Path, overrides: dict[str, str] | None = None) -> CircuitSpec:
     src = load(path)
@@ -194,6 +211,9 @@ class _Builder:
                 raise HydroError(f"--set {name}={text}: {x:g} is outside [{p.lo:g}, {p.hi:g}] (SI)", self.src.filename)
             comp.values[param] = x
             self.bindings.pop((comp_name, param), None)
+            for key, message in comp.validate():
+                if key == param:
+                    raise HydroError(f"--set {name}={text}: {message}", self.src.filename)
 
     def unused(self, params) -> None:
         """A declared parameter no component uses changes nothing: say so (a typo in a $name?)."""
@@ -283,6 +303,11 @@ class _Builder:
                 comp.values[cv_name] = float("nan")   # reported: not 'missing' as well
             elif q is not None:
                 comp.values[cv_name] = q / dp ** 0.5  # eq. 6: Cv = Q_nom / sqrt(dp_nom)
+                lo, hi = declared[cv_name].lo, declared[cv_name].hi
+                if not lo <= comp.values[cv_name] <= hi:   # said where the user wrote it, not as the Cv
+                    self.err(path + (q_key,), f"'{q_key}' {q * 6e4:g} l/min gives {cv_name} = "
+                             f"{comp.values[cv_name]:g} (eq. 6: Cv = Q/√Δp), outside [{lo:g}, {hi:g}] (SI)"
+                             + ("; a flow through the valve is above 0" if q <= 0 else ""))
         misspelt = {k for k in body if k not in known}
         for p in cls.params:
             if p.name not in comp.values and isinstance(p.default, str):   # as another parameter

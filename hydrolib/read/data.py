@@ -14,7 +14,13 @@ from ..units import OffsetUnit, _dims, si_factor
 MIN_ROWS = 3   # a data file is a time series: fewer samples cannot be compared with a simulation
 
 
-def read_data(path: str | Path) -> dict[str, tuple[str, np.ndarray]]:
+class Columns(dict):
+    """{name: (unit, values in SI)}, and `lines`: the file's line of each data row (blank lines
+    and the header counted), so that an error names the line an editor shows."""
+    lines: np.ndarray
+
+
+def read_data(path: str | Path) -> Columns:
     """A measured-data CSV: {name: (unit, values in SI)}, with 'time'. NaN (or empty) marks a
     missing value; inf, duplicate columns, a time column in another unit are errors at file:row."""
     from .yamlsrc import decode
@@ -32,7 +38,8 @@ def read_data(path: str | Path) -> dict[str, tuple[str, np.ndarray]]:
         raise HydroError("the data file is empty", str(path))
     names, units = _header(rows[0][1], path)
     values = _values(rows[1:], names, path)
-    out = {}
+    out = Columns()
+    out.lines = np.array([i for i, _ in rows[1:]])
     for j, (n, u) in enumerate(zip(names, units)):
         try:
             k = 1.0 if u in ("-", "") else si_factor(u)
@@ -45,10 +52,10 @@ def read_data(path: str | Path) -> dict[str, tuple[str, np.ndarray]]:
         if big.size:
             raise HydroError(f"column '{n}': {values[big[0], j]:g} {u} is not a plausible measurement",
                              f"{path}:{rows[1:][big[0]][0]}")
-    _check_time(out["time"][1], path)
+    _check_time(out["time"][1], path, out.lines)
     for j, n in enumerate(names[1:], start=1):
         if not np.isfinite(values[:, j]).any():
-            raise HydroError(f"column '{n}' holds no number at all", f"{path}:2")
+            raise HydroError(f"column '{n}' holds no number at all", f"{path}:{out.lines[0]}")
     return out
 
 
@@ -96,12 +103,14 @@ def _values(rows, names, path) -> np.ndarray:
     return values
 
 
-def _check_time(t, path) -> None:
+def _check_time(t, path, lines) -> None:
     if not np.isfinite(t).all():
         i = int(np.nonzero(~np.isfinite(t))[0][0])
-        raise HydroError("column 'time': a missing time", f"{path}:{i + 2}")
+        raise HydroError("column 'time': a missing time", f"{path}:{lines[i]}")
     bad = np.nonzero(~(np.diff(t) > 0))[0]
     if bad.size:
-        raise HydroError(f"column 'time': time does not increase strictly (row {bad[0] + 3})", f"{path}:{bad[0] + 3}")
+        line = lines[bad[0] + 1]
+        raise HydroError(f"column 'time': time does not increase strictly (line {line}, after line "
+                         f"{lines[bad[0]]})", f"{path}:{line}")
     if t[-1] - t[0] > 1e5:
-        raise HydroError(f"column 'time' spans {t[-1] - t[0]:.3g} s; hydro simulates at most 1e5 s", f"{path}:{len(t) + 1}")
+        raise HydroError(f"column 'time' spans {t[-1] - t[0]:.3g} s; hydro simulates at most 1e5 s", f"{path}:{lines[-1]}")

@@ -453,15 +453,17 @@ def _fmu_params(model, values) -> list[tuple[str, list[int]]]:
     """(FMU parameter name, theta slots): circuit parameters, then every component parameter not
     bound to one (a bound one is set through its circuit parameter), and per declared input a switch
     `NAME.from_input` (1: the FMU input drives it, 0: the circuit's own signal, as in hydro simulate)."""
-    lay = model.layout
+    lay, spec = model.layout, model.spec
     out, bound = [], set()
-    for name in model.spec.parameters:
+    for name in spec.parameters:
         targets = [lay.param_index[q] for q in lay.bindings.get(name, [])]
-        if targets:
+        if targets and not spec.fixed_at_compile(name):
             out.append((name, targets))
-            bound |= set(targets)
+        bound |= set(targets)
+    # a structural parameter (a line's segments) is not the host's to set: the FMU is compiled
+    # with it; export again with --set for another value
     for q, i in lay.param_index.items():
-        if i not in bound and not q.endswith(".on") and not q.startswith("input."):
+        if i not in bound and not q.endswith(".on") and not q.startswith("input.") and not spec.fixed_at_compile(q):
             out.append((q, [i]))
     for name, (_, flag) in lay.inputs.items():   # 1: the host drives it; 0 (default): the circuit does
         out.append((f"{name}.from_input", [flag]))

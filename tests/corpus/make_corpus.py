@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import json
+import math
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -550,6 +551,76 @@ for name, args, files, says, code, extra in [
      "below the Coulomb level", 2, {}),
 ]:
     case("machine", name, args, files, says=says, expect=code, **extra)
+
+# --- the machine's surfaces: structural parameters, outliers, inner nodes, sizing, output paths --
+SEGMENTS_BY_NAME = swap(swap(MACHINE, "    segments: 6\n", "    segments: $n_segments\n"), "parameters:\n",
+                        "parameters:\n  n_segments: {value: 6, doc: the hose's segments}\n")
+ROB_SEGMENTS = swap(MACHINE, "  limits:\n", "    hose.segments: {distribution: uniform, min: 2, max: 8}\n  limits:\n")
+OPT_SEGMENTS = swap(SEGMENTS_BY_NAME, "    margin: {min: 12 bar, max: 30 bar}\n",
+                    "    margin: {min: 12 bar, max: 30 bar}\n    n_segments: {values: [2, 4, 8]}\n")
+SEAL_SPARE = swap(swap(SEAL, "calibration:\n  fit:\n", "calibration:\n  fit:\n    spare: {min: 0, max: 2}\n"),
+                  "components:\n", "parameters:\n  spare: {value: 1, doc: declared and never used}\ncomponents:\n")
+SEAL_ROWS = "".join(f"{t / 100:.2f},{10 * math.sin(t / 30):.4f},1.000,{49.75 + 4 * math.cos(t / 30):.4f}\n"
+                    for t in range(400))
+SEAL_HEAD = "time [s],s [mm],p [bar],F [N]\n"
+
+rows = SEAL_ROWS.splitlines()
+rows[200] = rows[200].rsplit(",", 1)[0] + ",1e12"
+SPIKED = SEAL_HEAD + "\n".join(rows) + "\n"
+BLANKS = SEAL_HEAD + "\n" * 60 + "\n".join(r if k != 61 else rows[60] for k, r in enumerate(rows)) + "\n"
+LINE = ("name: long_line\nfluid: {bulk_modulus: 1.0e9 Pa}\ncomponents:\n  src: {type: pressure_source, pressure: 100 bar}\n"
+        "  tank: {type: tank}\n  line: {type: transmission_line, length: 20 m, inner_diameter: 12 mm, segments: 10}\n"
+        "connections:\n  s: [src.out, line.a]\n  e: [line.b, tank.t]\nmetrics: {t_end: 0.3 s}\n")
+SIM = ["simulate", "c.yaml", "--t-end", "0.2", "--out", "out"]
+for name, args, files, says, code, extra in [
+    ("set_segments_not_whole", [*SIM, "--set", "hose.segments=2.5"], {"c.yaml": MACHINE}, "whole number", 2, {"errors": 1}),
+    ("set_segments_whole_recompiles", [*SIM, "--set", "hose.segments=2"], {"c.yaml": MACHINE}, "", 0, {}),
+    ("set_segments_by_circuit_parameter", [*SIM, "--set", "n_segments=2.5"], {"c.yaml": SEGMENTS_BY_NAME},
+     "whole number", 2, {}),
+    ("robustness_tolerance_on_segments", ["robustness", "c.yaml", "--samples", "4", "--out", "out"], {"c.yaml": ROB_SEGMENTS},
+     "fixes the circuit's structure", 2, {"errors": 1, "absent": ["out/evaluations.csv"]}),
+    ("optimize_variable_on_segments", ["optimize", "c.yaml", "--out", "out"], {"c.yaml": OPT_SEGMENTS},
+     "fixes the circuit's structure", 2, {"errors": 1, "absent": ["out/evaluations.csv"]}),
+    ("optimize_option_on_segments", ["optimize", "c.yaml", "--variable", "n_segments=2:8", "--out", "out"],
+     {"c.yaml": SEGMENTS_BY_NAME}, "fixes the circuit's structure", 2, {"errors": 1}),
+    ("linearize_input_segments", ["linearize", "c.yaml", "--input", "hose.segments", "--output", "p_pump", "--out", "out"],
+     {"c.yaml": MACHINE}, "fixes the circuit's structure", 2, {"errors": 1}),
+    ("calibrate_fit_segments", ["calibrate", "c.yaml", "d.csv", "--fit", "hose.segments=2:8", "--out", "out"],
+     {"c.yaml": MACHINE, "d.csv": GOOD_DATA}, "fixes the circuit's structure", 2, {"errors": 1}),
+    ("calibrate_fit_unused_parameter", ["calibrate", "s.yaml", "d.csv", "--out", "out"],
+     {"s.yaml": SEAL_SPARE, "d.csv": SEAL_HEAD + SEAL_ROWS}, "read by no component", 2, {"errors": 1}),
+    ("calibrate_outlier_in_a_record", ["calibrate", "s.yaml", "a.csv", "b.csv", "--out", "out"],
+     {"s.yaml": SEAL, "a.csv": SEAL_HEAD + SEAL_ROWS, "b.csv": SPIKED}, "b.csv:202: column 'F': 1e+12 N", 2,
+     {"errors": 1, "absent": ["out/seal_friction.calibrated.yaml"]}),
+    ("compare_outlier_in_a_record", ["compare", "s.yaml", "b.csv", "--out", "out"],
+     {"s.yaml": SEAL, "b.csv": SPIKED}, "is an outlier", 2, {"errors": 1}),
+    ("duplicate_time_after_blank_lines", ["compare", "s.yaml", "b.csv", "--out", "out"],
+     {"s.yaml": SEAL, "b.csv": BLANKS}, "b.csv:123", 2, {"errors": 1}),
+    ("inner_node_below_tension", ["simulate", "l.yaml", "--out", "out"], {"l.yaml": LINE},
+     "line.p_9 (pressure between segments 8 and 9, 18 m from a) and 6 more", 0, {}),
+    ("sizing_simultaneous_twice", ["size", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(MACHINE, "  efficiency: 0.9\n", "  efficiency: 0.9\n  simultaneous: [lift_cyl, lift_cyl]\n")},
+     "named twice", 2, {"errors": 1}),
+    ("sizing_simultaneous_unknown", ["size", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(MACHINE, "  efficiency: 0.9\n", "  efficiency: 0.9\n  simultaneous: [lift_cyl, lift_cylinder]\n")},
+     "did you mean 'lift_cyl'", 2, {"errors": 1}),
+    ("sizing_input_no_rule_reads_wrong_unit", ["size", "c.yaml", "--out", "out"],
+     {"c.yaml": swap(MACHINE, "  efficiency: 0.9\n", "  efficiency: 0.9\n  accumulator_oil_volume: 35 bar\n")},
+     "expected a volume", 2, {"errors": 1}),
+    ("rated_flow_negative_at_its_key", SIM,
+     {"c.yaml": swap(MACHINE, "jib_valve: {type: valve_4_3, compensator: flow_sharing, centre: closed, rated_flow: 30 l/min",
+                     "jib_valve: {type: valve_4_3, compensator: flow_sharing, centre: closed, rated_flow: -30 l/min")},
+     "components.jib_valve.rated_flow: 'rated_flow' -30 l/min", 2, {"errors": 1}),
+    ("simulate_json_is_the_circuit", [*SIM, "--json", "c.yaml"], {"c.yaml": METER},
+     "--json names an input of this run", 2, {"errors": 1, "absent": ["out/results.csv"]}),
+    ("export_json_is_the_circuit", ["export", "c.yaml", "--fmu", "c.fmu", "--json", "c.yaml"], {"c.yaml": METER},
+     "--json names an input of this run", 2, {"errors": 1, "absent": ["c.fmu"]}),
+    ("export_fmu_is_the_circuit", ["export", "c.yaml", "--fmu", "c.yaml"], {"c.yaml": METER},
+     "--fmu names an input of this run", 2, {"errors": 1}),
+    ("calibrate_json_is_a_record", ["calibrate", "s.yaml", "a.csv", "--json", "a.csv", "--out", "out"],
+     {"s.yaml": SEAL, "a.csv": SEAL_HEAD + SEAL_ROWS}, "--json names an input of this run", 2, {"errors": 1}),
+]:
+    case("surfaces", name, args, files, says=says, expect=code, **extra)
 
 # the cases that are valid input: exit 0 with finite results (a warning at most); all others exit 2
 VALID = {"crane_with_bom_runs", "parameter_unused", "description_html", "unit_ok", "bare_si", "component_param",

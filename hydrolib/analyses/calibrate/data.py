@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import HydroError
-from ..filters import savgol_slope
+from ..filters import savgol_slope, worst_spike
 from ...compile.model import signal_quantity
 from ...read.data import read_data
 from ...units import QUANTITIES, _dims, angle_power
@@ -80,8 +80,25 @@ def load_experiment(model, path) -> Experiment:
     if not outputs:
         raise HydroError(f"no column matches the circuit's outputs ({', '.join(spec.outputs) or 'none declared'})",
                          f"{path}:1")
+    for name in sorted(used - {"time"}):
+        _refuse_spike(path, raw, name)
     ignored = [n for n in raw if n not in used and n not in spec.inputs]
     return Experiment(path.stem, str(path), t, inputs, outputs, ignored, derived)
+
+
+def _refuse_spike(path, raw, name) -> None:
+    """A sample the record's own noise cannot explain (a torn field, a sensor's glitch) would be
+    fitted as if it were the machine: refused at its line, with what to do about it."""
+    unit, x = raw[name]
+    spike = worst_spike(x)
+    if spike is None:
+        return
+    k, ratio = spike
+    from ...units import si_factor
+    shown = x[k] / (1.0 if unit in ("", "-") else si_factor(unit))
+    raise HydroError(f"column '{name}': {shown:.6g} {unit} at {raw['time'][1][k]:.6g} s is an outlier, "
+                     f"{ratio:.3g} times the record's own scatter about its neighbours: a glitch, not the "
+                     "machine; correct the field or leave it empty (a missing value)", f"{path}:{raw.lines[k]}")
 
 
 def _driven_by_data_only(model, sig) -> bool:

@@ -57,52 +57,74 @@ SAME_POINT = 0.01  # records whose means of an input differ by less than this sh
 
 class OffsetResiduals(Residuals):
     """Residuals with each record's mean taken out of the signals in `offset` (its least-squares
-    offset, for the parameters at hand)."""
+    offset, for the parameters at hand); with `zero_mean`, only its departure from the records'
+    mean level, so that the offsets sum to zero and a fitted parameter keeps the common level."""
 
     offset: frozenset = frozenset()
+    zero_mean: bool = False
 
     def segments(self, preds):
-        out = []
-        for k, name, r in super().segments(preds):
-            if name in self.offset and r.size and not np.all(r == FAILED):
-                r = r - r.mean()
-            out.append((k, name, r))
-        return out
+        segs = super().segments(preds)
+        usable = lambda name, r: name in self.offset and r.size and not np.all(r == FAILED)  # noqa: E731
+        common = {name: float(np.mean([r.mean() for _, n, r in segs if n == name and usable(n, r)]))
+                  for name in self.offset if self.zero_mean and any(n == name and usable(n, r) for _, n, r in segs)}
+        return [(k, name, r - (r.mean() - common.get(name, 0.0)) if usable(name, r) else r) for k, name, r in segs]
 
 
-def _offset_residuals(res: Residuals, signal: str) -> OffsetResiduals:
+def _offset_residuals(res: Residuals, signal: str, zero_mean: bool = False) -> OffsetResiduals:
     o = OffsetResiduals(res.model, res.experiments, res.params, res.theta0, res.sigma, res.rows)
-    o.offset = frozenset({signal})
+    o.offset, o.zero_mean = frozenset({signal}), zero_mean
     return o
 
 
-def record_offsets(res: Residuals, preds, signal: str) -> list[float]:
+def record_offsets(res: Residuals, preds, signal: str, zero_mean: bool = False) -> list[float]:
     """b_k [SI] per record: how much more the sensor reads than the model (mean of measured − model);
-    0 for a record that does not measure `signal`."""
-    out = [0.0] * len(res.experiments)
+    0 for a record that does not measure `signal`; with zero_mean, less their mean over the records
+    that measure it."""
+    out, have = [0.0] * len(res.experiments), []
     for k, name, r in Residuals.segments(res, preds):
         if name == signal and r.size:
             out[k] = float(-np.mean(r) * res.sigma[name])
+            have.append(k)
+    if zero_mean and have:
+        m = float(np.mean([out[k] for k in have]))
+        out = [b - m if k in have else b for k, b in enumerate(out)]
     return out
+
+
+def level_parameters(res: Residuals, result, signal: str) -> tuple[list[str], list[str]]:
+    """(confounded, common): the fitted parameters whose effect on the residual is (all but
+    CONFOUNDED of it) a level per record of `signal`, split by what they do across the records.
+    A level that differs from record to record (a piston area at each record's own pressure) is
+    what an offset per record does: it cannot be told from one. The same level in every record
+    (the area at one pressure, repeated runs) is not: the offsets' differences are the sensor's,
+    their common level the parameter's."""
+    if result.jac is None or not res.params:
+        return [], []
+    rows = [(name, r.size) for _, name, r in Residuals.segments(res, result.preds)]
+    confounded, common = [], []
+    for j, p in enumerate(res.params):
+        col, at, within, levels = result.jac[:, j], 0, 0.0, []
+        for name, size in rows:
+            c = col[at:at + size]
+            if name == signal and size:
+                within += float(np.sum((c - c.mean()) ** 2))
+                levels.append(float(c.mean()))
+            else:
+                within += float(c @ c)
+            at += size
+        total = float(col @ col)
+        if not (total > 0 and np.sqrt(within / total) < CONFOUNDED):
+            continue
+        lv = np.array(levels)
+        same = lv.size > 1 and float(np.ptp(lv)) < CONFOUNDED * float(np.max(np.abs(lv)))
+        (common if same else confounded).append(p.name)
+    return confounded, common
 
 
 def confounded_with(res: Residuals, result, signal: str) -> list[str]:
-    """The fitted parameters whose effect on the residual is (all but CONFOUNDED of it) a level per
-    record of `signal`: an offset per record cannot be told from them."""
-    if result.jac is None or not res.params:
-        return []
-    rows = [(name, r.size) for _, name, r in Residuals.segments(res, result.preds)]
-    out = []
-    for j, p in enumerate(res.params):
-        col, at, within = result.jac[:, j], 0, 0.0
-        for name, size in rows:
-            c = col[at:at + size]
-            within += float(np.sum((c - c.mean()) ** 2)) if name == signal and size else float(c @ c)
-            at += size
-        total = float(col @ col)
-        if total > 0 and np.sqrt(within / total) < CONFOUNDED:
-            out.append(p.name)
-    return out
+    """The fitted parameters an offset per record of `signal` cannot be told from (level_parameters)."""
+    return level_parameters(res, result, signal)[0]
 
 
 def account_for_sensor_offsets(model, exps, params, theta, sigma: dict, threshold: float,
@@ -124,17 +146,23 @@ def account_for_sensor_offsets(model, exps, params, theta, sigma: dict, threshol
 def _one_signal(model, exps, params, theta, sigma, threshold, seed, signal):
     plain = Residuals(model, exps, params, theta.copy(), sigma)
     base = fit(plain, starts=1, seed=seed)
-    shifted = _offset_residuals(plain, signal)
+    tied, common = level_parameters(plain, base, signal)   # the plain residual's sensitivities: levels and all
+    zero_mean = bool(common) and not tied
+    shifted = _offset_residuals(plain, signal, zero_mean)
     got = fit(shifted, starts=1, seed=seed, also_from=[base.values], parallel=True)
     unit = model.spec.outputs[signal].unit if signal in model.spec.outputs else ""
     if any(p is None for p in base.preds + got.preds):   # a run failed: nothing to read offsets from
         return {"unit": unit, "taken": False, "why": "a simulation of the declared model failed on these records"}, None
-    offsets = record_offsets(plain, got.preds, signal)
+    offsets = record_offsets(plain, got.preds, signal, zero_mean)
     k = 1.0 / si_factor(unit) if unit not in ("", "-") else 1.0
     measured = [signal in e.outputs and np.isfinite(e.outputs[signal]).any() for e in exps]
     rep = {"unit": unit, "offsets": {e.name: b * k for e, b, m in zip(exps, offsets, measured) if m}, "taken": False,
            "quantity": signal_quantity(model, model.spec.outputs[signal].ref) if signal in model.spec.outputs else ""}
-    tied = confounded_with(plain, base, signal)   # the plain residual's sensitivities: levels and all
+    if zero_mean:
+        rep["common_level"] = {"with": common, "why": (
+            f"{', '.join(common)} {'moves' if len(common) == 1 else 'move'} {signal} by the same level in every "
+            "record (one operating point): the offsets are read as the records' differences (they sum to zero), "
+            f"the common level is {'its' if len(common) == 1 else 'theirs'}")}
     if tied:
         del rep["offsets"]   # what the offset fit found is the tied parameter's trade, not the sensor's
         rep["confounded_with"] = tied
@@ -144,7 +172,7 @@ def _one_signal(model, exps, params, theta, sigma, threshold, seed, signal):
                       "fixed by a measurement, would separate them)")
         return rep, None
     n_eff = n_effective(base.segments)
-    d_bic = bic(got.rss, got.n, n_eff, len(params) + sum(measured)) - bic(base.rss, base.n, n_eff, len(params))
+    d_bic = bic(got.rss, got.n, n_eff, len(params) + sum(measured) - zero_mean) - bic(base.rss, base.n, n_eff, len(params))
     rep["delta_bic"] = float(d_bic)
     if d_bic >= -threshold:
         rep["why"] = f"the records' levels differ by no more than the noise explains (ΔBIC {d_bic:+.1f})"

@@ -18,6 +18,16 @@ class CalibrationSpec:
     threshold: float = 10.0
 
 
+def not_fittable(model, name) -> str:
+    """Why calibration cannot fit `name` ("" if it can): no component reads it, or it fixes the
+    circuit's structure when it compiles."""
+    spec = model.spec
+    if name in spec.parameters and not model.layout.bindings.get(name):
+        return f"circuit parameter '{name}' is read by no component: fitting it would move nothing"
+    fixed = spec.fixed_at_compile(name)
+    return f"calibration cannot fit it: {fixed}" if fixed else ""
+
+
 def declared(model, name):
     """(quantity, lo, hi, value) of a circuit or qualified parameter; None if there is none."""
     lay, spec = model.layout, model.spec
@@ -49,6 +59,8 @@ def read_calibration_spec(model, fit_options: list[str] | None = None) -> Calibr
         d = declared(model, name)
         if d is None:
             raise src.error(where, f"'{name}' is not a circuit parameter or a component parameter")
+        if not_fittable(model, name):
+            raise src.error(where, not_fittable(model, name))
         if not isinstance(body, dict) or not {"min", "max"} <= set(body):
             raise src.error(where, f"fit '{name}' needs {{min: ..., max: ...}}")
         q, lo_d, hi_d, value = d
@@ -91,6 +103,8 @@ def _option(model, text: str, section: dict) -> FitParam:
     d = declared(model, name)
     if d is None:
         raise HydroError(f"--fit {text}: '{name}' is not a circuit parameter or a component parameter")
+    if not_fittable(model, name):
+        raise HydroError(f"--fit {text}: {not_fittable(model, name)}")
     q, lo_d, hi_d, value = d
     if rng:
         try:

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Callable
 
 from ...errors import HydroError
+from ...results.folder_lock import folder_lock, release
 
 def run_metrics(model, values_list: list[dict], metrics=None) -> list[dict | None]:
     """The declared metrics of each parameter set, simulated in parallel; None if it failed."""
@@ -116,8 +117,7 @@ class Evaluator:
         self.backend.close()
         lock = getattr(self, "lock", None)
         if lock is not None:   # removed while still held: a run that ends leaves no lock file behind
-            Path(lock.name).unlink(missing_ok=True)
-            lock.close()
+            release(lock)
             self.lock = None
 
     def key(self, design: dict, load: float | None) -> tuple:
@@ -179,26 +179,6 @@ class Evaluator:
 def _crc(row: list[str]) -> str:
     """A row's checksum: a torn or edited row fails it (a cut inside a number still parses)."""
     return f"{zlib.crc32(','.join(row).encode()):08x}"
-
-
-def folder_lock(folder: Path):
-    """An exclusive lock on an output folder for as long as this process lives (released by the
-    kernel even after kill -9): a second run into the same folder is refused, not interleaved."""
-    import fcntl
-    fh = open(folder / ".hydro.lock", "a+")
-    try:
-        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
-        fh.seek(0)
-        other = fh.read().strip() or "another process"
-        fh.close()
-        raise HydroError(f"another hydro run ({other}) is writing into this folder; wait for it, or give "
-                         "another --out", str(folder)) from None
-    fh.seek(0)
-    fh.truncate()
-    fh.write(f"pid {os.getpid()}")
-    fh.flush()
-    return fh
 
 
 def _column(model, name: str) -> str:

@@ -159,6 +159,8 @@ def _variables(spec, src, sec) -> list[Variable]:
         if name not in spec.parameters:
             raise src.error(where, f"'{name}' is not a circuit parameter{did_you_mean(name, spec.parameters)} "
                             f"(have: {', '.join(spec.parameters) or 'none'})")
+        if spec.fixed_at_compile(name):
+            raise src.error(where, f"an optimisation variable cannot be it: {spec.fixed_at_compile(name)}")
         q = spec.parameters[name].quantity
         if isinstance(body, dict) and "values" in body:
             if not isinstance(body["values"], list) or not body["values"]:
@@ -309,6 +311,8 @@ def override_variables(spec, ospec: OptimizeSpec, options: list[str] | None) -> 
         if name not in spec.parameters or not rng:
             raise HydroError(f"--variable {text}: expected NAME=LO:HI or NAME=V1,V2,... with NAME a circuit "
                              f"parameter ({', '.join(spec.parameters)})")
+        if spec.fixed_at_compile(name):
+            raise HydroError(f"--variable {text}: an optimisation variable cannot be it: {spec.fixed_at_compile(name)}")
         q = spec.parameters[name].quantity
         try:
             if ":" in rng:
