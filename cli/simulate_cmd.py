@@ -23,6 +23,8 @@ def simulate(
     json_: Optional[Path] = typer.Option(None, "--json", help="write the summary as JSON here"),
     plain: bool = typer.Option(False, "--plain-python", help="run the plain-Python right-hand side (debugging)"),
     fmt: str = typer.Option("csv", "--format", help="results file: csv | mat (scipy.io) | h5 (h5py) | parquet (pyarrow); units and the circuit's hash as metadata"),
+    output_rate: Optional[float] = typer.Option(None, "--output-rate", help="samples written per second \\[Hz] (default: the circuit's solver: output_rate, else 1000)"),
+    check_convergence: bool = typer.Option(False, "--check-convergence", help="run again at a tenth of every tolerance and report how far each metric moves"),
 ):
     """Simulate; write results.csv, figures of the declared outputs and summary.json with the declared metrics."""
     from hydrolib.api import run_simulation
@@ -31,7 +33,8 @@ def simulate(
                   TimeElapsedColumn(), console=console, transient=True) as bar:
         task = bar.add_task("sim", total=1.0, t=0.0)
         result = run_simulation(circuit, parse_sets(set_), t_end, lambda d: out_dir(out_, d),
-                                compiled=not plain, fmt=fmt,
+                                compiled=not plain, fmt=fmt, output_rate=output_rate,
+                                check_convergence=check_convergence,
                                 progress=lambda t, te: bar.update(task, completed=t / te, t=t))
     table = Table(title=f"{result['circuit']}: simulation summary")
     table.add_column("quantity")
@@ -39,6 +42,12 @@ def simulate(
     for k, (v, unit) in result["table"].items():
         table.add_row(escape(k), escape(f"{v:.4g} {unit if unit != '-' else ''}".strip()))
     out.print(table)
+    conv = result["summary"].get("convergence")
+    if conv and not conv["worst"]:
+        out.print("convergence: the circuit declares no metric to compare")
+    elif conv:
+        out.print(escape(f"convergence: at rtol {conv['tight_rtol']:g} (a tenth of every tolerance) the metric that moves "
+                         f"most is {conv['worst']}, by {conv['worst_change']:.3%}"))
     for w in result["warnings"]:
         out.print(f"[yellow]warning:[/yellow] {escape(w)}")
     out.print(escape(f"results in {result['out']}/ ({Path(result['summary']['results']).name}, "

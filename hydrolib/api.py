@@ -10,7 +10,8 @@ from .loading import load_model  # noqa: F401  (the API's first call; its own mo
 from .solve.simulate import SolverOptions, default_t_end, simulate
 
 
-def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv") -> dict:
+def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv", output_rate=None,
+                   check_convergence=False) -> dict:
     from .analyses.metrics import check_windows, evaluate, read_metrics
     from .results.plots import simulation_figures
     from .results.files import FORMATS, write_results
@@ -26,7 +27,10 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
         raise HydroError(f"--t-end must be a positive time in seconds up to 1e5, got {t_end:g}")
     metrics = check_windows(metrics, t_end, explicit)
     read_ratings(model)   # a bad rating is an error before the run, not after it
-    sol = simulate(model, t_end, values, options=SolverOptions(compiled=compiled),
+    if output_rate is not None and not 1e-3 <= output_rate <= 1e6:
+        raise HydroError(f"--output-rate must be a rate in Hz from 1e-3 to 1e6, got {output_rate:g}")
+    options = model.solver_options(compiled=compiled, output_rate=output_rate)
+    sol = simulate(model, t_end, values, options=options,
                    progress=(lambda t: progress(t, t_end)) if progress else None)
     out = out_dir(model.spec.name)
     results = out / f"results.{fmt}"
@@ -42,6 +46,10 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
     table["compile or cache load (first call)"] = (sol.stats["load_s"], "s")
     table["rhs evaluations"] = (sol.stats["rhs_evals"], "")
     summary["warnings"] = validity_warnings(sol)
+    if check_convergence:
+        from .analyses.convergence import convergence_check
+        summary["convergence"] = convergence_check(model, values, t_end, options, metrics, found)
+        summary["warnings"] += summary["convergence"]["warnings"]
     summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)]
     write_json(out / "summary.json", summary)
     return {"circuit": model.spec.name, "summary": summary, "table": table, "out": str(out),

@@ -169,10 +169,11 @@ def lay_out(spec: CircuitSpec, nets: dict[str, Net]) -> Layout:
     lay = Layout()
     for net in nets.values():
         if net.domain == HYDRAULIC and net.owner is None:
-            lay.add_state(f"{net.name}.p", "pressure", 10.0, 1e6)
+            lay.add_state(f"{net.name}.p", "pressure", spec.solver.get("atol", {}).get("pressure", 10.0), 1e6)
     for comp in [spec.fluid, *spec.components.values()]:
         for st in comp.states:
-            lay.add_state(f"{comp.name}.{st.name}", st.quantity, st.atol, st.typical)
+            atol = spec.solver.get("atol", {}).get(st.quantity, st.atol)   # the circuit's solver: section
+            lay.add_state(f"{comp.name}.{st.name}", st.quantity, atol, st.typical)
         for p in comp.all_params():
             lay.add_param(f"{comp.name}.{p.name}", comp.values[p.name], p)
         for eff in comp.effects:
@@ -475,4 +476,21 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
     # the integrator's copy: the same lines without the records, which it never reads (20 % faster)
     body = "\n".join("    " + line for line in lines if not line.startswith("rec["))
     parts += ["@jit", "def deriv(t, y, th, tab, dy):", '    """rhs without the records."""', body, ""]
+    parts += error_weights_source(spec, e)
     return "\n".join(parts)
+
+
+def error_weights_source(spec: CircuitSpec, e: Emitter) -> list[str]:
+    """error_weights(y, th, w): per state, how much more it stores per unit than at rest, for the
+    integrator's error norm (solve/rodas.py). A pressure stores β/β_eff(p) times the volume per
+    pascal of liquid oil (1 exactly while the fluid's air and cavitation are off, x / x in IEEE);
+    every other state 1."""
+    # annotated: a circuit with no pressure state reads neither y nor th, and they stay arrays
+    lines = ["@jit", "def error_weights(y: np.ndarray, th: np.ndarray, w: np.ndarray):", "    for i in range(N_STATES):",
+             "        w[i] = 1.0"]
+    beta = e.fluid_th("bulk_modulus")
+    for k, q in enumerate(e.layout.state_quantity):
+        if q == "pressure":
+            stiff = spec.fluid.bulk_modulus_at(e, f"y[{k}]").replace(e.fluid("bulk_modulus"), beta, 1)
+            lines.append(f"    w[{k}] = {beta} / {stiff}")
+    return lines + [""]

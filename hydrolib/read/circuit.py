@@ -25,7 +25,7 @@ NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
 def is_name(x) -> bool:
     return isinstance(x, str) and NAME.fullmatch(x) is not None
 SECTIONS = ("name", "description", "fluid", "parameters", "components", "connections", "inputs",
-            "outputs", "initial", "metrics", "sizing", "optimize", "calibration", "robustness", "ratings")
+            "outputs", "initial", "metrics", "sizing", "optimize", "calibration", "robustness", "ratings", "solver")
 
 
 class CircuitErrors(HydroError):
@@ -69,6 +69,7 @@ class CircuitSpec:
     outputs: dict[str, Signal]
     sections: dict[str, Any] = field(default_factory=dict)
     path: Path | None = None
+    solver: dict = field(default_factory=dict)   # the `solver:` section in SI (read/solver_section.py)
 
     def fixed_at_compile(self, name: str) -> str:
         """Why a value for `name` (a circuit parameter or component.param) cannot arrive after the
@@ -166,7 +167,10 @@ class _Builder:
             name = "circuit"
         if not comps and not self.errors:
             self.err(("components",) if "components" in data else (), "a circuit needs components and connections")
-        return CircuitSpec(name, self.src, fluid, comps, nets, params, self.bindings, inputs, outputs, sections)
+        from .solver_section import read_solver
+        solver = read_solver(self, data.get("solver"))
+        return CircuitSpec(name, self.src, fluid, comps, nets, params, self.bindings, inputs, outputs, sections,
+                           solver=solver)
 
     # --- circuit parameters -------------------------------------------------------------------
     def parameters(self, overrides) -> dict[str, CircuitParameter]:

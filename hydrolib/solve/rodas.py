@@ -138,12 +138,17 @@ def sparse_solve(lu, b, x, z):
 
 
 @jit
-def error_norm(e, y, y1, rtol, atol):
+def error_norm(e, y, y1, rtol, atol, wy, wy1):
+    """The step's weighted RMS error. wy, wy1 (error_weights at y and y1) scale a state's error
+    by what it stores per unit of it: a pressure in oil that has given way (vapour, released air)
+    stores β/β_eff times the volume per pascal, so its tolerance in pascals shrinks by that much,
+    and the tolerance on what the net holds stays what it is in liquid oil."""
     acc = 0.0
     n: int = N_STATES
     for i in range(n):
         sc = atol[i] + rtol * max(abs(y[i]), abs(y1[i]))
-        acc += (e[i] / sc) * (e[i] / sc)
+        ew = e[i] * max(wy[i], wy1[i])
+        acc += (ew / sc) * (ew / sc)
     r = math.sqrt(acc / n)
     return r if math.isfinite(r) else 1e300
 
@@ -324,7 +329,7 @@ def hermite(t0, y0, f0, t1, y1, f1, t, out):
 def work_size() -> "int":
     """The doubles integrate_core carves its vectors and matrices from."""
     n: int = N_STATES
-    return 16 * n + 3 * n * n + 2 * (n + 1) + LU_NNZ + GEN_LU_NNZ
+    return 18 * n + 3 * n * n + 2 * (n + 1) + LU_NNZ + GEN_LU_NNZ
 
 
 @jit
@@ -373,6 +378,8 @@ def integrate_core(y0, th, tab, t_out, n_out: "int", rtol, atol, typ, h_max, max
     dys = work[16 * n + 3 * n * n:]                 # 2 (n + 1)
     lu = work[16 * n + 3 * n * n + 2 * (n + 1):]    # LU_NNZ
     glu = work[16 * n + 3 * n * n + 2 * (n + 1) + LU_NNZ:]
+    wy = work[16 * n + 3 * n * n + 2 * (n + 1) + LU_NNZ + GEN_LU_NNZ:]             # n: error weights at y
+    wy1 = work[17 * n + 3 * n * n + 2 * (n + 1) + LU_NNZ + GEN_LU_NNZ:]            # n: and at y1
     col_row = iwork[0:]
     color = iwork[n * (n + 1):]
     order = iwork[n * (n + 1) + (n + 1):]
@@ -418,7 +425,9 @@ def integrate_core(y0, th, tab, t_out, n_out: "int", rtol, atol, typ, h_max, max
             status = 2
             break
         nfev += 5
-        err = error_norm(ks[5 * n:], y, y1, rtol, atol)
+        error_weights(y, th, wy)
+        error_weights(y1, th, wy1)
+        err = error_norm(ks[5 * n:], y, y1, rtol, atol, wy, wy1)
         if err <= 1.0:
             t1 = t + h
             deriv(t1, y1, th, tab, f1)

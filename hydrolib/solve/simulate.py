@@ -23,6 +23,7 @@ class SolverOptions:
     max_steps: int | None = None  # None: 2e6, or 4·t_end/h_max for a long quiet run
     output_rate: float = 1000.0  # [Hz] uniform output grid
     compiled: bool = True
+    atol_scale: float = 1.0      # every state's absolute tolerance times this (a convergence check: 0.1)
 
 
 @dataclass
@@ -212,7 +213,7 @@ def _grid(model: CompiledModel, t_end: float, opt: SolverOptions, t_out=None):
     else:
         t_out = np.asarray(t_out, float)
         t_out = t_out if t_out[0] == 0.0 else np.concatenate([[0.0], t_out])
-    return t_out, np.array(model.layout.atol), np.array(model.layout.typical)
+    return t_out, np.array(model.layout.atol) * opt.atol_scale, np.array(model.layout.typical)
 
 
 def simulate(model: CompiledModel, t_end: float | None = None, values: dict | None = None,
@@ -222,7 +223,7 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     names to (t, value) arrays that drive them (`table`: the input table they made before);
     `t_out` (optional) are the output times, e.g. a data file's sample times (exact, no
     interpolation between grids)."""
-    opt = options or SolverOptions()
+    opt = options or model.solver_options()
     th = model.theta(values, base=theta)
     check_theta(model, th)
     tab = input_table(model, th, data, table)
@@ -315,7 +316,7 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
     `chunk`, so the full arrays of one chunk at a time are ever alive.
     A set whose integration fails gives None in its place (the caller decides what that costs).
     """
-    opt = options or SolverOptions()
+    opt = options or model.solver_options()
     mod = model.integrator(True)
     t_end = default_t_end(model) if t_end is None else t_end
     thetas = np.array([model.theta(v) for v in values_list]) if thetas is None else np.array(thetas, float)
