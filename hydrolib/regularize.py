@@ -41,6 +41,26 @@ def pwl(x, v, a, n):
     return v[a + 2 * n - 1]
 
 
+def pwl_long(x, v, a, n):
+    """pwl for a long table (a duty cycle of many points): the bracket by bisection, log2 n steps
+    instead of n, then the same interpolation as pwl (the same numbers where pwl's walk finds the
+    same bracket, which it always does: the first breakpoint at or above x)."""
+    if x <= v[a]:
+        return v[a + n]
+    if x > v[a + n - 1]:
+        return v[a + 2 * n - 1]
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:       # v[a + lo] < x <= v[a + hi]
+        mid = (lo + hi) // 2
+        if x <= v[a + mid]:
+            hi = mid
+        else:
+            lo = mid
+    w = (x - v[a + hi - 1]) / (v[a + hi] - v[a + hi - 1])
+    return v[a + n + hi - 1] + w * (v[a + n + hi] - v[a + n + hi - 1])
+
+
 def table_bracket(t, tab):
     """Where time t falls among a data table's samples tab[0] (increasing): (lo, w) with
     tab[0, lo] <= t < tab[0, lo + 1] and w the fraction of that interval; (0, 0) before the first

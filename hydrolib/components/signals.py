@@ -1,10 +1,24 @@
 """Signals: the trapezoidal velocity reference (eq. 3, Fig. 10), the controller (section 3.7), profiles."""
+import numpy as np
+
 from ..component import SIGNAL, Component, Param, Port, Table, register, state
-from ..regularize import pwl
+from ..regularize import pwl, pwl_long
 from ..design_rules import feedforward_gain, max_velocity
 from ..rules import Result
 
-PROFILE_POINTS = 16
+PROFILE_POINTS = 16          # a profile's table holds at least this many points (theta slots) ...
+PROFILE_POINTS_MAX = 200_000  # ... and at most this many, written out or read from a CSV file (chosen:
+                              # a shift of 8 h at 10 Hz is 288 000; beyond, drive an input with data)
+
+
+class _ProfileTables:
+    """A profile's one table, as long as its points (at least PROFILE_POINTS): read by the compiler
+    from the instance; the class shows the short one."""
+
+    def __get__(self, comp, cls):
+        n = PROFILE_POINTS if comp is None else max(PROFILE_POINTS, len(comp.table_values.get("points", ((),))[0]))
+        return (Table("points", n, "time", "any", "(time, value) points, values with units; or "
+                      "{file: CSV, column: NAME}"),)
 
 
 def trapezoid(tau, dt, t_r, v_max):
@@ -126,12 +140,58 @@ class Profile(Component):
     type = "profile"
     doc = "A signal given by points (time, value), linear between them and held outside."
     ports = (Port("out", SIGNAL, "the value [SI]", role="out"),)
-    tables = (Table("points", PROFILE_POINTS, "time", "any", "(time, value) points, values with units"),)
-    kernels = (pwl,)
+    tables = _ProfileTables()
+    kernels = (pwl, pwl_long)
 
     def signal_quantity(self, port: str) -> str:
         """The points' quantity, where their values were written with units."""
         return self.table_quantities.get("points", "")
 
+    def read_tables(self, reader, body, path) -> None:
+        """`points:` as [[time, value], ...] of any length, or {file: CSV, column: NAME}: a file in
+        the measured-data format beside the circuit (time first, units in the header)."""
+        if isinstance(body, dict):
+            self._read_file(reader, body, path)
+            return
+        pts = reader.points(body, path, "time", None, PROFILE_POINTS_MAX)
+        if pts:
+            self.table_values["points"] = pts
+            quantity = reader.points_quantity(body, path)
+            if quantity:
+                self.table_quantities["points"] = quantity
+
+    def _read_file(self, reader, body, path) -> None:
+        from pathlib import Path
+        from ..read.data import read_data
+        from ..units import quantity_of_text
+        from ..errors import HydroError
+        extra = set(body) - {"file", "column"}
+        if "file" not in body or extra:
+            reader.err(path, "expected {file: CSV, column: NAME} (column may be left out where the file has one)")
+            return
+        where = Path(str(reader.src.filename)).parent / str(body["file"])
+        try:
+            raw = read_data(where)
+        except HydroError as exc:
+            reader.err(path + ("file",), str(exc))
+            return
+        columns = [n for n in raw if n != "time"]
+        name = body.get("column", columns[0] if len(columns) == 1 else None)
+        if name not in raw or name == "time":
+            reader.err(path + ("column" if "column" in body else "file",),
+                       f"{where.name} has columns {', '.join(columns)}: name one as column: NAME")
+            return
+        t, x = raw["time"][1], raw[name][1]
+        ok = np.isfinite(x)
+        if not 1 <= ok.sum() <= PROFILE_POINTS_MAX:
+            reader.err(path + ("file",), f"a profile takes 1 to {PROFILE_POINTS_MAX} points, {where.name} has {ok.sum()}")
+            return
+        self.table_values["points"] = (list(t[ok]), list(x[ok]))
+        unit = raw[name][0]
+        quantity = quantity_of_text(f"1 {unit}") if unit not in ("", "-") else None
+        if quantity:
+            self.table_quantities["points"] = quantity
+
     def emit(self, e):
-        e.sig_out("out", e.call(pwl, "t", *e.table("points")))
+        vec, at, n = e.table("points")
+        e.sig_out("out", e.call(pwl if int(n) <= PROFILE_POINTS else pwl_long, "t", vec, at, n))

@@ -14,15 +14,21 @@ FORMATS = ("csv", "mat", "h5", "parquet")   # `--format`; h5 and parquet need th
 
 def result_columns(sol) -> list[tuple[str, str, np.ndarray]]:
     """(name, unit, values in that unit): time, every declared input and output, every state."""
+    return [(n, u, read(0, None)) for n, u, read in column_readers(sol)]
+
+
+def column_readers(sol) -> list[tuple[str, str, object]]:
+    """(name, unit, read(a, b) -> rows a..b in that unit) of result_columns: a long run's file is
+    written by blocks of rows, never held whole."""
     model = sol.model
-    cols = [("time", "s", 1.0, sol.t)]
+    out = [("time", "s", lambda a, b: sol.t[a:b])]
     for sig in [*model.spec.inputs.values(), *model.spec.outputs.values()]:
         unit, k = column_unit(signal_quantity(model, sig.ref), sig.unit if sig.unit != "-" else "")
-        cols.append((sig.name, unit or "-", k, sol[sig.name]))
+        out.append((sig.name, unit or "-", lambda a, b, n=sig.name, k=k: k * sol.read(n, a, b)))
     for i, name in enumerate(model.layout.states):
         unit, k = column_unit(model.layout.state_quantity[i])
-        cols.append((name, unit or "-", k, sol.y[:, i]))
-    return [(n, u, k * v) for n, u, k, v in cols]
+        out.append((name, unit or "-", lambda a, b, n=name, k=k: k * sol.read(n, a, b)))
+    return out
 
 
 def circuit_hash(sol) -> str:
@@ -41,18 +47,27 @@ def write_results(sol, path: Path, fmt: str = "csv") -> list[str]:
     """The result columns in one of FORMATS, written atomically; returns the CSV-style header.
     Every format carries each column's unit and the circuit's hash (CSV: in a trailing comment-free
     header, `name [unit]`; the others: as metadata)."""
-    cols = result_columns(sol)
     meta = {"circuit": sol.model.spec.name, "circuit_hash": circuit_hash(sol)}
     tmp = path.with_name(path.name + ".tmp")
-    {"csv": _csv, "mat": _mat, "h5": _h5, "parquet": _parquet}[fmt](tmp, cols, meta)
+    if fmt == "csv":
+        cols = column_readers(sol)
+        _csv(tmp, cols, sol.t.size)
+    else:
+        cols = result_columns(sol)
+        {"mat": _mat, "h5": _h5, "parquet": _parquet}[fmt](tmp, cols, meta)
     tmp.replace(path)
     return [f"{n} [{u}]" for n, u, _ in cols]
 
 
-def _csv(path, cols, meta) -> None:
+CSV_BLOCK = 100_000   # rows formatted at a time (savetxt writes row by row: the same text as at once)
+
+
+def _csv(path, readers, rows: int) -> None:
     with path.open("w", newline="") as fh:
-        fh.write(",".join(f"{n} [{u}]" for n, u, _ in cols) + "\n")
-        np.savetxt(fh, np.column_stack([v for _, _, v in cols]), delimiter=",", fmt="%.8g")
+        fh.write(",".join(f"{n} [{u}]" for n, u, _ in readers) + "\n")
+        for a in range(0, rows, CSV_BLOCK):
+            b = min(a + CSV_BLOCK, rows)
+            np.savetxt(fh, np.column_stack([read(a, b) for _, _, read in readers]), delimiter=",", fmt="%.8g")
 
 
 MAT_RESERVED = ("units", "names", "variables", "circuit", "circuit_hash")   # the file's own variables

@@ -3,18 +3,37 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from ..canvas import save as _save, subplots
 from ..compile.model import output_label, outputs_of  # noqa: F401  (read from here too)
 
 
-class _Every:
-    """Every k-th sample of a solution: 200 Hz still draws a 10 Hz oscillation, and draws fast."""
+ENVELOPE_BINS = 2000   # columns of a figure's time axis that each keep their min and max (a 9 in figure is ~900 px)
 
-    def __init__(self, sol, k):
-        self.sol, self.k, self.t = sol, k, sol.t[::k]
 
-    def __getitem__(self, name):
-        return self.sol[name][::self.k]
+class _Envelope:
+    """A solution drawn as a screen shows it: where it has more samples than 2·ENVELOPE_BINS, each
+    of ENVELOPE_BINS stretches of time keeps its lowest and its highest sample, in their order, so
+    every peak of an oscillation stays drawn however long the run (and draws fast)."""
+
+    def __init__(self, sol):
+        self.sol, n = sol, sol.t.size
+        self.k = n // ENVELOPE_BINS if n > 2 * ENVELOPE_BINS else 0
+
+    def _pairs(self, x, t):
+        m = (x.size // self.k) * self.k
+        xb, tb = x[:m].reshape(-1, self.k), t[:m].reshape(-1, self.k)
+        lo, hi = np.argmin(xb, axis=1), np.argmax(xb, axis=1)
+        first, second = np.minimum(lo, hi), np.maximum(lo, hi)
+        rows = np.arange(xb.shape[0])
+        return (np.column_stack([tb[rows, first], tb[rows, second]]).ravel(),
+                np.column_stack([xb[rows, first], xb[rows, second]]).ravel())
+
+    def series(self, name, scale):
+        """(t, values·scale) of a signal, enveloped where it is long."""
+        x = self.sol[name] * scale
+        return (self.sol.t, x) if not self.k else self._pairs(x, self.sol.t)
 
 
 # figure file per quantity of the declared outputs (position.png keeps the paper's Fig. 10-11 name)
@@ -36,9 +55,9 @@ def _component_series(model) -> dict[str, list[tuple[str, str]]]:
     return groups
 
 
-def _group_plot(t, series, ylabel, title, path) -> Path:
+def _group_plot(series, ylabel, title, path) -> Path:
     fig, ax = subplots(figsize=(9, 4.2))
-    for y, label in series:
+    for (t, y), label in series:
         ax.plot(t, y, label=label, lw=0.9)
     ax.set_xlabel("time [s]")
     ax.set_ylabel(ylabel)
@@ -56,19 +75,19 @@ def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
     from ..units import si_factor
     model, files = sol.model, []
     offered = _component_series(model)
-    sol = _Every(sol, max(1, int(round(1.0 / (200.0 * (sol.t[1] - sol.t[0]))))))
+    sol = _Envelope(sol)
     for group, names in {**{g: [] for g in offered}, **outputs_of(model)}.items():
         filename, ylabel, k, what = GROUPS.get(group, ("signals.png", "value", 1.0, "other outputs"))
         series = []
         for n in names:
             unit = model.spec.outputs[n].unit
             scale = 1.0 / si_factor(unit) if unit not in ("", "-") else 1.0
-            series.append((sol[n] * scale, output_label(model, n)))
+            series.append((sol.series(n, scale), output_label(model, n)))
             if group in GROUPS and unit not in ("", "-"):
                 ylabel = f"{ylabel.split(' [')[0]} [{unit}]"
-        series += [(sol[n] * k, label) for n, label in offered.get(group, [])]
+        series += [(sol.series(n, k), label) for n, label in offered.get(group, [])]
         if series:
-            files.append(_group_plot(sol.t, series, ylabel, f"{title} {what}", out / filename))
+            files.append(_group_plot(series, ylabel, f"{title} {what}", out / filename))
     return files
 
 

@@ -38,6 +38,10 @@ class Solution:
     kept: dict | None = None    # only these signals (simulate_batch's keep); y and rec are then None
 
     def __getitem__(self, name: str) -> np.ndarray:
+        return self.read(name)
+
+    def read(self, name: str, a: int = 0, b: int | None = None) -> np.ndarray:
+        """Rows a..b of a signal (all of them by default); a stored run reads only those."""
         lay = self.model.layout
         spec = self.model.spec
         if name in spec.outputs:
@@ -47,11 +51,11 @@ class Solution:
         if self.kept is not None:
             if name not in self.kept:
                 raise KeyError(f"signal '{name}' was not kept in this batch result")
-            return self.kept[name]
+            return self.kept[name][a:b]
         if name in lay.state_index:
-            return self.y[:, lay.state_index[name]]
+            return _rows(self.y, lay.state_index[name], a, b)
         if name in lay.records:
-            return self.rec[:, lay.records.index(name)]
+            return _rows(self.rec, lay.records.index(name), a, b)
         raise KeyError(f"no signal '{name}' in the results")
 
     def as_records(self) -> np.ndarray:
@@ -69,6 +73,13 @@ class Solution:
         if self.kept is not None:
             return list(self.kept)
         return list(self.model.layout.states) + list(self.model.layout.records)
+
+
+def _rows(table, j: int, a: int, b: int | None) -> np.ndarray:
+    """Column j, rows a..b, of an array or of a stored run's columns (solve/stored.py)."""
+    if isinstance(table, np.ndarray):
+        return table[a:b, j] if (a, b) != (0, None) else table[:, j]
+    return table.column(j, a, b)
 
 
 def default_t_end(model: CompiledModel) -> float:
@@ -231,6 +242,8 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     mod = model.integrator(opt.compiled)
     y0 = initial_state(model, th, tab, mod)
     t_out, atol, typ = _grid(model, t_end, opt, t_out)
+    if t_out.size * (model.n_states + len(model.layout.records)) > STREAM_VALUES:
+        return _simulate_stored(model, mod, y0, th, tab, t_out, atol, typ, opt, t_end, progress)
     max_steps = step_limit(opt, t_end)
     y_out = np.zeros((t_out.size, model.n_states))
     totals, y_last = np.zeros(4), y0.copy()
@@ -258,6 +271,52 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
             "rejected": int(stats[3]), "wall_s": wall, "load_s": load_s,
             "success": True, "rtol": opt.rtol}
     return Solution(model, t_out, y_out, rec, th, info)
+
+
+STREAM_VALUES = 20_000_000   # (chosen) beyond 160 MB of results a run goes to disk (solve/stored.py)
+
+
+def _simulate_stored(model, mod, y0, th, tab, t_out, atol, typ, opt, t_end, progress) -> Solution:
+    """simulate() for a run too long to hold: CHUNK_ROWS at a time integrated, observed and
+    appended to a folder of columns; the Solution reads them from there."""
+    from .stored import CHUNK_ROWS, DiskColumns, remove_with, run_folder
+    folder = run_folder()
+    (folder / "y").mkdir()
+    (folder / "rec").mkdir()
+    ys = DiskColumns(model.n_states, folder / "y")
+    recs = DiskColumns(max(1, len(model.layout.records)), folder / "rec")
+    max_steps, stats, totals, y_last = step_limit(opt, t_end), np.zeros(6), np.zeros(4), y0.copy()
+    load_s, wall = model.take_load_time() + warm_up(mod, y0, th, tab, atol, typ, opt), 0.0
+    ys.append(y0[None, :])
+    recs.append(_observed(mod, t_out[:1], y0[None, :].copy(), th, tab, recs.n_cols))
+    for a in range(0, t_out.size - 1, CHUNK_ROWS):
+        b = min(a + CHUNK_ROWS, t_out.size - 1)
+        block = np.zeros((b - a + 1, model.n_states))
+        t0 = time.perf_counter()
+        status = mod.integrate(y_last.copy(), th, tab, t_out[a:b + 1], opt.rtol, atol, typ, opt.h_max,
+                               max_steps, block, stats, y_last)
+        wall += time.perf_counter() - t0
+        totals += stats[:4]
+        if status != 0:
+            ys.close(), recs.close()
+            raise SolverError(failure_message(model, status, stats[4], y_last, th, tab, mod))
+        ys.append(block[1:])
+        recs.append(_observed(mod, t_out[a + 1:b + 1], block[1:].copy(), th, tab, recs.n_cols))
+        if progress:
+            progress(t_out[b])
+    ys.close(), recs.close()
+    info = {"method": f"RODAS4 ({_backend(mod)})", "rhs_evals": int(totals[0]), "jacobians": int(totals[1]),
+            "steps": int(totals[2]), "rejected": int(totals[3]), "wall_s": wall, "load_s": load_s,
+            "success": True, "rtol": opt.rtol, "stored": True}
+    sol = Solution(model, t_out, ys, recs, th, info)
+    remove_with(sol, folder)
+    return sol
+
+
+def _observed(mod, t, y, th, tab, n_rec) -> np.ndarray:
+    rec = np.zeros((t.size, n_rec))
+    mod.observe(t, y, th, tab, rec)
+    return rec
 
 
 def _backend(mod) -> str:
