@@ -123,6 +123,10 @@ outputs:
   v_jib: {signal: jib_mech.v, unit: m/s}
   v_tele: {signal: tele_mech.v, unit: m/s}
   n_slew: {signal: slew_shaft.speed, unit: rpm}
+phases:                             # the duty cycle's stretches, for the energy audit (energy.csv)
+  lift_and_slew: [0.5 s, 3.3 s]
+  all_four: [3.3 s, 6.3 s]
+  slew_back: [6.3 s, 10 s]
 metrics:
   t_end: 10 s
   q_lift_margin: {kind: mean, signal: q_lift, window: [2 s, 3 s], doc: "lift flow, pump with margin (ξ(0.6)·40 l/min)"}
@@ -136,6 +140,7 @@ metrics:
   p_pump_peak: {kind: max, signal: p_pump, doc: highest pump pressure}
   p_slew_peak: {kind: max, signal: p_slew_b, doc: highest slew motor pressure (braking)}
   pump_energy: {kind: energy, signal: p_pump, flow: q_pump, doc: hydraulic energy the pump delivers over the cycle}
+  slew_valve_loss: {kind: energy_loss, component: slew_valve, doc: what the slew section burns over the cycle}
 sizing:                             # the machine's inputs; a function's own under its component's name
   # the pump: without `simultaneous: [...]` it is sized for all three cylinders at once, as the
   # cycle's last phase commands them; its 45 cm^3/rev fails that on purpose (104 needed): there the

@@ -51,9 +51,33 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
         summary["convergence"] = convergence_check(model, values, t_end, options, metrics, found)
         summary["warnings"] += summary["convergence"]["warnings"]
     summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)]
+    audit = _energy(sol, out, model.spec.name)
+    if audit is not None:
+        summary["energy"], summary["figures"] = audit, summary["figures"] + [str(out / "energy.png")]
     write_json(out / "summary.json", summary)
     return {"circuit": model.spec.name, "summary": summary, "table": table, "out": str(out),
             "figures": summary["figures"], "warnings": summary["warnings"], "solution": sol}
+
+
+def _energy(sol, out, title) -> dict | None:
+    """The energy audit (analyses/energy.py) into energy.csv, energy.png and summary.json's
+    `energy`: per phase the supplied energy, the balance and each component's in, out and loss."""
+    import csv
+    from .analyses.energy import energy_audit, energy_rows
+    from .results.plots import energy_figure
+    audit = energy_audit(sol)
+    if not audit["supplied_J"]:
+        return None   # nothing supplies power (a bench driven by data): no audit to show
+    tmp = out / "energy.csv.tmp"
+    with tmp.open("w", newline="") as fh:
+        csv.writer(fh).writerows(energy_rows(audit))
+    tmp.replace(out / "energy.csv")
+    energy_figure(audit, out / "energy.png", title)
+    return {"supplied_J": audit["supplied_J"], "balance": audit["balance"], "csv": str(out / "energy.csv"),
+            "phases": {ph: {"supplied_J": row["supplied_J"], "stored_J": row["stored_J"], "balance_J": row["balance_J"],
+                            "components": {n: {k: c[k] for k in ("role", "in_J", "out_J", "net_J", "loss_J", "share")}
+                                           for n, c in row["components"].items()}}
+                       for ph, row in audit["phases"].items()}}
 
 
 MARGIN = ("margin = declared / required − 1: a minimum (D_p, D_r, crack pressure, bandwidth) passes at ≥ 0, "

@@ -105,6 +105,12 @@ class Component:
     schematic_source: ClassVar[bool] = False
     # False: declared in a section of its own (the fluid), never under components:
     in_components: ClassVar[bool] = True
+    # what the energy audit counts it as (analyses/energy.py): loss (burns what it draws: a valve,
+    # an orifice, friction), source, load (work on a mechanism), storage, boundary (a tank)
+    energy_role: ClassVar[str] = "loss"
+    # a source with a drive of its own: the record of that drive's power [W] (its own losses are
+    # that input less what it delivers); "" where it has none
+    energy_input: ClassVar[str] = ""
 
     name: str = ""
     values: dict[str, float] = field(default_factory=dict)

@@ -45,6 +45,7 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
     "temperature": ("K", "K", "60 degC"),
     "per_temperature": ("1/K", "1/K", "0.004 1/K"),
     "kinematic_viscosity": ("m^2/s", "mm^2/s", "46 mm^2/s"),
+    "power": ("W", "kW", "15 kW"),
 }
 
 

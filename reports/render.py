@@ -88,8 +88,24 @@ def _sizing_and_simulation(model, circuit, sets, out: Path) -> dict:
     if metrics or sim["figures"]:
         ctx["simulation"] = {"table": [(k, v, u) for k, (v, u) in sim["table"].items()],
                              "figures": [_rel(f, out) for f in sim["figures"]], "warnings": sim["warnings"],
-                             "t_end": sim["summary"]["t_end"]}
+                             "t_end": sim["summary"]["t_end"], "energy": _energy_rows(sim["summary"].get("energy"))}
     return ctx
+
+
+def _energy_rows(energy) -> dict | None:
+    """The energy audit's rows for the report: per phase, the components that take at least 0.5 %
+    of what was supplied, largest first."""
+    if not energy:
+        return None
+    rows = []
+    for phase, row in energy["phases"].items():
+        comps = sorted(row["components"].items(), key=lambda kv: -abs(kv[1]["loss_J"] or kv[1]["net_J"]))
+        for name, c in comps:
+            kept = c["loss_J"] if c["role"] in ("loss", "source") else c["net_J"]
+            if abs(c["share"]) >= 0.005:
+                rows.append({"phase": phase, "name": name, "role": c["role"], "in": c["in_J"] / 1e3,
+                             "out": c["out_J"] / 1e3, "kept": kept / 1e3, "share": 100 * c["share"]})
+    return {"supplied_J": energy["supplied_J"], "balance": energy["balance"], "rows": rows}
 
 
 def _data_driven(spec) -> bool:

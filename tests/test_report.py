@@ -25,6 +25,8 @@ document.getElementById('f').addEventListener('load', () => {
     broken: imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.getAttribute('src')),
     sizing_rows: d.querySelectorAll('#sizing-table tbody tr').length,
     simulation_rows: d.querySelectorAll('#simulation-table tbody tr').length,
+    energy_rows: d.querySelectorAll('#energy-table tbody tr').length,
+    energy_figure: imgs.filter(i => i.getAttribute('src').endsWith('energy.png') && i.complete && i.naturalWidth > 0).length,
     parameter_rows: d.querySelectorAll('#parameters tbody tr').length,
     title: d.title});
 });
@@ -78,6 +80,7 @@ def test_report_in_headless_chromium_loads_every_image(report):
     found = json.loads(re.search(r'<pre id="out">(.*?)</pre>', dom, re.S).group(1).replace("&quot;", '"'))
     assert found["images"] >= 5 and found["broken"] == [], found
     assert found["sizing_rows"] >= 10 and found["simulation_rows"] >= 4 and found["parameter_rows"] > 40
+    assert found["energy_figure"] == 1 and found["energy_rows"] >= 3    # where the energy goes, drawn
     shot = report / "report_screenshot.png"
     subprocess.run(flags + [f"--screenshot={shot}", "--window-size=1200,2400", (report / "rep" / "index.html").as_uri()],
                    capture_output=True, timeout=120)

@@ -8,7 +8,9 @@ x_ss its zero-phase low-pass, W the window):
 - `overshoot`: (max x - x_end) / |x_end - x_start| over W [-] (0 without overshoot);
 - `settling_time`: time from W's start until x stays within `band` (default 2 %) of the step
   |x_end - x_start| around x_end [s];
-- `integral`: ∫_W x dt; `energy`: ∫_W p·Q dt of a `pressure` and a `flow` signal [kJ].
+- `integral`: ∫_W x dt; `energy`: ∫_W p·Q dt of a `pressure` and a `flow` signal [kJ];
+- `energy_loss`: what a `component` burns or keeps over W [kJ]: the power it draws through its
+  ports less what it gives back, plus its own drive's input (analyses/energy.py).
 No code path knows a signal by name: the crane declares O, p2_ss_max, ... as any circuit would.
 """
 from __future__ import annotations
@@ -21,7 +23,7 @@ from ..errors import HydroError
 from ..units import display_unit, to_si
 
 KINDS = ("oscillation", "steady_max", "steady_min", "mean", "min", "max", "peak", "final", "overshoot",
-         "settling_time", "integral", "energy")
+         "settling_time", "integral", "energy", "energy_loss")
 FILTERED = ("oscillation", "steady_max", "steady_min")
 CUTOFF = 0.5   # [Hz] default low-pass of eq. 30 (the reference page's)
 
@@ -40,12 +42,13 @@ class Metric:
     quantity: str = "dimensionless"  # of the signal
     unit: str = "-"                  # the signal's reported unit ...
     scale: float = 1.0               # ... and SI per that unit
+    records: tuple = ()              # energy_loss: the component's power records it sums [W]
 
     @property
     def reported_unit(self) -> str:
         """The unit the metric is reported in: the signal's, its square·s for O, ..."""
         integral = self.unit[:-2] if self.unit.endswith("/s") else f"{self.unit}·s"   # ∫ v dt in m
-        return {"energy": "kJ", "overshoot": "-", "settling_time": "s", "oscillation": f"{self.unit}²·s",
+        return {"energy": "kJ", "energy_loss": "kJ", "overshoot": "-", "settling_time": "s", "oscillation": f"{self.unit}²·s",
                 "integral": integral}.get(self.kind, self.unit)
 
 
@@ -71,7 +74,7 @@ def read_metrics(model) -> dict[str, Metric]:
 def _metric(model, src, path, name, body) -> Metric:
     if not isinstance(body, dict):
         raise src.error(path, f"metric '{name}' needs {{kind: ..., signal: ..., window: [t1, t2]}}")
-    unknown = set(body) - {"kind", "signal", "window", "filter_cutoff", "band", "flow", "doc"}
+    unknown = set(body) - {"kind", "signal", "window", "filter_cutoff", "band", "flow", "doc", "component"}
     if unknown:
         raise src.error(path + (sorted(unknown)[0],), f"unknown metric key '{sorted(unknown)[0]}'")
     kind = body.get("kind")
@@ -79,23 +82,17 @@ def _metric(model, src, path, name, body) -> Metric:
         from ..read.circuit import did_you_mean
         raise src.error(path + ("kind",), f"unknown metric kind {kind!r}{did_you_mean(kind, KINDS)}; "
                         f"kinds: {', '.join(KINDS)}")
+    if kind == "energy_loss":
+        return _energy_loss(model, src, path, name, body)
+    if "component" in body:
+        raise src.error(path + ("component",), "'component' names what an energy_loss metric is of")
     signals = [("signal", body.get("signal"))] + ([("flow", body.get("flow"))] if kind == "energy" else [])
     for key, sig in signals:
         if not isinstance(sig, str) or not signal_exists(model, sig):
             from ..read.circuit import did_you_mean
             raise src.error(path + (key,), f"no signal {sig!r} in the circuit{did_you_mean(sig, signal_names(model))}"
                             " (an output, an input, or component.quantity)")
-    window = None
-    if "window" in body:
-        w = body["window"]
-        if not (isinstance(w, list) and len(w) == 2):
-            raise src.error(path + ("window",), "expected a window [t1, t2] with units, e.g. [13 s, 23 s]")
-        try:
-            window = tuple(to_si(v, "time") for v in w)
-        except ValueError as exc:
-            raise src.error(path + ("window",), str(exc)) from None
-        if not 0 <= window[0] < window[1]:
-            raise src.error(path + ("window",), f"the window must run forward from t ≥ 0, got [{w[0]}, {w[1]}]")
+    window = _window(src, path, body)
     try:
         cutoff = to_si(body.get("filter_cutoff", f"{CUTOFF} Hz"), "frequency")
         band = to_si(body.get("band", 0.02), "dimensionless")
@@ -106,6 +103,40 @@ def _metric(model, src, path, name, body) -> Metric:
     unit, scale = signal_unit(model, body["signal"])
     return Metric(name, kind, body["signal"], window, cutoff, band, str(body.get("flow", "")),
                   str(body.get("doc", "")), src.where(path), _quantity(model, body["signal"]), unit, scale)
+
+
+def _energy_loss(model, src, path, name, body) -> Metric:
+    """{kind: energy_loss, component: NAME, window?}: the component's power records (energy.py)."""
+    from .energy import power_records
+    from ..read.circuit import did_you_mean
+    comp = body.get("component")
+    ports = power_records(model).get(comp) if isinstance(comp, str) else None
+    if not ports:
+        have = sorted(c for c in power_records(model) if c)
+        raise src.error(path + ("component",), f"no component {comp!r} that draws or gives power"
+                        f"{did_you_mean(str(comp), have)} (components: {', '.join(have)})")
+    if "signal" in body:
+        raise src.error(path + ("signal",), "an energy_loss metric names its component, not a signal")
+    drive = model.spec.components[comp].energy_input
+    records = tuple(ports.values()) + ((f"{comp}.{drive}",) if drive else ())
+    window = _window(src, path, body)
+    return Metric(name, "energy_loss", records[0], window, doc=str(body.get("doc", "")), where=src.where(path),
+                  quantity="power", unit="W", records=records)
+
+
+def _window(src, path, body):
+    if "window" not in body:
+        return None
+    w = body["window"]
+    if not (isinstance(w, list) and len(w) == 2):
+        raise src.error(path + ("window",), "expected a window [t1, t2] with units, e.g. [13 s, 23 s]")
+    try:
+        window = tuple(to_si(v, "time") for v in w)
+    except ValueError as exc:
+        raise src.error(path + ("window",), str(exc)) from None
+    if not 0 <= window[0] < window[1]:
+        raise src.error(path + ("window",), f"the window must run forward from t ≥ 0, got [{w[0]}, {w[1]}]")
+    return window
 
 
 def signal_names(model) -> list[str]:
@@ -164,7 +195,8 @@ def bound_quantity(m: Metric) -> tuple[str, float]:
 
 def signals_of(metrics: dict) -> list[str]:
     """The signals the metrics read (a batch keeps only these)."""
-    return list(dict.fromkeys([m.signal for m in metrics.values()] + [m.flow for m in metrics.values() if m.flow]))
+    return list(dict.fromkeys([m.signal for m in metrics.values()] + [m.flow for m in metrics.values() if m.flow]
+                              + [r for m in metrics.values() for r in m.records]))
 
 
 def low_pass(t: np.ndarray, x: np.ndarray, cutoff: float) -> np.ndarray:
@@ -249,6 +281,11 @@ def _energy(sig, m, t, x, w):
     return np.trapezoid(p[w] * q[w], t[w]) / 1e3
 
 
+def _energy_loss_kind(sig, m, t, x, w):
+    total = sum(sig.sol[r] for r in m.records)          # SI: W
+    return np.trapezoid(total[w], t[w]) / 1e3
+
+
 _KIND = {
     "oscillation": _oscillation,
     "steady_max": lambda sig, m, t, x, w: sig.low(m.signal, m.cutoff)[w].max(),
@@ -258,6 +295,7 @@ _KIND = {
     "max": lambda sig, m, t, x, w: x[w].max(),
     "peak": lambda sig, m, t, x, w: np.abs(x[w]).max(),
     "final": lambda sig, m, t, x, w: x[w][-1],
+    "energy_loss": _energy_loss_kind,
     "overshoot": _overshoot,
     "settling_time": _settling,
     "integral": lambda sig, m, t, x, w: np.trapezoid(x[w], t[w]),

@@ -37,6 +37,7 @@ def compile_circuit(spec: CircuitSpec, emit: frozenset[str] = frozenset()) -> Co
         comp.emit_dynamics(e)
     e.begin(None)
     e.finish_nets()
+    e.finish_powers()
     check_signals(spec, layout)
     source = generate(spec, e)
     return CompiledModel(spec, layout, source)
@@ -230,6 +231,9 @@ class Emitter:
     kernels: list = field(default_factory=list)
     counter: int = 0
     emit: frozenset = frozenset()
+    # (component, port) -> what it delivers into the net there [W]: p·q of its flows, v·F of its
+    # forces (the energy audit's records, analyses/energy.py)
+    delivered: dict = field(default_factory=dict)
 
     def __post_init__(self):
         self.port_net = {cp: n for n in self.nets.values() for cp in n.ports}
@@ -330,7 +334,9 @@ class Emitter:
         self.lines.append(f"{self.p(port)} = {expr}")
 
     def flow(self, port, expr) -> None:
-        self.flows.setdefault(self._net(port).name, []).append(f"({expr})")
+        net = self._net(port)
+        self.flows.setdefault(net.name, []).append(f"({expr})")
+        self.delivered.setdefault((self.comp.name, port), []).append(f"{self.p(port)} * ({expr})")
 
     def volume(self, port, expr) -> None:
         self.volumes.setdefault(self._net(port).name, []).append(str(expr))
@@ -363,7 +369,9 @@ class Emitter:
         self.lines += [f"{ms} = {s}", f"{mv} = {v}"]
 
     def force(self, port, expr) -> None:
-        self.forces.setdefault(self._net(port).name, []).append(str(expr))
+        net = self._net(port)
+        self.forces.setdefault(net.name, []).append(str(expr))
+        self.delivered.setdefault((self.comp.name, port), []).append(f"{self.motion(port)[1]} * ({expr})")
 
     def total_force(self, port) -> str:
         return " + ".join(self.forces.get(self._net(port).name, ["0.0"]))
@@ -375,6 +383,31 @@ class Emitter:
     def beta(self, p) -> str:
         """β_eff at pressure p (eq. 7 with the fluid's effects), as the fluid writes it."""
         return self.spec.fluid.bulk_modulus_at(self, p)
+
+    def finish_powers(self) -> None:
+        """Per component and port, the power it draws from the net there (−what it delivers), the
+        power an owner of a pressure or a motion takes from the others, and per net with a volume
+        the power its oil stores: records only (the integrator never reads them), and they sum to
+        zero at every instant."""
+        lay, owned = self.layout, {}
+        for net in self.nets.values():
+            if net.owner is not None and net.domain in (HYDRAULIC, *MOTION_DOMAINS):
+                port = next(p for c, p in net.ports if c == net.owner)
+                others = [x for (c, pt), xs in self.delivered.items() if c != net.owner
+                          and self.port_net.get((c, pt)) is net for x in xs]
+                owned[(net.owner, port)] = others
+        ports = dict.fromkeys([*self.delivered, *owned])
+        for comp, port in ports:
+            if owned.get((comp, port)) is not None:     # what the others give it (its own forces are internal)
+                expr = " + ".join(owned[(comp, port)]) or "0.0"
+            else:
+                expr = f"-({' + '.join(self.delivered[(comp, port)])})"
+            k = lay.add_record(f"{comp}.power_{port}", "power")
+            self.lines.append(f"rec[{k}] = {expr}")
+        for net in self.nets.values():
+            if net.domain == HYDRAULIC and net.owner is None and self.flows.get(net.name):
+                k = lay.add_record(f"{net.name}.stored_power", "power")
+                self.lines.append(f"rec[{k}] = p_{self.ids[net.name]} * ({' + '.join(self.flows[net.name])})")
 
     def finish_nets(self) -> None:
         lay = self.layout

@@ -25,6 +25,7 @@ def boom_acceleration(theta, f, r, m, r_g, k_g, g):
 @register
 class Boom(Component):
     type = "boom"
+    energy_role = "load"
     doc = "Planar boom about pivot A = (0, 0), driven by a cylinder from B to a rod eye on its axis."
     ports = (Port("mech", MECHANICAL, "cylinder attachment: gives s and v, takes the rod force", role="motion"),)
     params = (
@@ -132,6 +133,7 @@ def mass_acceleration(f, m, g):
 @register
 class Mass(Component):
     type = "mass"
+    energy_role = "load"
     doc = "A mass lifted vertically by the rod, against gravity (teaching circuits)."
     ports = (Port("mech", MECHANICAL, "gives s and v, takes the rod force", role="motion"),)
     params = (
@@ -173,6 +175,7 @@ class Mass(Component):
 class MotionSource(Component):
     """Prescribed motion (test benches): the rod moves as told, whatever force that takes."""
     type = "motion_source"
+    energy_role = "source"
     doc = "Prescribed rod motion s, v: constants, or signals (a profile, or a measured column)."
     ports = (Port("mech", MECHANICAL, "gives s and v; the force is recorded, not resisted", role="motion"),
              Port("position", SIGNAL, "s [m] (optional)", role="in", optional=True, quantity="length"),
@@ -198,6 +201,7 @@ class MotionSource(Component):
 @register
 class ForceSource(Component):
     type = "force_source"
+    energy_role = "source"
     doc = "A force on a mechanical net: constant, or the value of a signal (a load profile, measured data)."
     ports = (Port("mech", MECHANICAL, "where it acts (positive: along the net's s)", role="force"),
              Port("value", SIGNAL, "force [N] (optional)", role="in", optional=True, quantity="force"))
@@ -221,6 +225,7 @@ def emit_effort(e, port, param, quantity) -> None:
 @register
 class Spring(Component):
     type = "spring"
+    energy_role = "storage"
     doc = "A linear spring to ground: F = -k (s - s0)."
     ports = (Port("mech", MECHANICAL, "the moving end", role="force"),)
     params = (Param("stiffness", "stiffness", None, "spring rate k", 0, 1e12),

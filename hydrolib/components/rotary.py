@@ -29,6 +29,7 @@ def motor_flow_torque(p_a, p_b, omega, d, eta_hm, c_l, w0):
 @register
 class RotaryInertia(Component):
     type = "rotary_inertia"
+    energy_role = "load"
     doc = "A shaft with inertia J, viscous friction b and Coulomb friction (or a brake) T_c."
     ports = (Port("shaft", ROTARY, "gives angle and speed, takes the torques", role="motion"),)
     params = (
@@ -62,6 +63,7 @@ class RotaryInertia(Component):
 @register
 class TorqueSource(Component):
     type = "torque_source"
+    energy_role = "source"
     doc = "A torque on a shaft: constant, or the value of a signal (a load profile, measured data)."
     ports = (Port("shaft", ROTARY, "the shaft it acts on", role="force"),
              Port("value", SIGNAL, "torque [N·m] (optional)", role="in", optional=True, quantity="torque"))
@@ -139,6 +141,8 @@ class Pump(Component):
     """A fixed-displacement pump driven at a shaft speed (an electric motor or a diesel at its
     governed speed): Q = η_v D n into its outlet; the drive must supply T = D Δp / η_hm."""
     type = "pump"
+    energy_role = "source"
+    energy_input = "shaft_power"
     doc = "Fixed-displacement pump at a shaft speed (parameter or signal), with volumetric and hydro-mechanical efficiency."
     ports, params = pump_basics("displacement D")
 
@@ -155,8 +159,10 @@ class Pump(Component):
         e.flow("inlet", f"-{q}")
         e.flow("outlet", q)
         e.record("flow", q, "flow")
-        e.record("torque", f"{e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
-                 f"{e.th('hydromechanical_efficiency')}", "torque")
+        torque = e.local("torque", f"{e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
+                         f"{e.th('hydromechanical_efficiency')}")
+        e.record("torque", torque, "torque")
+        e.record("shaft_power", f"{torque} * {n}", "power")
 
     def sizing_rules(self):
         return [lambda ctx: pump_displacement_rule(self, ctx, self.values["displacement"])]
@@ -227,6 +233,8 @@ class VariablePump(Component):
     a command, by a load-sensing controller (outlet held a margin above the LS signal) or by a
     pressure compensator (outlet held at a setting); every control has a pressure cut-off."""
     type = "variable_pump"
+    energy_role = "source"
+    energy_input = "shaft_power"
     doc = "Variable pump: displacement by a signal, a load-sensing controller (margin) or a pressure compensator."
     ports = pump_basics("")[0] + (
         Port("load_sense", HYDRAULIC, "LS signal line (no flow; control load_sensing)", optional=True),
@@ -280,8 +288,10 @@ class VariablePump(Component):
         e.flow("inlet", f"-{q}")
         e.flow("outlet", q)
         e.record("flow", q, "flow")
-        e.record("torque", f"{eps} * {e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
-                 f"{e.th('hydromechanical_efficiency')}", "torque")
+        torque = e.local("torque", f"{eps} * {e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
+                         f"{e.th('hydromechanical_efficiency')}")
+        e.record("torque", torque, "torque")
+        e.record("shaft_power", f"{torque} * {n}", "power")
 
     def emit_dynamics(self, e):
         control = float(CONTROLS.index(self.choice.get("control", "signal")))
@@ -309,6 +319,7 @@ class WinchDrum(Component):
     """A winch drum with a load hanging on its rope: the drum owns the rotation, the load's mass
     reflected as m r² and its weight as the torque m g r (one layer of rope: r fixed)."""
     type = "winch_drum"
+    energy_role = "load"
     doc = "Winch drum with a hanging load: rope force m g becomes the torque m g r on the shaft."
     ports = (Port("shaft", ROTARY, "drum shaft: gives angle and speed, takes the torques", role="motion"),)
     params = (

@@ -5,6 +5,7 @@ from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register
 @register
 class Supply(Component):
     type = "supply"
+    energy_role = "source"
     doc = "Constant-pressure supply, the HPU ring line (p_S)."
     ports = (Port("p", HYDRAULIC, "supply port, pressure set", role="pressure"),)
     params = (Param("pressure", "pressure", 210e5, "supply pressure p_S (section 2)", 0, 1e9),)
@@ -22,6 +23,7 @@ class Supply(Component):
 @register
 class Tank(Component):
     type = "tank"
+    energy_role = "boundary"
     doc = "Reservoir, the return pressure p_R."
     ports = (Port("t", HYDRAULIC, "tank port, pressure set", role="pressure"),)
     params = (Param("pressure", "pressure", 0.0, "return pressure p_R (section 2)", -1e5, 1e8),)
@@ -36,6 +38,7 @@ class Tank(Component):
 @register
 class PressureSource(Component):
     type = "pressure_source"
+    energy_role = "source"
     doc = "A net held at a pressure: constant, or the value of a signal (e.g. a measured column)."
     ports = (Port("out", HYDRAULIC, "port held at the pressure", role="pressure"),
              Port("value", SIGNAL, "pressure [Pa] (optional)", role="in", optional=True, quantity="pressure"))
@@ -54,6 +57,7 @@ class PressureSource(Component):
 @register
 class FlowSource(Component):
     type = "flow_source"
+    energy_role = "source"
     doc = "An ideal flow source into a net: constant, or the value of a signal."
     ports = (Port("out", HYDRAULIC, "port the flow enters"),
              Port("value", SIGNAL, "flow [m^3/s] (optional)", role="in", optional=True, quantity="flow"))

@@ -114,6 +114,7 @@ class Accumulator(Component):
     """A gas-charged (bladder or piston) accumulator on one net: its compliance adds to the net's
     as an equivalent oil volume β·dV_oil/dp, so dp/dt = ΣQ / (ΣV/β + dV_oil/dp) (eq. 7)."""
     type = "accumulator"
+    energy_role = "storage"
     doc = "Gas-charged accumulator: gas volume V0 at precharge p0, polytropic exponent n."
     ports = (Port("a", HYDRAULIC, "oil port"),)
     params = (

@@ -25,7 +25,8 @@ NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
 def is_name(x) -> bool:
     return isinstance(x, str) and NAME.fullmatch(x) is not None
 SECTIONS = ("name", "description", "fluid", "parameters", "components", "connections", "inputs",
-            "outputs", "initial", "metrics", "sizing", "optimize", "calibration", "robustness", "ratings", "solver")
+            "outputs", "initial", "metrics", "sizing", "optimize", "calibration", "robustness", "ratings", "solver",
+            "phases")
 
 
 class CircuitErrors(HydroError):
@@ -70,6 +71,7 @@ class CircuitSpec:
     sections: dict[str, Any] = field(default_factory=dict)
     path: Path | None = None
     solver: dict = field(default_factory=dict)   # the `solver:` section in SI (read/solver_section.py)
+    phases: dict = field(default_factory=dict)   # `phases: {NAME: [start, end]}` of the duty cycle [s]
 
     def fixed_at_compile(self, name: str) -> str:
         """Why a value for `name` (a circuit parameter or component.param) cannot arrive after the
@@ -167,10 +169,10 @@ class _Builder:
             name = "circuit"
         if not comps and not self.errors:
             self.err(("components",) if "components" in data else (), "a circuit needs components and connections")
-        from .solver_section import read_solver
-        solver = read_solver(self, data.get("solver"))
+        from .solver_section import read_phases, read_solver
+        solver, phases = read_solver(self, data.get("solver")), read_phases(self, data.get("phases"))
         return CircuitSpec(name, self.src, fluid, comps, nets, params, self.bindings, inputs, outputs, sections,
-                           solver=solver)
+                           solver=solver, phases=phases)
 
     # --- circuit parameters -------------------------------------------------------------------
     def parameters(self, overrides) -> dict[str, CircuitParameter]:

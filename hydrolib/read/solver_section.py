@@ -1,4 +1,5 @@
-"""The circuit's `solver:` section: how accurately and how densely a run of it is computed.
+"""The circuit's `solver:` section: how accurately and how densely a run of it is computed; and its
+`phases:`, the named stretches of its duty cycle that the energy audit reports apart.
 
     solver:
       rtol: 1e-6                 # relative tolerance of every state (default 5e-6)
@@ -73,3 +74,27 @@ def _value(builder, value, quantity, path):
         builder.err(path, f"expected a finite value, got {value!r}")
         return None
     return x
+
+
+def read_phases(builder, body) -> dict[str, tuple[float, float]]:
+    """`phases: {lift: [0 s, 6 s], lower: [6 s, 12 s]}`: named windows of the cycle [s]."""
+    if body is None:
+        return {}
+    if not isinstance(body, dict):
+        builder.err(("phases",), "phases is a mapping NAME: [start, end], e.g. {lift: [0 s, 6 s]}")
+        return {}
+    out = {}
+    for name, w in body.items():
+        path = ("phases", name)
+        from .circuit import is_name
+        if not is_name(name) or name == "cycle":
+            builder.err(path, "a phase's name is a plain identifier, and not 'cycle' (the whole run's)")
+        elif not (isinstance(w, list) and len(w) == 2):
+            builder.err(path, "expected a window [start, end] with units, e.g. [0 s, 6 s]")
+        else:
+            a, b = (_value(builder, v, "time", path + (i,)) for i, v in enumerate(w))
+            if a is not None and b is not None and not 0 <= a < b:
+                builder.err(path, f"a phase runs forward from t ≥ 0, got [{w[0]}, {w[1]}]")
+            elif a is not None and b is not None:
+                out[name] = (a, b)
+    return out

@@ -144,3 +144,39 @@ def damping_map_figure(dm: dict, path: Path) -> Path:
     ax.legend(loc="upper left", bbox_to_anchor=(1.25, 1.0), fontsize=8, frameon=False)
     fig.colorbar(im, ax=ax, label="ζ")
     return _save(fig, path)
+
+
+def energy_figure(audit: dict, path: Path, title: str = "") -> Path:
+    """Where the supplied energy goes, one stacked bar per phase: each component's loss, the work
+    on the loads, the oil's storage, as shares of what the sources supplied (the largest named, the
+    rest as 'other')."""
+    phases = list(audit["phases"])
+    parts: dict[str, list[float]] = {}
+    for k, phase in enumerate(phases):
+        row = audit["phases"][phase]
+        supplied = row["supplied_J"] or 1.0
+        for name, c in row["components"].items():
+            value = c["loss_J"] if c["role"] in ("loss", "source") else c["net_J"] if c["role"] in ("load", "storage") else 0.0
+            label = {"load": f"{name} (work on the load)", "source": f"{name} (its own losses)"}.get(c["role"], name)
+            parts.setdefault(label, [0.0] * len(phases))[k] = 100.0 * value / supplied
+        parts.setdefault("oil stored", [0.0] * len(phases))[k] = 100.0 * row["stored_J"] / supplied
+    ranked = sorted(parts, key=lambda n: -max(abs(v) for v in parts[n]))
+    shown, rest = ranked[:9], ranked[9:]
+    if rest:
+        parts["other"] = [sum(parts[n][k] for n in rest) for k in range(len(phases))]
+        shown.append("other")
+    fig, ax = subplots(figsize=(9, max(3.4, 1.2 + 0.6 * len(phases))))
+    left_pos, left_neg = np.zeros(len(phases)), np.zeros(len(phases))
+    for name in shown:
+        v = np.array(parts[name])
+        start = np.where(v >= 0, left_pos, left_neg)
+        ax.barh(phases, v, left=start, label=name, height=0.6)
+        left_pos, left_neg = left_pos + np.maximum(v, 0), left_neg + np.minimum(v, 0)
+    ax.set_xlabel("share of the energy the sources supplied [%]")
+    ax.set_title(f"{title} where the energy goes".strip())
+    ax.invert_yaxis()
+    ax.grid(alpha=0.3, axis="x")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    legend_in = (4.6 * max(len(n) for n in shown) + 40) / 72
+    return _save(fig, path, {"left": 0.12, "bottom": 0.5 / fig.get_figheight() + 0.1, "top": 0.85,
+                             "right": max(0.45, 1 - 0.015 - legend_in / fig.get_figwidth())})
