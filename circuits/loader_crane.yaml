@@ -142,9 +142,12 @@ metrics:
   pump_energy: {kind: energy, signal: p_pump, flow: q_pump, doc: hydraulic energy the pump delivers over the cycle}
   slew_valve_loss: {kind: energy_loss, component: slew_valve, doc: what the slew section burns over the cycle}
 sizing:                             # the machine's inputs; a function's own under its component's name
-  # the pump: without `simultaneous: [...]` it is sized for all three cylinders at once, as the
-  # cycle's last phase commands them; its 45 cm^3/rev fails that on purpose (104 needed): there the
-  # flow-sharing block shares out what is missing (tests/test_machine.py)
+  # the pump for the duty table: which functions run together at what share of their full speed,
+  # as the cycle commands them; its 45 cm^3/rev passes the first row and fails the second on purpose
+  # (all four at full speed): there the flow-sharing block shares out what is missing (tests/test_machine.py)
+  duty:
+    lift_and_slew: {lift_cyl: 0.6, slew_motor: 0.5}
+    all_four: {lift_cyl: 1, jib_cyl: 1, tele_cyl: 1, slew_motor: 1}
   efficiency: 0.9
   inlet_pressure: 200 bar
   return_pressure: 5 bar
@@ -152,9 +155,12 @@ sizing:                             # the machine's inputs; a function's own und
   max_velocity: 0.1 m/s
   buckling_safety: 4
   youngs_modulus: 2.1e11 Pa
-  lift_cyl: {max_force: 90 kN, buckling_length: 1.8 m}       # (chosen) 8 t and its acceleration; pin to pin
-  jib_cyl: {max_force: 35 kN, buckling_length: 1.9 m}
-  tele_cyl: {max_force: 5 kN, buckling_length: 2.5 m, max_velocity: 0.15 m/s}   # friction and inertia only
+  # (chosen) each function's force and full speed: a speed its section passes at the LS margin
+  lift_cyl: {max_force: 90 kN, buckling_length: 1.8 m, max_velocity: 0.05 m/s}   # 8 t and its acceleration
+  jib_cyl: {max_force: 35 kN, buckling_length: 1.9 m, max_velocity: 0.06 m/s}
+  tele_cyl: {max_force: 5 kN, buckling_length: 2.5 m, max_velocity: 0.12 m/s}    # friction and inertia only
+  column: {max_shaft_speed: 250 rpm, acceleration_time: 1 s}  # (chosen) the slew at the motor shaft
+  slew_motor: {inlet_pressure: 130 bar}                       # the slew drive's working pressure
   lift_load: {load_cases: [8000 kg, 4000 kg]}
   slew_relief_a: {inlet_pressure: 130 bar}                    # the slew drive's working pressure
   slew_relief_b: {inlet_pressure: 130 bar}

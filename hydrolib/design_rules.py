@@ -81,3 +81,18 @@ def accumulator_volume_min(dv, p0, p1, p2, n) -> float:
     p0 that gives the oil volume ΔV between the lowest working pressure p1 and the highest p2
     (polytropic gas, p V^n constant)."""
     return dv / ((p0 / p1) ** (1.0 / n) - (p0 / p2) ** (1.0 / n))
+
+
+def acceleration_torque(inertia, speed, t_acc, b, t_c) -> float:
+    """T [N·m] a rotating load asks: J·ω/t_acc to reach ω in t_acc, plus its friction at ω (b·ω + T_c)."""
+    return inertia * speed / t_acc + b * speed + t_c
+
+
+def metering_drop(q_required, cv) -> float:
+    """Δp [Pa] an edge of Cv needs, fully open, to pass the required flow: (Q/Cv)² (eq. 4)."""
+    return (q_required / cv) ** 2
+
+
+def laminar_line_drop(q, length, d, rho, nu) -> float:
+    """Δp [Pa] of laminar flow Q through a line: 128 ρ ν L Q / (π d⁴) (Hagen-Poiseuille)."""
+    return 128.0 * rho * nu * length * q / (math.pi * d ** 4)

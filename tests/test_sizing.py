@@ -1,6 +1,8 @@
 """hydro size on the reference crane: the checkpoint table of the reference page within 0.5 %."""
 import json
 
+import math
+
 import pytest
 from typer.testing import CliRunner
 
@@ -87,29 +89,76 @@ def test_unknown_sizing_input_is_an_error_at_its_line(tmp_path):
     assert r.exit_code == 2 and "c.yaml:" in r.output and "did you mean 'buckling_safety'" in r.output
 
 
-def _loader(extra: str = ""):
+def _loader(extra: str = "", duty: bool = True):
     from hydrolib.read.circuit import loads_circuit
     text = (CIRCUITS / "loader_crane.yaml").read_text()
+    if not duty:
+        start = text.index("  duty:\n")
+        text = text[:start] + text[text.index("  efficiency: 0.9", start):]
     if extra:
         text = text.replace("sizing:                             # the machine's inputs;",
                             f"sizing:\n  {extra}\n  # the machine's inputs;", 1)
     return loads_circuit(text, str(CIRCUITS / "loader_crane.yaml"))
 
 
+# the loader crane's functions as its file declares them, worked out here (not by hydrolib)
+BORE = {"lift_cyl": 0.125, "jib_cyl": 0.100, "tele_cyl": 0.063}
+SPEED = {"lift_cyl": 0.05, "jib_cyl": 0.06, "tele_cyl": 0.12}           # m/s, sizing: per function
+W_SLEW = 250 * 2 * math.pi / 60                                          # rad/s, the column's
+D_MOTOR = 100e-6 / (2 * math.pi)                                         # m³/rad
+N_PUMP, ETA_V = 1500 * 2 * math.pi / 60, 0.95
+
+
+def _flows():
+    q = {n: math.pi / 4 * d ** 2 * SPEED[n] for n, d in BORE.items()}
+    q["slew_motor"] = D_MOTOR * W_SLEW + 0.01 / 6e4 / 1e5 * (130e5 - 5e5)  # D ω + C_l Δp at 130 − 5 bar
+    return q
+
+
 def test_a_pump_feeding_several_functions_is_sized_for_those_that_run_at_once():
-    """The loader crane's one pump: the sum of its cylinders' flows A·v_max (worked out here from the
-    circuit's bores and speeds), over η_v n; all three by default, the named ones with
-    `simultaneous`."""
-    import math
-    area = {name: math.pi / 4 * d ** 2 for name, d in (("lift_cyl", 0.125), ("jib_cyl", 0.100), ("tele_cyl", 0.063))}
-    q = {"lift_cyl": area["lift_cyl"] * 0.1, "jib_cyl": area["jib_cyl"] * 0.1, "tele_cyl": area["tele_cyl"] * 0.15}
-    n, eta = 1500 * 2 * math.pi / 60, 0.95
+    """Without a duty table: the sum of the cylinders' flows A·v_max over η_v n; all of them by
+    default, the named ones with `simultaneous`."""
+    q = _flows()
+    results, notes, _, _ = size_circuit(_loader(duty=False))
+    assert results["pump_displacement_min"].value == pytest.approx(sum(q.values()) / (ETA_V * N_PUMP), rel=1e-9)
+    assert any("sized for jib_cyl + lift_cyl + slew_motor + tele_cyl at once" in x for x in notes)
+    results, _, _, _ = size_circuit(_loader("simultaneous: [lift_cyl, jib_cyl]", duty=False))
+    assert results["pump_displacement_min"].value == pytest.approx((q["lift_cyl"] + q["jib_cyl"]) / (ETA_V * N_PUMP),
+                                                                   rel=1e-9)
+
+
+def test_the_pump_is_sized_for_the_duty_tables_worst_row():
+    """lift_and_slew: 0.6 of the lift and 0.5 of the slew; all_four: every function at full speed,
+    which the declared 45 cm³/rev cannot give (the cycle's flow sharing, on purpose)."""
+    q = _flows()
+    rows = {"lift_and_slew": 0.6 * q["lift_cyl"] + 0.5 * q["slew_motor"], "all_four": sum(q.values())}
     results, notes, _, _ = size_circuit(_loader())
-    assert results["pump_displacement_min"].value == pytest.approx(sum(q.values()) / (eta * n), rel=1e-9)
-    assert not results["pump_displacement_min"].ok          # 45 cm³/rev: the cycle's flow sharing, on purpose
-    assert any("sized for jib_cyl + lift_cyl + tele_cyl at once" in x for x in notes)
-    results, _, _, _ = size_circuit(_loader("simultaneous: [lift_cyl, jib_cyl]"))
-    assert results["pump_displacement_min"].value == pytest.approx((q["lift_cyl"] + q["jib_cyl"]) / (eta * n), rel=1e-9)
+    r = results["pump_displacement_min"]
+    assert r.value == pytest.approx(rows["all_four"] / (ETA_V * N_PUMP), rel=1e-9) and not r.ok
+    assert "'all_four'" in r.what and r.equation == "Σ share·Q / (η_v n)"
+    assert any(f"= {rows['lift_and_slew'] * 6e4:.1f} l/min" in x for x in notes)
+
+
+def test_the_main_relief_the_ls_margin_and_the_slew_motor_by_hand():
+    """Main relief (on the pump's net): the highest load pressure F/(η A_p), the lift's, plus the LS
+    margin and the relief margin. LS margin: the largest (Q/Cv)² of the sections at their
+    functions' flows plus the hose's laminar drop at the pump's η_v D n. Slew motor: J ω/t_acc +
+    b ω over η_hm (130 − 5) bar."""
+    results, _, _, missing = size_circuit(_loader())
+    p_lift = 90e3 / (0.9 * math.pi / 4 * 0.125 ** 2)
+    assert results["relief.relief_setting_min"].value == pytest.approx(p_lift + 20e5 + 30e5, rel=1e-9)
+    q = _flows()
+    cv = {"lift_valve": 40 / 6e4 / math.sqrt(20e5), "jib_valve": 30 / 6e4 / math.sqrt(20e5),
+          "tele_valve": 25 / 6e4 / math.sqrt(20e5), "slew_valve": 30 / 6e4 / math.sqrt(20e5)}
+    fn = {"lift_valve": "lift_cyl", "jib_valve": "jib_cyl", "tele_valve": "tele_cyl", "slew_valve": "slew_motor"}
+    drops = {v: (q[fn[v]] / cv[v]) ** 2 for v in cv}
+    hose = 128 * 870 * 46e-6 * 5 * (ETA_V * 45e-6 / (2 * math.pi) * N_PUMP) / (math.pi * 0.019 ** 4)
+    assert results["ls_margin_min"].value == pytest.approx(max(drops.values()) + hose, rel=1e-9)
+    assert results["ls_margin_min"].ok                          # 20 bar declared
+    torque = 5 * W_SLEW / 1.0 + 1 * W_SLEW
+    assert results["load_torque"].value == pytest.approx(torque, rel=1e-9)
+    assert results["motor_displacement_min"].value == pytest.approx(torque / (0.9 * 125e5), rel=1e-9)  # its η_hm
+    assert not [m for m in missing if "slew" in m or "column" in m], missing
 
 
 def test_simultaneous_names_a_component_of_the_circuit():

@@ -32,6 +32,9 @@ INPUTS = {  # sizing input -> (quantity, what needs it); a list-valued input is 
     "accumulator_pressures": (list, "pressure", "an accumulator's size: lowest and highest working pressure"),
     "accumulator_oil_volume": ("volume", "an accumulator's size: the oil it must deliver between them"),
     "simultaneous": (list, "names", "a pump feeding several functions: the ones that run at once"),
+    "duty": ("duty", "a pump feeding several functions: {ROW: {FUNCTION: share of its full speed}} of the cycle"),
+    "max_shaft_speed": ("shaft_speed", "a rotating load's torque and a motor's flow: the speed it turns at"),
+    "acceleration_time": ("time", "a rotating load's torque: the time it takes to reach its speed"),
 }
 
 
@@ -48,6 +51,13 @@ class Sizing:
     figures: dict = field(default_factory=dict)   # figure name -> data for plots
     parsed: dict = field(default_factory=dict)    # inputs read so far (rules retry across passes)
     comp: object = None   # whose rules run: its own subsection of inputs, and its neighbours' facts, first
+    settled: bool = False   # every rule that reads no other's all_facts has run (see settle)
+
+    def settle(self) -> None:
+        """A rule that sums or compares what every component provides (all_facts: a pump for its
+        functions, a main relief over the loads) calls this first: it runs once all the others have."""
+        if not self.settled:
+            raise Missing("the other rules first")
 
     def _scope(self, key) -> tuple[dict, tuple]:
         """Where an input is read for the running component: its own subsection (`sizing: {jib_cyl:
@@ -57,9 +67,10 @@ class Sizing:
             return own, ("sizing", self.comp.name)
         return self.raw, ("sizing",)
 
-    def has(self, key) -> bool:
-        """Whether the running component's inputs hold `key`."""
-        return key in self._scope(key)[0]
+    def has(self, key, own: bool = False) -> bool:
+        """Whether the running component's inputs hold `key` (own: in its own subsection)."""
+        table, path = self._scope(key)
+        return key in table and (not own or len(path) > 1)
 
     def input(self, key):
         """A sizing input in SI; Missing (with the equation that needs it) if the section lacks it."""
@@ -73,6 +84,8 @@ class Sizing:
         if key not in table:
             raise Missing(f"sizing input '{key}' ({_what(spec)}), needed by {spec[-1]}")
         src, value = self.spec.source, table[key]
+        if spec[0] == "duty":
+            return self._duty(value, path + (key,))
         if spec[0] is list and spec[1] == "names":
             if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
                 raise src.error((*path, key), f"'{key}' is a list of component names")
@@ -103,6 +116,27 @@ class Sizing:
         if not (math.isfinite(x) and x > 0) and key not in ("return_pressure",):
             raise src.error((*path, key), f"'{key}' must be positive, got {value!r}")
         return x
+
+    def _duty(self, value, path) -> dict[str, dict[str, float]]:
+        """{row: {function: share}}: which functions run together and at what share of their full
+        speed (a function is a component whose rules give a required flow: a cylinder, a motor)."""
+        src = self.spec.source
+        if not isinstance(value, dict) or not value:
+            raise src.error(path, "'duty' is {ROW: {FUNCTION: share, ...}, ...}: which functions run together")
+        out = {}
+        for row, shares in value.items():
+            if not isinstance(shares, dict) or not shares:
+                raise src.error((*path, row), f"duty row '{row}' is {{FUNCTION: share of its full speed, ...}}")
+            out[row] = {}
+            for name, share in shares.items():
+                if name not in self.spec.components:
+                    raise src.error((*path, row, name), f"'{name}' is not a component of this circuit"
+                                    + did_you_mean(name, self.spec.components))
+                x = si_at(src, (*path, row, name), share, "dimensionless")
+                if not 0 < x <= 1:
+                    raise src.error((*path, row, name), f"a share of the full speed lies in (0, 1], got {share!r}")
+                out[row][name] = x
+        return out
 
     def provide(self, comp, name, value) -> None:
         self.facts.setdefault(name, {})[comp.name] = value
@@ -139,6 +173,8 @@ class Sizing:
 
 
 def _what(spec) -> str:
+    if spec[0] == "duty":
+        return "a duty table"
     if spec[0] is list:
         return f"a list of {spec[1]}s"
     if spec[0] is dict:
@@ -174,8 +210,9 @@ def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
             except Missing as why:
                 left.append((comp, rule))
                 missing[(comp.name, rule.__name__)] = str(why)
-        if len(left) == len(pending):
+        if len(left) == len(pending) and ctx.settled:
             break
+        ctx.settled = ctx.settled or len(left) == len(pending)
         pending = left
     _judge(ctx.results)
     results = dict(sorted(ctx.results.items(), key=lambda kv: ctx.order[kv[0]]))

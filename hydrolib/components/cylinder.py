@@ -339,7 +339,7 @@ class Cylinder(Component):
     # --- sizing (section 4): area and force (eq. 1), buckling (eq. 2), flow (eq. 20), Fig. 9 --------
     def sizing_rules(self):
         return [self._geometry, self._piston_diameter, self._rod_diameter, self._required_flow,
-                self._natural_frequency]
+                self._natural_frequency, self._load_pressure]
 
     def _areas(self):
         d_p, d_r = self.values["piston_diameter"], self.values["rod_diameter"]
@@ -349,6 +349,12 @@ class Cylinder(Component):
         a_p, phi = self._areas()
         for name, value in (("piston_area", a_p), ("area_ratio", phi), ("stroke", self.values["stroke"])):
             ctx.provide(self, name, value)
+
+    def _load_pressure(self, ctx):
+        """The pressure its declared piston needs for the maximum force (eq. 1 for this D_p): what a
+        main relief and a load-sensing pump must reach."""
+        p = ctx.input("max_force") / (ctx.input("efficiency") * self._areas()[0])
+        ctx.provide(self, "load_pressure", p)
 
     def _piston_diameter(self, ctx):
         d = piston_diameter_min(ctx.input("max_force"), ctx.input("efficiency"), ctx.input("inlet_pressure"),

@@ -9,6 +9,8 @@ the ends put V/(2N) into the nets at a and b. A wave runs at c = √(β/ρ); a l
 held at a rings first at c/(4L) (the quarter-wave organ pipe), which N segments approach as 1/N².
 """
 from ..component import HYDRAULIC, Component, Param, Port, State, register
+from ..design_rules import laminar_line_drop
+from ..rules import Result
 
 SEGMENTS_MAX = 1000   # (chosen) a hose of 1000 segments is 2000 states: beyond, a different model
 
@@ -42,6 +44,17 @@ class TransmissionLine(Component):
         Param("initial_pressure", "pressure", 0.0, "pressure along the line at t = 0", -1e5, 1e9, "initial"),
     )
     states = _SegmentStates()
+
+    def sizing_rules(self):
+        return [self._line_drop]
+
+    def _line_drop(self, ctx):
+        """Its laminar drop at the pump's flow: what it takes of a load-sensing pump's margin."""
+        v, rho = self.values, ctx.spec.fluid.values["density"]
+        dp = laminar_line_drop(ctx.fact("pump_flow"), v["length"], v["inner_diameter"], rho, v["kinematic_viscosity"])
+        ctx.add(self, "line_drop", Result(dp, "pressure", "128 ρ ν L Q / (π d⁴)", None, None,
+                                          "laminar drop at the pump's flow"), 17)
+        ctx.provide(self, "line_drop", dp)
 
     def validate(self):
         n = self.values.get("segments")

@@ -3,10 +3,12 @@
 A rotary net carries angle, speed and torque as a mechanical net carries s, v and force: one
 component (an inertia) owns the rotation, the others add torques to it.
 """
+import math
+
 from ..component import HYDRAULIC, ROTARY, SIGNAL, Component, Param, Port, register, state
 from ..regularize import clip01, sat
 from .mechanics import emit_effort
-from ..design_rules import motor_displacement_min, pump_displacement_min
+from ..design_rules import acceleration_torque, motor_displacement_min, pump_displacement_min
 from ..errors import HydroError
 from ..rules import Missing, Result
 
@@ -58,6 +60,18 @@ class RotaryInertia(Component):
 
     def initial(self, value):
         return {"angle": 0.0, "speed": value("initial_speed")}
+
+    def sizing_rules(self):
+        return [self._load_torque]
+
+    def _load_torque(self, ctx):
+        """The torque that turns it up to its speed in the acceleration time, against its friction."""
+        v, w, t_acc = self.values, ctx.input("max_shaft_speed"), ctx.input("acceleration_time")
+        torque = acceleration_torque(v["inertia"], w, t_acc, v["viscous_friction"], v["coulomb_friction"])
+        ctx.add(self, "load_torque", Result(torque, "torque", "J ω / t_acc + b ω + T_c", None, None,
+                                            f"torque to reach {w * 60 / (2 * math.pi):.0f} rpm in {t_acc:g} s"), 12)
+        ctx.provide(self, "load_torque", torque)
+        ctx.provide(self, "max_shaft_speed", w)
 
 
 @register
@@ -111,7 +125,14 @@ class HydraulicMotor(Component):
         e.record("torque", torque, "torque")
 
     def sizing_rules(self):
-        return [self._displacement]
+        return [self._displacement, self._required_flow]
+
+    def _required_flow(self, ctx):
+        """The flow it swallows at its load's speed: D ω and its leakage at the working Δp."""
+        dp = ctx.input("inlet_pressure") - ctx.input("return_pressure")
+        q = self.values["displacement"] * ctx.fact("max_shaft_speed") + self.values["leakage_coefficient"] * dp
+        ctx.add(self, "q_max", Result(q, "flow", "D ω + C_l Δp", None, None, "required flow"), 4)
+        ctx.provide(self, "required_flow", q)
 
     def _displacement(self, ctx):
         dp = ctx.input("inlet_pressure") - ctx.input("return_pressure")
@@ -165,7 +186,13 @@ class Pump(Component):
         e.record("shaft_power", f"{torque} * {n}", "power")
 
     def sizing_rules(self):
-        return [lambda ctx: pump_displacement_rule(self, ctx, self.values["displacement"])]
+        return [self._pump_displacement, self._pump_flow]
+
+    def _pump_displacement(self, ctx):
+        pump_displacement_rule(self, ctx, self.values["displacement"])
+
+    def _pump_flow(self, ctx):
+        pump_flow_rule(self, ctx)
 
 
 def pump_displacement_rule(comp, ctx, displacement) -> None:
@@ -177,7 +204,11 @@ def pump_displacement_rule(comp, ctx, displacement) -> None:
     block shares out what is missing, but the machine then runs slower than commanded)."""
     if "speed" not in comp.given:
         raise Missing(f"'{comp.name}.speed' (the shaft speed is a signal here)")
+    ctx.settle()
     flows = ctx.all_facts("required_flow")
+    if len(flows) > 1 and ctx.has("duty"):
+        _duty_rule(comp, ctx, displacement, flows)
+        return
     if len(flows) > 1:
         names = ctx.input("simultaneous") if ctx.has("simultaneous") else sorted(flows)
         lacking = [n for n in names if n not in flows]
@@ -194,6 +225,52 @@ def pump_displacement_rule(comp, ctx, displacement) -> None:
     ctx.add(comp, "pump_displacement_min", Result(
         pump_displacement_min(q, comp.values["speed"], comp.values["volumetric_efficiency"]),
         "displacement", "Q / (η_v n)", displacement, None, what, "min"), 14)
+
+
+def _duty_rule(comp, ctx, displacement, flows) -> None:
+    """The pump for the duty table's worst row: Σ share·Q_required of the functions that run
+    together, over η_v n; each row's flow in the notes."""
+    duty = ctx.input("duty")
+    lacking = sorted({n for row in duty.values() for n in row if n not in flows})
+    if lacking:
+        raise Missing(f"a required flow of {', '.join(lacking)} (named in 'duty'), which only "
+                      f"{', '.join(sorted(flows))} provide")
+    totals = {row: sum(share * flows[n] for n, share in shares.items()) for row, shares in duty.items()}
+    worst = max(totals, key=totals.get)
+    for row, q in totals.items():
+        ctx.notes.append(f"{comp.name}: duty '{row}': " + " + ".join(f"{s:g}·{flows[n] * 6e4:.1f}" for n, s in
+                                                                    duty[row].items()) + f" = {q * 6e4:.1f} l/min")
+    ctx.add(comp, "pump_displacement_min", Result(
+        pump_displacement_min(totals[worst], comp.values["speed"], comp.values["volumetric_efficiency"]),
+        "displacement", "Σ share·Q / (η_v n)", displacement, None,
+        f"pump displacement for the duty's worst row, '{worst}' ({totals[worst] * 6e4:.1f} l/min)", "min"), 14)
+
+
+def pump_flow_rule(comp, ctx) -> None:
+    """What the declared pump delivers at full displacement, η_v D n (a line's drop is taken at it),
+    and a load-sensing pump's declared margin (what a main relief must stand above the loads)."""
+    if "speed" not in comp.given:
+        raise Missing(f"'{comp.name}.speed' (the shaft speed is a signal here)")
+    v = comp.values
+    ctx.provide(comp, "pump_flow", v["volumetric_efficiency"] * v["displacement"] * v["speed"])
+    if comp.choice.get("control") == "load_sensing":
+        ctx.provide(comp, "ls_margin", v["margin_pressure"])
+
+
+def ls_margin_rule(comp, ctx) -> None:
+    """The LS margin a load-sensing pump must hold: the largest drop a section's metering edge
+    needs, fully open, to pass its function's required flow, (Q/Cv)² (eq. 4), plus the lines'
+    drops between pump and block at the pump's flow."""
+    ctx.settle()
+    drops = ctx.all_facts("section_drop")
+    if not drops:
+        raise Missing("a load-sensing section's drop at its function's flow, which no section provides")
+    lines = ctx.all_facts("line_drop")
+    worst = max(drops, key=drops.get)
+    need = drops[worst] + sum(lines.values())
+    what = f"LS margin: {worst}'s edge at its flow{' and the lines ' + ', '.join(lines) if lines else ''}"
+    ctx.add(comp, "ls_margin_min", Result(need, "pressure", "(Q/Cv)² + Σ 128 ρ ν L Q/(π d⁴)",
+                                          comp.values["margin_pressure"], None, what, "min"), 15)
 
 
 def pump_speed(e, comp) -> str:
@@ -305,7 +382,18 @@ class VariablePump(Component):
         return {"fraction": value("initial_fraction")}
 
     def sizing_rules(self):
-        return [lambda ctx: pump_displacement_rule(self, ctx, self.values["displacement"])]
+        rules = [self._pump_displacement, self._pump_flow]
+        return rules + ([self._ls_margin] if self.choice.get("control") == "load_sensing" else [])
+
+    def _pump_displacement(self, ctx):
+        pump_displacement_rule(self, ctx, self.values["displacement"])
+
+    def _pump_flow(self, ctx):
+        pump_flow_rule(self, ctx)
+
+    def _ls_margin(self, ctx):
+        ls_margin_rule(self, ctx)
+
 
 
 def drum_acceleration(torque, omega, j, m, r, g, b):

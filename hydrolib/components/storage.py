@@ -54,14 +54,40 @@ class ReliefValve(Component):
         emit_spring_valve(e, "P", "T")
 
     def sizing_rules(self):
-        return [lambda ctx: relief_setting_rule(self, ctx)]
+        return [self._relief_setting]
+
+    def _relief_setting(self, ctx):
+        relief_setting_rule(self, ctx)
 
 
 def relief_setting_rule(comp, ctx) -> None:
-    """A relief valve's setting above the working pressure (any relief valve: direct or pilot-operated)."""
+    """A relief valve's setting above the working pressure (any relief valve: direct or pilot-operated).
+    The main relief, on a net a source feeds, of a machine whose functions say what pressure their
+    loads ask: above the highest of them plus the load-sensing pump's margin."""
+    main = _on_a_source(comp, ctx) and not ctx.has("inlet_pressure", own=True)
+    if main:
+        ctx.settle()
+    loads = ctx.all_facts("load_pressure")
+    if main and loads:
+        worst = max(loads, key=loads.get)
+        margins = ctx.all_facts("ls_margin")
+        p_work = loads[worst] + max(margins.values(), default=0.0)
+        ctx.add(comp, "relief_setting_min", Result(
+            relief_setting_min(p_work, ctx.input("relief_margin")), "pressure", "p_load,max + Δp_LS + margin",
+            comp.values["crack_pressure"], None, f"main relief above {worst}'s load pressure and the LS margin",
+            "min"), 11)
+        return
     ctx.add(comp, "relief_setting_min", Result(
         relief_setting_min(ctx.input("inlet_pressure"), ctx.input("relief_margin")), "pressure",
         "p_S + margin", comp.values["crack_pressure"], None, "relief setting above the working pressure", "min"), 11)
+
+
+def _on_a_source(comp, ctx) -> bool:
+    """Whether the relief's inlet shares a net with a component that supplies power (a pump)."""
+    for ports in ctx.spec.nets.values():
+        if (comp.name, "P") in ports and any(ctx.spec.components[c].energy_role == "source" for c, _ in ports):
+            return True
+    return False
 
 
 @register
@@ -106,7 +132,10 @@ class PilotReliefValve(Component):
         e.deriv("opening", f"({demand} - {x}) / {e.th('main_stage_time')}")
 
     def sizing_rules(self):
-        return [lambda ctx: relief_setting_rule(self, ctx)]
+        return [self._relief_setting]
+
+    def _relief_setting(self, ctx):
+        relief_setting_rule(self, ctx)
 
 
 @register

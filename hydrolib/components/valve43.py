@@ -9,7 +9,7 @@ other way round (its u > 0 is "P→B"), so circuits/crane.yaml says which of its
 import numpy as np
 
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, retire, state
-from ..design_rules import flow_coefficient, next_rated
+from ..design_rules import flow_coefficient, metering_drop, next_rated
 from ..regularize import clip01, metered_flow, pwl, signed_sqrt
 from ..rules import Result
 from ..units import to_si
@@ -366,8 +366,16 @@ class Valve43(Component):
     # --- sizing (section 4) of a compensated valve: rated flow (eq. 20), Cv (eq. 6), bandwidth (eq. 21)
     def sizing_rules(self):
         if self.choice.get("compensator") != "inlet":
-            return []
+            return [self._section_drop]   # a load-sensing section: what its edge asks of the LS margin
         return [self._rated_flow, self._flow_coefficient, self._bandwidth]
+
+    def _section_drop(self, ctx):
+        """The drop its edge needs, fully open, to pass its function's flow (eq. 4): what the LS margin
+        of a load-sensing pump must hold for this section."""
+        dp = metering_drop(ctx.fact("required_flow"), self.values["flow_coefficient"])
+        ctx.add(self, "section_drop", Result(dp, "pressure", "(Q/Cv)²", None, None,
+                                             "edge drop at its function's required flow, fully open"), 16)
+        ctx.provide(self, "section_drop", dp)
 
     def _rated_flow(self, ctx):
         q = ctx.fact("required_flow")
