@@ -170,11 +170,15 @@ optimize:                           # the pump for the whole machine: how much d
     margin: {min: 12 bar, max: 30 bar}
   objective:                        # the pump's energy over the cycle, relative to the declared design's
     - {metric: pump_energy, normalise: nominal}
+    # (chosen) and a tenth of its size (its flow at full stroke): above the size that keeps the lift's
+    # speed the energy hardly moves, so of two pumps that use the same energy the smaller one
+    - {metric: q_pump_shared, normalise: nominal, weight: 0.1}
   constraints:                      # (chosen) the lift keeps 40 mm/s with all four functions running
     v_lift_shared: {min: 0.04 m/s}
     p_pump_peak: {max: 240 bar}
   penalty: 10                       # (chosen) the declared pump is too small: a design that meets the
                                     # constraints may use more energy than it, so a violation costs more
+  infeasible: graded                # and more the further it is outside: a direction to the feasible side
   tolerance: 1.0e-3
   max_evaluations: 100
   seed: 1

@@ -7,7 +7,7 @@ from .read.circuit import load_circuit
 from .errors import HydroError
 from .jsonio import write_json
 from .loading import load_model  # noqa: F401  (the API's first call; its own module, see loading.py)
-from .solve.simulate import SolverOptions, default_t_end, simulate
+from .solve.simulate import SolverOptions, default_t_end, simulate, solver_options
 
 
 def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv", output_rate=None,
@@ -29,7 +29,7 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
     read_ratings(model)   # a bad rating is an error before the run, not after it
     if output_rate is not None and not 1e-3 <= output_rate <= 1e6:
         raise HydroError(f"--output-rate must be a rate in Hz from 1e-3 to 1e6, got {output_rate:g}")
-    options = model.solver_options(compiled=compiled, output_rate=output_rate)
+    options = solver_options(model, compiled=compiled, output_rate=output_rate)
     sol = simulate(model, t_end, values, options=options,
                    progress=(lambda t: progress(t, t_end)) if progress else None)
     out = out_dir(model.spec.name)

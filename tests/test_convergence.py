@@ -11,7 +11,7 @@ from hydrolib.analyses.convergence import convergence_check
 from hydrolib.analyses.metrics import evaluate, read_metrics
 from hydrolib.api import load_model
 from hydrolib.read.circuit import CircuitErrors
-from hydrolib.solve.simulate import simulate
+from hydrolib.solve.simulate import simulate, solver_options
 
 from .conftest import CIRCUITS
 
@@ -99,7 +99,7 @@ def test_a_tenth_of_every_tolerance_moves_no_metric_by_one_percent(name):
     metrics = read_metrics(model)
     if not metrics:
         pytest.skip(f"{name} declares no metric")
-    options = model.solver_options()
+    options = solver_options(model)
     found = evaluate(simulate(model, None, values, options=options), metrics)
     check = convergence_check(model, values, None, options, metrics, found)
     assert check["worst_change"] < 0.01, check["warnings"]
@@ -113,7 +113,7 @@ def test_the_check_says_when_a_run_is_not_converged(tmp_path):
     path.write_text((CIRCUITS / "crane.yaml").read_text() + "solver: {rtol: 1e-2, atol: {pressure: 10 bar}, h_max: 1 s}\n")
     model, values = load_model(path, {})
     metrics = read_metrics(model)
-    options = model.solver_options()
+    options = solver_options(model)
     assert options.rtol == 1e-2 and options.h_max == 1.0
     assert model.layout.atol[model.layout.state_index["piston_side.p"]] == 1e6
     found = evaluate(simulate(model, None, values, options=options), metrics)

@@ -92,3 +92,30 @@ def test_pressures_stay_within_the_reliefs(run):
         assert float(np.max(sol[f"{net}.p"])) < 175e5
     assert float(np.max(sol["slew_b.p"])) > 150e5          # it did brake on its relief
     assert float(np.min(sol["slew_a.p"])) > -1e5           # the anti-cavitation checks refill
+
+
+def test_the_pump_and_margin_optimisation_converges_to_one_answer_whatever_the_seed():
+    """hydro optimize on the machine: a broken constraint costs the penalty plus how far it is
+    broken (`infeasible: graded`), so the Complex reads a direction off the cliff at v_lift = 40 mm/s,
+    and the objective weighs a tenth of the pump's size. Seeds 1, 2 and 3 converge within the
+    default 100 designs to the same design: e within 1e-3 (the declared tolerance), the margin
+    within 0.1 bar, the displacement within 5 % (the energy barely moves with it)."""
+    from hydrolib.analyses.metrics import read_metrics
+    from hydrolib.analyses.optimize.evaluate import Evaluator
+    from hydrolib.analyses.optimize.problem import read_optimize_spec, works
+    from hydrolib.analyses.optimize.study import nominal_metrics, optimize
+    model, _ = load_model(PATH, {})
+    ospec = read_optimize_spec(model.spec, read_metrics(model))
+    assert ospec.infeasible == "graded" and ospec.max_evaluations == 100
+    ev = Evaluator(model, dict(ospec.initial), tuple(v.name for v in ospec.variables), ospec.load, None)
+    nominal = nominal_metrics(ev, ospec)
+    runs = [optimize(ev, "design", ospec, None, nominal, seed=seed) for seed in (1, 2, 3)]
+    for r in runs:
+        assert r.converged and r.evaluations <= 100 and r.works
+        assert works("design", r.ms, ospec) and r.ms[0]["v_lift_shared"] >= 0.04
+    e = [r.e for r in runs]
+    assert max(e) - min(e) < 1e-3
+    margins = [r.design["margin"] for r in runs]
+    assert max(margins) - min(margins) < 0.1e5
+    d = [r.design["displacement"] for r in runs]
+    assert max(d) / min(d) < 1.05

@@ -64,7 +64,7 @@ def test_a_glitch_the_records_noise_cannot_explain_is_found_at_its_sample(value)
 def test_a_second_run_into_a_locked_folder_is_refused_while_the_first_writes(tmp_path):
     holder = subprocess.Popen([sys.executable, "-c",
                                "import sys, time; from pathlib import Path; "
-                               "from hydrolib.results.folder_lock import folder_lock; "
+                               "from hydrolib.folder_lock import folder_lock; "
                                f"folder_lock(Path({str(tmp_path)!r})); print('held', flush=True); time.sleep(30)"],
                               stdout=subprocess.PIPE, text=True, cwd=ROOT)
     try:

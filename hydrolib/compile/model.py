@@ -95,13 +95,6 @@ class CompiledModel:
         self._load_s += time.perf_counter() - t0
         return mod
 
-    def solver_options(self, **kw):
-        """SolverOptions as the circuit's `solver:` section sets them (rtol, output_rate, h_max),
-        with `kw` over them (a command's --output-rate)."""
-        from ..solve.simulate import SolverOptions
-        given = {k: v for k, v in self.spec.solver.items() if k in ("rtol", "output_rate", "h_max")}
-        return SolverOptions(**{**given, **{k: v for k, v in kw.items() if v is not None}})
-
     @property
     def n_states(self) -> int:
         return len(self.layout.states)

@@ -62,16 +62,15 @@ class ReliefValve(Component):
 
 def relief_setting_rule(comp, ctx) -> None:
     """A relief valve's setting above the working pressure (any relief valve: direct or pilot-operated).
-    The main relief, on a net a source feeds, of a machine whose functions say what pressure their
-    loads ask: above the highest of them plus the load-sensing pump's margin."""
+    The main relief of a load-sensing machine (on a net its pump feeds, whose functions say what
+    pressure their loads ask): above the highest of them plus the pump's margin."""
     main = _on_a_source(comp, ctx) and not ctx.has("inlet_pressure", own=True)
     if main:
         ctx.settle()
-    loads = ctx.all_facts("load_pressure")
-    if main and loads:
+    loads, margins = ctx.all_facts("load_pressure"), ctx.all_facts("ls_margin")
+    if main and loads and margins:   # a load-sensing machine: its pump stands a margin above the highest load
         worst = max(loads, key=loads.get)
-        margins = ctx.all_facts("ls_margin")
-        p_work = loads[worst] + max(margins.values(), default=0.0)
+        p_work = loads[worst] + max(margins.values())
         ctx.add(comp, "relief_setting_min", Result(
             relief_setting_min(p_work, ctx.input("relief_margin")), "pressure", "p_load,max + Δp_LS + margin",
             comp.values["crack_pressure"], None, f"main relief above {worst}'s load pressure and the LS margin",

@@ -245,16 +245,22 @@ class CounterbalanceValve(Component):
         psi_max = pilot_ratio_max(p_cr, f, eta, a_p, p3, phi)
         ctx.add(self, "pilot_ratio_max", Result(psi_max, "dimensionless", "eq. 25", psi, None, "CBV pilot ratio bound",
                                                 "max"), 9)
-        allowed = [p for p in ctx.input("pilot_ratios") if p <= psi_max]
-        ctx.add(self, "pilot_ratio_choice", Result(max(allowed) if allowed else float("nan"), "dimensionless",
-                                                   "eq. 25, largest available", psi, bool(allowed),
-                                                   "largest available ψ within the bound"), 10)
+        available = ctx.input("pilot_ratios")
+        allowed = [p for p in available if p <= psi_max]
+        if allowed:   # the largest available ψ within the bound: the declared one passes at or below it
+            ctx.add(self, "pilot_ratio_choice", Result(max(allowed), "dimensionless", "eq. 25, largest available",
+                                                       psi, psi <= max(allowed) * (1 + 1e-9),
+                                                       "largest available ψ within the bound", "max"), 10)
+        else:         # none: a failed rule that says why, never a number that is not one
+            ctx.add(self, "pilot_ratio_choice", Result(psi_max, "dimensionless", "eq. 25, largest available", psi,
+                                                       False, f"no available ψ ({', '.join(f'{p:g}' for p in available)}) "
+                                                       f"is at or below eq. 25's bound {psi_max:.3g}: raise the crack "
+                                                       "pressure or lower the rod-side margin", "max"), 10)
         p_load = f / (eta * a_p)
         psi_alt = (p_cr - p_load) / 15e5 - phi   # eq. 25 with the load pressure in place of F·η/A_p
         ctx.notes.append(
-            f"eq. 25 with F = F_max and p3 = {p3 / 1e5:g} bar gives ψ ≤ {psi_max:.2f}; with the load pressure "
-            f"F_max/(η A_p) = {p_load / 1e5:.1f} bar and p3 = 15 bar it gives ψ ≤ {psi_alt:.2f} (the paper's "
-            "ψ = 3 is a rounded-down choice).")
+            f"{self.name}: eq. 25 with F = F_max and p3 = {p3 / 1e5:g} bar gives ψ ≤ {psi_max:.2f}; with the load "
+            f"pressure F_max/(η A_p) = {p_load / 1e5:.1f} bar and p3 = 15 bar it gives ψ ≤ {psi_alt:.2f}.")
 
 
 def reducing_valve_flow(p_in, p_out, p_set, k_s, cv, dp_t):

@@ -170,7 +170,7 @@ class _Builder:
         if not comps and not self.errors:
             self.err(("components",) if "components" in data else (), "a circuit needs components and connections")
         from .solver_section import read_phases, read_solver
-        solver, phases = read_solver(self, data.get("solver")), read_phases(self, data.get("phases"))
+        solver, phases = read_solver(self, data.get("solver")), read_phases(self, data.get("phases"), is_name)
         return CircuitSpec(name, self.src, fluid, comps, nets, params, self.bindings, inputs, outputs, sections,
                            solver=solver, phases=phases)
 

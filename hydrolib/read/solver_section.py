@@ -76,8 +76,9 @@ def _value(builder, value, quantity, path):
     return x
 
 
-def read_phases(builder, body) -> dict[str, tuple[float, float]]:
-    """`phases: {lift: [0 s, 6 s], lower: [6 s, 12 s]}`: named windows of the cycle [s]."""
+def read_phases(builder, body, is_name) -> dict[str, tuple[float, float]]:
+    """`phases: {lift: [0 s, 6 s], lower: [6 s, 12 s]}`: named windows of the cycle [s] (is_name:
+    the circuit's check of a plain identifier)."""
     if body is None:
         return {}
     if not isinstance(body, dict):
@@ -86,7 +87,6 @@ def read_phases(builder, body) -> dict[str, tuple[float, float]]:
     out = {}
     for name, w in body.items():
         path = ("phases", name)
-        from .circuit import is_name
         if not is_name(name) or name == "cycle":
             builder.err(path, "a phase's name is a plain identifier, and not 'cycle' (the whole run's)")
         elif not (isinstance(w, list) and len(w) == 2):

@@ -26,6 +26,13 @@ class SolverOptions:
     atol_scale: float = 1.0      # every state's absolute tolerance times this (a convergence check: 0.1)
 
 
+def solver_options(model, **kw) -> SolverOptions:
+    """SolverOptions as the circuit's `solver:` section sets them (rtol, output_rate, h_max), with
+    `kw` over them (a command's --output-rate; None leaves the circuit's)."""
+    given = {k: v for k, v in model.spec.solver.items() if k in ("rtol", "output_rate", "h_max")}
+    return SolverOptions(**{**given, **{k: v for k, v in kw.items() if v is not None}})
+
+
 @dataclass
 class Solution:
     """Uniformly sampled results; index by state, recorded quantity, or declared input/output name."""
@@ -234,7 +241,7 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
     names to (t, value) arrays that drive them (`table`: the input table they made before);
     `t_out` (optional) are the output times, e.g. a data file's sample times (exact, no
     interpolation between grids)."""
-    opt = options or model.solver_options()
+    opt = options or solver_options(model)
     th = model.theta(values, base=theta)
     check_theta(model, th)
     tab = input_table(model, th, data, table)
@@ -375,7 +382,7 @@ def simulate_batch(model: CompiledModel, values_list: list[dict] | None = None, 
     `chunk`, so the full arrays of one chunk at a time are ever alive.
     A set whose integration fails gives None in its place (the caller decides what that costs).
     """
-    opt = options or model.solver_options()
+    opt = options or solver_options(model)
     mod = model.integrator(True)
     t_end = default_t_end(model) if t_end is None else t_end
     thetas = np.array([model.theta(v) for v in values_list]) if thetas is None else np.array(thetas, float)

@@ -34,6 +34,7 @@ class Complex:
     randomization: float = 0.0    # Complex-RF: random term in the retraction (0 = classic Box)
     forgetting: float = 0.0       # Complex-RF: ageing of old function values (0 = none)
     penalty: float = 1.0          # e outside the explicit bounds (the paper's e = 1)
+    graded: bool = False          # and more the further outside (relative to each range): a direction back
     seed: int = 0
 
     def snap(self, x: np.ndarray) -> np.ndarray:
@@ -48,6 +49,12 @@ class Complex:
     def _inside(self, x) -> bool:
         return all(lo <= xi <= hi for xi, (lo, hi) in zip(x, self.bounds))
 
+    def _outside(self, x) -> float:
+        """What a point outside the explicit bounds costs: the penalty, graded by how far outside."""
+        if not self.graded:
+            return self.penalty
+        return self.penalty + sum(max(lo - xi, xi - hi, 0.0) / (hi - lo) for xi, (lo, hi) in zip(x, self.bounds))
+
     def minimize(self, f: Callable[[np.ndarray], float], x0: Sequence[Sequence[float]] | None = None,
                  f_many: Callable[[list[np.ndarray]], list[float]] | None = None) -> ComplexResult:
         """Minimise f; f_many, if given, evaluates the starting complex in one call (in parallel)."""
@@ -60,7 +67,7 @@ class Complex:
 
         def evaluate(x):
             xs = self.snap(x)
-            val = float(f(xs)) if self._inside(xs) else self.penalty
+            val = float(f(xs)) if self._inside(xs) else self._outside(xs)
             history.append((xs, val))
             return val
 
@@ -69,7 +76,7 @@ class Complex:
             snapped = [self.snap(p) for p in pts]
             inside = [s for s in snapped if self._inside(s)]
             got = iter(f_many(inside) if inside else [])
-            vals = np.array([float(next(got)) if self._inside(s) else self.penalty for s in snapped])
+            vals = np.array([float(next(got)) if self._inside(s) else self._outside(s) for s in snapped])
             history += list(zip(snapped, vals))
         else:
             vals = np.array([evaluate(p) for p in pts])

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Callable
 
 from ...errors import HydroError
-from ...results.folder_lock import folder_lock, release
+from ...folder_lock import folder_lock, release
 
 def run_metrics(model, values_list: list[dict], metrics=None) -> list[dict | None]:
     """The declared metrics of each parameter set, simulated in parallel; None if it failed."""

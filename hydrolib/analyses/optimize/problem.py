@@ -19,8 +19,13 @@ from ..metrics import bound_quantity
 
 NON_NEGATIVE = ("peak", "oscillation", "overshoot", "settling_time")
 SETTINGS = {"variables", "load", "max_load", "min_load", "load_step", "objective", "constraints",
-            "concepts", "penalty", "tolerance", "max_evaluations", "seed", "restarts", "start"}
+            "concepts", "penalty", "tolerance", "max_evaluations", "seed", "restarts", "start", "infeasible"}
 STARTS = ("scan", "random")   # the first complex: from a coarse scan (default), or the paper's random one
+# a design that breaks a constraint costs: `cliff`, the penalty alone (the paper's e = 1, a cliff
+# the Complex method cannot read a direction from), or `graded`, the penalty plus how far it is
+# outside each bound, relative to the bound (feasibility first: every feasible design below the
+# penalty is better than any infeasible one, and of two infeasible ones the nearer wins)
+INFEASIBLE = ("cliff", "graded")
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,13 @@ class Bound:
     def holds(self, m: dict) -> bool:
         x = m[self.metric] * self.scale
         return self.lo <= x <= self.hi
+
+    def violation(self, m: dict) -> float:
+        """How far outside the bound, relative to it (0 inside)."""
+        x = m[self.metric] * self.scale
+        over = max(self.lo - x, x - self.hi, 0.0)
+        edge = self.lo if x < self.lo else self.hi
+        return over / max(abs(edge), 1e-300) if over > 0 else 0.0
 
     def text(self, unit: str) -> str:
         k = 1.0 / self.scale
@@ -89,6 +101,7 @@ class OptimizeSpec:
     initial: dict = field(default_factory=dict)   # the initial design (circuit values): nominal
     units: dict = field(default_factory=dict)     # metric -> reported unit
     start: str = "scan"             # the first complex: from a coarse scan, or "random" (the paper's)
+    infeasible: str = "cliff"       # what a broken constraint costs (INFEASIBLE)
 
     def with_(self, **kw) -> "OptimizeSpec":
         return replace(self, **{k: v for k, v in kw.items() if v is not None})
@@ -132,7 +145,15 @@ def read_optimize_spec(spec, metrics: dict | None = None, units: dict | None = N
         tuple(variables), concepts, constraints, load, *loads, load_unit,
         _number(src, sec, "penalty", 1.0), _number(src, sec, "tolerance", 1e-3),
         _count(src, sec, "max_evaluations", 120), _count(src, sec, "seed", 1, low=0), _count(src, sec, "restarts", 1),
-        {n: p.value for n, p in spec.parameters.items()}, dict(units), _start(src, sec))
+        {n: p.value for n, p in spec.parameters.items()}, dict(units), _start(src, sec), _infeasible(src, sec))
+
+
+def _infeasible(src, sec) -> str:
+    value = sec.get("infeasible", "cliff")
+    if value not in INFEASIBLE:
+        raise src.error(("optimize", "infeasible"), f"infeasible is one of {', '.join(INFEASIBLE)} "
+                        f"(what a broken constraint costs), got {value!r}{did_you_mean(str(value), INFEASIBLE)}")
+    return value
 
 
 def _start(src, sec) -> str:
@@ -347,7 +368,9 @@ def term_value(t: Term, m: dict, nominal: dict) -> float:
 def load_error(concept: str, m: dict | None, nominal: dict, ospec: OptimizeSpec) -> float:
     """e at one case: the concept's objective (eq. 32, 33); the penalty if a constraint fails."""
     if not feasible(m, ospec):
-        return ospec.penalty
+        if m is None or ospec.infeasible == "cliff":   # a failed simulation: no distance to read
+            return ospec.penalty
+        return ospec.penalty + sum(b.violation(m) for b in ospec.constraints)
     terms = ospec.concepts[concept].objective
     e = term_value(terms[0], m, nominal)
     for t in terms[1:]:

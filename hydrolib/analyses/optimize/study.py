@@ -134,8 +134,10 @@ def optimize(ev: Evaluator, concept: str, ospec: OptimizeSpec, min_load: float |
 
     rand, forget = METHODS[method]
     seed = ospec.seed if seed is None else seed
+    # a point outside the variables' ranges costs what a broken constraint does (it was 1 whatever
+    # the problem's penalty: with a penalty of 10 such a point looked better than every design)
     cx_args = dict(tol=ospec.tolerance, max_evaluations=ospec.max_evaluations, randomization=rand,
-                   forgetting=forget)
+                   forgetting=forget, penalty=ospec.penalty, graded=ospec.infeasible == "graded")
     runs, scanned = [], []
     # max_evaluations bounds the designs of the whole optimisation, shared evenly by its searches
     left, searches = ospec.max_evaluations, ospec.restarts

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from ..errors import HydroError
+from .errors import HydroError
 
 _HELD: dict[str, list] = {}   # resolved folder -> [open file, holders]
 
