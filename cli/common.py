@@ -35,7 +35,7 @@ def user_errors(fn):
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         warnings.showwarning = _show_warning
-        from hydrolib.results.folder_lock import release_all
+        from hydrolib.folder_lock import release_all
         try:
             check_json_path(kwargs.get("json_"))   # before the work, not after it
             check_not_an_input(kwargs)
@@ -84,7 +84,7 @@ def out_dir(explicit: Path | None, circuit_name: str, sub: str = "") -> Path:
         raise HydroError(f"cannot make the output folder ({exc.strerror})", str(d)) from None
     if not os.access(d, os.W_OK):
         raise HydroError("the output folder is not writable", str(d))
-    from hydrolib.results.folder_lock import folder_lock
+    from hydrolib.folder_lock import folder_lock
     folder_lock(d)   # held until the command ends (user_errors lets it go): a second run is refused
     return d
 

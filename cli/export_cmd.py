@@ -24,7 +24,7 @@ def export(
     """Translate the right-hand side to C, compile it with the FMI wrapper, and zip it as an FMU."""
     from hydrolib.api import run_export
 
-    from hydrolib.results.folder_lock import folder_lock
+    from hydrolib.folder_lock import folder_lock
     if fmu.parent.is_dir():   # a missing folder is refused by run_export, which makes none
         folder_lock(fmu.parent)
     r = run_export(circuit, parse_sets(set_), fmu, fmi_type)

@@ -25,6 +25,13 @@ from ..units import display_unit, to_si
 KINDS = ("oscillation", "steady_max", "steady_min", "mean", "min", "max", "peak", "final", "overshoot",
          "settling_time", "integral", "energy", "energy_loss")
 FILTERED = ("oscillation", "steady_max", "steady_min")
+# a metric's keys: what they hold (the reference in docs/ is made from this)
+KEYS = {"kind": f"one of {', '.join(KINDS)}", "signal": "an output, an input, or component.quantity (net.p, rod.v)",
+        "window": "[t1, t2] with units: the stretch of the run it reads (default: all of it)",
+        "filter_cutoff": "frequency (default 0.5 Hz): the zero-phase low-pass of the filtered kinds",
+        "band": "number in (0, 1) (default 0.02): settling_time's band, relative to the step",
+        "flow": "energy: the flow signal (signal is the pressure)", "component": "energy_loss: the component",
+        "doc": "text: what the metric means, for tables and reports"}
 CUTOFF = 0.5   # [Hz] default low-pass of eq. 30 (the reference page's)
 
 
@@ -74,7 +81,7 @@ def read_metrics(model) -> dict[str, Metric]:
 def _metric(model, src, path, name, body) -> Metric:
     if not isinstance(body, dict):
         raise src.error(path, f"metric '{name}' needs {{kind: ..., signal: ..., window: [t1, t2]}}")
-    unknown = set(body) - {"kind", "signal", "window", "filter_cutoff", "band", "flow", "doc", "component"}
+    unknown = set(body) - set(KEYS)
     if unknown:
         raise src.error(path + (sorted(unknown)[0],), f"unknown metric key '{sorted(unknown)[0]}'")
     kind = body.get("kind")

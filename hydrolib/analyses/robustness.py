@@ -23,6 +23,10 @@ from ..errors import HydroError
 from .metrics import bound_quantity
 
 DISTRIBUTIONS = {"uniform": ("min", "max"), "normal": ("mean", "sd"), "triangular": ("min", "mode", "max")}
+# the section's keys: what they hold (the reference in docs/ is made from this)
+SETTINGS = {"tolerances": "NAME: {distribution, ...}: a circuit parameter or component.param drawn from a distribution",
+            "limits": "METRIC: {min, max}: the declared metric's limits, whose probability of being left is estimated",
+            "seed": "whole number: the scrambled Sobol' sequence's seed (reproducible runs)"}
 
 
 @dataclass(frozen=True)
@@ -79,7 +83,7 @@ def read_robustness_spec(model, metrics: dict) -> RobustnessSpec:
     if not isinstance(sec, dict):
         raise HydroError("no 'robustness:' section; hydro robustness needs tolerances (a distribution per "
                          "parameter) and limits on declared metrics (see circuits/crane.yaml)", src.filename)
-    unknown = set(sec) - {"tolerances", "limits", "seed"}
+    unknown = set(sec) - set(SETTINGS)
     if unknown:
         k = sorted(unknown)[0]
         raise src.error(("robustness", k), f"unknown robustness setting '{k}' (tolerances, limits, seed)")

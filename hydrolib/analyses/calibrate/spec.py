@@ -9,6 +9,14 @@ from ...units import to_si
 from .fit import FitParam, check_bounds
 
 
+# the section's keys: what they hold (the reference in docs/ is made from this)
+SETTINGS = {"fit": "NAME: {min, max}: the parameters fitted (circuit parameters or component.param), with units",
+            "noise": "OUTPUT: sigma: the sensor noise of a declared output, in its unit (else estimated from the data)",
+            "starts": "whole number ≥ 1 (default 3): starts of each fit",
+            "seed": "whole number ≥ 0 (default 0): the starts' seed",
+            "threshold": "number > 0 (default 10): the BIC drop an effect must bring to be taken"}
+
+
 @dataclass
 class CalibrationSpec:
     params: list[FitParam]
@@ -47,7 +55,7 @@ def read_calibration_spec(model, fit_options: list[str] | None = None) -> Calibr
     src, sec = spec.source, spec.sections.get("calibration") or {}
     if not isinstance(sec, dict):
         raise src.error(("calibration",), "expected a mapping")
-    unknown = set(sec) - {"fit", "noise", "starts", "seed", "threshold"}
+    unknown = set(sec) - set(SETTINGS)
     if unknown:
         raise src.error(("calibration", sorted(unknown)[0]), f"unknown calibration setting '{sorted(unknown)[0]}'")
     fits = sec.get("fit") or {}

@@ -18,8 +18,21 @@ from ...errors import HydroError
 from ..metrics import bound_quantity
 
 NON_NEGATIVE = ("peak", "oscillation", "overshoot", "settling_time")
-SETTINGS = {"variables", "load", "max_load", "min_load", "load_step", "objective", "constraints",
-            "concepts", "penalty", "tolerance", "max_evaluations", "seed", "restarts", "start", "infeasible"}
+# the section's keys: what they hold (the reference in docs/ is made from this)
+SETTINGS = {
+    "variables": "NAME: {min, max} or {values: [...]}: circuit parameters the optimiser moves, with units",
+    "load": "a circuit parameter: the load of the operating cases (with max_load, min_load, load_step)",
+    "max_load": "the heavier operating case (eq. 34)", "min_load": "the lighter one (--search-load-range moves it)",
+    "load_step": "the step of the load-range search",
+    "objective": "[{metric, weight, normalise: nominal, target}, ...]: e as a weighted sum of metrics (eq. 32-33)",
+    "constraints": "METRIC: {min, max}: bounds every design must keep",
+    "concepts": "NAME: {doc, objective, fixed, works}: design concepts, each its own objective (the crane's three)",
+    "penalty": "number (default 1, the paper's): e of a design that breaks a constraint or fails to simulate",
+    "infeasible": "cliff (default: the penalty alone) or graded (the penalty plus how far it is broken)",
+    "tolerance": "number (default 1e-3): the Complex stops when best and worst e agree within it",
+    "max_evaluations": "whole number (default 120): designs of one optimisation in all",
+    "seed": "whole number (default 1)", "restarts": "whole number (default 1): independent complexes",
+    "start": "scan (default: from a coarse scan) or random (the paper's random complex)"}
 STARTS = ("scan", "random")   # the first complex: from a coarse scan (default), or the paper's random one
 # a design that breaks a constraint costs: `cliff`, the penalty alone (the paper's e = 1, a cliff
 # the Complex method cannot read a direction from), or `graded`, the penalty plus how far it is
@@ -130,7 +143,7 @@ def read_optimize_spec(spec, metrics: dict | None = None, units: dict | None = N
     metrics = metrics or {}
     units = units or {}
     legacy = {k for k in sec if k.endswith("_limit") and k[:-6] in metrics}   # p3_ss_limit: 180 bar
-    unknown = set(sec) - SETTINGS - legacy
+    unknown = set(sec) - set(SETTINGS) - legacy
     if unknown:
         k = sorted(unknown)[0]
         raise src.error(("optimize", k), f"unknown optimize setting '{k}'{did_you_mean(k, SETTINGS)}")
