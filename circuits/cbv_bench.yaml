@@ -1,5 +1,5 @@
 # The counterbalance-valve bench test of the paper's section 3.4 (Fig. 4-5), as
-# ../shared/reference/cbv_bench.md fixes it. Data may drive Q, p1 and p3; p2 is compared.
+# the reference problem fixes it. Data may drive Q, p1 and p3; p2 is compared.
 name: cbv_bench
 fluid: {bulk_modulus: 1.0e9 Pa, laminar_pressure_drop: 0.2 bar}
 parameters:

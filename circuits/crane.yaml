@@ -1,4 +1,4 @@
-# The offshore boom crane of Bak & Hansen (2013), exactly as ../shared/reference/crane.md fixes it.
+# The offshore boom crane of Bak & Hansen (2013), exactly as the reference problem fixes it.
 # Values marked (ref) are the reference page's reconstruction; the others are the paper's.
 name: crane
 description: Boom crane with pressure-compensated DCV and counterbalance valve (paper Fig. 1-2)

@@ -1,4 +1,4 @@
-# The seal-friction bench of ../shared/data/seal_friction/ (real measurements, CC0): a small
+# The seal-friction bench of tests/data/seal_friction/ (real measurements, CC0): a small
 # cylinder with an O-ring piston seal; its chamber is held at the measured pressure while a drive
 # moves the rod as measured, and the rod force is compared. Declared friction: static only
 # (eq. 8-9 with C_p = 0), which is what a datasheet usually gives.

@@ -52,4 +52,6 @@ def simulate(
         out.print(f"[yellow]warning:[/yellow] {escape(w)}")
     out.print(escape(f"results in {result['out']}/ ({Path(result['summary']['results']).name}, "
                      f"{', '.join(Path(f).name for f in result['figures'])})"))
+    if result["figures"]:
+        out.print(escape(f"open first: {result['figures'][0]} (the first declared output's figure)"))
     write_json(json_, result["summary"])

@@ -1,4 +1,4 @@
-"""The README's Python API example runs as written, from the repository root (issue 16)."""
+"""The documentation's Python API example (docs/how-to/toolchain.md) runs as written, from the repository root."""
 import os
 import re
 import subprocess
@@ -8,7 +8,7 @@ from .conftest import ROOT
 
 
 def test_the_readme_parameter_study_runs_and_prints_one_line_per_design():
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs/how-to/toolchain.md").read_text()
     code = re.search(r"<!-- api-example -->\s*```python\n(.*?)```", text, re.S).group(1)
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=600,
                        env={**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")})

@@ -163,7 +163,7 @@ def test_a_script_written_before_the_stages_still_imports_the_same_modules():
 
 
 def test_the_readmes_component_is_one_file_and_charges_a_volume_as_a_laminar_leak(tmp_path):
-    """The README's 'how to add a component' code, run as the one file it says it is: a supply
+    """The docs' 'add a component' code, run as the one file it says it is: a supply
     charging a volume through it follows p(t) = p_S (1 - exp(-β G t / V)) (own formula)."""
     import importlib.util
     import math
@@ -172,8 +172,8 @@ def test_the_readmes_component_is_one_file_and_charges_a_volume_as_a_laminar_lea
     from hydrolib.read.circuit import loads_circuit
     from hydrolib.compile.compiler import compile_circuit
     from hydrolib.solve.simulate import simulate
-    readme = (ROOT / "README.md").read_text()
-    code = re.search(r"### How to add a component.*?```python\n(.*?)```", readme, re.S).group(1)
+    page = (ROOT / "docs" / "how-to" / "add-a-component.md").read_text()
+    code = re.search(r"```python\n(.*?)```", page, re.S).group(1)
     (tmp_path / "_readme_part.py").write_text(code)   # a file: the compiler reads its kernels' source
     found = importlib.util.spec_from_file_location("hydrolib.components._readme_part", tmp_path / "_readme_part.py")
     try:

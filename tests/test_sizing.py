@@ -140,13 +140,14 @@ def test_the_pump_is_sized_for_the_duty_tables_worst_row():
 
 
 def test_the_main_relief_the_ls_margin_and_the_slew_motor_by_hand():
-    """Main relief (on the pump's net): the highest load pressure F/(η A_p), the lift's, plus the LS
-    margin and the relief margin. LS margin: the largest (Q/Cv)² of the sections at their
+    """Main relief (on the pump's net): above the higher of the working pressure and the highest
+    load pressure F/(η A_p), the lift's, plus the LS margin; then the relief margin. LS margin: the largest (Q/Cv)² of the sections at their
     functions' flows plus the hose's laminar drop at the pump's η_v D n. Slew motor: J ω/t_acc +
     b ω over η_hm (130 − 5) bar."""
     results, _, _, missing = size_circuit(_loader())
     p_lift = 90e3 / (0.9 * math.pi / 4 * 0.125 ** 2)
-    assert results["relief.relief_setting_min"].value == pytest.approx(p_lift + 20e5 + 30e5, rel=1e-9)
+    assert results["relief.relief_setting_min"].value == pytest.approx(max(200e5, p_lift + 20e5) + 30e5, rel=1e-9)
+    assert "load pressure plus the LS margin (101.5 bar)" in results["relief.relief_setting_min"].what
     q = _flows()
     cv = {"lift_valve": 40 / 6e4 / math.sqrt(20e5), "jib_valve": 30 / 6e4 / math.sqrt(20e5),
           "tele_valve": 25 / 6e4 / math.sqrt(20e5), "slew_valve": 30 / 6e4 / math.sqrt(20e5)}

@@ -29,7 +29,7 @@ def test_the_crane_at_psi_3_warns_of_tension_and_cavitation_keeps_p3_above_vapou
 def test_a_cylinder_driven_to_its_stroke_end_is_held_by_the_stop_and_warned(tmp_path):
     """The valve-lift circuit with the valve held open past the end of the 500 mm stroke: the end
     stop holds the rod (overtravel below a millimetre), the piston pressure stays bounded by the
-    160 bar supply, and the warning names the stroke."""
+    160 bar supply, and the warning names the end it passed."""
     text = (CIRCUITS / "valve_lift.yaml").read_text() \
         .replace("[2.5 s, 0.6], [2.7 s, 0]", "[5.5 s, 0.6], [5.7 s, 0]").replace("  t_end: 4 s", "  t_end: 6 s")
     f = tmp_path / "lift.yaml"
@@ -40,7 +40,7 @@ def test_a_cylinder_driven_to_its_stroke_end_is_held_by_the_stop_and_warned(tmp_
     sol = r["solution"]
     assert sol["s"].max() < 0.5 + 1e-3
     assert sol["p_piston"].max() < 161e5                      # the supply bounds it, no 28 000 bar
-    assert any("past its stroke of 500 mm" in w and "end stop holds" in w for w in r["warnings"]), r["warnings"]
+    assert any("past its extended end (s = 500 mm)" in w and "end stop holds" in w for w in r["warnings"]), r["warnings"]
 
 
 def test_a_pressure_above_a_declared_rating_is_warned_with_the_net_and_the_rating(tmp_path):

@@ -83,7 +83,9 @@ def _metric(model, src, path, name, body) -> Metric:
         raise src.error(path, f"metric '{name}' needs {{kind: ..., signal: ..., window: [t1, t2]}}")
     unknown = set(body) - set(KEYS)
     if unknown:
-        raise src.error(path + (sorted(unknown)[0],), f"unknown metric key '{sorted(unknown)[0]}'")
+        from ..read.circuit import did_you_mean
+        k = sorted(unknown)[0]
+        raise src.error(path + (k,), f"unknown metric key '{k}'{did_you_mean(k, KEYS)}; keys: {', '.join(KEYS)}")
     kind = body.get("kind")
     if kind not in KINDS:
         from ..read.circuit import did_you_mean

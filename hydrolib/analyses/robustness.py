@@ -86,7 +86,9 @@ def read_robustness_spec(model, metrics: dict) -> RobustnessSpec:
     unknown = set(sec) - set(SETTINGS)
     if unknown:
         k = sorted(unknown)[0]
-        raise src.error(("robustness", k), f"unknown robustness setting '{k}' (tolerances, limits, seed)")
+        from ..rules import did_you_mean
+        raise src.error(("robustness", k), f"unknown robustness setting '{k}'{did_you_mean(k, SETTINGS)}; "
+                        f"settings: {', '.join(SETTINGS)}")
     tols = sec.get("tolerances")
     if not isinstance(tols, dict) or not tols:
         raise src.error(("robustness", "tolerances"), "tolerances is a mapping PARAM: {distribution: ..., ...}")
@@ -115,7 +117,9 @@ def _tolerance(model, name, body) -> Tolerance:
     path = ("robustness", "tolerances", name)
     info = _param(model, name)
     if info is None:
-        raise src.error(path, f"no parameter '{name}' in the circuit (a $parameter or component.param)")
+        from ..rules import did_you_mean
+        raise src.error(path, f"no parameter '{name}' in the circuit (a $parameter or component.param)"
+                        f"{did_you_mean(name, [*model.spec.parameters, *model.layout.params])}")
     fixed = model.spec.fixed_at_compile(name)
     if fixed:
         raise src.error(path, f"a tolerance cannot vary it: {fixed}")

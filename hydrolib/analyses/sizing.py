@@ -189,16 +189,7 @@ def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
     if not isinstance(sec, dict):
         raise HydroError("no 'sizing:' section; hydro size needs design inputs (see circuits/crane.yaml)",
                          src.filename)
-    for key, value in sec.items():
-        if key in spec.components and isinstance(value, dict):   # one component's own inputs
-            for k in value:
-                if k not in INPUTS:
-                    raise src.error(("sizing", key, k), f"unknown sizing input '{k}'{did_you_mean(k, INPUTS)}")
-        elif key not in INPUTS:
-            raise src.error(("sizing", key), f"unknown sizing input '{key}'"
-                            f"{did_you_mean(key, [*INPUTS, *spec.components])} (or a component's name with its own inputs)")
-    ctx = Sizing(spec, sec)
-    _read_all(ctx, sec)
+    ctx = read_sizing(spec)
     pending = [(c, rule) for c in [spec.fluid, *spec.components.values()] for rule in c.sizing_rules()]
     missing: dict = {}
     while pending:
@@ -219,6 +210,25 @@ def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
     why = [f"{c.name} ({c.type}): {rule.__name__.strip('_').replace('_', ' ')} needs {missing[(c.name, rule.__name__)]}"
            for c, rule in pending]
     return results, list(dict.fromkeys(ctx.notes)), ctx.figures, why   # a note once, for all alike
+
+
+def read_sizing(spec) -> Sizing:
+    """The `sizing:` section read whole: every key known (an input, or a component's name with its
+    own inputs), every input in its unit and meaning; the context the rules then run in."""
+    src, sec = spec.source, spec.sections["sizing"]
+    for key, value in sec.items():
+        if key in spec.components and isinstance(value, dict):   # one component's own inputs
+            for k in value:
+                if k not in INPUTS:
+                    raise src.error(("sizing", key, k), f"unknown sizing input '{k}'{did_you_mean(k, INPUTS)}; "
+                                    f"inputs: {', '.join(INPUTS)}")
+        elif key not in INPUTS:
+            raise src.error(("sizing", key), f"unknown sizing input '{key}'"
+                            f"{did_you_mean(key, [*INPUTS, *spec.components])} (or a component's name with its own "
+                            f"inputs); inputs: {', '.join(INPUTS)}")
+    ctx = Sizing(spec, sec)
+    _read_all(ctx, sec)
+    return ctx
 
 
 def _read_all(ctx, sec) -> None:

@@ -59,9 +59,12 @@ def check_signals(spec: CircuitSpec, layout: Layout) -> None:
         for sig in signals.values():
             ref = sig.ref
             if key == "outputs" and ref not in layout.state_index and ref not in layout.records:
+                head = ref.partition(".")[0]
+                own = [n for n in [*layout.states, *layout.records] if n.partition(".")[0] == head]
+                have = f"; {head}'s signals: {', '.join(n.partition('.')[2] for n in own)}" if own else ""
                 errors.append(spec.source.error((key, sig.name, "signal"), f"no signal '{ref}'"
                               f"{did_you_mean(ref, [*layout.states, *layout.records])} (a net's .p, a "
-                              "mechanical net's .s/.v/.F, or component.quantity)"))
+                              f"mechanical net's .s/.v/.F, or component.quantity){have}"))
                 continue
             if sig.unit in ("", "-"):
                 continue
@@ -525,5 +528,5 @@ def error_weights_source(spec: CircuitSpec, e: Emitter) -> list[str]:
     for k, q in enumerate(e.layout.state_quantity):
         if q == "pressure":
             stiff = spec.fluid.bulk_modulus_at(e, f"y[{k}]").replace(e.fluid("bulk_modulus"), beta, 1)
-            lines.append(f"    w[{k}] = {beta} / {stiff}")
+            lines.append("    " + annotate(f"w[{k}] = {beta} / {stiff}", index_names(e.layout)))
     return lines + [""]

@@ -323,11 +323,12 @@ class Cylinder(Component):
         if not bad.any():
             return []
         t0, t1 = spans(sol.t, bad)
-        over = max(-s.min(), s.max() - h)
+        under, beyond = -s.min(), s.max() - h
+        over = max(under, beyond)
+        end = "retracted end (s = 0)" if under >= beyond else f"extended end (s = {h * 1e3:.0f} mm)"
         stop = self.values["end_stop_stiffness"] * over
-        return [f"{self.name} driven past its stroke of {h * 1e3:.0f} mm from {t0:.1f} s to {t1:.1f} s, by up "
-                f"to {over * 1e3:.2f} mm: the end stop holds it (up to {stop / 1e3:.3g} kN); the pressures then "
-                "push against the stop"]
+        return [f"{self.name} driven past its {end} from {t0:.1f} s to {t1:.1f} s, by up to {over * 1e3:.2f} mm: "
+                f"the end stop holds it (up to {stop / 1e3:.3g} kN); the pressures then push against the stop"]
 
     def validate(self):
         d_p, d_r = self.values.get("piston_diameter"), self.values.get("rod_diameter")

@@ -63,22 +63,24 @@ class ReliefValve(Component):
 def relief_setting_rule(comp, ctx) -> None:
     """A relief valve's setting above the working pressure (any relief valve: direct or pilot-operated).
     The main relief of a load-sensing machine (on a net its pump feeds, whose functions say what
-    pressure their loads ask): above the highest of them plus the pump's margin."""
+    pressure their loads ask) stands above the higher of that and the highest load plus the pump's
+    margin, which the pump must be able to reach."""
     main = _on_a_source(comp, ctx) and not ctx.has("inlet_pressure", own=True)
     if main:
         ctx.settle()
     loads, margins = ctx.all_facts("load_pressure"), ctx.all_facts("ls_margin")
-    if main and loads and margins:   # a load-sensing machine: its pump stands a margin above the highest load
+    p_s, margin = ctx.input("inlet_pressure"), ctx.input("relief_margin")
+    if main and loads and margins:
         worst = max(loads, key=loads.get)
-        p_work = loads[worst] + max(margins.values())
+        p_ls = loads[worst] + max(margins.values())
         ctx.add(comp, "relief_setting_min", Result(
-            relief_setting_min(p_work, ctx.input("relief_margin")), "pressure", "p_load,max + Δp_LS + margin",
-            comp.values["crack_pressure"], None, f"main relief above {worst}'s load pressure and the LS margin",
-            "min"), 11)
+            relief_setting_min(max(p_s, p_ls), margin), "pressure", "max(p_S, p_load,max + Δp_LS) + margin",
+            comp.values["crack_pressure"], None, f"main relief above the working pressure and {worst}'s load "
+            f"pressure plus the LS margin ({p_ls / 1e5:.1f} bar)", "min"), 11)
         return
     ctx.add(comp, "relief_setting_min", Result(
-        relief_setting_min(ctx.input("inlet_pressure"), ctx.input("relief_margin")), "pressure",
-        "p_S + margin", comp.values["crack_pressure"], None, "relief setting above the working pressure", "min"), 11)
+        relief_setting_min(p_s, margin), "pressure", "p_S + margin", comp.values["crack_pressure"], None,
+        "relief setting above the working pressure", "min"), 11)
 
 
 def _on_a_source(comp, ctx) -> bool:

@@ -11,7 +11,7 @@ import numpy as np
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, retire, state
 from ..design_rules import flow_coefficient, metering_drop, next_rated
 from ..regularize import clip01, metered_flow, pwl, signed_sqrt
-from ..rules import Result
+from ..rules import Missing, Result
 from ..units import to_si
 
 EDGES = ("PA", "PB", "AT", "BT")
@@ -385,6 +385,8 @@ class Valve43(Component):
         ctx.provide(self, "rated_flow", rated or q)
 
     def _flow_coefficient(self, ctx):
+        if not ctx.all_facts("rated_flow"):   # said as what it waits for, not as a fact no one has
+            raise Missing("the rated flow eq. 20 picks from the catalogue: the sizing input 'valve_sizes'")
         cv = flow_coefficient(ctx.fact("rated_flow"), self.values["compensator_pressure"])
         ctx.add(self, "dcv_cv", Result(cv, "flow_coefficient", "eq. 6", self.values["flow_coefficient"], None,
                                        "DCV Cv at the rated flow and p_0"), 6)

@@ -115,6 +115,7 @@ class _Builder:
         self.src, self.errors, self.broken = src, [], set()
         self.bad_choice = set()   # components with a misspelt choice: rules that read it would cascade
         self.bad_params = set()   # circuit parameters whose value is reported: a $name of one is not
+        self.misported = set()    # components with a misspelt port reference
 
     def err(self, path, message):
         self.errors.append(self.src.error(tuple(path), message))
@@ -443,7 +444,7 @@ class _Builder:
                 nets[net].append(cp)
         for name, comp in comps.items():
             for port in comp.ports:
-                if not port.optional and (name, port.name) not in seen:
+                if not port.optional and (name, port.name) not in seen and name not in self.misported:
                     self.err(("components", name), f"port '{name}.{port.name}' ({port.doc}) is in no net")
             for port, (needed, why) in ({} if name in self.bad_choice else comp.port_rules()).items():
                 if needed and (name, port) not in seen:
@@ -463,6 +464,7 @@ class _Builder:
             self.err(path, f"no component '{comp}'{did_you_mean(comp, comps)}")
             return None
         if comps[comp].port(port) is None:
+            self.misported.add(comp)   # its ports' 'in no net' would be this same mistake again
             names = [p.name for p in comps[comp].ports]
             self.err(path, f"'{comps[comp].type}' has no port '{port}'{did_you_mean(port, names)}; ports: {', '.join(names)}")
             return None

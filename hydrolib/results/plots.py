@@ -76,7 +76,8 @@ def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
     model, files = sol.model, []
     offered = _component_series(model)
     sol = _Envelope(sol)
-    for group, names in {**{g: [] for g in offered}, **outputs_of(model)}.items():
+    declared = outputs_of(model)   # the declared outputs' figures first, in the outputs' order
+    for group, names in {**declared, **{g: [] for g in offered if g not in declared}}.items():
         filename, ylabel, k, what = GROUPS.get(group, ("signals.png", "value", 1.0, "other outputs"))
         series = []
         for n in names:

@@ -57,7 +57,10 @@ def read_calibration_spec(model, fit_options: list[str] | None = None) -> Calibr
         raise src.error(("calibration",), "expected a mapping")
     unknown = set(sec) - set(SETTINGS)
     if unknown:
-        raise src.error(("calibration", sorted(unknown)[0]), f"unknown calibration setting '{sorted(unknown)[0]}'")
+        from ...rules import did_you_mean
+        k = sorted(unknown)[0]
+        raise src.error(("calibration", k), f"unknown calibration setting '{k}'{did_you_mean(k, SETTINGS)}; "
+                        f"settings: {', '.join(SETTINGS)}")
     fits = sec.get("fit") or {}
     if not isinstance(fits, dict):
         raise src.error(("calibration", "fit"), "expected a mapping NAME: {min: ..., max: ...}")

@@ -146,7 +146,8 @@ def read_optimize_spec(spec, metrics: dict | None = None, units: dict | None = N
     unknown = set(sec) - set(SETTINGS) - legacy
     if unknown:
         k = sorted(unknown)[0]
-        raise src.error(("optimize", k), f"unknown optimize setting '{k}'{did_you_mean(k, SETTINGS)}")
+        raise src.error(("optimize", k), f"unknown optimize setting '{k}'{did_you_mean(k, SETTINGS)}; "
+                        f"settings: {', '.join(SETTINGS)}")
     variables = _variables(spec, src, sec)
     load, loads, load_unit = _load(spec, src, sec)
     constraints = tuple(_bound(spec, src, ("optimize", "constraints", name), name, body, metrics)
