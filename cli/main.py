@@ -3,7 +3,7 @@ cli/app.py's `app`; importing this module imports them all."""
 from __future__ import annotations
 
 from . import (components_cmd, simulate_cmd, size_cmd, optimize_cmd, calibrate_cmd, report_cmd,  # noqa: F401
-               show_code_cmd, linearize_cmd, robustness_cmd, export_cmd, schema_cmd)   # in --help's order
+               show_code_cmd, linearize_cmd, robustness_cmd, export_cmd, schema_cmd, migrate_cmd)   # in --help's order
 from .app import app  # noqa: F401  (what the tests and scripts invoke)
 
 

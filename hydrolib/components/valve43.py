@@ -407,7 +407,8 @@ def overlap_table(edge: str, overlap: float) -> tuple[list[float], list[float]]:
     return [-1.0, -overlap], [1.0, 0.0]
 
 
-retire("directional_valve", "'directional_valve' is now 'valve_4_3' with compensator: inlet and ISO ports "
+retire("directional_valve", "'directional_valve' is now 'valve_4_3' (`hydro migrate FILE` rewrites the file): "
+       "compensator: inlet and ISO ports "
        "(u > 0: P→A, B→T): exchange A and B in its connections and in its edges (PA↔PB, AT↔BT), write "
        "flow_coefficient_bt as flow_coefficient_at, and rated_flow with rated_pressure_drop: its "
        "compensator_pressure (circuits/crane.yaml shows it)")

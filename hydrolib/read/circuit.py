@@ -26,7 +26,7 @@ def is_name(x) -> bool:
     return isinstance(x, str) and NAME.fullmatch(x) is not None
 SECTIONS = ("name", "description", "fluid", "parameters", "components", "connections", "inputs",
             "outputs", "initial", "metrics", "sizing", "optimize", "calibration", "robustness", "ratings", "solver",
-            "phases")
+            "phases", "format")
 
 
 class CircuitErrors(HydroError):
@@ -137,6 +137,7 @@ class _Builder:
         for key in data:
             if key not in SECTIONS:
                 self.err((key,), f"unknown section '{key}'{did_you_mean(key, SECTIONS)}")
+        self.format(data.get("format"))
         params = self.parameters({k: v for k, v in overrides.items() if "." not in k})
         self.bindings: dict[tuple[str, str], str] = {}
         fluid = self.component("fluid", {"type": "fluid", **self.section("fluid")}, params, ("fluid",))
@@ -174,6 +175,20 @@ class _Builder:
         solver, phases = read_solver(self, data.get("solver")), read_phases(self, data.get("phases"), is_name)
         return CircuitSpec(name, self.src, fluid, comps, nets, params, self.bindings, inputs, outputs, sections,
                            solver=solver, phases=phases)
+
+    def format(self, value) -> None:
+        """`format: N`, the circuit format the file is written in (read/migrate.py): a newer one is
+        refused, never read as if it were this one."""
+        from .migrate import FORMAT
+        if value is None:
+            return
+        if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+            self.err(("format",), f"format is the whole number of the circuit format the file is written in, got {value!r}")
+        elif value > FORMAT:
+            self.err(("format",), f"written for circuit format {value}; this hydro reads format {FORMAT} and older "
+                                  "(install a newer hydro)")
+        elif value < FORMAT:
+            self.err(("format",), f"written for circuit format {value}: `hydro migrate FILE` rewrites it into format {FORMAT}")
 
     # --- circuit parameters -------------------------------------------------------------------
     def parameters(self, overrides) -> dict[str, CircuitParameter]:
