@@ -21,6 +21,7 @@ nav:
       - Circuit format: reference/circuit-format.md
       - Components: reference/components.md
       - Command line: reference/cli.md
+      - JSON outputs: reference/json-outputs.md
   - Explanation:
       - The workflow on the crane: explanation/workflow.md
       - What the crane shows: explanation/paper.md

@@ -10,7 +10,7 @@ from cli.main import app
 from hydrolib.read.circuit import load_circuit
 from hydrolib.analyses.sizing import piston_diameter_min, pilot_ratio_max, rod_diameter_min, size_circuit
 
-from .conftest import CIRCUITS
+from .conftest import CIRCUITS, ROOT
 
 CHECKPOINTS = {  # reference page, SI
     "v_max": 0.1176, "q_max": 86.6 / 60000, "valve_rated_flow": 100 / 60000, "dcv_cv": 1.99e-6,
@@ -166,3 +166,21 @@ def test_simultaneous_names_a_component_of_the_circuit():
     from hydrolib.errors import HydroError
     with pytest.raises(HydroError, match=r"loader_crane.yaml:\d+.*'lift_cyll' is not a component"):
         size_circuit(_loader("simultaneous: [lift_cyll, jib_cyl]"))
+
+
+def test_a_crack_pressure_below_every_pilot_ratio_gives_a_table_with_a_fail_row_and_why(tmp_path):
+    """The newcomer's case: eq. 25's bound below every available ψ. The table is printed, its
+    pilot_ratio_choice row fails and says why (it was NaN, and no table at all)."""
+    import re as _re
+    text = (ROOT / "docs" / "tutorial.md").read_text()
+    circuit = _re.search(r'```yaml title="lift_cbv.yaml"\n(.*?)```', text, _re.S).group(1)
+    assert "crack_pressure: 130 bar" in circuit
+    path = tmp_path / "cbv.yaml"
+    path.write_text(circuit.replace("crack_pressure: 130 bar", "crack_pressure: 90 bar"))
+    r = CliRunner().invoke(app, ["size", str(path), "--out", str(tmp_path / "o"), "--json", str(tmp_path / "s.json")])
+    assert r.exit_code == 0, r.output
+    row = json.loads((tmp_path / "s.json").read_text())["results"]["pilot_ratio_choice"]
+    assert row["ok"] is False and math.isfinite(row["value"])
+    assert "FAIL" in r.output and "no available ψ (2, 3, 4, 5) is at or below eq. 25's bound" in r.output
+    r = CliRunner().invoke(app, ["size", str(path), "--out", str(tmp_path / "o2"), "--check"])
+    assert r.exit_code == 1

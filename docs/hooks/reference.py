@@ -19,7 +19,8 @@ def on_pre_build(config, **kwargs) -> None:   # MkDocs' event: before the docs f
 
 
 def pages() -> dict[str, str]:
-    return {"circuit-format.md": circuit_format(), "components.md": components(), "cli.md": cli()}
+    return {"circuit-format.md": circuit_format(), "components.md": components(), "cli.md": cli(),
+            "json-outputs.md": json_outputs()}
 
 
 def _table(rows, head) -> str:
@@ -116,4 +117,42 @@ def cli() -> str:
             else:
                 rows.append((", ".join(f"`{o}`" for o in p.opts), "option", (getattr(p, "help", "") or "").replace("\\[", "[")))
         out.append(_table(rows, ["name", "", "what"]))
+    return "\n".join(out)
+
+
+def _paths(node, prefix="", depth=0, out=None):
+    """(key path, JSON type, an example) of a result, two levels deep (deeper ones summarised)."""
+    out = [] if out is None else out
+    if isinstance(node, dict) and depth < 3:
+        for k, v in node.items():
+            _paths(v, f"{prefix}.{k}" if prefix else k, depth + 1, out)
+        return out
+    kind = {dict: "object", list: "array", str: "string", bool: "boolean", int: "number", float: "number",
+            type(None): "null"}[type(node)]
+    example = f"{node:.6g}" if isinstance(node, float) else (str(node)[:60] if not isinstance(node, (dict, list)) else "")
+    out.append((prefix, kind, example))
+    return out
+
+
+def json_outputs() -> str:
+    """What `hydro simulate --json` and `hydro size --json` write, read off a run of the bundled crane
+    at this build (so a key renamed in the code is renamed here)."""
+    import tempfile
+    from hydrolib.api import run_simulation, run_sizing
+    root = Path(__file__).resolve().parents[2]
+    with tempfile.TemporaryDirectory() as tmp:
+        # with a progress callback, as the command runs it (its chunks give the command's own last digits)
+        sim = run_simulation(root / "circuits" / "crane.yaml", {}, None, lambda name: Path(tmp),
+                             progress=lambda t, t_end: None)["summary"]
+        size = run_sizing(root / "circuits" / "crane.yaml", lambda name: Path(tmp))
+    size = {k: v for k, v in size.items() if k in ("results", "notes", "warnings", "missing", "figures")}
+    out = ["# JSON outputs\n", "The files scripts read, made at this build by running the bundled crane "
+           "(`hydro simulate circuits/crane.yaml --json FILE`, `hydro size circuits/crane.yaml --json FILE`): "
+           "every key path, its JSON type, and the crane's value. Every number is finite (strict JSON: a "
+           "result that is not is refused, never written as NaN); values are in the unit the key or its "
+           "`unit` names. `hydro optimize`, `calibrate`, `robustness` and `linearize` write `optimize.json` "
+           "(`best`, `load_range`, `table3`, ...), `calibration.json` (`selected`, `error_after`, "
+           "`calibrated_circuit`, ...), `robustness.json` and `linearize.json`, described in their guides.\n",
+           "\n## summary.json (hydro simulate)\n", _table(_paths(sim), ["key", "type", "the crane's"]),
+           "\n## sizing.json (hydro size)\n", _table(_paths(size), ["key", "type", "the crane's"])]
     return "\n".join(out)

@@ -362,8 +362,8 @@ class Cylinder(Component):
                                 ctx.input("return_pressure"), self._areas()[1])
         ctx.add(self, "piston_diameter_min", Result(d, "length", "eq. 1", self.values["piston_diameter"], None,
                                                     "piston diameter D_p", "min"), 1)
-        ctx.notes.append("eq. 1 is read as the square root of the whole right side (only that gives D_p ≈ 124 mm "
-                         "for the paper's crane).")
+        ctx.notes.append("eq. 1 is read as the square root of the whole right side (the reading that gives the "
+                         "paper's own D_p ≈ 124 mm for its crane).")
 
     def _rod_diameter(self, ctx):
         f, f_s, e = ctx.input("max_force"), ctx.input("buckling_safety"), ctx.input("youngs_modulus")
@@ -376,8 +376,9 @@ class Cylinder(Component):
         ctx.add(self, "rod_diameter_min", Result(d, "length", "eq. 2", d_r, None,
                                                  "rod diameter D_r (F_max at l_max)", "min"), 2)
         f_s_declared = d_r ** 4 * math.pi ** 3 * e / (64 * length ** 2 * f)
-        ctx.notes.append(f"Young's modulus E = {e:.3g} Pa (the paper's Table 1 prints 2.1e9 Pa, a misprint for "
-                         "steel's 2.1e11 Pa).")
+        if e < 1e10:   # the paper's Table 1 prints 2.1e9 Pa: a file copied from it would size a rod 3 times too thick
+            ctx.notes.append(f"Young's modulus E = {e:.3g} Pa is a hundredth of steel's 2.1e11 Pa (the paper's "
+                             "Table 1 prints 2.1e9 Pa, a misprint): eq. 2 then asks a rod far too thick.")
         ctx.notes.append(f"{self.name}: declared D_r = {d_r * 1e3:.0f} mm against eq. 2's {d * 1e3:.1f} mm: it "
                          f"gives a buckling safety f_s ≈ {f_s_declared:.1f} (required {f_s:g}).")
 
