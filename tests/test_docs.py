@@ -41,6 +41,11 @@ def test_the_docs_build_strictly_with_their_reference_made_from_the_code(tmp_pat
     for name in REGISTRY:                                  # every component has its section
         assert f"\n## {name}\n" in components, name
     assert "`sense_passage` | fixed, with_spool | fixed" in components
+    assert (DOCS / "reference" / "symbols" / "valve_4_3.png").stat().st_size > 1000     # its symbol, drawn
+    assert "`flow_pa` [l/min]" in components                                         # what it records
+    outputs = (DOCS / "reference" / "json-outputs.md").read_text()
+    for key in ("| oscillation | number |", "| p2_ss_max | number |", "| energy.supplied_J |", "| results.pilot_ratio_max.value |"):
+        assert key in outputs, key
     cli = (DOCS / "reference" / "cli.md").read_text()
     assert "## hydro simulate" in cli and "`--output-rate`" in cli and "`--check-convergence`" in cli
     circuit = (DOCS / "reference" / "circuit-format.md").read_text()

@@ -66,15 +66,54 @@ def circuit_format() -> str:
     return "\n".join(out)
 
 
+def _symbol(cls, path: Path) -> bool:
+    """The type's ISO 1219 symbol as it draws itself in a schematic, at its defaults (False where it
+    cannot draw without an instance's values)."""
+    from hydrolib.canvas import save, subplots
+    from hydrolib.results.schematic import Pen
+    fig, ax = subplots(figsize=(1.6, 1.12))
+    try:
+        cls(name=cls.type).symbol(Pen(ax, 0.0, 0.0))
+    except (KeyError, TypeError, AttributeError, ValueError):
+        import matplotlib.pyplot as plt
+        plt.close(fig)
+        return False
+    ax.set_xlim(-0.55, 0.55)
+    ax.set_ylim(-0.4, 0.4)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    save(fig, path, {"left": 0, "right": 1, "bottom": 0, "top": 1})
+    return True
+
+
+def _recorded() -> dict[str, dict[str, str]]:
+    """Per component type, the signals its instances record in the bundled circuits (name: quantity)."""
+    from hydrolib.loading import load_model
+    root = Path(__file__).resolve().parents[2]
+    out: dict[str, dict[str, str]] = {}
+    for path in sorted((root / "circuits").glob("*.yaml")):
+        model, _ = load_model(path)
+        lay = model.layout
+        for name, q in [*zip(lay.records, lay.record_quantity), *zip(lay.states, lay.state_quantity)]:
+            comp, _, signal = name.partition(".")
+            if comp in model.spec.components and not signal.startswith("power_"):
+                out.setdefault(model.spec.components[comp].type, {}).setdefault(signal, q)
+    return out
+
+
 def components() -> str:
     from hydrolib.component import REGISTRY
     from hydrolib.units import display_unit
+    (REFERENCE / "symbols").mkdir(exist_ok=True)
+    recorded = _recorded()
     out = ["# Components\n", "Every component type a circuit may name, from its own declarations: its ports, its "
            "parameters (with the unit a file writes them in, and the default; `required` where it has none), the "
            "choices it offers, its states, and its switchable effects.\n"]
     for name in sorted(REGISTRY):
         cls = REGISTRY[name]
         out.append(f"\n## {name}\n\n{cls.doc}\n")
+        if cls.in_components and _symbol(cls, REFERENCE / "symbols" / f"{name}.png"):
+            out.append(f"![the {name} symbol](symbols/{name}.png)\n")
         if cls.ports:
             out.append(_table([(f"`{p.name}`", p.domain, "optional" if p.optional else "required", p.doc) for p in cls.ports],
                               ["port", "domain", "", "what"]))
@@ -94,6 +133,11 @@ def components() -> str:
         states = cls.states if isinstance(cls.states, tuple) else ()
         if states:
             out.append("\n" + _table([(f"`{s.name}`", s.quantity, s.doc) for s in states], ["state", "quantity", "what"]))
+        signals = recorded.get(name, {})
+        if signals:
+            out.append("\nSignals it records (read them as `NAME.signal` in outputs and metrics; as the bundled "
+                       "circuits use it, and a power per port for the energy audit): "
+                       + ", ".join(f"`{k}` [{display_unit(q)[0] or '-'}]" for k, q in signals.items()) + ".\n")
         for eff in cls.effects:
             out.append(f"\n**effect `{eff.name}`**: {eff.doc}" + (f" (shows on: {eff.reveal})" if eff.reveal else "") + "\n")
             if eff.params:
