@@ -52,10 +52,12 @@ def compare(
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter"),
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/compare/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write E as JSON here"),
+    output_rate: Optional[float] = typer.Option(None, "--output-rate", help="also draw the model at this rate \\[Hz] "
+                                                "between the data's samples (the errors stay at the samples)"),
 ):
     """Simulate the circuit driven by the data; RMS and NRMSE per signal, overlay and residual plots."""
     from hydrolib.analyses.calibrate.run import run_compare
-    payload = run_compare(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "compare"))
+    payload = run_compare(circuit, data, parse_sets(set_), lambda name: out_dir(out_, name, "compare"), output_rate)
     out.print(_error_table("model against data", {"": payload}))
     for f, per in payload["files"].items():   # the second way: the sensor's offset read at rest
         for name, st in per.get("standstill", {}).items():

@@ -123,3 +123,15 @@ def test_a_wrong_profile_file_is_refused_at_its_key(tmp_path, points, csv, words
     with pytest.raises(CircuitErrors, match=words) as exc:
         load_model(_write(tmp_path, points, csv), {})
     assert "c.yaml:7:" in str(exc.value)          # the profile's line
+
+
+def test_compare_draws_the_model_at_its_output_rate_and_reads_the_errors_at_the_samples(tmp_path):
+    from hydrolib.analyses.calibrate.run import run_compare
+    from hydrolib.errors import HydroError
+    data = [CIRCUITS.parent / "tests" / "data" / "seal_friction" / "oring_1bar.csv"]
+    plain = run_compare(CIRCUITS / "seal_friction.yaml", data, {}, lambda name: tmp_path / "a")
+    fine = run_compare(CIRCUITS / "seal_friction.yaml", data, {}, lambda name: tmp_path / "b", output_rate=200.0)
+    assert fine["total_nrmse"] == plain["total_nrmse"]
+    assert (tmp_path / "b" / "compare_oring_1bar.png").stat().st_size > 10_000
+    with pytest.raises(HydroError, match="--output-rate"):
+        run_compare(CIRCUITS / "seal_friction.yaml", data, {}, lambda name: tmp_path / "c", output_rate=0.0)

@@ -20,8 +20,9 @@ def broken_at_gaps(t: np.ndarray, *ys: np.ndarray) -> tuple:
     return tuple(np.insert(np.asarray(x, float), gaps, np.nan) for x in (t, *ys))
 
 
-def overlay_figure(model, exp, curves: dict, path: Path, title: str) -> Path:
-    """Measured vs model (one curve per label, e.g. before/after), and the residuals below."""
+def overlay_figure(model, exp, curves: dict, path: Path, title: str, fine=None) -> Path:
+    """Measured vs model (one curve per label, e.g. before/after), and the residuals below; `fine`
+    (a solution on a uniform grid) draws the model between the data's samples too."""
     names = list(exp.outputs)
     fig, axes = subplots(len(names), 2, figsize=(12, 2.6 * len(names)), squeeze=False, sharex=True)
     step = max(1, exp.t.size // 4000)
@@ -36,6 +37,8 @@ def overlay_figure(model, exp, curves: dict, path: Path, title: str) -> Path:
             t, y, r = broken_at_gaps(exp.t[::step], k * pred[name][::step], k * (pred[name] - meas)[::step])
             a.plot(t, y, lw=1.0, label=label)
             b.plot(t, r, lw=0.7, label=label)
+        if fine is not None:
+            a.plot(fine.t, k * fine[name], lw=0.6, color="k", alpha=0.6, label="model between samples")
         a.set_ylabel(f"{name} [{unit}]")
         b.set_ylabel(f"residual {name} [{unit}]")
         b.axhline(0, color="k", lw=0.5)

@@ -20,9 +20,17 @@ from .spec import read_calibration_spec
 from .writer import calibrated_circuit
 
 
-def run_compare(path, data_files, sets, out_dir) -> dict:
+def run_compare(path, data_files, sets, out_dir, output_rate=None) -> dict:
+    """The model against measured data. The errors are read at the data's own samples; with
+    `output_rate` [Hz] the overlays also draw the model on a uniform grid at that rate (a record
+    sampled slower than the dynamics it shows)."""
     from ...loading import load_model
+    from ...solve.simulate import simulate
+    from .compare import FIT_OPTIONS
+    import dataclasses
     model, _ = load_model(path, sets)
+    if output_rate is not None and not 1e-3 <= output_rate <= 1e6:
+        raise HydroError(f"--output-rate must be a rate in Hz from 1e-3 to 1e6, got {output_rate:g}")
     exps = load_experiments(model, data_files)
     th = model.theta()
     preds = []
@@ -34,8 +42,11 @@ def run_compare(path, data_files, sets, out_dir) -> dict:
         if pred is None:
             raise HydroError(f"the simulation driven by {exp.path} failed", model.spec.source.filename)
         preds.append(pred)
+        fine = None if output_rate is None else simulate(
+            model, exp.t_end, theta=th, data=exp.inputs, table=exp.table(model),
+            options=dataclasses.replace(FIT_OPTIONS, output_rate=output_rate))
         figures.append(str(overlay_figure(model, exp, {"model": pred}, out / f"compare_{exp.name}.png",
-                                          f"{model.spec.name} against {Path(exp.path).name}")))
+                                          f"{model.spec.name} against {Path(exp.path).name}", fine)))
     e = error_summary(model, exps, preds)
     for text in far_from_data(model, exps, preds):
         import warnings
