@@ -107,9 +107,8 @@ def test_a_wrong_energy_loss_metric_is_refused(tmp_path, body, words):
     path.write_text(RELIEF.replace("relief_loss: {kind: energy_loss, component: relief, window: [1 s, 2 s], "
                                    "doc: what the relief burns}", body))
     from hydrolib.errors import HydroError
-    model, _ = load_model(path, {})
-    with pytest.raises(HydroError, match=words):
-        read_metrics(model)
+    with pytest.raises(HydroError, match=words):   # refused when the circuit is read, as every section
+        load_model(path, {})
 
 
 @pytest.mark.parametrize("body, words", [("{cycle: [0 s, 1 s]}", "not 'cycle'"), ("{a: [2 s, 1 s]}", "runs forward"),

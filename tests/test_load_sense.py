@@ -131,6 +131,8 @@ def _loader_crane(tmp_path, u):
     for s in ("slew", "jib", "tele"):
         comps[f"u_{s}"]["points"] = [["0 s", 0], ["1 s", 0]]
     raw["metrics"] = {"t_end": "3 s"}
+    for section in ("optimize", "robustness", "phases"):   # they name the metrics and times left out
+        raw.pop(section, None)
     path = tmp_path / f"lift_{u}.yaml"
     path.write_text(yaml.safe_dump(raw, sort_keys=False))
     return path
