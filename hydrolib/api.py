@@ -7,7 +7,7 @@ from .read.circuit import load_circuit
 from .errors import HydroError
 from .jsonio import write_json
 from .loading import load_model  # noqa: F401  (the API's first call; its own module, see loading.py)
-from .solve.simulate import SolverOptions, default_t_end, simulate, solver_options
+from .solve.simulate import default_t_end, simulate, solver_options
 
 
 def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv", output_rate=None,

@@ -2,7 +2,6 @@
 circuit and every valid corpus case passes and a misspelt key fails (checked with jsonschema, the
 validator an editor's YAML support uses)."""
 import json
-from pathlib import Path
 
 import jsonschema
 import pytest

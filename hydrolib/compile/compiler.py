@@ -6,7 +6,6 @@ dp/dt = β_eff(p)/ΣV · ΣQ (eq. 7, 10-11). Components only see names; this mod
 from __future__ import annotations
 
 import inspect
-import re
 import textwrap
 from dataclasses import dataclass, field
 
@@ -17,6 +16,9 @@ from ..component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, C
 from ..errors import HydroError
 from ..regularize import clip01, follow_band, metered_flow, pwl, sat, signed_sqrt, table_bracket, table_lerp
 from .model import CompiledModel, Layout
+from .error_weights import error_weights_source
+from .names import annotate, index_names
+from .powers import power_records
 from .sparsity import jacobian_pattern, lu_kernels, structure_source
 
 SHARED_KERNELS = (signed_sqrt, metered_flow, clip01, sat, pwl, table_bracket, table_lerp, follow_band)
@@ -37,7 +39,7 @@ def compile_circuit(spec: CircuitSpec, emit: frozenset[str] = frozenset()) -> Co
         comp.emit_dynamics(e)
     e.begin(None)
     e.finish_nets()
-    e.finish_powers()
+    power_records(e)
     check_signals(spec, layout)
     source = generate(spec, e)
     return CompiledModel(spec, layout, source)
@@ -387,31 +389,6 @@ class Emitter:
         """β_eff at pressure p (eq. 7 with the fluid's effects), as the fluid writes it."""
         return self.spec.fluid.bulk_modulus_at(self, p)
 
-    def finish_powers(self) -> None:
-        """Per component and port, the power it draws from the net there (−what it delivers), the
-        power an owner of a pressure or a motion takes from the others, and per net with a volume
-        the power its oil stores: records only (the integrator never reads them), and they sum to
-        zero at every instant."""
-        lay, owned = self.layout, {}
-        for net in self.nets.values():
-            if net.owner is not None and net.domain in (HYDRAULIC, *MOTION_DOMAINS):
-                port = next(p for c, p in net.ports if c == net.owner)
-                others = [x for (c, pt), xs in self.delivered.items() if c != net.owner
-                          and self.port_net.get((c, pt)) is net for x in xs]
-                owned[(net.owner, port)] = others
-        ports = dict.fromkeys([*self.delivered, *owned])
-        for comp, port in ports:
-            if owned.get((comp, port)) is not None:     # what the others give it (its own forces are internal)
-                expr = " + ".join(owned[(comp, port)]) or "0.0"
-            else:
-                expr = f"-({' + '.join(self.delivered[(comp, port)])})"
-            k = lay.add_record(f"{comp}.power_{port}", "power")
-            self.lines.append(f"rec[{k}] = {expr}")
-        for net in self.nets.values():
-            if net.domain == HYDRAULIC and net.owner is None and self.flows.get(net.name):
-                k = lay.add_record(f"{net.name}.stored_power", "power")
-                self.lines.append(f"rec[{k}] = p_{self.ids[net.name]} * ({' + '.join(self.flows[net.name])})")
-
     def finish_nets(self) -> None:
         lay = self.layout
         for net in self.nets.values():
@@ -442,21 +419,6 @@ class Emitter:
                     # first, but after the table bracket that it reads
                     self.lines.insert(1 if self.layout.inputs else 0, f"sig_{i} = {self._maybe_input(net, '0.0')}")
                 self.lines.append(f"rec[{lay.add_record(net.name, 'any')}] = sig_{i}")
-
-
-INDEX = re.compile(r"\b(th|y|dy|rec)\[(\d+)\]")
-
-
-def index_names(layout: Layout) -> dict[str, list[str]]:
-    return {"th": layout.theta_names, "y": layout.states, "dy": [f"d/dt {s}" for s in layout.states],
-            "rec": layout.records}
-
-
-def annotate(line: str, names: dict[str, list[str]]) -> str:
-    """The line with a trailing comment naming every index it reads or writes (th[66] cbv.pilot_ratio)."""
-    found = dict.fromkeys(f"{v}[{i}] {names[v][int(i)]}" for v, i in INDEX.findall(line)
-                          if int(i) < len(names[v]))
-    return f"{line}  # {', '.join(found)}" if found and not line.lstrip().startswith("#") else line
 
 
 def _drop_empty_headings(lines: list[str]) -> list[str]:
@@ -514,19 +476,3 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
     parts += ["@jit", "def deriv(t, y, th, tab, dy):", '    """rhs without the records."""', body, ""]
     parts += error_weights_source(spec, e)
     return "\n".join(parts)
-
-
-def error_weights_source(spec: CircuitSpec, e: Emitter) -> list[str]:
-    """error_weights(y, th, w): per state, how much more it stores per unit than at rest, for the
-    integrator's error norm (solve/rodas.py). A pressure stores β/β_eff(p) times the volume per
-    pascal of liquid oil (1 exactly while the fluid's air and cavitation are off, x / x in IEEE);
-    every other state 1."""
-    # annotated: a circuit with no pressure state reads neither y nor th, and they stay arrays
-    lines = ["@jit", "def error_weights(y: np.ndarray, th: np.ndarray, w: np.ndarray):", "    for i in range(N_STATES):",
-             "        w[i] = 1.0"]
-    beta = e.fluid_th("bulk_modulus")
-    for k, q in enumerate(e.layout.state_quantity):
-        if q == "pressure":
-            stiff = spec.fluid.bulk_modulus_at(e, f"y[{k}]").replace(e.fluid("bulk_modulus"), beta, 1)
-            lines.append("    " + annotate(f"w[{k}] = {beta} / {stiff}", index_names(e.layout)))
-    return lines + [""]

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import csv
 import math
-import os
 import zlib
 from functools import lru_cache
 from pathlib import Path
