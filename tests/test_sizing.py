@@ -56,8 +56,12 @@ def test_size_cli_json_and_figure(tmp_path):
                 "crack_pressure_min", "pilot_ratio_max", "kv_lift", "kv_lower", "natural_frequency_min",
                 "natural_frequency_max"):
         assert set(data[key]) >= {"value", "unit", "display", "equation", "declared", "ok"}
-    assert "FAIL" in r.output and "misprint" in r.output
+    assert "FAIL" in r.output and "misprint" not in r.output     # the crane's E is steel's: no note
     assert (tmp_path / "natural_frequency.png").stat().st_size > 10_000
+    bad = tmp_path / "e.yaml"                                     # the paper's Table 1 as printed
+    bad.write_text((CIRCUITS / "crane.yaml").read_text().replace("youngs_modulus: 2.1e11 Pa", "youngs_modulus: 2.1e9 Pa"))
+    r = CliRunner().invoke(app, ["size", str(bad), "--out", str(tmp_path / "e")])
+    assert r.exit_code == 0 and "a hundredth of steel's 2.1e11 Pa" in r.output and "misprint" in r.output
 
 
 def test_missing_sizing_input_names_the_rule_and_equation(tmp_path):
