@@ -31,4 +31,5 @@ def migrate(
         return
     for line in changes:
         out.print(escape(f"  {line}"))
-    out.print(escape(f"{target}: migrated ({len(changes)} changes)" + (f"; the original kept as {kept}" if kept else "")))
+    n = len(changes)
+    out.print(escape(f"{target}: migrated ({n} change{'s' if n != 1 else ''})" + (f"; the original kept as {kept}" if kept else "")))
