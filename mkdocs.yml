@@ -25,6 +25,7 @@ nav:
   - Explanation:
       - The workflow on the crane: explanation/workflow.md
       - What the crane shows: explanation/paper.md
+      - Calibration worked through: explanation/calibration-study.md
       - How it works: explanation/how-it-works.md
       - The schematic: explanation/schematic.md
       - How hydro is tested: explanation/tests.md
