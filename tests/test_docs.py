@@ -28,7 +28,7 @@ def test_the_readme_is_a_front_door():
 @pytest.mark.parametrize("page", PAGES, ids=[str(p.relative_to(ROOT)) for p in PAGES])
 def test_no_page_names_what_a_user_does_not_have(page):
     text = page.read_text()
-    for pattern in (r"\.\./shared", r"\bissues? \d+", r"\bthis stop\b", r"\bstop \d+", r"\bthis VM\b"):
+    for pattern in (r"\.\./shared", r"\bissues?\b", r"\bthis stop\b", r"\bstop \d+", r"\bthis VM\b"):
         assert not re.search(pattern, text, re.I), (pattern, re.search(pattern, text, re.I).group(0))
 
 
