@@ -25,6 +25,7 @@ def simulate(
     fmt: str = typer.Option("csv", "--format", help="results file: csv | mat (scipy.io) | h5 (h5py) | parquet (pyarrow); units and the circuit's hash as metadata"),
     output_rate: Optional[float] = typer.Option(None, "--output-rate", help="samples written per second \\[Hz] (default: the circuit's solver: output_rate, else 1000)"),
     check_convergence: bool = typer.Option(False, "--check-convergence", help="run again at a tenth of every tolerance and report how far each metric moves"),
+    no_figures: bool = typer.Option(False, "--no-figures", help="write no figures (a scripted run: results, summary.json and energy.csv only)"),
 ):
     """Simulate; write results.csv, figures of the declared outputs and summary.json with the declared metrics."""
     from hydrolib.api import run_simulation
@@ -34,7 +35,7 @@ def simulate(
         task = bar.add_task("sim", total=1.0, t=0.0)
         result = run_simulation(circuit, parse_sets(set_), t_end, lambda d: out_dir(out_, d),
                                 compiled=not plain, fmt=fmt, output_rate=output_rate,
-                                check_convergence=check_convergence,
+                                check_convergence=check_convergence, figures=not no_figures,
                                 progress=lambda t, te: bar.update(task, completed=t / te, t=t))
     table = Table(title=f"{result['circuit']}: simulation summary")
     table.add_column("quantity")
@@ -50,8 +51,8 @@ def simulate(
                          f"most is {conv['worst']}, by {conv['worst_change']:.3%}"))
     for w in result["warnings"]:
         out.print(f"[yellow]warning:[/yellow] {escape(w)}")
-    out.print(escape(f"results in {result['out']}/ ({Path(result['summary']['results']).name}, "
-                     f"{', '.join(Path(f).name for f in result['figures'])})"))
+    files = [Path(result["summary"]["results"]).name] + [Path(f).name for f in result["figures"]]
+    out.print(escape(f"results in {result['out']}/ ({', '.join(files)})"))
     if result["figures"]:
         out.print(escape(f"open first: {result['figures'][0]} (the first declared output's figure)"))
     write_json(json_, result["summary"])

@@ -11,7 +11,7 @@ from .solve.simulate import default_t_end, simulate, solver_options
 
 
 def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv", output_rate=None,
-                   check_convergence=False) -> dict:
+                   check_convergence=False, figures=True) -> dict:
     from .analyses.metrics import check_windows, evaluate, read_metrics
     from .results.plots import simulation_figures
     from .results.files import FORMATS, write_results
@@ -50,16 +50,17 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
         from .analyses.convergence import convergence_check
         summary["convergence"] = convergence_check(model, values, t_end, options, metrics, found)
         summary["warnings"] += summary["convergence"]["warnings"]
-    summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)]
-    audit = _energy(sol, out, model.spec.name)
+    summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)] if figures else []
+    audit = _energy(sol, out, model.spec.name, figures)
     if audit is not None:
-        summary["energy"], summary["figures"] = audit, summary["figures"] + [str(out / "energy.png")]
+        summary["energy"] = audit
+        summary["figures"] += [str(out / "energy.png")] if figures else []
     write_json(out / "summary.json", summary)
     return {"circuit": model.spec.name, "summary": summary, "table": table, "out": str(out),
             "figures": summary["figures"], "warnings": summary["warnings"], "solution": sol}
 
 
-def _energy(sol, out, title) -> dict | None:
+def _energy(sol, out, title, figure: bool = True) -> dict | None:
     """The energy audit (analyses/energy.py) into energy.csv, energy.png and summary.json's
     `energy`: per phase the supplied energy, the balance and each component's in, out and loss."""
     import csv
@@ -72,7 +73,8 @@ def _energy(sol, out, title) -> dict | None:
     with tmp.open("w", newline="") as fh:
         csv.writer(fh).writerows(energy_rows(audit))
     tmp.replace(out / "energy.csv")
-    energy_figure(audit, out / "energy.png", title)
+    if figure:
+        energy_figure(audit, out / "energy.png", title)
     return {"supplied_J": audit["supplied_J"], "balance": audit["balance"], "csv": str(out / "energy.csv"),
             "phases": {ph: {"supplied_J": row["supplied_J"], "stored_J": row["stored_J"], "balance_J": row["balance_J"],
                             "components": {n: {k: c[k] for k in ("role", "in_J", "out_J", "net_J", "loss_J", "share")}

@@ -58,3 +58,19 @@ def test_every_bracket_in_an_option_help_is_printed():
         for p in cmd.params:
             for group_text in re.findall(r"\[[^\]]*\]", (p.help or "").replace("\\[", "[")):
                 assert group_text in shown, (name, p.name, group_text)
+
+
+def test_simulate_without_figures_writes_the_same_numbers_and_no_png(tmp_path):
+    """--no-figures, for scripted runs: results.csv, summary.json and energy.csv, byte for byte the
+    numbers of a run with its figures, and no PNG."""
+    runs = {}
+    for tag, extra in (("with", []), ("without", ["--no-figures"])):
+        out = tmp_path / tag
+        r = CliRunner().invoke(app, ["simulate", str(CIRCUITS / "meter_out.yaml"), "--out", str(out), *extra])
+        assert r.exit_code == 0, r.output
+        runs[tag] = out
+    assert not list(runs["without"].glob("*.png")) and list(runs["with"].glob("*.png"))
+    assert (runs["with"] / "results.csv").read_bytes() == (runs["without"] / "results.csv").read_bytes()
+    assert (runs["with"] / "energy.csv").read_bytes() == (runs["without"] / "energy.csv").read_bytes()
+    a, b = (json.loads((runs[t] / "summary.json").read_text())["metrics"] for t in ("with", "without"))
+    assert a == b
