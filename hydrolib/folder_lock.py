@@ -53,6 +53,7 @@ def release(fh) -> None:
 
 def release_all() -> None:
     """Let go of every lock this process holds (a command that ends)."""
-    for fh, _ in list(_HELD.values()):
-        _HELD[str(Path(fh.name).parent.resolve())][1] = 1
-        release(fh)
+    while _HELD:
+        fh, _ = _HELD.popitem()[1]
+        Path(fh.name).unlink(missing_ok=True)
+        fh.close()

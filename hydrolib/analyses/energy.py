@@ -17,9 +17,6 @@ from __future__ import annotations
 
 import numpy as np
 
-ROLES = ("source", "load", "storage", "boundary", "loss")
-
-
 def power_records(model) -> dict[str, dict[str, str]]:
     """{component: {port: record}} of the per-port power records, and {"": {net: record}} of the
     nets' stored power."""
@@ -52,18 +49,19 @@ def energy_audit(sol) -> dict:
     balance: Σ nets over every component and the oil (0 to rounding)."""
     model, t = sol.model, sol.t
     recs = power_records(model)
+    stores = [sol[r] for r in recs.get("", {}).values()]      # each column read once, for every phase
+    powers = {name: [sol[r] for r in ports.values()] for name, ports in recs.items() if name}
+    drives = {name: sol[f"{name}.{model.spec.components[name].energy_input}"] for name in powers
+              if model.spec.components[name].energy_input}
     rows = {}
     for phase, (a, b) in phases_of(model, float(t[-1])).items():
         w = (t >= a) & (t <= b)
-        comps, stored = {}, sum(_integral(t, sol[r], w) for r in recs.get("", {}).values())
-        for name, ports in recs.items():
-            if not name:
-                continue
+        comps, stored = {}, sum(_integral(t, x, w) for x in stores)
+        for name, columns in powers.items():
             comp = model.spec.components[name]
-            powers = [sol[r] for r in ports.values()]
-            e_in = sum(_integral(t, np.maximum(p, 0.0), w) for p in powers)
-            e_out = sum(_integral(t, np.maximum(-p, 0.0), w) for p in powers)
-            drive = _integral(t, sol[f"{name}.{comp.energy_input}"], w) if comp.energy_input else None
+            e_in = sum(_integral(t, np.maximum(p, 0.0), w) for p in columns)
+            e_out = sum(_integral(t, np.maximum(-p, 0.0), w) for p in columns)
+            drive = _integral(t, drives[name], w) if name in drives else None
             net = e_in - e_out
             comps[name] = {"role": comp.energy_role, "in_J": e_in, "out_J": e_out, "net_J": net,
                            "loss_J": (drive + net) if drive is not None else (net if comp.energy_role == "loss" else 0.0),
@@ -85,17 +83,6 @@ def _given(c) -> float:
     if c["role"] == "source":
         return c["drive_J"] if c["drive_J"] is not None else -c["net_J"]
     return max(0.0, -c["net_J"]) if c["role"] in ("load", "storage") else 0.0
-
-
-def component_energy(sol, component: str, window) -> float:
-    """∫ the power a component keeps or burns over a window [J] (a metric's `energy_loss`): what it
-    draws through its ports less what it gives back, plus its drive's input where it has one."""
-    model, t = sol.model, sol.t
-    ports = power_records(model).get(component, {})
-    w = (t >= window[0]) & (t <= window[1]) if window else np.ones(t.size, bool)
-    net = sum(_integral(t, sol[r], w) for r in ports.values())
-    comp = model.spec.components[component]
-    return net + (_integral(t, sol[f"{component}.{comp.energy_input}"], w) if comp.energy_input else 0.0)
 
 
 def energy_rows(audit: dict) -> list[list]:

@@ -85,7 +85,7 @@ class Solution:
 def _rows(table, j: int, a: int, b: int | None) -> np.ndarray:
     """Column j, rows a..b, of an array or of a stored run's columns (solve/stored.py)."""
     if isinstance(table, np.ndarray):
-        return table[a:b, j] if (a, b) != (0, None) else table[:, j]
+        return table[a:b, j]
     return table.column(j, a, b)
 
 
@@ -270,14 +270,16 @@ def simulate(model: CompiledModel, t_end: float | None = None, values: dict | No
             raise SolverError(failure_message(model, status, stats[4], y_last, th, tab, mod))
         if progress:
             progress(t_out[b])
-    stats = totals
     rec = np.zeros((t_out.size, max(1, len(model.layout.records))))
     mod.observe(t_out, y_out, th, tab, rec)
-    info = {"method": f"RODAS4 ({_backend(mod)})",
-            "rhs_evals": int(stats[0]), "jacobians": int(stats[1]), "steps": int(stats[2]),
-            "rejected": int(stats[3]), "wall_s": wall, "load_s": load_s,
-            "success": True, "rtol": opt.rtol}
-    return Solution(model, t_out, y_out, rec, th, info)
+    return Solution(model, t_out, y_out, rec, th, _run_info(mod, totals, wall, load_s, opt))
+
+
+def _run_info(mod, totals, wall, load_s, opt, **extra) -> dict:
+    """A finished run's solver statistics (summary.json's `solver`)."""
+    return {"method": f"RODAS4 ({_backend(mod)})", "rhs_evals": int(totals[0]), "jacobians": int(totals[1]),
+            "steps": int(totals[2]), "rejected": int(totals[3]), "wall_s": wall, "load_s": load_s,
+            "success": True, "rtol": opt.rtol, **extra}
 
 
 STREAM_VALUES = 20_000_000   # (chosen) beyond 160 MB of results a run goes to disk (solve/stored.py)
@@ -312,10 +314,7 @@ def _simulate_stored(model, mod, y0, th, tab, t_out, atol, typ, opt, t_end, prog
         if progress:
             progress(t_out[b])
     ys.close(), recs.close()
-    info = {"method": f"RODAS4 ({_backend(mod)})", "rhs_evals": int(totals[0]), "jacobians": int(totals[1]),
-            "steps": int(totals[2]), "rejected": int(totals[3]), "wall_s": wall, "load_s": load_s,
-            "success": True, "rtol": opt.rtol, "stored": True}
-    sol = Solution(model, t_out, ys, recs, th, info)
+    sol = Solution(model, t_out, ys, recs, th, _run_info(mod, totals, wall, load_s, opt, stored=True))
     remove_with(sol, folder)
     return sol
 
