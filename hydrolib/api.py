@@ -27,8 +27,8 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
         raise HydroError(f"--t-end must be a positive time in seconds up to 1e5, got {t_end:g}")
     metrics = check_windows(metrics, t_end, explicit)
     read_ratings(model)   # a bad rating is an error before the run, not after it
-    if output_rate is not None and not 1e-3 <= output_rate <= 1e6:
-        raise HydroError(f"--output-rate must be a rate in Hz from 1e-3 to 1e6, got {output_rate:g}")
+    from .read.solver_section import check_output_rate
+    check_output_rate(output_rate)
     options = solver_options(model, compiled=compiled, output_rate=output_rate)
     sol = simulate(model, t_end, values, options=options,
                    progress=(lambda t: progress(t, t_end)) if progress else None)

@@ -14,11 +14,19 @@ from __future__ import annotations
 
 import math
 
+from ..errors import HydroError
 from ..rules import did_you_mean
 from ..units import QUANTITIES, to_si
 
 KEYS = {"rtol": "dimensionless", "atol": None, "output_rate": "frequency", "h_max": "time"}
 LIMITS = {"rtol": (1e-12, 1e-2), "output_rate": (1e-3, 1e6), "h_max": (1e-9, 1e4)}
+
+
+def check_output_rate(rate: float | None) -> None:
+    """A command's --output-rate within the range the section's `output_rate` has."""
+    lo, hi = LIMITS["output_rate"]
+    if rate is not None and not lo <= rate <= hi:
+        raise HydroError(f"--output-rate must be a rate in Hz from 1e-3 to 1e6, got {rate:g}")
 
 
 def read_solver(builder, body) -> dict:

@@ -29,8 +29,8 @@ def run_compare(path, data_files, sets, out_dir, output_rate=None) -> dict:
     from .compare import FIT_OPTIONS
     import dataclasses
     model, _ = load_model(path, sets)
-    if output_rate is not None and not 1e-3 <= output_rate <= 1e6:
-        raise HydroError(f"--output-rate must be a rate in Hz from 1e-3 to 1e6, got {output_rate:g}")
+    from ...read.solver_section import check_output_rate
+    check_output_rate(output_rate)
     exps = load_experiments(model, data_files)
     th = model.theta()
     preds = []
