@@ -49,9 +49,12 @@ def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, 
     ctx = {"circuit": model.spec.name, "description": (model.spec.source.data or {}).get("description", ""),
            "file": circuit.name, "sha256": hashlib.sha256(circuit.read_bytes()).hexdigest(),
            "date": _dt.datetime.now().strftime("%Y-%m-%d %H:%M"), "version": version(),
-           "assumptions": assumptions(model.spec),
-           "schematic": _rel(schematic_figure(model.spec, out / "schematic.png"), out)}
+           "assumptions": assumptions(model.spec)}
     ctx.update(_sizing_and_simulation(model, circuit, sets, out))
+    png = schematic_figure(model.spec, out / "schematic.png", _pressure_ranges(out / "simulation" / "results.csv"))
+    ctx["schematic"] = _rel(png, out)
+    svg = png.with_suffix(".svg").read_text()
+    ctx["schematic_svg"] = svg[svg.index("<svg"):]          # inline: zoomable, its net names searchable
     ctx.update(_results(model, with_dirs or [], out))
     ctx["parameters"] = parameter_rows(model, {n: f"{p['value']:.5g} {p['unit']}" for c in ctx["calibrations"]
                                                for n, p in c["fit"].items()}, sets)
@@ -90,6 +93,21 @@ def _sizing_and_simulation(model, circuit, sets, out: Path) -> dict:
                              "figures": [_rel(f, out) for f in sim["figures"]], "warnings": sim["warnings"],
                              "t_end": sim["summary"]["t_end"], "energy": _energy_rows(sim["summary"].get("energy"))}
     return ctx
+
+
+def _pressure_ranges(results: Path) -> dict:
+    """net -> (lowest, highest) pressure [bar] over the run, from results.csv's `NET.p [bar]`
+    columns; nothing when there was no run."""
+    if not results.exists():
+        return {}
+    import numpy as np
+    head = results.open().readline().strip().split(",")
+    cols = [k for k, h in enumerate(head) if h.endswith(".p [bar]")]
+    if not cols:
+        return {}
+    data = np.loadtxt(results, delimiter=",", skiprows=1, usecols=cols, ndmin=2)
+    return {head[k].removesuffix(".p [bar]"): (float(data[:, i].min()), float(data[:, i].max()))
+            for i, k in enumerate(cols)}
 
 
 def _energy_rows(energy) -> dict | None:

@@ -23,11 +23,15 @@ document.getElementById('f').addEventListener('load', () => {
   document.getElementById('out').textContent = JSON.stringify({
     images: imgs.length,
     broken: imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.getAttribute('src')),
+    sources: imgs.map(i => i.getAttribute('src')),
     sizing_rows: d.querySelectorAll('#sizing-table tbody tr').length,
     simulation_rows: d.querySelectorAll('#simulation-table tbody tr').length,
     energy_rows: d.querySelectorAll('#energy-table tbody tr').length,
     energy_figure: imgs.filter(i => i.getAttribute('src').endsWith('energy.png') && i.complete && i.naturalWidth > 0).length,
     parameter_rows: d.querySelectorAll('#parameters tbody tr').length,
+    svg_nets: d.querySelectorAll('#schematic svg g.net').length,
+    svg_titles: Array.from(d.querySelectorAll('#schematic svg g.net > title')).filter(t => t.textContent.includes(' bar over the run')).length,
+    svg_text: Array.from(d.querySelectorAll('#schematic svg text')).map(t => t.textContent).join(' ').includes('piston_side'),
     title: d.title});
 });
 </script></body></html>"""
@@ -81,6 +85,10 @@ def test_report_in_headless_chromium_loads_every_image(report):
     assert found["images"] >= 5 and found["broken"] == [], found
     assert found["sizing_rows"] >= 10 and found["simulation_rows"] >= 4 and found["parameter_rows"] > 40
     assert found["energy_figure"] == 1 and found["energy_rows"] >= 3    # where the energy goes, drawn
+    # the schematic inline as SVG: every net a group, the pressure nets titled with their range, the
+    # net names real text (what the browser's find searches); the PNG beside it for print
+    assert found["svg_nets"] >= 11 and found["svg_titles"] >= 3 and found["svg_text"], found
+    assert any(i.endswith("schematic.png") for i in found["sources"]), found
     shot = report / "report_screenshot.png"
     subprocess.run(flags + [f"--screenshot={shot}", "--window-size=1200,2400", (report / "rep" / "index.html").as_uri()],
                    capture_output=True, timeout=120)
@@ -133,11 +141,12 @@ def test_a_datasheet_cv_is_labelled_datasheet(tmp_path):
 
 
 def test_schematic_draws_every_component(crane, tmp_path):
-    from hydrolib.results.schematic import layout, schematic_figure
-    pos = layout(crane.spec)
-    assert set(pos) == set(crane.spec.components)
-    assert len(set(pos.values())) == len(pos)                             # no two symbols on one spot
+    from hydrolib.results.schematic import drawing, schematic_figure
+    d = drawing(crane.spec)
+    assert set(d.boxes) == set(crane.spec.components)
+    assert len(set(d.boxes.values())) == len(d.boxes)                     # no two symbols on one spot
     assert schematic_figure(crane.spec, tmp_path / "s.png").stat().st_size > 20_000
+    assert (tmp_path / "s.svg").stat().st_size > 20_000                   # and its vector drawing beside it
 
 
 def test_a_linearisation_folder_puts_its_modes_and_bode_plot_in_the_report(tmp_path):

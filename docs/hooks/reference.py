@@ -70,16 +70,19 @@ def _symbol(cls, path: Path) -> bool:
     """The type's ISO 1219 symbol as it draws itself in a schematic, at its defaults (False where it
     cannot draw without an instance's values)."""
     from hydrolib.canvas import save, subplots
-    from hydrolib.results.schematic import Pen
-    fig, ax = subplots(figsize=(1.6, 1.12))
+    from hydrolib.results.schematic import draw_sketch, sketch_of
     try:
-        cls(name=cls.type).symbol(Pen(ax, 0.0, 0.0))
+        sketch = sketch_of(cls(name=cls.type))
     except (KeyError, TypeError, AttributeError, ValueError):
-        import matplotlib.pyplot as plt
-        plt.close(fig)
         return False
-    ax.set_xlim(-0.55, 0.55)
-    ax.set_ylim(-0.4, 0.4)
+    fig, ax = subplots(figsize=(0.8 * sketch.w + 0.8, 0.8 * sketch.h + 0.4))
+    draw_sketch(ax, sketch, 0.0, 0.0)
+    for port, (side, at) in sketch.anchors.items():      # where its lines meet it, named
+        x, y = {"left": (-sketch.w / 2, at), "right": (sketch.w / 2, at), "top": (at, sketch.h / 2),
+                "bottom": (at, -sketch.h / 2)}[side]
+        ax.text(x, y, port, fontsize=5, color="tab:blue", ha="center", va="center")
+    ax.set_xlim(-sketch.w / 2 - 0.5, sketch.w / 2 + 0.5)
+    ax.set_ylim(-sketch.h / 2 - 0.25, sketch.h / 2 + 0.25)
     ax.set_aspect("equal")
     ax.axis("off")
     save(fig, path, {"left": 0, "right": 1, "bottom": 0, "top": 1})

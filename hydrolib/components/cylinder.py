@@ -200,9 +200,15 @@ class Cylinder(Component):
                    "effect. End stops are a stiff spring-damper (reference page).",)
 
     def symbol(self, pen):
-        pen.rect(-0.45, -0.2, 0.7, 0.4)                         # barrel, piston, rod
-        pen.line([(-0.1, -0.2), (-0.1, 0.2)], width=2)
-        pen.line([(-0.1, 0), (0.5, 0)], width=2)
+        pen.box(1.6, 0.6)                                       # ISO 1219-1: cap end left, the rod out right
+        pen.rect(-0.75, -0.2, 1.1, 0.4)
+        pen.line([(-0.35, -0.2), (-0.35, 0.2)], width=2.5)      # the piston
+        pen.line([(-0.35, 0.0), (0.8, 0.0)], width=2.5)         # the rod
+        pen.line([(-0.6, -0.2), (-0.6, -0.3)])                  # each chamber's port at its own end
+        pen.line([(0.2, -0.2), (0.2, -0.3)])
+        pen.port("piston", "bottom", -0.6)
+        pen.port("rod", "bottom", 0.2)
+        pen.port("mech", "right", 0.0)
 
     def emit(self, e):
         s, v = e.motion("mech")

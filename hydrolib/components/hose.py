@@ -66,10 +66,13 @@ class TransmissionLine(Component):
         return {s.name: (value("initial_pressure") if s.quantity == "pressure" else 0.0) for s in self.states}
 
     def symbol(self, pen):
-        pen.line([(-0.45, 0.06), (0.45, 0.06)])          # a line with its segments marked
-        pen.line([(-0.45, -0.06), (0.45, -0.06)])
-        for x in (-0.2, 0.05, 0.3):
-            pen.line([(x, -0.12), (x, 0.12)], width=0.8)
+        pen.box(0.6, 1.0)                                       # a line with its segments marked
+        pen.line([(-0.05, -0.5), (-0.05, 0.5)])
+        pen.line([(0.05, -0.5), (0.05, 0.5)])
+        for y in (-0.25, 0.0, 0.25):
+            pen.line([(-0.12, y), (0.12, y)], width=0.8)
+        pen.port("a", "bottom", 0.0)
+        pen.port("b", "top", 0.0)
 
     def emit(self, e):
         n = int(self.values["segments"])

@@ -20,7 +20,11 @@ class Volume(Component):
     params = (Param("volume", "volume", None, "volume V (eq. 7)", 1e-9, 10.0),)
 
     def symbol(self, pen):
-        pen.ellipse(0, 0, 0.45, 0.6)
+        pen.box(0.6, 0.6)                                       # a volume on its line: a plugged line stub
+        pen.line([(0, -0.3), (0, 0.12)], width=1.6)
+        pen.line([(-0.1, 0.12), (0.1, 0.12)], width=2.2)
+        pen.text(0.0, 0.22, "V", size=5)
+        pen.port("a", "bottom", 0.0)
 
     def emit(self, e):
         e.volume("a", e.th("volume"))
@@ -47,8 +51,12 @@ class Line(Component):
                                                  0.0, 1e12),)),)
 
     def symbol(self, pen):
-        pen.line([(-0.45, 0.06), (0.45, 0.06)])
-        pen.line([(-0.45, -0.06), (0.45, -0.06)])
+        pen.box(0.6, 0.8)                                       # a line with its volume: two ticks on it
+        pen.line([(0, -0.4), (0, 0.4)], width=1.6)
+        for y in (-0.1, 0.1):
+            pen.line([(-0.1, y), (0.1, y)], width=0.8)
+        pen.port("a", "bottom", 0.0)
+        pen.port("b", "top", 0.0)
 
     def emit(self, e):
         on = e.on("resistance")
@@ -77,9 +85,14 @@ class Orifice(Component):
     assumptions = ("Turbulent orifice law Q = ξ·Cv·√Δp (eq. 4), made laminar below the fluid's laminar_pressure_drop.",)
 
     def symbol(self, pen):
-        t = [i / 10 - 0.25 for i in range(6)]                  # a restriction: two arcs
-        pen.line([(-0.08 + 2 * ti * ti, ti) for ti in t])
-        pen.line([(0.08 - 2 * ti * ti, ti) for ti in t])
+        pen.box(0.6, 0.8)                                       # a fixed restriction: two arcs on the line
+        t = [i / 20 - 0.15 for i in range(7)]
+        pen.line([(-0.04 - 2 * ti * ti, ti) for ti in t])
+        pen.line([(0.04 + 2 * ti * ti, ti) for ti in t])
+        pen.line([(0, -0.4), (0, -0.15)])
+        pen.line([(0, 0.15), (0, 0.4)])
+        pen.port("a", "bottom", 0.0)
+        pen.port("b", "top", 0.0)
 
     def emit(self, e):
         q = e.call(orifice_flow, e.p("a"), e.p("b"), e.th("flow_coefficient"), e.dp_t())

@@ -110,9 +110,16 @@ class HydraulicMotor(Component):
                    "displacement ripple.",)
 
     def symbol(self, pen):
-        pen.circle(0, 0, 0.3)                                   # a motor: the triangle points in
-        pen.poly([(-0.13, 0.3), (0.13, 0.3), (0, 0.12)], fill=True)
-        pen.line([(0.3, 0), (0.45, 0)], width=2.0)
+        pen.box(1.0, 0.8)                                       # a motor: the triangles point in (both ways)
+        pen.circle(0, 0, 0.28)
+        pen.poly([(-0.1, -0.28), (0.1, -0.28), (0, -0.12)], fill=True)
+        pen.poly([(-0.1, 0.28), (0.1, 0.28), (0, 0.12)], fill=True)
+        pen.line([(-0.2, -0.2), (-0.2, -0.4)])
+        pen.line([(0.2, -0.2), (0.2, -0.4)])
+        pen.line([(0.28, 0), (0.5, 0)], width=2.0)             # the shaft
+        pen.port("A", "bottom", -0.2)
+        pen.port("B", "bottom", 0.2)
+        pen.port("shaft", "right", 0.0)
 
     def emit(self, e):
         _, omega = e.motion("shaft")
@@ -170,9 +177,14 @@ class Pump(Component):
     schematic_source = True
 
     def symbol(self, pen):
-        pen.circle(0, 0, 0.3)                                   # ISO 1219: a circle, a filled triangle out
-        pen.poly([(-0.13, 0.1), (0.13, 0.1), (0, 0.3)], fill=True)
-        pen.line([(-0.45, 0), (-0.3, 0)], width=2.0)            # the drive shaft
+        pen.box(1.0, 0.8)                                       # ISO 1219: a circle, a filled triangle out
+        pen.circle(0, 0, 0.28)
+        pen.poly([(-0.12, 0.12), (0.12, 0.12), (0, 0.28)], fill=True)
+        pen.line([(0, 0.28), (0, 0.4)])
+        pen.line([(0, -0.28), (0, -0.4)])
+        pen.line([(-0.5, 0), (-0.28, 0)], width=2.0)            # the drive shaft
+        pen.port("outlet", "top", 0.0)
+        pen.port("inlet", "bottom", 0.0)
 
     def emit(self, e):
         n = pump_speed(e, self)
@@ -352,10 +364,20 @@ class VariablePump(Component):
     schematic_source = True
 
     def symbol(self, pen):
-        pen.circle(0, 0, 0.3)                                   # a pump with a variable-displacement arrow
-        pen.poly([(-0.13, 0.1), (0.13, 0.1), (0, 0.3)], fill=True)
-        pen.arrow((-0.32, -0.32), (0.32, 0.3))
-        pen.line([(-0.45, 0), (-0.3, 0)], width=2.0)
+        pen.box(1.4, 0.8)                                       # a variable pump and its control
+        pen.circle(0, 0, 0.28)
+        pen.poly([(-0.12, 0.12), (0.12, 0.12), (0, 0.28)], fill=True)
+        pen.arrow((-0.3, -0.3), (0.3, 0.3))
+        pen.line([(0, 0.28), (0, 0.4)])
+        pen.line([(0, -0.28), (0, -0.4)])
+        pen.line([(-0.7, 0), (-0.28, 0)], width=2.0)            # the drive shaft
+        pen.rect(0.38, -0.12, 0.18, 0.24)                       # the displacement control, its spring and
+        pen.spring((0.47, -0.12), (0.47, -0.3), turns=2)        # the load-sense pilot onto it
+        pen.line([(0.56, 0.0), (0.7, 0.0)], width=0.8, dashed=True)
+        pen.line([(0.38, 0.0), (0.28, 0.0)], width=0.8)
+        pen.port("outlet", "top", 0.0)
+        pen.port("inlet", "bottom", 0.0)
+        pen.port("load_sense", "right", 0.0, pilot=True)
 
     def emit(self, e):
         n = pump_speed(e, self)

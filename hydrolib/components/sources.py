@@ -13,8 +13,10 @@ class Supply(Component):
     schematic_source = True
 
     def symbol(self, pen):
-        pen.circle(0, 0, 0.3)                                   # a pump: a circle, a filled triangle out
-        pen.poly([(-0.13, 0.1), (0.13, 0.1), (0, 0.3)], fill=True)
+        pen.circle(0, -0.02, 0.25)                              # a pressure supply: a source, the triangle out
+        pen.poly([(-0.11, 0.1), (0.11, 0.1), (0, 0.23)], fill=True)
+        pen.line([(0, 0.23), (0, 0.35)])
+        pen.port("p", "top", 0.0)
 
     def emit(self, e):
         e.set_pressure("p", e.th("pressure"))
@@ -29,7 +31,9 @@ class Tank(Component):
     params = (Param("pressure", "pressure", 0.0, "return pressure p_R (section 2)", -1e5, 1e8),)
 
     def symbol(self, pen):
-        pen.line([(-0.35, 0.2), (-0.35, -0.2), (0.35, -0.2), (0.35, 0.2)])
+        pen.line([(-0.35, 0.15), (-0.35, -0.25), (0.35, -0.25), (0.35, 0.15)])   # an open tank, the line into it
+        pen.line([(0, 0.35), (0, -0.15)])
+        pen.port("t", "top", 0.0)
 
     def emit(self, e):
         e.set_pressure("t", e.th("pressure"))
@@ -47,8 +51,10 @@ class PressureSource(Component):
     schematic_source = True
 
     def symbol(self, pen):
-        pen.circle(0, 0, 0.3)
-        pen.text(0, 0, "p")
+        pen.circle(0, -0.02, 0.25)
+        pen.text(0, -0.02, "p")
+        pen.line([(0, 0.23), (0, 0.35)])
+        pen.port("out", "top", 0.0)
 
     def emit(self, e):
         e.set_pressure("out", e.sig_in("value") or e.th("pressure"))
@@ -66,8 +72,11 @@ class FlowSource(Component):
     schematic_source = True
 
     def symbol(self, pen):
-        pen.circle(0, 0, 0.3)
-        pen.text(0, 0, "Q")
+        pen.circle(0, -0.02, 0.25)
+        pen.text(0, -0.04, "Q")
+        pen.poly([(-0.08, 0.13), (0.08, 0.13), (0, 0.23)], fill=True)
+        pen.line([(0, 0.23), (0, 0.35)])
+        pen.port("out", "top", 0.0)
 
     def emit(self, e):
         q = e.local("q", e.sig_in("value") or e.th("flow"))

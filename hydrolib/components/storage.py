@@ -45,10 +45,15 @@ class ReliefValve(Component):
                    "damping orifice).",)
 
     def symbol(self, pen):
-        pen.rect(-0.3, -0.3, 0.6, 0.6)                          # normally closed, an arrow off-centre,
-        pen.arrow((-0.1, -0.25), (-0.1, 0.25))                  # the spring that sets it, the pilot
-        pen.spring((0.3, 0.0), (0.48, 0.0), turns=3)
-        pen.line([(-0.3, 0.15), (-0.45, 0.15)], width=0.8, dashed=True)
+        pen.box(0.8, 1.0)                                       # normally closed, P above T, the arrow off the
+        pen.rect(-0.2, -0.25, 0.4, 0.5)                         # line; the spring that sets it, its own pilot
+        pen.line([(0, 0.5), (0, 0.25)])
+        pen.line([(0, -0.25), (0, -0.5)])
+        pen.arrow((0.1, 0.2), (0.1, -0.2))
+        pen.spring((0.2, -0.1), (0.38, -0.1), turns=3)
+        pen.line([(0, 0.38), (-0.32, 0.38), (-0.32, 0.1), (-0.2, 0.1)], width=0.8, dashed=True)
+        pen.port("P", "top", 0.0)
+        pen.port("T", "bottom", 0.0)
 
     def emit(self, e):
         emit_spring_valve(e, "P", "T")
@@ -117,11 +122,16 @@ class PilotReliefValve(Component):
                    "pilot flow to tank, no overshoot of the main spool).",)
 
     def symbol(self, pen):
-        pen.rect(-0.3, -0.3, 0.6, 0.6)
-        pen.arrow((-0.1, -0.25), (-0.1, 0.25))
-        pen.spring((0.3, 0.0), (0.48, 0.0), turns=3)
-        pen.rect(0.05, 0.1, 0.18, 0.15)                          # the pilot stage
-        pen.line([(-0.3, 0.15), (-0.45, 0.15)], width=0.8, dashed=True)
+        pen.box(0.8, 1.0)                                       # as the relief, with its pilot stage
+        pen.rect(-0.2, -0.25, 0.4, 0.5)
+        pen.line([(0, 0.5), (0, 0.25)])
+        pen.line([(0, -0.25), (0, -0.5)])
+        pen.arrow((0.1, 0.2), (0.1, -0.2))
+        pen.spring((0.2, -0.1), (0.38, -0.1), turns=3)
+        pen.rect(0.22, 0.05, 0.14, 0.14)
+        pen.line([(0, 0.38), (-0.32, 0.38), (-0.32, 0.1), (-0.2, 0.1)], width=0.8, dashed=True)
+        pen.port("P", "top", 0.0)
+        pen.port("T", "bottom", 0.0)
 
     def emit(self, e):
         x = e.state("opening")
@@ -160,8 +170,11 @@ class Accumulator(Component):
     assumptions = ("Accumulator gas ideal and polytropic with a fixed exponent; no bladder or piston mass.",)
 
     def symbol(self, pen):
-        pen.ellipse(0, 0, 0.36, 0.62)                          # a capsule with its gas side on top
-        pen.line([(-0.18, 0.08), (0.18, 0.08)])
+        pen.box(0.6, 0.9)                                       # a capsule with its gas side on top
+        pen.ellipse(0, 0.05, 0.34, 0.6)
+        pen.line([(-0.17, 0.08), (0.17, 0.08)])
+        pen.line([(0, -0.25), (0, -0.45)])
+        pen.port("a", "bottom", 0.0)
 
     def emit(self, e):
         compliance, v_oil = e.call(accumulator_compliance, e.p("a"), e.th("gas_volume"),

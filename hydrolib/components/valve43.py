@@ -245,13 +245,52 @@ class Valve43(Component):
         return None
 
     def symbol(self, pen):
-        for i in (-1, 0, 1):                                    # 4/3: three envelopes, the centre as chosen
-            pen.rect(-0.15 + 0.3 * i - 0.15, -0.25, 0.3, 0.5)
-        pen.arrow((-0.38, -0.18), (-0.22, 0.18))
-        pen.arrow((-0.22, -0.18), (-0.38, 0.18))
-        pen.line([(0.22, -0.18), (0.38, 0.18)])
-        pen.line([(0.38, -0.18), (0.22, 0.18)])
-        pen.text(0, 0, {"closed": "⊥", "open": "×", "tandem": "=", "float": "∥"}.get(self.choice.get("centre"), ""), size=7)
+        pen.box(2.0, 1.0)                                       # ISO 1219-1 4/3: three envelopes, the centre as
+        for i in (-1, 0, 1):                                    # chosen; A B above, P T below the centre one
+            pen.rect(-0.225 + 0.45 * i, -0.05, 0.45, 0.45)
+        pen.arrow((-0.65, 0.0), (-0.65, 0.35))                  # left envelope (u > 0): P→A, B→T
+        pen.arrow((-0.25, 0.35), (-0.25, 0.0))
+        pen.arrow((0.25, 0.0), (0.65, 0.35))                    # right envelope (u < 0): P→B, A→T
+        pen.arrow((0.25, 0.35), (0.65, 0.0))
+        centre = self.choice.get("centre", "closed")
+        for x, y, d in ((-0.2, 0.4, -1), (0.2, 0.4, -1), (-0.2, -0.05, 1), (0.2, -0.05, 1)):
+            if centre == "closed" or (centre == "tandem" and y > 0) or (centre == "float" and x < 0 and y < 0):
+                pen.line([(x, y), (x, y + 0.1 * d)])            # a blocked port: ⊥
+                pen.line([(x - 0.05, y + 0.1 * d), (x + 0.05, y + 0.1 * d)])
+        if centre == "open":
+            pen.line([(-0.2, 0.4), (0.2, -0.05)])
+            pen.line([(0.2, 0.4), (-0.2, -0.05)])
+        elif centre == "tandem":
+            pen.line([(-0.2, -0.05), (-0.2, 0.17), (0.2, 0.17), (0.2, -0.05)])
+        elif centre == "float":
+            pen.line([(-0.2, 0.4), (-0.2, 0.17), (0.2, 0.17), (0.2, 0.4)])
+            pen.line([(0.2, 0.17), (0.2, -0.05)])
+        pen.rect(-0.95, 0.03, 0.15, 0.3)                        # the proportional solenoid and both centring
+        pen.line([(-0.93, 0.05), (-0.82, 0.31)], width=0.8)     # springs
+        pen.line([(-0.8, 0.175), (-0.675, 0.175)])
+        pen.spring((-0.8, 0.33), (-0.675, 0.33), turns=2)
+        pen.spring((0.675, 0.175), (0.9, 0.175), turns=3)
+        pen.line([(-0.2, 0.4), (-0.2, 0.5)])
+        pen.line([(0.2, 0.4), (0.2, 0.5)])
+        pen.line([(0.2, -0.05), (0.2, -0.5)])
+        if self.choice.get("compensator", "none") == "none":
+            pen.line([(-0.2, -0.05), (-0.2, -0.5)])
+        else:                                                   # the compensator on the feed, its spring and the
+            pen.rect(-0.35, -0.4, 0.3, 0.25)                    # pressure it holds (its own port, or the LS line)
+            pen.arrow((-0.2, -0.38), (-0.2, -0.17))
+            pen.spring((-0.35, -0.27), (-0.47, -0.27), turns=2)
+            pen.line([(-0.2, -0.5), (-0.2, -0.4)])
+            pen.line([(-0.2, -0.15), (-0.2, -0.05)])
+            pen.line([(-0.05, -0.27), (0.7, -0.27)] if self.choice.get("compensator") == "flow_sharing" else [(-0.05, -0.27), (0.1, -0.27)],
+                     width=0.8, dashed=True)
+        if self.choice.get("compensator", "none") != "inlet":     # the load-sense passage (an inlet one has none)
+            pen.line([(-0.7, -0.5), (-0.7, -0.15), (-0.45, -0.15), (-0.45, -0.05)], width=0.8, dashed=True)
+        pen.port("P", "bottom", -0.2)
+        pen.port("T", "bottom", 0.2)
+        pen.port("A", "top", -0.2)
+        pen.port("B", "top", 0.2)
+        pen.port("LS", "bottom", -0.7, pilot=True)        # left: the galleries then cross least
+        pen.port("command", "left", 0.2)
 
     # --- the model -----------------------------------------------------------------------------
     def _openings(self, e, y):

@@ -63,8 +63,13 @@ class CheckValve(Component):
     assumptions = ("Check valves open linearly above cracking (eq. 12), with no spool dynamics.",)
 
     def symbol(self, pen):
-        pen.circle(0, 0.05, 0.12)                               # a ball on its seat
-        pen.line([(-0.2, 0.25), (0, -0.12), (0.2, 0.25)])
+        pen.box(0.6, 0.8)                                       # a ball on its seat: free flow upwards
+        pen.line([(0, -0.4), (0, -0.12)])
+        pen.line([(-0.15, 0.1), (0, -0.12), (0.15, 0.1)])
+        pen.circle(0, 0.01, 0.09)
+        pen.line([(0, 0.1), (0, 0.4)])
+        pen.port("inlet", "bottom", 0.0)
+        pen.port("outlet", "top", 0.0)
 
     def emit(self, e):
         emit_spring_valve(e, "inlet", "outlet")
@@ -141,10 +146,26 @@ class CounterbalanceValve(Component):
                    "CBV opening follows the static pressure balance of eq. 13 (no spool dynamics), as in the paper.")
 
     def symbol(self, pen):
-        pen.rect(-0.4, -0.3, 0.8, 0.6)                          # an envelope with its flow arrow,
-        pen.arrow((-0.25, -0.22), (0.1, 0.22))                  # the check beside it and a dashed pilot
-        pen.circle(0.22, -0.12, 0.07)
-        pen.line([(0.4, 0), (0.55, 0)], width=0.8, dashed=True)
+        pen.box(1.2, 1.2)                                       # ISO 1219-1: a pilot-operated pressure valve,
+        pen.rect(-0.5, -0.5, 1.05, 1.0, dashed=True)            # load (top) to valve (bottom), and its check
+        pen.line([(0, 0.6), (0, 0.4)])                          # in parallel, free flow valve to load
+        pen.line([(-0.3, 0.4), (0.1, 0.4)])
+        pen.line([(-0.3, -0.4), (0.1, -0.4)])
+        pen.line([(0, -0.4), (0, -0.6)])
+        pen.line([(-0.3, 0.4), (-0.3, 0.1)])                    # the check
+        pen.line([(-0.42, 0.12), (-0.3, -0.08), (-0.18, 0.12)])
+        pen.circle(-0.3, 0.0, 0.08)
+        pen.line([(-0.3, -0.08), (-0.3, -0.4)])
+        pen.rect(0.0, -0.2, 0.4, 0.4)                           # the main stage, normally closed
+        pen.line([(0.1, 0.4), (0.1, 0.2)])
+        pen.line([(0.1, -0.2), (0.1, -0.4)])
+        pen.arrow((0.27, 0.15), (0.27, -0.15))
+        pen.spring((0.0, 0.1), (-0.13, 0.1), turns=2)
+        pen.line([(0.1, 0.3), (0.5, 0.3), (0.5, 0.05), (0.4, 0.05)], width=0.8, dashed=True)   # load pressure
+        pen.line([(0.6, -0.1), (0.4, -0.1)], width=0.8, dashed=True)                            # the pilot, ψ
+        pen.port("load", "top", 0.0)
+        pen.port("valve", "bottom", 0.0)
+        pen.port("pilot", "right", -0.1, pilot=True)
 
     def emit(self, e):
         # the memory is passed times its switch (1.0 * y when on), which the kernel ignores when
@@ -325,8 +346,14 @@ class ShuttleValve(Component):
     kernels = (shuttle_flows,)
 
     def symbol(self, pen):
-        pen.rect(-0.4, -0.2, 0.8, 0.4)                          # a ball between two seats
-        pen.circle(0, 0, 0.12)
+        pen.rect(-0.4, -0.15, 0.8, 0.3)                         # a ball between two seats, the higher inlet out
+        pen.circle(0, 0, 0.1)
+        pen.line([(-0.5, 0), (-0.4, 0)])
+        pen.line([(0.4, 0), (0.5, 0)])
+        pen.line([(0, 0.15), (0, 0.35)], width=0.8, dashed=True)
+        pen.port("A", "left", 0.0)
+        pen.port("B", "right", 0.0)
+        pen.port("C", "top", 0.0, pilot=True)
 
     def emit(self, e):
         q_a, q_b = e.call(shuttle_flows, e.p("A"), e.p("B"), e.p("C"), e.th("flow_coefficient"),
@@ -352,9 +379,15 @@ class PilotCheckValve(Component):
     kernels = (pilot_check_flow,)
 
     def symbol(self, pen):
-        pen.circle(0, 0.05, 0.12)
-        pen.line([(-0.2, 0.25), (0, -0.12), (0.2, 0.25)])
-        pen.line([(0.2, 0.0), (0.45, 0.0)], dashed=True)        # the pilot that opens it
+        pen.box(0.8, 0.8)                                       # a check the pilot opens
+        pen.line([(0, -0.4), (0, -0.12)])
+        pen.line([(-0.15, 0.1), (0, -0.12), (0.15, 0.1)])
+        pen.circle(0, 0.01, 0.09)
+        pen.line([(0, 0.1), (0, 0.4)])
+        pen.line([(0.4, 0.0), (0.1, 0.0)], width=0.8, dashed=True)
+        pen.port("inlet", "bottom", 0.0)
+        pen.port("outlet", "top", 0.0)
+        pen.port("pilot", "right", 0.0, pilot=True)
 
     def emit(self, e):
         q = e.call(pilot_check_flow, e.p("inlet"), e.p("outlet"), e.p("pilot"), e.th("crack_pressure"),

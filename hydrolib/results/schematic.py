@@ -9,7 +9,6 @@ carries in brackets (p1, p2, p3, s, u_ref).
 """
 from __future__ import annotations
 
-from collections import deque
 from pathlib import Path
 
 import numpy as np
@@ -17,78 +16,71 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Ellipse, FancyBboxPatch, Polygon, Rectangle
 
 from ..component import HYDRAULIC, MECHANICAL, ROTARY, SIGNAL
+from .schematic_place import place, role
 from .schematic_route import CELL, lay_out
 
 STYLE = {HYDRAULIC: dict(color="tab:blue", lw=1.3, ls="-"), MECHANICAL: dict(color="0.45", lw=2.6, ls="-"),
          ROTARY: dict(color="tab:brown", lw=2.6, ls="-"),
          SIGNAL: dict(color="tab:green", lw=1.0, ls="--")}
-PITCH_X, PITCH_Y = 3.0, 2.4   # between symbols: room for the lines to run between them
-MAX_ROWS = 4       # symbols per column before it wraps
+PILOT = dict(ls=(0, (4, 2)), lw=1.0)   # a pilot or load-sense line: dashed, thinner (ISO 1219-1)
 INCH = 0.5         # inches per drawing unit: labels' room is reckoned at this scale
 
 
-def layout(spec) -> dict[str, tuple[float, float]]:
-    """Column = hops from the supply side through hydraulic/mechanical nets; signals on top."""
-    comps = spec.components
-    neighbours = {c: set() for c in comps}
-    for ports in spec.nets.values():
-        names = {c for c, p in ports if comps[c].port(p).domain != SIGNAL}
-        for c in names:
-            neighbours[c] |= names - {c}
-    sources = [c for c, x in comps.items() if x.schematic_source] or list(comps)[:1]
-    depth = {c: 0 for c in sources}
-    queue = deque(sources)
-    while queue:
-        c = queue.popleft()
-        for n in sorted(neighbours[c]):
-            if n not in depth:
-                depth[n] = depth[c] + 1
-                queue.append(n)
-    signal_only = [c for c in comps if c not in depth]
-    by_depth: dict = {}
-    for c in sorted(depth, key=lambda c: (depth[c], list(comps).index(c))):
-        by_depth.setdefault(depth[c], []).append(c)
-    pos, column = {}, 0
-    for d in sorted(by_depth):     # a crowded column wraps into the next, so the drawing stays wide
-        for k, c in enumerate(by_depth[d]):
-            pos[c] = (PITCH_X * (column + k // MAX_ROWS), -PITCH_Y * (k % MAX_ROWS))
-        column += (len(by_depth[d]) - 1) // MAX_ROWS + 1
-    top = max(y for _, y in pos.values()) + PITCH_Y if pos else 0.0
-    for i, c in enumerate(signal_only):
-        pos[c] = (PITCH_X * i, top)
-    return pos
+class Sketch:
+    """What a symbol drew, in its own frame (x right, y up, the box centred at the origin): the
+    box's size, where each port meets it, and the shapes. The layout reads the first two, the
+    figure draws the shapes."""
+
+    def __init__(self):
+        self.w, self.h = 1.0, 0.7
+        self.anchors: dict = {}      # port -> (side, offset along the side from its middle)
+        self.pilots: set = set()     # ports whose lines are pilot lines
+        self.shapes: list = []
+
+    def anchor_x(self, port) -> float:
+        side, at = self.anchors.get(port, ("", 0.0))
+        return {"left": -self.w / 2, "right": self.w / 2}.get(side, at if side else 0.0)
 
 
 class Pen:
-    """What a component's `symbol` draws with: shapes in its 1.0 × 0.7 box, centred at the origin
-    (x to the right, y up; the box spans ±0.5 by ±0.35). Components never see matplotlib."""
+    """What a component's `symbol` draws with: shapes in its box, centred at the origin (a 1.0 ×
+    0.7 box unless the symbol asks for another with `box`), and where its ports meet the box
+    (`port`; a port not placed there goes on the side that faces its net). Components never see
+    matplotlib: the pen records, the figure draws."""
 
-    def __init__(self, ax, x: float, y: float):
-        self.ax, self.x, self.y = ax, x, y
-        self.k = dict(fill=False, lw=1.2, color="k")
+    def __init__(self):
+        self.sketch = Sketch()
 
-    def _at(self, pts):
-        return [(self.x + px, self.y + py) for px, py in pts]
+    def box(self, w: float, h: float) -> None:
+        self.sketch.w, self.sketch.h = w, h
+
+    def port(self, name: str, side: str, at: float = 0.0, pilot: bool = False) -> None:
+        """Port `name` meets the box's side ("top", "bottom", "left", "right") `at` drawing units
+        from that side's middle (right or up positive); a pilot port's line is drawn dashed."""
+        self.sketch.anchors[name] = (side, at)
+        if pilot:
+            self.sketch.pilots.add(name)
+
+    def _add(self, *shape):
+        self.sketch.shapes.append(shape)
 
     def circle(self, cx, cy, r, fill=False):
-        self.ax.add_patch(Circle((self.x + cx, self.y + cy), r, **{**self.k, "fill": fill}))
+        self._add("circle", (cx, cy), r, fill)
 
     def ellipse(self, cx, cy, w, h):
-        self.ax.add_patch(Ellipse((self.x + cx, self.y + cy), w, h, **self.k))
+        self._add("ellipse", (cx, cy), w, h)
 
-    def rect(self, x0, y0, w, h):
-        self.ax.add_patch(Rectangle((self.x + x0, self.y + y0), w, h, **self.k))
+    def rect(self, x0, y0, w, h, dashed=False):
+        self._add("rect", (x0, y0), w, h, dashed)
 
     def poly(self, pts, fill=False):
-        self.ax.add_patch(Polygon(self._at(pts), closed=True, **{**self.k, "fill": fill}))
+        self._add("poly", list(pts), fill)
 
     def line(self, pts, width=1.2, dashed=False):
-        xs, ys = zip(*self._at(pts))
-        self.ax.plot(xs, ys, color="k", lw=width, ls="--" if dashed else "-")
+        self._add("path", list(pts), width, dashed)
 
     def arrow(self, start, end):
-        (x0, y0), (x1, y1) = self._at([start, end])
-        self.ax.annotate("", (x1, y1), (x0, y0), arrowprops=dict(arrowstyle="->", lw=1))
+        self._add("arrow", start, end)
 
     def spring(self, start, end, turns=4):
         """A zigzag spring from start to end (a valve's spring, a mechanical spring)."""
@@ -102,13 +94,44 @@ class Pen:
                   width=0.9)
 
     def text(self, x, y, text, size=8):
-        self.ax.text(self.x + x, self.y + y, text, ha="center", va="center", fontsize=size)
+        self._add("text", (x, y), text, size)
 
     def block(self, label: str):
         """A rounded block with a label: signal blocks, and any part without a symbol of its own."""
-        self.ax.add_patch(FancyBboxPatch((self.x - 0.42, self.y - 0.22), 0.84, 0.44, boxstyle="round,pad=0.03",
-                                         **self.k))
-        self.text(0, 0, label, size=6)
+        self._add("block", label)
+
+
+def sketch_of(comp) -> Sketch:
+    pen = Pen()
+    comp.symbol(pen)
+    return pen.sketch
+
+
+def draw_sketch(ax, sketch: Sketch, x: float, y: float) -> None:
+    """A recorded symbol drawn at (x, y)."""
+    k = dict(fill=False, lw=1.2, color="k", zorder=2)
+    for kind, *a in sketch.shapes:
+        if kind == "circle":
+            ax.add_patch(Circle((x + a[0][0], y + a[0][1]), a[1], **{**k, "fill": a[2]}))
+        elif kind == "ellipse":
+            ax.add_patch(Ellipse((x + a[0][0], y + a[0][1]), a[1], a[2], **k))
+        elif kind == "rect":
+            ax.add_patch(Rectangle((x + a[0][0], y + a[0][1]), a[1], a[2], **k, ls="--" if a[3] else "-"))
+        elif kind == "poly":
+            ax.add_patch(Polygon([(x + px, y + py) for px, py in a[0]], closed=True, **{**k, "fill": a[1]}))
+        elif kind == "path":
+            xs, ys = zip(*[(x + px, y + py) for px, py in a[0]])
+            ax.plot(xs, ys, color="k", lw=a[1], ls=(0, (3, 2)) if a[2] else "-", zorder=2)
+        elif kind == "arrow":
+            (x0, y0), (x1, y1) = a
+            ax.annotate("", (x + x1, y + y1), (x + x0, y + y0), arrowprops=dict(arrowstyle="->", lw=1), zorder=2)
+        elif kind == "text":
+            ax.text(x + a[0][0], y + a[0][1], a[1], ha="center", va="center", fontsize=a[2], zorder=2)
+        elif kind == "block":
+            w, h = sketch.w, sketch.h
+            ax.add_patch(FancyBboxPatch((x - w / 2 + 0.08, y - h / 2 + 0.13), w - 0.16, h - 0.26,
+                                        boxstyle="round,pad=0.03", **k))
+            ax.text(x, y, a[0], ha="center", va="center", fontsize=6, zorder=2)
 
 
 def tags_of(spec) -> dict:
@@ -122,12 +145,18 @@ def tags_of(spec) -> dict:
 
 
 def drawing(spec, tags=None):
-    """The routed schematic (schematic_route.Drawing) in drawing units."""
+    """The laid-out and routed schematic (schematic_route.Drawing) in drawing units, with the
+    sketches it drew from (`Drawing.sketches`) and the layout's roles (`Drawing.roles`)."""
     tags = tags_of(spec) if tags is None else tags
-    return lay_out(spec, layout(spec), lambda net: net_label(net, tags), text_cells)
+    sketches = {c: sketch_of(x) for c, x in spec.components.items()}
+    pos = place(spec, sketches, lambda c: text_cells(c, True) * CELL + 0.1)
+    roles = {c: role(x) for c, x in spec.components.items()}
+    d = lay_out(spec, pos, sketches, roles, lambda net: net_label(net, tags), text_cells)
+    d.sketches, d.roles = sketches, roles
+    return d
 
 
-NAME_PT, LABEL_PT = 6.5, 5.5   # font sizes of a component's name and of a net's label
+NAME_PT, LABEL_PT, PORT_PT = 6.5, 5.5, 4.5   # font sizes: a component's name, a net's label, a port's
 
 
 def text_cells(text: str, name: bool) -> int:
@@ -144,7 +173,12 @@ def net_label(net, tags) -> str:
     return f"{net}" + (f" [{tags[net]}]" if net in tags else "")
 
 
-def schematic_figure(spec, path: Path) -> Path:
+def schematic_figure(spec, path: Path, ranges: dict | None = None) -> Path:
+    """The schematic as PNG at `path` (for print) and as SVG beside it (zoomable, its text
+    selectable, each net a group titled with its name and, given `ranges` (net -> (min, max) in
+    bar), its pressure range over the run). Returns the PNG's path."""
+    import matplotlib
+    from matplotlib.collections import LineCollection
     from matplotlib.figure import Figure
     tags = tags_of(spec)
     d = drawing(spec, tags)
@@ -158,32 +192,62 @@ def schematic_figure(spec, path: Path) -> Path:
     for net, segs in d.segments.items():
         comp, port = spec.nets[net][0]
         style = STYLE[spec.components[comp].port(port).domain]
-        for sx0, sy0, sx1, sy1 in segs:
-            ax.plot([sx0, sx1], [sy0, sy1], solid_capstyle="butt", zorder=1, **style)
+        pilot = d.pilot.get(net, set())
+        for dashed in (False, True):
+            group = [[(a, b), (c, e)] for k, (a, b, c, e) in enumerate(segs) if (k in pilot) == dashed]
+            if group:
+                lc = LineCollection(group, colors=style["color"], linewidths=PILOT["lw"] if dashed else style["lw"],
+                                    linestyles=PILOT["ls"] if dashed else style["ls"], capstyle="butt", zorder=1)
+                lc.set_gid(f"net-{net}" + ("-pilot" if dashed else ""))
+                ax.add_collection(lc)
         for jx, jy in d.junctions.get(net, []):
-            ax.plot(jx, jy, "o", ms=3.0, color=style["color"], zorder=3)
+            ax.plot(jx, jy, "o", ms=3.2, color=style["color"], zorder=3, gid=f"dot-{net}")
         if net in d.labels:
             lx0, ly0, lx1, _ = d.labels[net]
             up = net in d.upright
             ax.text(lx1 - 0.03 if up else lx0 + 0.05, ly0 + 0.05 if up else ly0 + 0.02, net_label(net, tags),
                     fontsize=LABEL_PT, color=style["color"], fontweight="bold" if net in tags else "normal",
-                    ha="right" if up else "left", va="bottom", rotation=90 if up else 0, zorder=4)
+                    ha="right" if up else "left", va="bottom", rotation=90 if up else 0, zorder=4, gid=f"label-{net}")
     for name, (bx0, by0, bx1, by1) in d.boxes.items():
-        x, y = (bx0 + bx1) / 2, (by0 + by1) / 2
-        spec.components[name].symbol(Pen(ax, x, y))
+        draw_sketch(ax, d.sketches[name], (bx0 + bx1) / 2, (by0 + by1) / 2)
         nx0, ny0, nx1, ny1 = d.names[name]
-        ax.text((nx0 + nx1) / 2, ny1 - 0.03, name, ha="center", va="top", fontsize=NAME_PT, zorder=5)
+        ax.text(nx0 + 0.05, (ny0 + ny1) / 2, name, ha="left", va="center", fontsize=NAME_PT, zorder=5)
     for (comp, port), (px, py) in d.ports.items():   # each port named where its line meets the box
         bx0, by0, bx1, by1 = d.boxes[comp]
-        ha = "left" if px <= bx0 + 1e-9 else ("right" if px >= bx1 - 1e-9 else "center")
-        dx = 0.03 if ha == "left" else (-0.03 if ha == "right" else 0.0)
-        va = "top" if py >= by1 - 1e-9 else "center"
-        ax.text(px + dx, py - (0.03 if va == "top" else 0.0), port, fontsize=3.8, color="0.35", ha=ha, va=va, zorder=6)
+        side = "left" if px <= bx0 + 1e-9 else "right" if px >= bx1 - 1e-9 else "top" if py >= by1 - 1e-9 \
+            else "bottom"
+        dx, dy, ha, va = {"left": (-0.03, 0.04, "right", "bottom"), "right": (0.03, 0.04, "left", "bottom"),
+                          "top": (0.03, 0.03, "left", "bottom"), "bottom": (0.03, -0.03, "left", "top")}[side]
+        ax.text(px + dx, py + dy, port, fontsize=PORT_PT, color="0.35", ha=ha, va=va, zorder=6)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.axis("off")
     handles = [Line2D([], [], **STYLE[k], label=k) for k in (HYDRAULIC, MECHANICAL, SIGNAL)]
-    ax.legend(handles=handles, loc="upper right", fontsize=6, frameon=False, ncol=3)
+    handles.append(Line2D([], [], color=STYLE[HYDRAULIC]["color"], label="pilot / load sense", **PILOT))
+    ax.legend(handles=handles, loc="upper right", fontsize=6, frameon=False, ncol=4)
     ax.text(x0 + 0.2, y1 - 0.25, f"{spec.name}: generated from the netlist", fontsize=8, va="top")
     fig.savefig(path, dpi=150)
+    with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": spec.name}):
+        fig.savefig(path.with_suffix(".svg"))
+    _title_nets(path.with_suffix(".svg"), spec, ranges or {})
     return path
+
+
+def _title_nets(svg: Path, spec, ranges: dict) -> None:
+    """Each net's group gets a <title> (what a browser shows on hover) and a class to style."""
+    import xml.etree.ElementTree as ET
+    ns = "http://www.w3.org/2000/svg"
+    ET.register_namespace("", ns)
+    ET.register_namespace("xlink", "http://www.w3.org/1999/xlink")
+    tree = ET.parse(svg)
+    for g in tree.getroot().iter(f"{{{ns}}}g"):
+        kind, _, net = g.get("id", "").partition("-")
+        net = net.removesuffix("-pilot")
+        if kind in ("net", "label", "dot") and net in spec.nets:
+            title = ET.Element(f"{{{ns}}}title")
+            lo_hi = ranges.get(net)
+            title.text = net + (f": {lo_hi[0]:.1f} to {lo_hi[1]:.1f} bar over the run" if lo_hi else "")
+            g.insert(0, title)
+            g.set("class", "net")
+            g.set("data-net", net)
+    tree.write(svg, xml_declaration=True, encoding="utf-8")

@@ -13,13 +13,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from heapq import heappop, heappush
 
+from ..component import HYDRAULIC, SIGNAL
+
 CELL = 0.1
-BOX_W, BOX_H = 10, 8            # a symbol's box in cells (drawn 1.0 × 0.7, kept clear 1.0 × 0.8)
-# its cells about its centre cell: columns cx - LEFT ... cx + RIGHT, rows cy - DOWN ... cy + UP
-LEFT, DOWN = BOX_W // 2, BOX_H // 2
-RIGHT, UP = BOX_W - LEFT - 1, BOX_H - DOWN - 1
 STUB = 2                        # a port's stub out of its box, in cells
-BEND, CROSS = 3, 12             # costs of a bend and of crossing another net, against 1 a cell
+BEND, CROSS = 3, 400             # costs of a bend and of crossing another net, against 1 a cell
 NEAR = 2                        # cost of a cell beside another net's parallel line
 GAP = 3                         # a net's label stands at most this many cells off its line
 HORIZONTAL, VERTICAL = 1, 2
@@ -35,6 +33,8 @@ class Drawing:
     junctions: dict = field(default_factory=dict)   # net -> [(x, y), ...]
     labels: dict = field(default_factory=dict)      # net -> (x0, y0, x1, y1) of its label
     upright: set = field(default_factory=set)       # nets whose label runs up a vertical line
+    pilot: dict = field(default_factory=dict)       # net -> indices of its segments drawn as pilot lines
+    trunk_cells: dict = field(default_factory=dict) # net -> the cells of its gallery under the bank
     unrouted: list = field(default_factory=list)    # (net, port) a route was not found for
     crossings: int = 0
 
@@ -123,89 +123,134 @@ def simplify(path) -> list:
     return out + [path[-1]]
 
 
-def _sides(spec, centre, ports_of) -> dict:
-    """Each component's connected ports on the side of its box that faces what the port's net
-    joins: left or right by where the others lie, top where they lie above (the bottom carries the
-    component's name); then spread along that side, ordered by where their partners are."""
-    out = {}
-    for comp, ports in ports_of.items():
-        cx, cy = centre[comp]
-        side_of = {}
-        for port, net in ports:
-            others = [centre[c] for c, _ in spec.nets[net] if c != comp] or [(cx + 1, cy)]
-            dx = sum(o[0] for o in others) / len(others) - cx
-            dy = sum(o[1] for o in others) / len(others) - cy
-            side = "top" if dy > 2 * abs(dx) else ("left" if dx < 0 else "right")
-            side_of[port] = (side, dy if side != "top" else dx)
-        side_rows = [cy + UP - 1 - k for k in range(UP + DOWN - 1)]   # a row clear of each corner
-        slots = {"left": side_rows, "right": side_rows,
-                 "top": [cx - 3, cx, cx + 3]}     # three on top: their names need the width
-        by_side = {s: sorted((p for p in side_of if side_of[p][0] == s), key=lambda p: -side_of[p][1]
-                   if s != "top" else side_of[p][1]) for s in slots}
-        for s in ("left", "right", "top"):          # a crowded side spills over to the next
-            while len(by_side[s]) > len(slots[s]):
-                nxt = {"left": "top", "top": "right", "right": "left"}[s]
-                by_side[nxt].append(by_side[s].pop())
-        for s, plist in by_side.items():
-            n = len(plist)
-            for k, p in enumerate(plist):
-                idx = int(round((k + 0.5) * len(slots[s]) / n - 0.5)) if n else 0
-                out[(comp, p)] = (s, slots[s][min(max(idx, 0), len(slots[s]) - 1)])
+class Box:
+    """A symbol's box, w × h drawing units centred on the cell (cx, cy); the cells whose centres
+    lie in it are columns cx - half_w ... cx + half_w, rows cy - half_h ... cy + half_h."""
+
+    def __init__(self, cx, cy, w, h):
+        self.cx, self.cy, self.w, self.h = cx, cy, w, h
+        self.left = self.right = int(w / 2 / CELL + 1e-9)
+        self.down = self.up = int(h / 2 / CELL + 1e-9)
+
+    def cells(self):
+        return [(i, j) for i in range(self.cx - self.left, self.cx + self.right + 1)
+                for j in range(self.cy - self.down, self.cy + self.up + 1)]
+
+    def rect(self):
+        x, y = self.cx * CELL, self.cy * CELL
+        return (x - self.w / 2, y - self.h / 2, x + self.w / 2, y + self.h / 2)
+
+    def slot(self, side, at) -> int:
+        """The cell along a side where a port drawn `at` drawing units off the side's middle sits,
+        clear of the corners (and of the name, at the lower right)."""
+        k = int(round(at / CELL))
+        if side in ("top", "bottom"):
+            return self.cx + min(max(k, -self.left + 1), self.right - 1)
+        return self.cy + min(max(k, -self.down + (3 if side == "right" else 1)), self.up - 1)
+
+
+def _anchors(spec, boxes, sketches, roles) -> dict:
+    """(side, slot) of every connected port: where its symbol declares it, else on the side that
+    faces what its net joins (hydraulic: top or bottom; a signal input left, an output right; a
+    moving part's port right of an actuator, left of a load), spread along that side."""
+    out, free = {}, {}
+    for net, ports in spec.nets.items():
+        for comp, port in ports:
+            b, sk = boxes[comp], sketches[comp]
+            if port in sk.anchors:
+                side, at = sk.anchors[port][:2]
+                out[(comp, port)] = (side, b.slot(side, at))
+                continue
+            p = spec.components[comp].port(port)
+            others = [boxes[c] for c, _ in ports if c != comp] or [b]
+            mx = sum(o.cx for o in others) / len(others)
+            my = sum(o.cy for o in others) / len(others)
+            if p.domain == HYDRAULIC:
+                side = "top" if my > b.cy else "bottom"
+            elif p.domain == SIGNAL:
+                side = "right" if p.role == "out" and roles[comp] == "signal" else "left"
+            else:
+                side = "left" if roles[comp] == "load" and mx < b.cx else "right"
+            free.setdefault((comp, side), []).append((mx if side in ("top", "bottom") else -my, port))
+    for (comp, side), plist in free.items():
+        b = boxes[comp]
+        taken = {s for (c, _), (sd, s) in out.items() if c == comp and sd == side}
+        if side in ("top", "bottom"):
+            lo, hi = b.cx - b.left + 1, b.cx + b.right - 1
+        else:
+            lo, hi = b.cy - b.down + (3 if side == "right" else 1), b.cy + b.up - 1
+        for step in (3, 2, 1):                   # as far apart as the side has room for
+            slots = [k for k in range(lo, hi + 1) if (k - lo) % step == 0 and all(abs(k - t) >= step for t in taken)]
+            if len(slots) >= len(plist):
+                break
+        plist.sort()
+        if side in ("left", "right"):
+            slots = slots[::-1]                   # from the top down
+        for k, (_, port) in enumerate(plist):
+            idx = int(round((k + 0.5) * len(slots) / len(plist) - 0.5))
+            out[(comp, port)] = (side, slots[min(max(idx, 0), len(slots) - 1)])
     return out
 
 
-def _stub(side, slot, cx, cy):
+def _stub(side, slot, b: Box):
     """(cells of the stub, the terminal cell, the point on the box's edge) of a port."""
+    x0, y0, x1, y1 = b.rect()
     if side == "left":
-        cells = [(cx - LEFT - k, slot) for k in range(1, STUB + 1)]
-        edge = ((cx - LEFT - 0.5) * CELL, slot * CELL)
+        cells = [(b.cx - b.left - k, slot) for k in range(1, STUB + 1)]
+        edge = (x0, slot * CELL)
     elif side == "right":
-        cells = [(cx + RIGHT + k, slot) for k in range(1, STUB + 1)]
-        edge = ((cx + RIGHT + 0.5) * CELL, slot * CELL)
+        cells = [(b.cx + b.right + k, slot) for k in range(1, STUB + 1)]
+        edge = (x1, slot * CELL)
+    elif side == "top":
+        cells = [(slot, b.cy + b.up + k) for k in range(1, STUB + 1)]
+        edge = (slot * CELL, y1)
     else:
-        cells = [(slot, cy + UP + k) for k in range(1, STUB + 1)]
-        edge = (slot * CELL, (cy + UP + 0.5) * CELL)
+        cells = [(slot, b.cy - b.down - k) for k in range(1, STUB + 1)]
+        edge = (slot * CELL, y0)
     return cells, cells[-1], edge
 
 
-def lay_out(spec, pos: dict, label_of, cells_of=len) -> Drawing:
-    """The routed drawing of a circuit whose symbols stand at pos (drawing units); label_of(net)
-    is a net's label and cells_of(text) how many cells wide it is drawn."""
-    centre = {c: (int(round(x / CELL)), int(round(y / CELL))) for c, (x, y) in pos.items()}
-    xs, ys = [c[0] for c in centre.values()], [c[1] for c in centre.values()]
-    grid = Grid(min(xs) - 30, min(ys) - 20, max(xs) - min(xs) + 60, max(ys) - min(ys) + 40)
+def lay_out(spec, pos: dict, sketches: dict, roles: dict, label_of, cells_of=len) -> Drawing:
+    """The routed drawing of a circuit whose symbols stand at pos (drawing units), each drawn as
+    its sketch (box size, port anchors); label_of(net) is a net's label and cells_of(text, name)
+    how many cells wide it is drawn."""
+    boxes = {c: Box(int(round(x / CELL)), int(round(y / CELL)), sketches[c].w, sketches[c].h)
+             for c, (x, y) in pos.items()}
+    xs = [v for b in boxes.values() for v in (b.cx - b.left, b.cx + b.right)]
+    ys = [v for b in boxes.values() for v in (b.cy - b.down, b.cy + b.up)]
+    grid = Grid(min(xs) - 30, min(ys) - 30, max(xs) - min(xs) + 90, max(ys) - min(ys) + 60)
     drawing = Drawing()
-    for comp, (cx, cy) in centre.items():
-        for i in range(cx - LEFT, cx + RIGHT + 1):
-            for j in range(cy - DOWN, cy + UP + 1):
+    for comp, b in boxes.items():
+        grid.blocked.update(b.cells())
+        drawing.boxes[comp] = b.rect()
+        n = cells_of(comp, True)                  # the name beside the box, at its lower right
+        x0, y0 = b.cx + b.right + 1, b.cy - b.down
+        for i in range(x0, x0 + n + 1):
+            for j in range(y0 - 1, y0 + 2):
                 grid.blocked.add((i, j))
-        drawing.boxes[comp] = ((cx - LEFT - 0.5) * CELL, (cy - DOWN - 0.5) * CELL, (cx + RIGHT + 0.5) * CELL,
-                               (cy + UP + 0.5) * CELL)
-        half = cells_of(comp, True) // 2 + 1
-        for i in range(cx - half, cx + half + 1):
-            for j in range(cy - DOWN - 3, cy - DOWN):   # the name: three rows under the box
-                grid.blocked.add((i, j))
-        drawing.names[comp] = ((cx - half - 0.5) * CELL, (cy - DOWN - 3.5) * CELL, (cx + half + 0.5) * CELL,
-                               (cy - DOWN - 0.5) * CELL)
-    ports_of: dict = {}
-    for net, ports in spec.nets.items():
-        for c, p in ports:
-            ports_of.setdefault(c, []).append((p, net))
-    place = _sides(spec, centre, ports_of)
+        drawing.names[comp] = ((x0 - 0.5) * CELL, (y0 - 1.5) * CELL, (x0 + n + 0.5) * CELL, (y0 + 1.5) * CELL)
+    place = _anchors(spec, boxes, sketches, roles)
     terminals: dict = {}
-    for (comp, port), (side, slot) in place.items():
-        net = next(n for p, n in ports_of[comp] if p == port)
-        cells, term, edge = _stub(side, slot, *centre[comp])
-        for c in cells:
-            grid.blocked.add(c)
-            grid.owned[c] = net
-        terminals.setdefault(net, []).append((comp, port, term, cells, edge))
-        drawing.ports[(comp, port)] = edge
-    order = sorted(terminals, key=lambda n: _span([t[2] for t in terminals[n]]))
+    for net, ports in spec.nets.items():
+        for comp, port in ports:
+            side, slot = place[(comp, port)]
+            cells, term, edge = _stub(side, slot, boxes[comp])
+            for c in cells:
+                grid.blocked.add(c)
+                grid.owned[c] = net
+            pilot = port in sketches[comp].pilots or 2 * sum(p in sketches[c].pilots for c, p in ports) > len(ports)
+            terminals.setdefault(net, []).append((comp, port, term, cells, edge, side, pilot))
+            drawing.ports[(comp, port)] = edge
+    trunks = _trunks(spec, terminals, boxes, roles)
+    for net, y in trunks.items():
+        _trunk(grid, drawing, net, terminals[net], y, roles)
+    order = sorted((n for n in terminals if n not in trunks), key=lambda n: _span([t[2] for t in terminals[n]]))
     for net in order:
         _route_net(grid, drawing, net, terminals[net])
+    for net in trunks:
+        _route_net(grid, drawing, net, [t for t in terminals[net] if not _on_trunk(t, roles)], tree_given=True)
     drawing.crossings = sum(1 for u in grid.use.values() if len(u) > 1)
-    for net in order:
+    for net in list(trunks) + order:
         text = label_of(net)
         spot = _label_spot(grid, drawing.segments.get(net, []), cells_of(text, False))
         if spot:
@@ -219,31 +264,84 @@ def lay_out(spec, pos: dict, label_of, cells_of=len) -> Drawing:
     return drawing
 
 
+def _on_trunk(term, roles) -> bool:
+    """A port a valve bank's gallery joins: at the bottom of a valve."""
+    return term[5] == "bottom" and roles[term[0]] == "valve"
+
+
+def _trunks(spec, terminals, boxes, roles) -> dict:
+    """The valve bank's galleries: a net that joins two or more valves at their bottoms runs as a
+    straight line under the bank, the first gallery (by its leftmost port) nearest the valves."""
+    nets = [n for n, ts in terminals.items() if sum(1 for t in ts if _on_trunk(t, roles)) >= 2]
+    if not nets:
+        return {}
+    bottom = min(boxes[t[0]].cy - boxes[t[0]].down for n in nets for t in terminals[n] if _on_trunk(t, roles))
+    # the gallery of the rightmost port in the first valve nearest the bank: ports drawn left to right
+    # reach their galleries top to bottom, each gallery's right end free for its feed from below
+    first = min((t for n in nets for t in terminals[n] if _on_trunk(t, roles)), key=lambda t: t[2][0])[0]
+    at = {n: -max([t[2][0] for t in terminals[n] if t[0] == first] or [-1 << 30]) for n in nets}
+    return {n: bottom - STUB - 3 - 3 * k for k, n in enumerate(sorted(nets, key=at.get))}
+
+
+def _trunk(grid, drawing, net, terms, y, roles) -> None:
+    segs = drawing.segments.setdefault(net, [])
+    drops = [t for t in terms if _on_trunk(t, roles)]
+    x0, x1 = min(t[2][0] for t in drops), max(t[2][0] for t in drops)
+    line = [(i, y) for i in range(x0, x1 + 1)]
+    grid.mark(line, net)
+    segs.append((x0 * CELL, y * CELL, x1 * CELL, y * CELL))
+    for comp, port, term, cells, edge, side, pilot in drops:
+        path = [(term[0], j) for j in range(term[1], y - 1, -1)]
+        grid.mark(path, net)
+        segs.append((edge[0], edge[1], term[0] * CELL, y * CELL))
+        drawing.pilot.setdefault(net, set()).add(len(segs) - 1) if pilot else None
+        if x0 < term[0] < x1:
+            drawing.junctions.setdefault(net, []).append((term[0] * CELL, y * CELL))
+    drawing.trunk_cells[net] = set(line) | {(t[2][0], j) for t in drops for j in range(t[2][1], y - 1, -1)}
+
+
 def _span(cells) -> int:
     return max(c[0] for c in cells) - min(c[0] for c in cells) + max(c[1] for c in cells) - min(c[1] for c in cells)
 
 
-def _route_net(grid, drawing, net, terms) -> None:
+def _route_net(grid, drawing, net, terms, tree_given=False) -> None:
+    """A net's tree: its first two ports joined (or the trunk drawn already), then each further
+    port to the nearest point of what is drawn. A branch from a pilot port is a pilot line."""
     segs = drawing.segments.setdefault(net, [])
-    for comp, port, term, cells, edge in terms:   # the stubs, from the box edge out
+    pilots = drawing.pilot.setdefault(net, set())
+    for comp, port, term, cells, edge, side, pilot in terms:   # the stubs, from the box edge out
         segs.append((edge[0], edge[1], term[0] * CELL, term[1] * CELL))
-    if len(terms) < 2:
+        if pilot:
+            pilots.add(len(segs) - 1)
+    tree: set = set(drawing.trunk_cells.get(net, ())) if tree_given else set()
+    if not tree_given and len(terms) < 2:
         return
-    tree: set = set()
-    first = terms[0]
-    rest = sorted(terms[1:], key=lambda t: abs(t[2][0] - first[2][0]) + abs(t[2][1] - first[2][1]))
-    tree_targets = {rest[0][2]}
-    for k, (comp, port, term, cells, edge) in enumerate([first] + rest[1:]):
-        path = route(grid, net, term, tree_targets if k == 0 else tree)
+    terms = sorted(terms, key=lambda t: t[6])                   # main lines first, pilot branches last
+    if tree_given:
+        rest, first_targets = terms, None
+    else:
+        first = terms[0]
+        others = sorted(terms[1:], key=lambda t: (t[6], abs(t[2][0] - first[2][0]) + abs(t[2][1] - first[2][1])))
+        first_targets = {others[0][2]}
+        rest = [first] + others[1:]
+    ends = {t[2] for t in terms}
+    for k, (comp, port, term, cells, edge, side, pilot) in enumerate(rest):
+        to_first = first_targets is not None and k == 0
+        path = route(grid, net, term, first_targets if to_first else tree or {term})
         if path is None:
             drawing.unrouted.append((net, f"{comp}.{port}"))
+            tree.add(term)
             continue
         grid.mark(path, net)
-        if k > 0 and path[-1] not in {t[2] for t in terms}:
+        if not to_first and path[-1] not in ends and len(path) > 1:
             drawing.junctions.setdefault(net, []).append((path[-1][0] * CELL, path[-1][1] * CELL))
         tree |= set(path)
         pts = simplify(path)
-        segs += [(a[0] * CELL, a[1] * CELL, b[0] * CELL, b[1] * CELL) for a, b in zip(pts, pts[1:])]
+        dashed = pilot or (to_first and others[0][6])
+        for a, b in zip(pts, pts[1:]):
+            segs.append((a[0] * CELL, a[1] * CELL, b[0] * CELL, b[1] * CELL))
+            if dashed:
+                pilots.add(len(segs) - 1)
 
 
 def _label_spot(grid, segs, n_chars):
