@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, ClassVar
 
+from . import kernel_subset
+
 HYDRAULIC, MECHANICAL, SIGNAL, ROTARY = "hydraulic", "mechanical", "signal", "rotary"
 MOTION_DOMAINS = (MECHANICAL, ROTARY)   # a net owned by what moves: (s, v, F) or (angle, speed, torque)
 
@@ -252,6 +254,8 @@ RETIRED: dict[str, str] = {}
 def register(cls: type[Component]) -> type[Component]:
     if cls.type in REGISTRY:
         raise RuntimeError(f"component type {cls.type!r} registered twice")
+    for kernel in cls.kernels:          # the kernels' language, kept by every backend (kernel_subset.py)
+        kernel_subset.check(kernel)
     REGISTRY[cls.type] = cls
     return cls
 

@@ -52,7 +52,7 @@ def pwl_long(x, v, a, n):
     lo = 0
     hi = n - 1
     while hi - lo > 1:       # v[a + lo] < x <= v[a + hi]
-        mid = (lo + hi) // 2
+        mid = math.floor((lo + hi) * 0.5)   # exact: a half of a sum of two small integers
         if x <= v[a + mid]:
             hi = mid
         else:

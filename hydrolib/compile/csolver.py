@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from ..cache import cache_dir
+from ..errors import HydroError, HydroWarning
 from .ctranslate import Refused, translate, translate_integrator
-from ..errors import HydroError
 
 _TEMPLATE = Path(__file__).parents[1] / "solve" / "rodas.c"
 _TABLEAU = Path(__file__).parents[1] / "solve" / "rodas.py"
@@ -224,5 +224,16 @@ def load(source: str, n_states: int, n_rec: int) -> CModule | None:
                          here.read_text()])
         lib = build(lambda: c_source(source, n_states, n_rec), cc, key=key)
         return CModule(lib, n_states, n_rec)
-    except Refused:
+    except Refused as exc:           # said once, with the reason: the run is slower, never silently
+        _say_once(f"the C fast path is not taken ({exc}); numba runs this circuit")
         return None
+
+
+_SAID: set[str] = set()
+
+
+def _say_once(text: str) -> None:
+    if text not in _SAID:
+        _SAID.add(text)
+        import warnings
+        warnings.warn(HydroWarning(text), stacklevel=3)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import ast
 
 from ..errors import HydroError
+from ..kernel_subset import violations
 
 MATH = {"sqrt", "exp", "log", "log10", "tanh", "sinh", "cosh", "sin", "cos", "tan", "asin", "acos", "atan",
         "atan2", "floor", "ceil", "hypot", "fabs", "pow", "isfinite"}
@@ -68,6 +69,8 @@ class Translator:
         # are long, a local assigned a slice is a pointer, and / always divides doubles
         self.typed = typed
         self.ints, self.pointers = (_int_locals(tree), _pointer_locals(tree)) if typed else (set(), {})
+        for line, why in violations(tree):    # a meaning C would change: refused, never translated
+            raise Refused(f"cannot export kernel '{self.name}' to C: {why} (line {line})")
 
     def refuse(self, node, what):
         raise Refused(f"cannot export kernel '{self.name}' to C: {what} (line {getattr(node, 'lineno', '?')})")
@@ -247,10 +250,6 @@ class Translator:
             return f"({a} {simple[type(op)]} {b})"
         if isinstance(op, ast.Pow):
             return f"pow({a}, {b})"
-        if isinstance(op, ast.Mod):
-            return f"fmod({a}, {b})"
-        if isinstance(op, ast.FloorDiv):
-            return f"floor({a} / {b})"
         self.refuse(op, "an operator")
 
     def subscript(self, e) -> str:

@@ -34,8 +34,8 @@ def pid_output(e, integral, d_state, kp, ki, kd, tau_d, lo, hi):
     d = (kd * e - d_state) / tau_d          # filtered derivative: d_state follows kd·e
     raw = kp * e + ki * integral + d
     u = min(hi, max(lo, raw))
-    stop = (raw > hi and e > 0.0) or (raw < lo and e < 0.0)
-    return u, 0.0 if stop else e, d
+    stop = 1.0 if (raw > hi and e > 0.0) or (raw < lo and e < 0.0) else 0.0   # or: a test, never a value
+    return u, 0.0 if stop > 0.5 else e, d
 
 
 @register
