@@ -24,8 +24,13 @@ def _calibrate(tmp_path, seed, **kw):
     return run_calibration(CIRCUITS / "cbv_bench.yaml", [data], {}, lambda n: tmp_path / "out")
 
 
-@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("seed", [0, 1, 6])
 def test_clean_bench_driven_by_noisy_measured_inputs_gets_no_effect(tmp_path, seed):
+    """Seed 6 took entrained air (then cavitation-like: NRMSE 0.00239 -> 0.00233) before an effect
+    had to explain more than the inputs' noise leaves: there the measured flow's noise drains the
+    closed volume to the oil's vapour pressure in the model, where the smoothed replicas cannot
+    move it (their spread 0.06 bar against a 2 bar error), and the residual that is left is slow,
+    so not white, though at the sensor's and the inputs' noise together."""
     r = _calibrate(tmp_path, seed)
     assert r["selected"] == [], r["verdict"]
     assert r["fit"]["spring_stiffness"]["value"] == pytest.approx(260.0, rel=0.01)
@@ -40,10 +45,14 @@ def test_clean_bench_driven_by_noisy_measured_inputs_gets_no_effect(tmp_path, se
     assert "the inputs the model is driven by are noisy" in r["verdict"]
 
 
-def test_an_effect_is_still_found_through_noisy_inputs(tmp_path):
-    r = _calibrate(tmp_path, 0, flow_force=0.2)
+@pytest.mark.parametrize("gain", [0.2, 0.1])
+def test_an_effect_is_still_found_through_noisy_inputs(tmp_path, gain):
+    """Down to a flow force that leaves the declared fit at 1.2 times the sensor's noise."""
+    r = _calibrate(tmp_path, 0, flow_force=gain)
     assert [s["effect"] for s in r["selected"]] == ["flow_force"], r["verdict"]
-    assert r["fit"]["cbv.flow_force.gain"]["value"] == pytest.approx(0.2, rel=0.2)
+    assert r["fit"]["cbv.flow_force.gain"]["value"] == pytest.approx(gain, rel=0.2)
+    if gain == 0.1:           # a small one: the declared fit leaves only about 1.2 σ
+        assert r["error_before"]["signals"]["p2"]["rms"] < 1.35 * 0.3
 
 
 def test_noise_free_inputs_are_left_as_they_are(tmp_path):

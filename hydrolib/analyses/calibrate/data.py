@@ -22,6 +22,9 @@ class Experiment:
     outputs: dict[str, np.ndarray]                 # compared (SI at t; NaN = missing)
     ignored: list[str] = field(default_factory=list)
     derived: set = field(default_factory=set)     # inputs made from another column (v from s)
+    # output -> the RMS error [SI] the measured inputs' noise alone leaves in it (calibrate/inputs.py):
+    # a residual at that level is the inputs', not an effect's
+    input_floor: dict = field(default_factory=dict)
     _tables: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property

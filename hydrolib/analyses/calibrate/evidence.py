@@ -21,10 +21,21 @@ STRUCTURED = 0.5   # lag-1 autocorrelation above which a signal's residual is st
 WHITE, AT_NOISE = 3.0, 1.1
 
 
-def white_at_noise(segments) -> bool:
-    """Every record's every weighted residual (model − data)/σ is white noise of about unit RMS."""
-    return all(abs(lag1(r)) < WHITE / math.sqrt(r.size) and float(np.sqrt(np.mean(r * r))) < AT_NOISE
-               for _, _, r in segments if r.size > 10)
+def white_at_noise(segments, floors=None) -> bool:
+    """Every record's every weighted residual (model − data)/σ is white noise of about unit RMS; or,
+    where the record's measured inputs are noisy, no larger than that noise and the sensor's
+    together (floors: (record, signal) -> the inputs' share in units of σ). The inputs' share is
+    slow (the circuit integrates or filters it), so such a residual is not white and need not be:
+    an effect is looked for only where the residual is larger than the noise explains."""
+    floors = floors or {}
+
+    def at_noise(k, name, r):
+        rms = float(np.sqrt(np.mean(r * r)))
+        f = floors.get((k, name), 0.0)
+        if f > 0.0:
+            return rms < AT_NOISE * math.sqrt(1.0 + f * f)
+        return abs(lag1(r)) < WHITE / math.sqrt(r.size) and rms < AT_NOISE
+    return all(at_noise(k, name, r) for k, name, r in segments if r.size > 10)
 
 
 def structured(segments) -> bool:

@@ -68,19 +68,30 @@ def _one_record(model, exp, sigma):
     weights = {n: smoothing_weight(exp.inputs[n][1], s) for n, s in noise.items() if n not in unsteady}
     smoothed = {n: (exp.inputs[n][0], smooth(exp.inputs[n][1], w)) for n, w in weights.items()}
     new = _with(exp, inputs={**exp.inputs, **smoothed})
-    left = _reach(model, new, noise, rng, weights)[1] or {}
+    spread_after, left = _reach(model, new, noise, rng, weights)
+    left = left or {}
     outputs, left_out = dict(new.outputs), {}
     for name, s in left.items():
-        bad = _long_runs(_close_gaps(s > sigma[name], 2 * PERSIST), MIN_RUN)
+        # where the raw inputs' noise moves the output lastingly the smoothed replicas can miss it:
+        # the slow part of a random walk passes any smoother, and where the model sits at a bound
+        # (oil at its vapour pressure, after the measured flow's noise has drained a closed volume)
+        # fresh noise cannot move it, so their spread there is small while the error is not
+        over = (s > sigma[name]) | (lasting[name] > sigma[name])
+        bad = _long_runs(_close_gaps(over, 2 * PERSIST), MIN_RUN)
         if bad.any():
             outputs[name] = np.where(bad, np.nan, outputs[name])
             left_out[name] = _spans(exp.t, bad)
-    new = _with(new, outputs=outputs)
+    # what the smoothed inputs' noise still leaves in each output where it is fitted: slow (it is
+    # integrated or filtered by the circuit), so a residual at that level is not white and need
+    # not be; an effect must explain more than that
+    floor = {n: float(np.sqrt(np.mean(s[np.isfinite(outputs[n])] ** 2))) if np.isfinite(outputs[n]).any() else 0.0
+             for n, s in (spread_after or {}).items()}
+    new = _with(new, outputs=outputs, input_floor=floor)
     rep = {"inputs": {n: {"noise": s, "smoothing_weight": weights.get(n, 0.0)} for n, s in noise.items()},
            "reach_before": {n: float(np.nanmax(s)) for n, s in spread.items()},
            "lasting_before": {n: float(np.nanmax(s)) for n, s in lasting.items()},
            "reach_after": {n: float(np.nanmax(np.where(np.isfinite(new.outputs[n]), s, 0.0))) for n, s in left.items()},
-           "left_out": left_out, "unsteady": unsteady}
+           "left_out": left_out, "unsteady": unsteady, "floor": floor}
     return new, rep
 
 

@@ -66,13 +66,15 @@ class EffectSelection(HeldOutChecks, SparseStage):
         self._first = {p.name: p.start for p in self.params}   # declared (or small-effect) starts
         current_res, current_bic = res, self.bic_before_
         self.white_after_ = None
+        floors = {(k, n): f / self.sigma[n] for k, exp in enumerate(experiments)
+                  for n, f in exp.input_floor.items() if n in self.sigma}
         # effects that cannot act on these data are named, not tried (the circuit's structure, not a
         # round's fit, makes them inert: probed once)
         self.inert_ = inert(res, base.values, [c for c in candidates(self.model, self.theta_after_)
                                                if _wanted(c, self.effects)])
         skip = {c.switch for c in self.inert_}
         for rnd in range(1, 20):
-            if white_at_noise(self.after_.segments):
+            if white_at_noise(self.after_.segments, floors):
                 self.white_after_ = rnd - 1     # rounds it took: nothing is left for an effect to explain
                 break
             pool = [c for c in candidates(self.model, self.theta_after_)
