@@ -157,3 +157,21 @@ def test_the_sparse_lu_structure_holds_every_entry_elimination_makes():
             for i in range(n):
                 held[i, lu["LU_COL"][lu["LU_PTR"][i]:lu["LU_PTR"][i + 1]]] = True
             assert not np.any((m != 0.0) & ~held), (n, density)
+
+
+def test_the_lu_structure_kept_on_disk_is_the_one_found_and_a_broken_file_is_found_again(tmp_path, monkeypatch):
+    """A warm compile reads the structure from the cache instead of importing scipy.sparse; what it
+    reads must be what it would find, and a truncated file (a run killed while writing) is found again."""
+    from hydrolib.compile.sparsity import lu_structure, lu_structure_of
+    monkeypatch.setenv("HYDRO_CACHE_DIR", str(tmp_path))
+    rng = np.random.default_rng(7)
+    base = np.zeros((20, 21), bool)
+    base[:, :20] = rng.random((20, 20)) < 0.15
+    found = lu_structure_of(base, [])
+    first, again = lu_structure(base, []), lu_structure(base, [])
+    files = list((tmp_path / "lu").glob("*.npz"))
+    assert len(files) == 1
+    files[0].write_bytes(files[0].read_bytes()[:40])          # truncated
+    broken = lu_structure(base, [])
+    for got in (first, again, broken):
+        assert all(np.array_equal(got[k], found[k]) for k in found)

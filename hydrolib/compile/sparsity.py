@@ -9,6 +9,7 @@ while an effect is switched on (or off) are kept apart, so a dormant effect cost
 from __future__ import annotations
 
 import ast
+import os
 
 import numpy as np
 
@@ -111,6 +112,34 @@ def _dense(n: int) -> np.ndarray:
 
 
 def lu_structure(base, extras) -> dict[str, np.ndarray]:
+    """lu_structure_of (below), kept on disk by the pattern it is found for: a circuit compiled
+    again (every run whose C library is cached already) then needs no scipy.sparse (0.14 s of
+    importing, most of a warm run's compile). A file that cannot be read is found again."""
+    import hashlib
+    from ..cache import cache_dir
+    n = base.shape[0]
+    full = base[:, :n].copy()
+    for extra in extras:
+        full |= extra[:, :n]
+    key = hashlib.sha256(np.packbits(full).tobytes() + str(full.shape).encode()).hexdigest()[:32]
+    path = cache_dir() / "lu" / f"{key}.npz"
+    try:
+        with np.load(path) as z:
+            return {k: z[k] for k in ("PERM", "LU_PTR", "LU_COL", "LU_DIAG", "M_SRC")}
+    except (OSError, ValueError, KeyError, EOFError):
+        pass
+    out = lu_structure_of(base, extras)
+    try:                                   # written whole or not at all (two runs at once, a kill)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npz")
+        np.savez(tmp, **out)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+    return out
+
+
+def lu_structure_of(base, extras) -> dict[str, np.ndarray]:
     """The structure of M = I/(h γ) - J for the integrator's sparse L U (solve/rodas.py): an
     order that keeps the fill small, and the fill itself, found once at compile time.
 

@@ -55,19 +55,33 @@ def _component_series(model) -> dict[str, list[tuple[str, str]]]:
     return groups
 
 
-def _group_plot(series, ylabel, title, path) -> Path:
-    fig, ax = subplots(figsize=(9, 4.2))
-    for (t, y), label in series:
-        ax.plot(t, y, label=label, lw=0.9)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel(ylabel)
-    ax.set_title(title.strip())
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)  # off the data
-    ax.grid(alpha=0.3)
-    # room for the legend from its longest label (8 pt text: about 4.6 pt a character, plus the line)
-    legend_in = (4.6 * max(len(label) for _, label in series) + 40) / 72
-    return _save(fig, path, {"left": 0.08, "bottom": 0.12, "top": 0.92,
-                             "right": max(0.45, 1 - 0.015 - legend_in / fig.get_figwidth())})
+class _Sheet:
+    """One figure drawn again for each group: its axes, ticks and grid are made once (a fresh
+    figure's are a fifth of its cost), the lines and the legend replaced each time."""
+
+    def __init__(self):
+        self.fig, self.ax = subplots(figsize=(9, 4.2))
+        self.ax.set_xlabel("time [s]")
+        self.ax.grid(alpha=0.3)
+
+    def plot(self, series, ylabel, title, path) -> Path:
+        ax = self.ax
+        for line in list(ax.lines):
+            line.remove()
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
+        ax.set_prop_cycle(None)                 # each figure's colours from the first again
+        for (t, y), label in series:
+            ax.plot(t, y, label=label, lw=0.9)
+        ax.relim()
+        ax.autoscale_view()
+        ax.set_ylabel(ylabel)
+        ax.set_title(title.strip())
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)  # off the data
+        # room for the legend from its longest label (8 pt text: about 4.6 pt a character, plus the line)
+        legend_in = (4.6 * max(len(label) for _, label in series) + 40) / 72
+        return _save(self.fig, path, {"left": 0.08, "bottom": 0.12, "top": 0.92,
+                                      "right": max(0.45, 1 - 0.015 - legend_in / self.fig.get_figwidth())})
 
 
 def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
@@ -76,6 +90,7 @@ def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
     model, files = sol.model, []
     offered = _component_series(model)
     sol = _Envelope(sol)
+    sheet = None
     declared = outputs_of(model)   # the declared outputs' figures first, in the outputs' order
     for group, names in {**declared, **{g: [] for g in offered if g not in declared}}.items():
         filename, ylabel, k, what = GROUPS.get(group, ("signals.png", "value", 1.0, "other outputs"))
@@ -88,7 +103,8 @@ def simulation_figures(sol, out: Path, title: str = "") -> list[Path]:
                 ylabel = f"{ylabel.split(' [')[0]} [{unit}]"
         series += [(sol.series(n, k), label) for n, label in offered.get(group, [])]
         if series:
-            files.append(_group_plot(series, ylabel, f"{title} {what}", out / filename))
+            sheet = sheet or _Sheet()
+            files.append(sheet.plot(series, ylabel, f"{title} {what}", out / filename))
     return files
 
 

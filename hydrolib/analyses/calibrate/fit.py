@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ...errors import HydroError
 from .compare import FIT_OPTIONS, predict_batch
@@ -176,6 +175,7 @@ def _local_fit(res: Residuals, x0, scale, lo, hi, loss):
         cols = res.batch([(x + h[j] * np.eye(len(x))[j]) * scale for j in range(len(x))])
         return np.column_stack([(c - f0) / h[j] for j, c in enumerate(cols)])
 
+    from scipy.optimize import least_squares   # here: reading a calibration: section (every load) needs none
     r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=loss, f_scale=3.0,
                       x_scale="jac", xtol=1e-8, ftol=1e-8, gtol=1e-8, max_nfev=60)
     raw = fun(r.x)
