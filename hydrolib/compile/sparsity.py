@@ -116,6 +116,7 @@ def lu_structure(base, extras) -> dict[str, np.ndarray]:
     again (every run whose C library is cached already) then needs no scipy.sparse (0.14 s of
     importing, most of a warm run's compile). A file that cannot be read is found again."""
     import hashlib
+    import zipfile
     from ..cache import cache_dir
     n = base.shape[0]
     full = base[:, :n].copy()
@@ -126,7 +127,7 @@ def lu_structure(base, extras) -> dict[str, np.ndarray]:
     try:
         with np.load(path) as z:
             return {k: z[k] for k in ("PERM", "LU_PTR", "LU_COL", "LU_DIAG", "M_SRC")}
-    except (OSError, ValueError, KeyError, EOFError):
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
         pass
     out = lu_structure_of(base, extras)
     try:                                   # written whole or not at all (two runs at once, a kill)
