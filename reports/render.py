@@ -15,6 +15,7 @@ from pathlib import Path
 
 import jinja2
 
+from hydrolib.component import hook
 from hydrolib.errors import HydroError
 
 HERE = Path(__file__).parent
@@ -26,7 +27,7 @@ def assumptions(spec) -> list[str]:
     """The general one, then each component type's own, once per type present (the component says)."""
     out = [GENERAL]
     for comp in [spec.fluid, *spec.components.values()]:
-        out += [a for a in comp.assumptions if a not in out]
+        out += [a for a in hook(comp, "assumptions", ()) if a not in out]   # what its model leaves out
     return out
 
 

@@ -207,6 +207,8 @@ def test_every_bundled_components_initial_kernels_give_its_initial_state():
     hydro simulate starts from) agree on every component of every bundled circuit, at the file's
     values and at moved initial values; a kernel is called as the FMU calls it."""
     from hydrolib.api import load_model
+    from hydrolib.results.fmu import initial_rules
+    from hydrolib.solve.simulate import initial_values
     for path in sorted((ROOT / "circuits").glob("*.yaml")):
         model, values = load_model(path, {})
         th = model.theta(values)
@@ -214,8 +216,8 @@ def test_every_bundled_components_initial_kernels_give_its_initial_state():
             for moved in (0.0, 0.1):
                 value = lambda name, c=comp.name: model.value(th, f"{c}.{name}") + (  # noqa: E731
                     moved if name.startswith("initial") else 0.0)
-                start = comp.initial(value)
-                for state, rule in comp.initial_kernels().items():
+                start = initial_values(comp, value)
+                for state, rule in initial_rules(comp).items():
                     got = rule if isinstance(rule, float) else value(rule) if isinstance(rule, str) \
                         else rule[0](*(value(n) for n in rule[1]))
                     assert got == start[state], f"{path.stem}: {comp.name}.{state}"
@@ -227,3 +229,47 @@ def test_every_output_group_has_its_figure_and_every_figure_its_group():
     from hydrolib.compile.model import OUTPUT_GROUPS
     from hydrolib.results.plots import GROUPS
     assert set(OUTPUT_GROUPS) == set(GROUPS)
+
+
+def _class_names(tree: ast.Module, cls: str) -> list[str]:
+    """Public names a class body binds (attributes, methods), read from its source."""
+    body = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == cls).body
+    names = [b.name for b in body if isinstance(b, (ast.FunctionDef, ast.AsyncFunctionDef))]
+    names += [b.target.id for b in body if isinstance(b, ast.AnnAssign) and isinstance(b.target, ast.Name)]
+    names += [t.id for b in body if isinstance(b, ast.Assign) for t in b.targets if isinstance(t, ast.Name)]
+    return [n for n in names if not n.startswith("_")]
+
+
+def test_the_component_base_class_is_the_modelling_protocol_only():
+    """Component holds what every part declares to be modelled (ports, parameters, tables, states,
+    effects, kernels, choices, emit) and at most 20 public names; the hooks of reading, solving,
+    sizing, validity, calibration, drawing and the FMU are declared in the stage that reads them
+    (component.hook), so a new part implements only what it needs."""
+    names = _class_names(ast.parse((LIBRARY / "component.py").read_text()), "Component")
+    assert len(names) <= 20, names
+    for stage_hook in ("symbol", "sizing_rules", "check", "initial", "initial_kernels", "validate",
+                       "bench_estimates", "term_curve", "schematic_source", "assumptions", "energy_role"):
+        assert stage_hook not in names, stage_hook
+
+
+def test_no_component_module_imports_the_solve_or_results_stage():
+    """A part is declarations and emit: what it reads of a run comes through its own hooks'
+    arguments, never from the solver's or the results' modules."""
+    late = []
+    for path in sorted((LIBRARY / "components").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                names = [node.module or ""] + [f"{node.module or ''}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            else:
+                continue
+            late += [f"{path.name}: {n}" for n in names if {"solve", "results"} & set(n.split("."))]
+    assert late == [], late
+
+
+def test_the_contract_guards_can_fail():
+    """The name count reads every kind of binding (the old base class had 47 public names)."""
+    src = ("class Component:\n    type = ''\n    ports: tuple = ()\n    def symbol(self, pen): pass\n"
+           "    @classmethod\n    def port(cls, name): pass\n    def _private(self): pass\n")
+    assert _class_names(ast.parse(src), "Component") == ["symbol", "port", "ports", "type"]

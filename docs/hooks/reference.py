@@ -106,6 +106,7 @@ def _recorded() -> dict[str, dict[str, str]]:
 
 def components() -> str:
     from hydrolib.component import REGISTRY
+    from hydrolib.read.circuit import in_components
     from hydrolib.units import display_unit
     (REFERENCE / "symbols").mkdir(exist_ok=True)
     recorded = _recorded()
@@ -115,7 +116,7 @@ def components() -> str:
     for name in sorted(REGISTRY):
         cls = REGISTRY[name]
         out.append(f"\n## {name}\n\n{cls.doc}\n")
-        if cls.in_components and _symbol(cls, REFERENCE / "symbols" / f"{name}.png"):
+        if in_components(cls) and _symbol(cls, REFERENCE / "symbols" / f"{name}.png"):
             out.append(f"![the {name} symbol](symbols/{name}.png)\n")
         if cls.ports:
             out.append(_table([(f"`{p.name}`", p.domain, "optional" if p.optional else "required", p.doc) for p in cls.ports],

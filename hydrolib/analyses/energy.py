@@ -17,6 +17,21 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..component import hook
+
+
+# The energy audit's hooks on a component (component.hook), each optional:
+#   energy_role   what the audit counts it as: loss (burns what it draws: a valve, an orifice,
+#                 friction; the default), source, load (work on a mechanism), storage, boundary (a tank)
+#   energy_input  a source with a drive of its own: the record of that drive's power [W] (its own
+#                 losses are that input less what it delivers); "" where it has none
+def energy_role(comp) -> str:
+    return hook(comp, "energy_role", "loss")
+
+
+def energy_input(comp) -> str:
+    return hook(comp, "energy_input", "")
+
 def power_records(model) -> dict[str, dict[str, str]]:
     """{component: {port: record}} of the per-port power records, and {"": {net: record}} of the
     nets' stored power."""
@@ -51,8 +66,8 @@ def energy_audit(sol) -> dict:
     recs = power_records(model)
     stores = [sol[r] for r in recs.get("", {}).values()]      # each column read once, for every phase
     powers = {name: [sol[r] for r in ports.values()] for name, ports in recs.items() if name}
-    drives = {name: sol[f"{name}.{model.spec.components[name].energy_input}"] for name in powers
-              if model.spec.components[name].energy_input}
+    drives = {name: sol[f"{name}.{energy_input(model.spec.components[name])}"] for name in powers
+              if energy_input(model.spec.components[name])}
     rows = {}
     for phase, (a, b) in phases_of(model, float(t[-1])).items():
         w = (t >= a) & (t <= b)
@@ -63,8 +78,8 @@ def energy_audit(sol) -> dict:
             e_out = sum(_integral(t, np.maximum(-p, 0.0), w) for p in columns)
             drive = _integral(t, drives[name], w) if name in drives else None
             net = e_in - e_out
-            comps[name] = {"role": comp.energy_role, "in_J": e_in, "out_J": e_out, "net_J": net,
-                           "loss_J": (drive + net) if drive is not None else (net if comp.energy_role == "loss" else 0.0),
+            comps[name] = {"role": energy_role(comp), "in_J": e_in, "out_J": e_out, "net_J": net,
+                           "loss_J": (drive + net) if drive is not None else (net if energy_role(comp) == "loss" else 0.0),
                            "drive_J": drive}
         supplied = sum(_given(c) for c in comps.values())
         for c in comps.values():

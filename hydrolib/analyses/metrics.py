@@ -126,7 +126,8 @@ def _energy_loss(model, src, path, name, body) -> Metric:
                         f"{did_you_mean(str(comp), have)} (components: {', '.join(have)})")
     if "signal" in body:
         raise src.error(path + ("signal",), "an energy_loss metric names its component, not a signal")
-    drive = model.spec.components[comp].energy_input
+    from .energy import energy_input
+    drive = energy_input(model.spec.components[comp])
     records = tuple(ports.values()) + ((f"{comp}.{drive}",) if drive else ())
     window = _window(src, path, body)
     return Metric(name, "energy_loss", records[0], window, doc=str(body.get("doc", "")), where=src.where(path),

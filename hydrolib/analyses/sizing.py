@@ -1,6 +1,6 @@
 """`hydro size`: the components' own design rules (section 4) applied to a circuit's `sizing:` section.
 
-Each component contributes its rules (`Component.size(ctx)`): the cylinder its area, force and
+Each component contributes its rules (its `sizing_rules()` hook): the cylinder its area, force and
 buckling rules, a valve its rated flow and Cv, the CBV its crack pressure and pilot ratio, and so
 on. Rules share facts (the piston area, the required flow) through the context: a rule that needs
 a fact nobody has provided yet waits for the next pass; one whose sizing input is missing, or whose
@@ -16,6 +16,7 @@ from ..design_rules import (crack_pressure_min, feedforward_gain, flow_coefficie
                            max_velocity, natural_frequency, next_rated, pilot_ratio_max,
                            piston_diameter_min, rod_diameter_min)
 from ..errors import HydroError
+from ..component import hook   # sizing_rules(): a component's rules of section 4, callables rule(ctx) on a Sizing
 from ..units import fmt
 
 INPUTS = {  # sizing input -> (quantity, what needs it); a list-valued input is marked by its type
@@ -190,7 +191,7 @@ def size_circuit(spec) -> tuple[dict[str, Result], list[str], dict, list[str]]:
         raise HydroError("no 'sizing:' section; hydro size needs design inputs (see circuits/crane.yaml)",
                          src.filename)
     ctx = read_sizing(spec)
-    pending = [(c, rule) for c in [spec.fluid, *spec.components.values()] for rule in c.sizing_rules()]
+    pending = [(c, rule) for c in [spec.fluid, *spec.components.values()] for rule in hook(c, "sizing_rules", list)()]
     missing: dict = {}
     while pending:
         left = []

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..read.circuit import CircuitSpec
-from ..component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, Component
+from ..read.circuit import CircuitSpec, follows
+from ..component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, Component, hook
 from ..errors import HydroError
 from ..regularize import clip01, follow_band, metered_flow, pwl, sat, signed_sqrt, table_bracket, table_lerp
 from .model import CompiledModel, Layout
@@ -147,13 +147,26 @@ def check_structure(spec: CircuitSpec) -> dict[str, Net]:
     return nets
 
 
+# The compile stage's hooks on a component (component.hook), each optional:
+#   signal_quantity(port)  the quantity of the value at one of its signal ports ('' if any, or not
+#                          known); by default the port's declared quantity
+#   dynamics_inputs        signal inputs read only in emit_dynamics (not by the outputs): they
+#                          impose no emit order
+def signal_quantity(comp, port: str) -> str:
+    own = hook(comp, "signal_quantity")
+    if own is not None:
+        return own(port)
+    declared = comp.port(port)
+    return declared.quantity if declared is not None else ""
+
+
 def signal_quantity_errors(spec: CircuitSpec, net: Net) -> list[HydroError]:
     """A signal's source and the inputs it drives measure one quantity (a profile in bar on a
     valve's command is refused); a source or an input that does not say what it gives passes."""
     from ..units import _name, quantity_of_text, same_quantity
     if net.owner is not None:
         port = next(p for c, p in net.ports if c == net.owner and spec.components[c].port(p).role == "out")
-        given, who = spec.components[net.owner].signal_quantity(port), f"'{net.owner}.{port}'"
+        given, who = signal_quantity(spec.components[net.owner], port), f"'{net.owner}.{port}'"
     else:
         unit = spec.inputs[net.input].unit
         try:
@@ -202,7 +215,7 @@ def order(spec: CircuitSpec, nets: dict[str, Net]) -> list[Component]:
             for c, p in net.ports:
                 # a port read only by the dynamics (an integrator's input) needs no order: its
                 # derivative is emitted after every component has set its outputs
-                if p in spec.components[c].dynamics_inputs:
+                if p in hook(spec.components[c], "dynamics_inputs", ()):
                     continue
                 if c != net.owner:
                     after[c].add(net.owner)
@@ -280,7 +293,7 @@ class Emitter:
     def th(self, param) -> str:
         """A parameter's theta read; one that follows another (Param.default a name) reads that one,
         so a fit or an optimisation of the other moves both."""
-        return f"th[{self.layout.param_index[f'{self.comp.name}.{self.comp.follows(param)}']}]"
+        return f"th[{self.layout.param_index[f'{self.comp.name}.{follows(self.comp, param)}']}]"
 
     def on(self, effect) -> str:
         return f"th[{self.layout.param_index[f'{self.comp.name}.{effect}.on']}]"

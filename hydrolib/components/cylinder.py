@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from ..component import HYDRAULIC, MECHANICAL, SIGNAL, Component, Effect, Param, Port, register
+from ..component import HYDRAULIC, MECHANICAL, SIGNAL, Component, Effect, Param, Port, register, port_pressure
 from ..regularize import sat, signed_sqrt
 from ..design_rules import max_flow, natural_frequency, piston_diameter_min, rod_diameter_min
 from ..rules import Missing, Result, spans
@@ -268,7 +268,7 @@ class Cylinder(Component):
 
     def _chamber_dp(self, sol) -> np.ndarray:
         """p_A − p_B over a run [Pa]."""
-        return np.atleast_1d(self.port_pressure(sol, "piston") - self.port_pressure(sol, "rod"))
+        return np.atleast_1d(port_pressure(self, sol, "piston") - port_pressure(self, sol, "rod"))
 
     def term_curve(self, effect, value, sol):
         """friction_terms over the speeds the run visits, at its median mean chamber pressure;
@@ -284,7 +284,7 @@ class Cylinder(Component):
         if effect != "friction_terms":
             return None
         vs = sol[f"{self.name}.velocity"]
-        pm = float(np.median(0.5 * (self.port_pressure(sol, "piston") + self.port_pressure(sol, "rod"))))
+        pm = float(np.median(0.5 * (port_pressure(self, sol, "piston") + port_pressure(self, sol, "rod"))))
         c = [value(n) for n, _ in FRICTION_TERMS]
         v = np.linspace(np.min(vs), np.max(vs), 401)
         g = np.array([friction_terms(x, self._direction(x), pm, pm, c, 0) for x in v])

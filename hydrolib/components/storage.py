@@ -1,6 +1,6 @@
 """Pressure relief, storage and switching: the direct-acting and pilot-operated relief valves, the
 gas-charged accumulator, the on-off valve."""
-from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register, state
+from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register, state, hook
 from ..regularize import clip01, signed_sqrt
 from .valves import check_valve_flow, emit_spring_valve
 from ..design_rules import accumulator_volume_min, relief_setting_min
@@ -91,7 +91,7 @@ def relief_setting_rule(comp, ctx) -> None:
 def _on_a_source(comp, ctx) -> bool:
     """Whether the relief's inlet shares a net with a component that supplies power (a pump)."""
     for ports in ctx.spec.nets.values():
-        if (comp.name, "P") in ports and any(ctx.spec.components[c].energy_role == "source" for c, _ in ports):
+        if (comp.name, "P") in ports and any(hook(ctx.spec.components[c], "energy_role", "loss") == "source" for c, _ in ports):
             return True
     return False
 

@@ -8,7 +8,7 @@ other way round (its u > 0 is "P→B"), so circuits/crane.yaml says which of its
 """
 import numpy as np
 
-from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, retire, state
+from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, retire, state, port_pressure
 from ..design_rules import flow_coefficient, metering_drop, next_rated
 from ..regularize import clip01, metered_flow, pwl, signed_sqrt
 from ..rules import Missing, Result
@@ -377,7 +377,7 @@ class Valve43(Component):
     def _edge_drops(self, sol) -> dict:
         """Each edge's pressure drop along its flow over a run (PA, PB from the compensated pressure)."""
         pc = sol[f"{self.name}.compensated_pressure"]
-        pa, pb, pt = (self.port_pressure(sol, port) for port in ("A", "B", "T"))
+        pa, pb, pt = (port_pressure(self, sol, port) for port in ("A", "B", "T"))
         return {"PA": pc - pa, "PB": pc - pb, "AT": pa - pt, "BT": pb - pt}
 
     def term_curve(self, effect, value, sol):

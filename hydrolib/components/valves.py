@@ -1,7 +1,7 @@
 """Pressure-controlled valves: the check valve (eq. 12) and the counterbalance valve (eq. 13)."""
 import numpy as np
 
-from ..component import HYDRAULIC, Component, Effect, Param, Port, register, state
+from ..component import HYDRAULIC, Component, Effect, Param, Port, register, state, port_pressure
 from ..regularize import clip01, follow_band, metered_flow, signed_sqrt
 from ..design_rules import crack_pressure_min, flow_coefficient, pilot_ratio_max
 from ..rules import Result
@@ -196,7 +196,7 @@ class CounterbalanceValve(Component):
 
     def _terms_over_run(self, value, sol):
         """(Δp, the sum) at every sample of a run, sorted by Δp."""
-        dp = np.atleast_1d(self.port_pressure(sol, "load") - self.port_pressure(sol, "valve"))
+        dp = np.atleast_1d(port_pressure(self, sol, "load") - port_pressure(self, sol, "valve"))
         xi = np.broadcast_to(sol[f"{self.name}.opening"], dp.shape)
         c = [value(n) for n, _ in FLOW_TERMS]
         q = np.array([cbv_flow_terms(d, x, c, 0) for d, x in zip(dp, xi)])

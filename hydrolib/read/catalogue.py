@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import inspect
 
-from .circuit import did_you_mean
-from ..component import REGISTRY
+from .circuit import did_you_mean, table_key_of
+from ..component import REGISTRY, hook
 from ..errors import HydroError
 from ..units import display_unit, fmt
 
@@ -22,11 +22,11 @@ def describe(type_: str) -> dict:
                f"as {p.default}" if isinstance(p.default, str) else fmt(p.default, p.quantity),
                p.group, p.doc) for p in cls.all_params()]
     for t in cls.tables:
-        params.append((t.name if t.name == cls.table_key else f"{cls.table_key}.{t.name}", "table", "required", "tables",
+        params.append((t.name if t.name == table_key_of(cls) else f"{table_key_of(cls)}.{t.name}", "table", "required", "tables",
                        t.doc))
     for key, options in cls.choices.items():
         params.append((key, "choice", options[0], "options", f"one of {', '.join(options)}"))
-    for cv, (q, dp) in cls.datasheet.items():
+    for cv, (q, dp) in hook(cls, "datasheet", {}).items():
         params.append((f"{q} + {dp}", "datasheet", "-", "sizing", f"instead of {cv}: Cv = Q/sqrt(Δp) (eq. 6)"))
     effects = [(e.name, ", ".join(p.name for p in e.params) or "-", e.doc) for e in cls.effects]
     states = [(s.name, display_unit(s.quantity)[0] or "-", s.doc) for s in cls.states]

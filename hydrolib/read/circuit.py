@@ -12,11 +12,56 @@ from pathlib import Path
 from typing import Any
 
 from .. import components  # noqa: F401  (fills the registry)
-from ..component import REGISTRY, RETIRED, Component, Param
+from ..component import REGISTRY, RETIRED, Component, Param, hook
 from ..errors import HydroError, HydroWarning
 from ..rules import did_you_mean, si_at  # noqa: F401  (both are read from here too)
 from ..units import QUANTITIES, _dims, base_si, describe_dims, quantity_of_text, same_quantity, text_dims, to_si
 from .yamlsrc import Source, load, loads
+
+
+# The read stage's hooks on a component (component.hook), each optional:
+#   table_key      the file's key that holds its tables ("points")
+#   read_tables(reader, body, path)   its tables from that key (default: its one table as [x, y] points)
+#   datasheet      {Cv name: (Q key, Δp key)}: a parameter the file may give as a datasheet point (eq. 6)
+#   validate()     [(parameter, message)] for values each in range but impossible together
+#   port_rules()   {port: (needed, why)}: optional ports this instance's choices need connected
+#                  (True) or leave unused, a connection then being ignored (False)
+#   in_components  False: declared in a section of its own (the fluid), never under components:
+TABLE_KEY = "points"
+
+
+def table_key_of(cls) -> str:
+    return hook(cls, "table_key", TABLE_KEY)
+
+
+def in_components(cls) -> bool:
+    return hook(cls, "in_components", True)
+
+
+def validate(comp) -> list[tuple[str, str]]:
+    return hook(comp, "validate", list)()
+
+
+def read_tables(comp, reader, body, path) -> None:
+    """A component's one table as a list of [x, y] points with units; `reader` is the loader
+    (err, points, points_quantity)."""
+    t = comp.tables[0]
+    pts = reader.points(body, path, t.x_quantity, None if t.y_quantity == "any" else t.y_quantity, t.size)
+    if pts:
+        comp.table_values[t.name] = pts
+        quantity = reader.points_quantity(body, path)
+        if quantity:
+            comp.table_quantities[t.name] = quantity
+
+
+def follows(comp, param: str) -> str:
+    """The parameter whose value `param` takes: itself if the file gave it or it has a number as
+    default, else the parameter its default names (a valve's return edge, its metering Cv)."""
+    p = next((q for q in comp.params if q.name == param), None)
+    while p is not None and isinstance(p.default, str) and p.name not in comp.given:
+        param = p.default
+        p = next((q for q in comp.params if q.name == param), None)
+    return param
 
 # names reach file names, CSV headers and generated code: identifiers only, and not too long
 NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
@@ -233,7 +278,7 @@ class _Builder:
                 raise HydroError(f"--set {name}={text}: {x:g} is outside [{p.lo:g}, {p.hi:g}] (SI)", self.src.filename)
             comp.values[param] = x
             self.bindings.pop((comp_name, param), None)
-            for key, message in comp.validate():
+            for key, message in validate(comp):
                 if key == param:
                     raise HydroError(f"--set {name}={text}: {message}", self.src.filename)
 
@@ -286,14 +331,14 @@ class _Builder:
             return None
         if cls is None:
             self.err(path + ("type",), f"unknown component type '{type_}'"
-                     f"{did_you_mean(type_, [t for t, c in REGISTRY.items() if c.in_components])}")
+                     f"{did_you_mean(type_, [t for t, c in REGISTRY.items() if in_components(c)])}")
             return None
         comp = cls(name=name, given=set(body))
         declared = {p.name: p for p in cls.params}
-        datasheet = cls.datasheet
+        datasheet = hook(cls, "datasheet", {})
         ds_keys = {k for pair in datasheet.values() for k in pair}
         tables = {t.name: t for t in cls.tables}
-        table_key = cls.table_key
+        table_key = table_key_of(cls)
         known = set(declared) | ds_keys | {"type", "effects", "doc"} | ({table_key} if tables else set()) | set(cls.choices)
         comp.choice = {k: options[0] for k, options in cls.choices.items()}
         for key, value in body.items():
@@ -333,16 +378,16 @@ class _Builder:
         misspelt = {k for k in body if k not in known}
         for p in cls.params:
             if p.name not in comp.values and isinstance(p.default, str):   # as another parameter
-                comp.values[p.name] = comp.values[comp.follows(p.name)]
+                comp.values[p.name] = comp.values[follows(comp, p.name)]
             elif p.name not in comp.values:
                 # a misspelling of it is already reported: one mistake, one error line
                 if p.default is None and not difflib.get_close_matches(p.name, misspelt, n=1, cutoff=0.6):
                     self.err(path, f"missing parameter '{p.name}' ({p.doc})")
                 comp.values[p.name] = p.default if p.default is not None else float("nan")
         if tables:
-            comp.read_tables(self, body.get(table_key), path + (table_key,))
+            hook(comp, "read_tables", lambda *a: read_tables(comp, *a))(self, body.get(table_key), path + (table_key,))
         self.effects(comp, body.get("effects"), params, path + ("effects",))
-        for key, message in ([] if name in self.bad_choice else comp.validate()):
+        for key, message in ([] if name in self.bad_choice else validate(comp)):
             self.err(path + (key,), message)
         return comp
 
@@ -461,7 +506,7 @@ class _Builder:
             for port in comp.ports:
                 if not port.optional and (name, port.name) not in seen and name not in self.misported:
                     self.err(("components", name), f"port '{name}.{port.name}' ({port.doc}) is in no net")
-            for port, (needed, why) in ({} if name in self.bad_choice else comp.port_rules()).items():
+            for port, (needed, why) in ({} if name in self.bad_choice else hook(comp, "port_rules", dict)()).items():
                 if needed and (name, port) not in seen:
                     self.err(("components", name), f"port '{name}.{port}' is in no net, and {why}")
                 elif not needed and (name, port) in seen:

@@ -24,7 +24,9 @@ from ..compile.csolver import FLAGS, c_source
 from ..compile.ctranslate import translate, translate_functions
 from ..errors import HydroError
 from ..compile.model import signal_quantity
-from ..solve.simulate import SolverOptions, default_t_end, initial_state, input_table, mechanism_velocities
+from ..component import hook
+from ..solve.simulate import (SolverOptions, default_t_end, initial_state, initial_values, input_table,
+                              mechanism_velocities)
 from ..units import QUANTITIES, angle_power, quantity_of_text, registry, unit_factor
 
 # The FMI functions both interfaces share ({rhs_call}: how the circuit's rhs is called, with the
@@ -411,6 +413,37 @@ def _compile(cc: str, folder: Path, name: str, text: str) -> tuple[Path, Path]:
     return src, lib
 
 
+def initial_rules(comp) -> dict[str, float | str | tuple]:
+    """A component's initial state as code that runs where Python does not (the FMU, from the
+    host's parameters): per state a number (a constant), a parameter's name (its value), or
+    (kernel, parameter names) for kernel(*values). Its own hook `initial_kernels()` where it has
+    one; else read from its initial() itself: a state it sets to a parameter's value is that
+    parameter, a number a constant. A component whose initial() computes (the boom's angle from
+    its stroke) declares initial_kernels, with a kernel C can be made of."""
+    own = hook(comp, "initial_kernels")
+    if own is not None:
+        return own()
+    try:
+        start = initial_values(comp, _Named)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{comp.type}.initial() computes: declare initial_kernels()") from exc
+    out = {}
+    for k, v in start.items():
+        if not isinstance(v, (_Named, int, float)):
+            raise TypeError(f"{comp.type}.initial() computes '{k}': declare initial_kernels()")
+        out[k] = v.name if isinstance(v, _Named) else float(v)
+    return out
+
+
+class _Named:
+    """A parameter's name where initial_rules reads initial(): `_Named("initial_stroke")`
+    is what initial() returns for a state it starts at that parameter's value; arithmetic on it
+    fails, which says that initial() computes."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+
 def _start_code(model) -> tuple[tuple[list, list[str]], set[int]]:
     """((kernels, C lines), states they set): each component's initial_kernels as C assignments
     from the parameters the host set; a constant stays in the exported start values."""
@@ -418,7 +451,7 @@ def _start_code(model) -> tuple[tuple[list, list[str]], set[int]]:
     fns, lines, computed = [], [], set()
     for comp in model.spec.components.values():
         th = lambda name, c=comp.name: f"m->th[{lay.param_index[f'{c}.{name}']}]"  # noqa: E731
-        for state, rule in comp.initial_kernels().items():
+        for state, rule in initial_rules(comp).items():
             if isinstance(rule, float):
                 continue
             i = lay.state_index[f"{comp.name}.{state}"]

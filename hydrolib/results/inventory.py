@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from ..component import hook
 from ..units import fmt
 
 PAPER = re.compile(r"\b(Table|eq\.|Eq\.|section|Fig\.|paper)\b")
@@ -91,7 +92,7 @@ def parameter_rows(model, fitted: dict[str, str] | None = None, sets: dict[str, 
 
 def _datasheet(comp, name, src, base) -> str:
     """'from nominal_flow at nominal_pressure_drop (eq. 6)' if the file gave this Cv as a datasheet point."""
-    pair = comp.datasheet.get(name)
+    pair = hook(comp, "datasheet", {}).get(name)
     if pair and base + (pair[0],) in src.positions:
         return f"from {pair[0]} at {pair[1]} (eq. 6)"
     return ""

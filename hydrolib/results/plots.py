@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from ..canvas import save as _save, subplots
+from ..component import hook
 from ..compile.model import output_label, outputs_of  # noqa: F401  (read from here too)
 
 
@@ -50,7 +51,7 @@ def _component_series(model) -> dict[str, list[tuple[str, str]]]:
     """Signals the components offer for the figures (a CBV's opening, a reference's position)."""
     groups: dict[str, list[tuple[str, str]]] = {}
     for comp in model.spec.components.values():
-        for signal, label, group in comp.figure_signals:
+        for signal, label, group in hook(comp, "figure_signals", ()):   # (record, legend label, group)
             groups.setdefault(group, []).append((f"{comp.name}.{signal}", f"{label} — {comp.name}"))
     return groups
 

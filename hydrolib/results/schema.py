@@ -5,6 +5,9 @@ types and their parameters, choices and effects. Units, nets and values in range
 check when it reads the file; the schema never refuses what hydro reads."""
 from __future__ import annotations
 
+from ..component import hook
+from ..read.circuit import in_components, table_key_of
+
 NAME = "^[A-Za-z_][A-Za-z0-9_]{0,63}$"
 VALUE = {"type": ["string", "number"], "description": "a value with its unit ('210 bar'), a bare number, or $parameter"}
 
@@ -21,10 +24,10 @@ def _keys(table: dict, values=None) -> dict:
 def _component(cls) -> dict:
     props = {"type": {"const": cls.type}, "doc": {"type": "string"},
              **{p.name: {**VALUE, "description": p.doc} for p in cls.params},
-             **{k: {**VALUE, "description": f"instead of {cv}"} for cv, pair in cls.datasheet.items() for k in pair},
+             **{k: {**VALUE, "description": f"instead of {cv}"} for cv, pair in hook(cls, "datasheet", {}).items() for k in pair},
              **{k: {"enum": list(v), "description": f"one of {', '.join(v)}"} for k, v in cls.choices.items()}}
     if cls.tables:
-        props[cls.table_key] = {"description": "; ".join(t.doc for t in cls.tables)}
+        props[table_key_of(cls)] = {"description": "; ".join(t.doc for t in cls.tables)}
     if cls.effects:
         props["effects"] = {"type": "object", "additionalProperties": False, "properties": {
             e.name: {"description": e.doc, **_keys({p.name: p.doc for p in e.params}, VALUE)} for e in cls.effects}}
@@ -40,7 +43,7 @@ def circuit_schema() -> dict:
     from ..analyses.sizing import INPUTS
     from ..component import REGISTRY
     from ..read.solver_section import KEYS as SOLVER
-    types = sorted(t for t, c in REGISTRY.items() if c.in_components)
+    types = sorted(t for t, c in REGISTRY.items() if in_components(c))
     fluid = _component(REGISTRY["fluid"])["then"]
     fluid["properties"].pop("type")
     metric = _keys(METRIC)

@@ -1,6 +1,6 @@
 """A circuit drawing generated from the netlist, in the spirit of an ISO 1219 schematic.
 
-Every component draws its own symbol (`Component.symbol`, through the Pen below), placed in
+Every component draws its own symbol (its `symbol(pen)` hook, through the Pen below), placed in
 columns by its distance from the supply through the nets. Its ports sit on its box's sides, named,
 where the lines meet it; the lines run orthogonally between the symbols (schematic_route.py),
 never through a symbol or a label: hydraulic lines solid, mechanical links thick grey, signals
@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Ellipse, FancyBboxPatch, Polygon, Rectangle
 
-from ..component import HYDRAULIC, MECHANICAL, ROTARY, SIGNAL
+from ..component import HYDRAULIC, MECHANICAL, ROTARY, SIGNAL, hook
 from .schematic_place import place, role
 from .schematic_route import CELL, lay_out
 
@@ -102,8 +102,10 @@ class Pen:
 
 
 def sketch_of(comp) -> Sketch:
+    """What a component's `symbol(pen)` hook draws (its ISO 1219-1 symbol); a part without one
+    draws as a block with its type's name."""
     pen = Pen()
-    comp.symbol(pen)
+    hook(comp, "symbol", lambda pen: pen.block(comp.type.replace("_", "\n")))(pen)
     return pen.sketch
 
 

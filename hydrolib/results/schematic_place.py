@@ -9,7 +9,7 @@ signal sources and controller stand to the left of its valve, a row above the ba
 path.
 
 A component's role is read from its ports, never from its type:
-- power: a source of pressure or flow (`schematic_source`), or a boundary whose hydraulic ports all
+- power: a source of pressure or flow (its `schematic_source` hook, True), or a boundary whose hydraulic ports all
   set their pressure (a tank);
 - actuator: hydraulic ports and a moving one (a cylinder, a motor);
 - load: moving ports and no hydraulic one (a mass, a boom, an inertia);
@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass, field
 
-from ..component import HYDRAULIC, MOTION_DOMAINS, SIGNAL
+from ..component import HYDRAULIC, MOTION_DOMAINS, SIGNAL, hook
 
 GAP_X = 0.8        # clear between two footprints in a row: room for a line and its label
 GAP_Y = 1.0        # between two rows' boxes
@@ -35,7 +35,7 @@ def role(comp) -> str:
     domains = {p.domain for p in comp.ports}
     if not hydraulic and domains <= {SIGNAL}:
         return "signal"
-    if comp.schematic_source or (hydraulic and all(p.role == "pressure" for p in hydraulic)):
+    if hook(comp, "schematic_source", False) or (hydraulic and all(p.role == "pressure" for p in hydraulic)):
         return "power"
     if hydraulic and domains & set(MOTION_DOMAINS):
         return "actuator"

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import HydroError, SolverError
 from ..compile.model import CompiledModel
+from ..component import hook
 from ..units import to_si
 
 STATUS = {1: "the step size fell below its floor", 2: "the iteration matrix became singular",
@@ -138,11 +139,20 @@ def input_table(model: CompiledModel, th: np.ndarray, data: dict | None, table=N
     return tab
 
 
+# The solve stage's hooks on a component (component.hook), each optional:
+#   initial(value)   initial values of its internal states, given value(name) of its parameters
+#                    (by default every state at 0)
+#   velocity_state   a mechanism's velocity state, which `initial: hold` keeps at rest ("" if none)
+def initial_values(comp, value) -> dict[str, float]:
+    own = hook(comp, "initial")
+    return own(value) if own is not None else {s.name: 0.0 for s in comp.states}
+
+
 def initial_state(model: CompiledModel, th: np.ndarray, tab: np.ndarray, module) -> np.ndarray:
     lay, spec = model.layout, model.spec
     y0 = np.zeros(model.n_states)
     for comp in spec.components.values():
-        for k, v in comp.initial(model.component_value(th, comp.name)).items():
+        for k, v in initial_values(comp, model.component_value(th, comp.name)).items():
             y0[lay.state_index[f"{comp.name}.{k}"]] = v
     hold = []
     for net, value in spec.sections.get("initial", {}).items():
@@ -164,7 +174,8 @@ def initial_state(model: CompiledModel, th: np.ndarray, tab: np.ndarray, module)
 def mechanism_velocities(model) -> list[int]:
     """The state index of every mechanism's velocity: what `initial: hold` keeps at rest."""
     lay = model.layout
-    return [lay.state_index[f"{c.name}.{c.velocity_state}"] for c in model.spec.components.values() if c.velocity_state]
+    return [lay.state_index[f"{c.name}.{hook(c, 'velocity_state')}"] for c in model.spec.components.values()
+            if hook(c, "velocity_state")]
 
 
 def _hold(model, y0, th, tab, module, hold):

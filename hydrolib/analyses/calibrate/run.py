@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...component import hook   # bench_estimates(model, experiments): closed-form estimates on bench data
 from ...errors import HydroError
 from ...jsonio import write_json
 from ...units import display_unit
@@ -270,7 +271,7 @@ def _trial_json(model, t, exps) -> dict:
 def _paper_estimate(model, exps) -> dict | None:
     """Each component's closed-form estimates on bench data (the CBV's eq. 14-16), beside the fit."""
     found = {name: est for comp in model.spec.components.values()
-             for name, est in comp.bench_estimates(model, exps).items()}
+             for name, est in hook(comp, "bench_estimates", lambda m, e: {})(model, exps).items()}
     return found or None
 
 
@@ -436,7 +437,7 @@ def _hand_fit(model, cal, sel, exps, sigma) -> dict | None:
     """The classical law fitted on the same records (reference.hand_fit), where the selection took
     an effect on a component that has one: what the selected effects bought over it."""
     from .reference import hand_fit
-    if not any(model.spec.components[c.component].classical_law for c in sel.selected_
+    if not any(hook(model.spec.components[c.component], "classical_law", ()) for c in sel.selected_
                if c.component in model.spec.components):
         return None
     return hand_fit(model, cal.params, model.theta(), exps, sigma, cal.seed)

@@ -7,6 +7,11 @@ import itertools
 
 import numpy as np
 
+from ...component import hook
+# A component's hooks for its sparse effects (optional): term_scale(effect), the size [SI] of the
+# coefficients (their range and the step that measures each shape); implausible(effect, value, sol),
+# why a fitted sum is not physical on this run ("" if it is: the fit is then refused as at a bound);
+# term_curve(effect, value, sol) draws it (figures.py)
 from .candidates import RIVAL, Candidate, Trial, _wanted, at_bound, bic, with_values
 from .evidence import inclusion_probability
 from .fit import FitParam, Residuals, fit
@@ -87,7 +92,7 @@ class SparseStage:
                 th = self.theta_after_.copy()
                 th[model.layout.param_index[switch]] = 1.0
                 base = with_values(current_res, self.after_.values)
-                size = comp.term_scale(eff.name)
+                size = hook(comp, "term_scale", lambda effect: 1.0)(eff.name)
                 terms = [FitParam(f"{comp.name}.{eff.name}.{p.name}", p.quantity, -1e3 * size, 1e3 * size, 0.0)
                          for p in eff.params]
                 for subset, lin_bic, coef in _best_subsets(Residuals(model, self.experiments, base + terms, th,
@@ -201,4 +206,4 @@ class SparseStage:
         if sol is None:
             return "its simulation fails"
         lay = model.layout
-        return comp.implausible(eff.name, lambda n: float(th[lay.param_index[f"{comp.name}.{eff.name}.{n}"]]), sol)
+        return hook(comp, "implausible", lambda effect, value, sol: "")(eff.name, lambda n: float(th[lay.param_index[f"{comp.name}.{eff.name}.{n}"]]), sol)
