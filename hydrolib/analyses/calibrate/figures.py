@@ -54,7 +54,11 @@ def overlay_figure(model, exp, curves: dict, path: Path, title: str, fine=None) 
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     fig.suptitle(title, fontsize=11)
-    return _save(fig, path)
+    # placed by fixed margins (inches: the y labels, the legend's 1.9 in at the right, the titles):
+    # tight_layout draws the figure once more only to measure it, a third of its cost
+    w, h = fig.get_figwidth(), fig.get_figheight()
+    return _save(fig, path, {"left": 0.8 / w, "right": 1 - 1.9 / w, "bottom": 0.5 / h, "top": 1 - 0.65 / h,
+                             "wspace": 0.22, "hspace": 0.18})
 
 
 def ranking_figure(trials, path: Path, threshold: float) -> Path:
@@ -73,7 +77,10 @@ def ranking_figure(trials, path: Path, threshold: float) -> Path:
     ax.set_title("candidate effects (red: accepted)")
     ax.legend(loc="lower right", fontsize=8)
     ax.grid(alpha=0.3, axis="x")
-    return _save(fig, path)
+    # fixed margins: the longest label at 8 pt (about 4.2 pt a character) sets the left one
+    w, h = fig.get_figwidth(), fig.get_figheight()
+    left = min(0.6, (4.2 * max(len(x) for x in labels) + 20) / 72 / w)
+    return _save(fig, path, {"left": left, "right": 0.97, "bottom": 0.6 / h, "top": 1 - 0.4 / h})
 
 
 def term_figure(sel, trial, exps, path: Path) -> Path:
