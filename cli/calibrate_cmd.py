@@ -117,6 +117,7 @@ def calibrate(
         out.print(_error_table(f"beside the hand fit ({hand['law']})",
                                {"hand fit": hand["error"], "calibrated": payload["error_after"]}))
     out.print(escape(payload["verdict"]))
+    out.print(escape("time: " + " · ".join(f"{k} {v:.1f} s" for k, v in payload["timings_s"].items())))
     for f, cols in payload["ignored_columns"].items():
         console.print(escape(f"{f}: columns matching nothing in the circuit, ignored: {', '.join(cols)}"))
     out.print(f"calibrated circuit: {escape(payload['calibrated_circuit'])}")

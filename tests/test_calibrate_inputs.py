@@ -43,6 +43,9 @@ def test_clean_bench_driven_by_noisy_measured_inputs_gets_no_effect(tmp_path, se
     first = report["left_out"]["p2"][0]
     assert first[0] < 0.2 and 1.2 < first[1] < 1.8, report["left_out"]
     assert "the inputs the model is driven by are noisy" in r["verdict"]
+    took = r["timings_s"]                  # what each phase took, for the user waiting on it
+    assert {"data, noise and sensors", "declared fit", "round 1", "figures and files"} <= set(took)
+    assert all(v >= 0.0 for v in took.values()) and took["data, noise and sensors"] > 0.0
 
 
 @pytest.mark.parametrize("gain", [0.2, 0.1])

@@ -1,6 +1,8 @@
 """`hydro compare` and `hydro calibrate` as library calls: they return the JSON payload."""
 from __future__ import annotations
 
+import time
+
 from pathlib import Path
 
 import numpy as np
@@ -108,6 +110,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     if not cal.params and effects == "none":
         raise HydroError("nothing to fit: the circuit has no 'calibration: {fit: ...}' and no --fit was given "
                          "(and --effects none adds no effect)", model.spec.source.filename)
+    clock = time.perf_counter()
     exps = load_experiments(model, data_files)
     _informative(exps)
     sigma = sigmas(model, exps, cal.noise)
@@ -118,6 +121,7 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     far = far_from_data(model, exps, as_written)
     if far:   # a fit would bend the parameters to data of another machine, and call it calibrated
         raise HydroError(f"{far[0]}; nothing is fitted", exps[0].path)
+    timings = {"data, noise and sensors": time.perf_counter() - clock}
     set_workers(workers)
     if scheduler:
         from .remote import DaskJobs
@@ -129,6 +133,8 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
                               seed=cal.seed, threshold=cal.threshold, progress=progress, runner=runner).fit(exps)
     finally:
         runner.close()
+    timings.update(sel.timings_)
+    clock = time.perf_counter()
     out = Path(out_dir(model.spec.name))
     out.mkdir(parents=True, exist_ok=True)
     after = sel.after_
@@ -149,6 +155,8 @@ def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="
     payload["verdict"] = verdict(sel, payload["error_before"], payload["error_after"], payload["reaches_noise"],
                                  payload["error_as_written"]) + input_noise_words(payload["input_noise"]) + \
         sensor_words(sensor) + inert_words(payload["inert"])
+    timings["figures and files"] = time.perf_counter() - clock
+    payload["timings_s"] = {k: round(v, 2) for k, v in timings.items()}   # what each phase took [s]
     write_json(out / "calibration.json", payload)
     return payload
 

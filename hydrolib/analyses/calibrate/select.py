@@ -18,6 +18,7 @@ evidence.py (white at the noise, still structured, the bootstrap); this file the
 from __future__ import annotations
 
 import itertools
+import time
 
 from .candidates import RIVAL, THRESHOLD, Candidate, Trial, _wanted, at_bound, bic, candidates, inert, with_values
 from .evidence import inclusion_probability, structured, white_at_noise
@@ -54,8 +55,10 @@ class EffectSelection(HeldOutChecks, SparseStage):
 
     def _fit(self, experiments) -> "EffectSelection":
         self.experiments = experiments
+        clock = time.perf_counter()
         res = Residuals(self.model, experiments, self.params, self.theta0.copy(), self.sigma)
         base = fit(res, starts=self.starts, seed=self.seed, parallel=True)
+        self.timings_ = {"declared fit": time.perf_counter() - clock}   # phase -> seconds, for the user
         n_eff = n_effective(base.segments)
         base.with_n_eff(n_eff)
         self.before_ = self.after_ = base
@@ -73,7 +76,9 @@ class EffectSelection(HeldOutChecks, SparseStage):
         self.inert_ = inert(res, base.values, [c for c in candidates(self.model, self.theta_after_)
                                                if _wanted(c, self.effects)])
         skip = {c.switch for c in self.inert_}
+        marks = []
         for rnd in range(1, 20):
+            marks.append((rnd, time.perf_counter()))
             if white_at_noise(self.after_.segments, floors):
                 self.white_after_ = rnd - 1     # rounds it took: nothing is left for an effect to explain
                 break
@@ -118,9 +123,13 @@ class EffectSelection(HeldOutChecks, SparseStage):
             self.theta_after_ = best_res.theta(best.result.values)
             n_eff = n_effective(best.result.segments)     # the next round is judged on the new residual
             current_bic = bic(best.result.rss, best.result.n, n_eff, len(best_res.params))
+        marks.append((None, time.perf_counter()))
+        self.timings_.update({f"round {r}": b - a for (r, a), (_, b) in zip(marks, marks[1:])})
         self.term_ = None
         if self.effects != "none" and structured(self.after_.segments):
+            clock = time.perf_counter()
             self._sparse(current_res, n_eff, current_bic, rnd)
+            self.timings_["sparse stage"] = time.perf_counter() - clock
         return self
 
     def _job(self, cands, extra, current_res, n_eff, current_bic, rnd, scan) -> "Job":
