@@ -18,22 +18,35 @@ MOVED = {
     "metrics": "analyses.metrics", "filters": "analyses.filters", "optimize": "analyses.optimize",
     "calibrate": "analyses.calibrate", "plots": "results.plots",
     "schematic": "results.schematic", "schematic_route": "results.schematic_route", "fmu": "results.fmu",
-    "inventory": "results.inventory",
+    "inventory": "results.provenance",
+    # renamed to say what they hold
+    "regularize": "smooth_laws", "canvas": "figure_canvas", "results.inventory": "results.provenance",
+    "analyses.calibrate.sparse_stage": "analyses.calibrate.sparse_terms",
+    "analyses.calibrate.evidence": "analyses.calibrate.residual_tests",
 }
+
+
+def _moved(name: str):
+    """(old key, the rest) of a module name that MOVED renames, or None."""
+    parts = name.split(".")
+    if len(parts) < 2 or parts[0] != __name__:
+        return None
+    for k in range(len(parts) - 1, 0, -1):
+        key = ".".join(parts[1:k + 1])
+        if key in MOVED:
+            return key, parts[k + 1:]
+    return None
 
 
 class _Moved(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     """hydrolib.<old>[.sub] is hydrolib.<new>[.sub], the same module object."""
 
     def find_spec(self, name, path=None, target=None):
-        parts = name.split(".")
-        if len(parts) < 2 or parts[0] != __name__ or parts[1] not in MOVED:
-            return None
-        return importlib.util.spec_from_loader(name, self)
+        return importlib.util.spec_from_loader(name, self) if _moved(name) else None
 
     def create_module(self, spec):
-        parts = spec.name.split(".")
-        new = ".".join([__name__, MOVED[parts[1]], *parts[2:]])
+        key, rest = _moved(spec.name)
+        new = ".".join([__name__, MOVED[key], *rest])
         warnings.warn(f"{spec.name} is now {new}", DeprecationWarning, stacklevel=3)
         return importlib.import_module(new)
 

@@ -41,7 +41,7 @@ def version() -> str:
 def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, sets=None) -> Path:
     """Run sizing and simulation, read the result folders, render DIR/index.html."""
     from hydrolib.api import load_model
-    from hydrolib.results.inventory import parameter_rows
+    from hydrolib.results.provenance import parameter_rows
     from hydrolib.results.schematic import schematic_figure
 
     circuit = Path(circuit)

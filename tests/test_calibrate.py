@@ -213,7 +213,7 @@ def test_the_rounds_stop_only_on_a_residual_that_is_white_at_the_noise():
     samples, what 2 % air absorbed by the declared fit left on the loaded cylinder) or noise 1.2 σ
     wide is not."""
     from hydrolib.analyses.calibrate.residual import lag1
-    from hydrolib.analyses.calibrate.evidence import white_at_noise
+    from hydrolib.analyses.calibrate.residual_tests import white_at_noise
     rng = np.random.default_rng(4)
     white = rng.normal(size=2000)
     faint = np.zeros(2000)
@@ -279,7 +279,7 @@ def test_a_dictionary_shape_the_refit_shrank_to_nothing_is_dropped():
     at one common scale): on the clean independent CBV bench with only ψ free, the sum had kept a
     0.0003 l/min seat leak beside a 40 l/min gain, and the verdict named it."""
     from hydrolib.analyses.calibrate.fit import FitParam
-    from hydrolib.analyses.calibrate.sparse_stage import _weighty
+    from hydrolib.analyses.calibrate.sparse_terms import _weighty
     shapes = [FitParam(f"cbv.flow_terms.{n}", "flow", -1.0, 1.0, 0.0) for n in ("seat_leak", "gain", "bypass")]
     kept = _weighty(shapes, [5.7e-9, 6.7e-4, -2e-5])
     assert [p.name.rsplit(".", 1)[1] for p in kept] == ["gain", "bypass"]

@@ -247,7 +247,7 @@ def test_friction_terms_vanish_at_rest_and_the_symmetric_shapes_turn_with_the_mo
     import numpy as np
 
     from hydrolib.components.cylinder import FRICTION_TERMS, friction_terms as terms
-    from hydrolib.regularize import sat
+    from hydrolib.smooth_laws import sat
 
     def friction_terms(v, v0, p_a, p_b, c, k):   # as the cylinder emits it: the direction of eq. 8
         return terms(v, sat(v, v0), p_a, p_b, c, k)
@@ -294,7 +294,7 @@ def test_friction_effects_limits_in_speed_and_pressure():
     """Stribeck is gone at speed and whole below it; pressure friction is gone without pressure;
     direction friction makes the directions differ by 2Δ (F + Δ extending, F − Δ retracting);
     viscous friction is b·v."""
-    from hydrolib.regularize import sat
+    from hydrolib.smooth_laws import sat
     f_h = _rod_force(0.0)
     assert _rod_force(0.3, st_on=1.0) == pytest.approx(_rod_force(0.3), abs=1e-6)    # 15 Stribeck speeds
     assert _rod_force(0.02) - _rod_force(0.02, st_on=1.0) == pytest.approx(2e3 * np.exp(-1) * sat(0.02, 0.005))

@@ -11,7 +11,7 @@ from hydrolib.components.mechanics import boom_angle, boom_kinematics, static_fo
 from hydrolib.components.restrictors import orifice_flow
 from hydrolib.components.signals import lift_pause_lower
 from hydrolib.components.valves import cbv_flow, check_valve_flow
-from hydrolib.regularize import follow_band, metered_flow, pwl, signed_sqrt, table_bracket, table_lerp
+from hydrolib.smooth_laws import follow_band, metered_flow, pwl, signed_sqrt, table_bracket, table_lerp
 from hydrolib.solve.simulate import lookup_row
 
 CV, DPT = 2e-6, 0.2e5

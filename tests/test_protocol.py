@@ -131,8 +131,8 @@ def test_the_folders_are_the_stages_and_no_stage_imports_a_later_one():
             for n in _imports(p, set(files)) if _stage(n) is not None and _stage(n) > _stage(m)]
     assert not late, late
     # beside the stages: the entry points, and the leaves every stage and component may use
-    entries, leaves = {"api", "loading"}, {"component", "errors", "units", "rules", "regularize", "design_rules",
-                                           "jsonio", "canvas", "cache", "folder_lock", "kernel_subset"}
+    entries, leaves = {"api", "loading"}, {"component", "errors", "units", "rules", "smooth_laws", "design_rules",
+                                           "jsonio", "figure_canvas", "cache", "folder_lock", "kernel_subset"}
     top = {m.split(".")[1] for m in files if m.count(".") == 1 and (LIBRARY / f"{m.split('.')[1]}.py").exists()}
     assert top <= entries | leaves, sorted(top - entries - leaves)
     above = [f"{m} imports {n}" for m in files if m.count(".") == 1 and m.split(".")[1] in leaves

@@ -117,7 +117,7 @@ def test_report_lays_out_optimisation_and_calibration_results(tmp_path):
 
 
 def test_parameter_sources_are_read_from_the_circuit_file(crane):
-    from hydrolib.results.inventory import classify, parameter_rows
+    from hydrolib.results.provenance import classify, parameter_rows
     rows = {(r["component"], r["parameter"]): r for r in parameter_rows(crane, fitted={"fluid.bulk_modulus": "1.2 GPa"})}
     assert rows[("dcv", "bandwidth")]["source"] == "paper"                 # "# Table 2"
     assert rows[("boom", "gyration_radius")]["source"] == "reference page"  # "# (ref) k_G"
@@ -133,7 +133,7 @@ def test_parameter_sources_are_read_from_the_circuit_file(crane):
 
 def test_a_datasheet_cv_is_labelled_datasheet(tmp_path):
     from hydrolib.api import load_model
-    from hydrolib.results.inventory import parameter_rows
+    from hydrolib.results.provenance import parameter_rows
     bench = load_model(CIRCUITS / "cbv_bench.yaml")[0]
     rows = {(r["component"], r["parameter"]): r for r in parameter_rows(bench)}
     row = rows[("cbv", "flow_coefficient")]

@@ -69,7 +69,7 @@ def circuit_format() -> str:
 def _symbol(cls, path: Path) -> bool:
     """The type's ISO 1219 symbol as it draws itself in a schematic, at its defaults (False where it
     cannot draw without an instance's values)."""
-    from hydrolib.canvas import save, subplots
+    from hydrolib.figure_canvas import save, subplots
     from hydrolib.results.schematic import draw_sketch, sketch_of
     try:
         sketch = sketch_of(cls(name=cls.type))

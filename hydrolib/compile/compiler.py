@@ -14,7 +14,7 @@ import numpy as np
 from ..read.circuit import CircuitSpec, follows
 from ..component import HYDRAULIC, MECHANICAL, MOTION_DOMAINS, ROTARY, SIGNAL, Component, hook
 from ..errors import HydroError
-from ..regularize import clip01, follow_band, metered_flow, pwl, sat, signed_sqrt, table_bracket, table_lerp
+from ..smooth_laws import clip01, follow_band, metered_flow, pwl, sat, signed_sqrt, table_bracket, table_lerp
 from .model import CompiledModel, Layout
 from .error_weights import error_weights_source
 from .names import annotate, index_names
@@ -307,7 +307,7 @@ class Emitter:
         return effect in self.comp.effects_on or f"{self.comp.name}.{effect}" in self.emit
 
     def table(self, name) -> tuple[str, str, str]:
-        """A table as the kernel arguments (vector, offset, size): see regularize.pwl."""
+        """A table as the kernel arguments (vector, offset, size): see smooth_laws.pwl."""
         a, n = self.layout.tables[f"{self.comp.name}.{name}"]
         return "th", str(a), str(n)
 

@@ -64,7 +64,7 @@ class Layout:
         return self.bindings.get(name, [name] if name in self.param_index else [])
 
     def add_input(self, name):
-        # rows of the input table: 0 time, 1 its lookup index (regularize.table_bracket), then the inputs
+        # rows of the input table: 0 time, 1 its lookup index (smooth_laws.table_bracket), then the inputs
         self.inputs[name] = (len(self.inputs) + 2, self._slot(f"input.{name}.on", 0.0))
 
     def add_record(self, name, quantity) -> int:

@@ -4,7 +4,7 @@ import math
 import numpy as np
 
 from ..component import HYDRAULIC, MECHANICAL, SIGNAL, Component, Effect, Param, Port, register, port_pressure
-from ..regularize import sat, signed_sqrt
+from ..smooth_laws import sat, signed_sqrt
 from ..design_rules import max_flow, natural_frequency, piston_diameter_min, rod_diameter_min
 from ..rules import Missing, Result, spans
 

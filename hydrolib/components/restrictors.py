@@ -3,7 +3,7 @@ and the pressure-compensated flow-control valve."""
 import math
 
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, register, state
-from ..regularize import clip01, signed_sqrt
+from ..smooth_laws import clip01, signed_sqrt
 from ..errors import HydroError
 
 

@@ -6,7 +6,7 @@ component (an inertia) owns the rotation, the others add torques to it.
 import math
 
 from ..component import HYDRAULIC, ROTARY, SIGNAL, Component, Param, Port, register, state
-from ..regularize import clip01, sat
+from ..smooth_laws import clip01, sat
 from .mechanics import emit_effort
 from ..design_rules import acceleration_torque, motor_displacement_min, pump_displacement_min
 from ..errors import HydroError

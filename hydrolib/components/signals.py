@@ -2,7 +2,7 @@
 import numpy as np
 
 from ..component import SIGNAL, Component, Param, Port, Table, register, state
-from ..regularize import pwl, pwl_long
+from ..smooth_laws import pwl, pwl_long
 from ..design_rules import feedforward_gain, max_velocity
 from ..rules import Result
 

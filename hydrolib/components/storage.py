@@ -1,7 +1,7 @@
 """Pressure relief, storage and switching: the direct-acting and pilot-operated relief valves, the
 gas-charged accumulator, the on-off valve."""
 from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register, state, hook
-from ..regularize import clip01, signed_sqrt
+from ..smooth_laws import clip01, signed_sqrt
 from .valves import check_valve_flow, emit_spring_valve
 from ..design_rules import accumulator_volume_min, relief_setting_min
 from ..rules import Result

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, retire, state, port_pressure
 from ..design_rules import flow_coefficient, metering_drop, next_rated
-from ..regularize import clip01, metered_flow, pwl, signed_sqrt
+from ..smooth_laws import clip01, metered_flow, pwl, signed_sqrt
 from ..rules import Missing, Result
 from ..units import to_si
 
@@ -95,7 +95,7 @@ def delayed_edge(y, v, a, n, positive, extra):
 
 def table_openings(y, v, a_pa, a_pb, a_at, a_bt, n, db_on, db_extra):
     """(ξ_PA, ξ_PB, ξ_AT, ξ_BT) from the four opening tables of n points each at offsets a_pa ...
-    a_bt of v (regularize.pwl). PA and BT open for y > 0, PB and AT for y < 0. A deadband delays
+    a_bt of v (smooth_laws.pwl). PA and BT open for y > 0, PB and AT for y < 0. A deadband delays
     all four: a larger overlap is a property of the spool, so it delays the return edges too."""
     if db_on > 0.5:
         return (delayed_edge(y, v, a_pa, n, 1.0, db_extra), delayed_edge(y, v, a_pb, n, 0.0, db_extra),

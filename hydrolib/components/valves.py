@@ -2,7 +2,7 @@
 import numpy as np
 
 from ..component import HYDRAULIC, Component, Effect, Param, Port, register, state, port_pressure
-from ..regularize import clip01, follow_band, metered_flow, signed_sqrt
+from ..smooth_laws import clip01, follow_band, metered_flow, signed_sqrt
 from ..design_rules import crack_pressure_min, flow_coefficient, pilot_ratio_max
 from ..rules import Result
 

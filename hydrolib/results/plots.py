@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..canvas import save as _save, subplots
+from ..figure_canvas import save as _save, subplots
 from ..component import hook
 from ..compile.model import output_label, outputs_of  # noqa: F401  (read from here too)
 

@@ -108,7 +108,7 @@ def default_t_end(model: CompiledModel) -> float:
 
 def lookup_row(t: np.ndarray) -> np.ndarray:
     """Row 1 of an input table over the sample times t: for each of n equal cells of the span, the
-    last sample at or before the cell's start, where regularize.table_bracket begins its walk."""
+    last sample at or before the cell's start, where smooth_laws.table_bracket begins its walk."""
     n = t.size
     starts = t[0] + (t[-1] - t[0]) * np.arange(n) / n
     return np.clip(np.searchsorted(t, starts, side="right") - 1, 0, max(n - 2, 0)).astype(float)

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from ...component import hook
-from ...canvas import save as _save, subplots
+from ...figure_canvas import save as _save, subplots
 from .compare import signal_unit
 
 

@@ -12,8 +12,8 @@ explains leave nothing an extra parameter could explain, only noise it would fit
 
 The parts, one file each: candidates.py (what is tried, a refit's record, the scans), jobs.py (a
 refit as plain values, on threads or a cluster), heldout.py (data an effect was not fitted on:
-time blocks, records left out), sparse_stage.py (a sum of shapes when the catalogue runs out),
-evidence.py (white at the noise, still structured, the bootstrap); this file the rounds.
+time blocks, records left out), sparse_terms.py (a sum of shapes when the catalogue runs out),
+residual_tests.py (white at the noise, still structured, the bootstrap); this file the rounds.
 """
 from __future__ import annotations
 
@@ -21,12 +21,12 @@ import itertools
 import time
 
 from .candidates import RIVAL, THRESHOLD, Candidate, Trial, _wanted, at_bound, bic, candidates, inert, with_values
-from .evidence import inclusion_probability, structured, white_at_noise
+from .residual_tests import inclusion_probability, structured, white_at_noise
 from .fit import FitParam, Residuals, fit
 from .heldout import HeldOutChecks
 from .jobs import Job, LocalJobs
 from .residual import n_effective
-from .sparse_stage import SparseStage
+from .sparse_terms import SparseStage
 
 
 class EffectSelection(HeldOutChecks, SparseStage):

@@ -7,7 +7,7 @@ import numpy as np
 
 import matplotlib
 
-from ...canvas import save as _save, subplots
+from ...figure_canvas import save as _save, subplots
 
 
 def _axis_label(model, name) -> tuple[str, float]:

@@ -13,7 +13,7 @@ from ...component import hook
 # why a fitted sum is not physical on this run ("" if it is: the fit is then refused as at a bound);
 # term_curve(effect, value, sol) draws it (figures.py)
 from .candidates import RIVAL, Candidate, Trial, _wanted, at_bound, bic, with_values
-from .evidence import inclusion_probability
+from .residual_tests import inclusion_probability
 from .fit import FitParam, Residuals, fit
 from .jobs import _each, better_start
 
