@@ -54,6 +54,7 @@ def build_report(circuit: Path, out: Path, with_dirs: list[Path] | None = None, 
     ctx.update(_sizing_and_simulation(model, circuit, sets, out))
     png = schematic_figure(model.spec, out / "schematic.png", _pressure_ranges(out / "simulation" / "results.csv"))
     ctx["schematic"] = _rel(png, out)
+    ctx["schematic_crossings"] = json.loads(png.with_suffix(".json").read_text())["crossings"]
     svg = png.with_suffix(".svg").read_text()
     ctx["schematic_svg"] = svg[svg.index("<svg"):]          # inline: zoomable, its net names searchable
     ctx.update(_results(model, with_dirs or [], out))

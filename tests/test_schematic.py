@@ -192,6 +192,10 @@ def test_every_schematic_opens_in_headless_chromium(tmp_path):
                          text=True, timeout=120).stdout
     found = json.loads(re.search(r'<pre id="out">(.*?)</pre>', dom, re.S).group(1).replace("&quot;", '"'))
     assert found == {"n": 2 * len(BUNDLED), "broken": []}
+    record = json.loads((tmp_path / "crane.json").read_text())   # the geometry record beside the drawing
+    assert record["crossings"] == 0 and set(record["symbols"]) >= {"cbv", "dcv", "cylinder", "supply"}
+    assert record["symbols"]["cylinder"]["box"][1] > record["symbols"]["dcv"]["box"][3]    # above its valve
+    assert record["nets"]["rod_side"]["pilot"]                        # the CBV's pilot branch, dashed
     shot = tmp_path / "schematics.png"
     subprocess.run(flags + [f"--screenshot={shot}", "--window-size=1400,6000", (tmp_path / "all.html").as_uri()],
                    capture_output=True, timeout=120)

@@ -16,6 +16,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Ellipse, FancyBboxPatch, Polygon, Rectangle
 
 from ..component import HYDRAULIC, MECHANICAL, ROTARY, SIGNAL, hook
+from ..jsonio import write_json
 from .schematic_place import place, role
 from .schematic_route import CELL, lay_out
 
@@ -232,7 +233,23 @@ def schematic_figure(spec, path: Path, ranges: dict | None = None) -> Path:
     with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": spec.name}):
         fig.savefig(path.with_suffix(".svg"))
     _title_nets(path.with_suffix(".svg"), spec, ranges or {})
+    write_json(path.with_suffix(".json"), geometry(d))
     return path
+
+
+def geometry(d) -> dict:
+    """The drawing's geometry record (drawing units, y up), as schematic.json holds it: what a
+    reviewer's tool or a test reads of where everything is drawn."""
+    def rect(r):
+        return [round(float(v), 4) for v in r]
+    return {"crossings": d.crossings,
+            "symbols": {c: {"box": rect(r), "name": rect(d.names[c]), "role": d.roles[c]} for c, r in d.boxes.items()},
+            "ports": {f"{c}.{p}": rect(xy) for (c, p), xy in d.ports.items()},
+            "nets": {n: {"segments": [rect(g) for g in segs],
+                         "pilot": sorted(d.pilot.get(n, ())),
+                         "junctions": [rect(j) for j in d.junctions.get(n, [])],
+                         "label": rect(d.labels[n]) if n in d.labels else None}
+                     for n, segs in d.segments.items()}}
 
 
 def _title_nets(svg: Path, spec, ranges: dict) -> None:
