@@ -22,6 +22,14 @@ class KernelRefused(HydroError):
     pass
 
 
+# why each construct is refused (the C translator says the same: compile/ctranslate.py)
+MOD = "a % b (Python's takes the divisor's sign, C's fmod the dividend's)"
+FLOOR_DIV = "a // b (Python floors the exact quotient, C the rounded one); write math.floor(a / b)"
+BOOL_VALUE = ("`and`/`or` as a value (Python gives an operand, C 0 or 1); use it only as a test: "
+              "x = 1.0 if a or b else 0.0")
+CHAINED = "a chained comparison; write two joined by `and`"
+
+
 def _tests(tree) -> set[int]:
     """ids of the `and`/`or` nodes that stand as a truth test (an if, a while, a conditional's test),
     directly or inside `not` and other `and`/`or`."""
@@ -41,15 +49,13 @@ def violations(tree) -> list[tuple[int, str]]:
     out, tests = [], _tests(tree)
     for n in ast.walk(tree):
         if isinstance(n, ast.BinOp) and isinstance(n.op, ast.Mod):
-            out.append((n.lineno, "a % b (Python's takes the divisor's sign, C's fmod the dividend's)"))
+            out.append((n.lineno, MOD))
         elif isinstance(n, ast.BinOp) and isinstance(n.op, ast.FloorDiv):
-            out.append((n.lineno, "a // b (Python floors the exact quotient, C the rounded one); "
-                                  "write math.floor(a / b)"))
+            out.append((n.lineno, FLOOR_DIV))
         elif isinstance(n, ast.BoolOp) and id(n) not in tests:
-            out.append((n.lineno, "`and`/`or` as a value (Python gives an operand, C 0 or 1); "
-                                  "use it only as a test: x = 1.0 if a or b else 0.0"))
+            out.append((n.lineno, BOOL_VALUE))
         elif isinstance(n, ast.Compare) and len(n.ops) > 1:
-            out.append((n.lineno, "a chained comparison; write two joined by `and`"))
+            out.append((n.lineno, CHAINED))
     return out
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import ast
 
 from ..errors import HydroError
-from ..kernel_subset import violations
+from ..kernel_subset import BOOL_VALUE, CHAINED, FLOOR_DIV, MOD
 
 MATH = {"sqrt", "exp", "log", "log10", "tanh", "sinh", "cosh", "sin", "cos", "tan", "asin", "acos", "atan",
         "atan2", "floor", "ceil", "hypot", "fabs", "pow", "isfinite"}
@@ -69,8 +69,6 @@ class Translator:
         # are long, a local assigned a slice is a pointer, and / always divides doubles
         self.typed = typed
         self.ints, self.pointers = (_int_locals(tree), _pointer_locals(tree)) if typed else (set(), {})
-        for line, why in violations(tree):    # a meaning C would change: refused, never translated
-            raise Refused(f"cannot export kernel '{self.name}' to C: {why} (line {line})")
 
     def refuse(self, node, what):
         raise Refused(f"cannot export kernel '{self.name}' to C: {what} (line {getattr(node, 'lineno', '?')})")
@@ -170,12 +168,12 @@ class Translator:
                 return [f"{pad}*out_{i} = {self.expr(v)};" for i, v in enumerate(vals)] + [f"{pad}return;"]
             return [f"{pad}return {self.expr(s.value)};"] if s.value is not None else [f"{pad}return;"]
         if isinstance(s, ast.If):
-            out = [f"{pad}if ({self.expr(s.test)}) {{"] + self.block(s.body, depth + 1)
+            out = [f"{pad}if ({self.test(s.test)}) {{"] + self.block(s.body, depth + 1)
             if s.orelse:
                 out += [f"{pad}}} else {{"] + self.block(s.orelse, depth + 1)
             return out + [f"{pad}}}"]
         if isinstance(s, ast.While):
-            return [f"{pad}while ({self.expr(s.test)}) {{"] + self.block(s.body, depth + 1) + [f"{pad}}}"]
+            return [f"{pad}while ({self.test(s.test)}) {{"] + self.block(s.body, depth + 1) + [f"{pad}}}"]
         if isinstance(s, ast.For):
             it = s.iter
             if not (isinstance(it, ast.Call) and isinstance(it.func, ast.Name) and it.func.id in ("range", "prange")
@@ -218,10 +216,11 @@ class Translator:
         if isinstance(e, ast.UnaryOp):
             v = self.expr(e.operand)
             return {ast.USub: f"(-{v})", ast.UAdd: v, ast.Not: f"(!({v}))"}.get(type(e.op)) or self.refuse(e, "operator")
-        if isinstance(e, ast.BoolOp):
-            op = " && " if isinstance(e.op, ast.And) else " || "
-            return "(" + op.join(self.expr(v) for v in e.values) + ")"
+        if isinstance(e, ast.BoolOp):     # only as a test (self.test): as a value C gives 0 or 1
+            self.refuse(e, BOOL_VALUE)
         if isinstance(e, ast.Compare):
+            if len(e.ops) > 1:
+                self.refuse(e, CHAINED)
             ops = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==", ast.NotEq: "!="}
             parts, left = [], e.left
             for op, right in zip(e.ops, e.comparators):
@@ -231,7 +230,7 @@ class Translator:
                 left = right
             return "(" + " && ".join(parts) + ")"
         if isinstance(e, ast.IfExp):
-            return f"(({self.expr(e.test)}) ? ({self.expr(e.body)}) : ({self.expr(e.orelse)}))"
+            return f"(({self.test(e.test)}) ? ({self.expr(e.body)}) : ({self.expr(e.orelse)}))"
         if isinstance(e, ast.Subscript):
             return self.subscript(e)
         if isinstance(e, ast.Attribute):
@@ -242,6 +241,16 @@ class Translator:
             return self.call(e)
         self.refuse(e, f"a {type(e).__name__} expression")
 
+    def test(self, e) -> str:
+        """A truth test (an if's, a while's, a conditional's): `and`, `or` and `not` mean in C what
+        they mean in Python here, and nowhere else (kernel_subset.py)."""
+        if isinstance(e, ast.BoolOp):
+            op = " && " if isinstance(e.op, ast.And) else " || "
+            return "(" + op.join(self.test(v) for v in e.values) + ")"
+        if isinstance(e, ast.UnaryOp) and isinstance(e.op, ast.Not):
+            return f"(!({self.test(e.operand)}))"
+        return self.expr(e)
+
     def binop(self, op, a, b) -> str:
         simple = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/"}
         if isinstance(op, ast.Div) and self.typed:   # Python's /: a double's quotient even of two ints
@@ -250,6 +259,8 @@ class Translator:
             return f"({a} {simple[type(op)]} {b})"
         if isinstance(op, ast.Pow):
             return f"pow({a}, {b})"
+        if isinstance(op, (ast.Mod, ast.FloorDiv)):
+            self.refuse(op, MOD if isinstance(op, ast.Mod) else FLOOR_DIV)
         self.refuse(op, "an operator")
 
     def subscript(self, e) -> str:
