@@ -106,8 +106,16 @@ def sketch_of(comp) -> Sketch:
     """What a component's `symbol(pen)` hook draws (its ISO 1219-1 symbol); a part without one
     draws as a block with its type's name."""
     pen = Pen()
-    hook(comp, "symbol", lambda pen: pen.block(comp.type.replace("_", "\n")))(pen)
+    hook(comp, "symbol", lambda pen: _block(comp, pen))(pen)
     return pen.sketch
+
+
+def _block(comp, pen) -> None:
+    """A block with its type's name, tall enough that the ports on a side stand 0.2 apart (the
+    controller's three inputs, each named)."""
+    sides = [sum(1 for p in comp.ports if p.domain == SIGNAL and (p.role == "out") == out) for out in (False, True)]
+    pen.box(1.0, max(0.7, round(0.2 * max(sides) + 0.3, 1)))
+    pen.block(comp.type.replace("_", "\n"))
 
 
 def draw_sketch(ax, sketch: Sketch, x: float, y: float) -> None:
