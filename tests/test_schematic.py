@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from hydrolib.read.circuit import load_circuit
-from hydrolib.component import SIGNAL, Component
+from hydrolib.component import SIGNAL
 from hydrolib.results.schematic import drawing, schematic_figure
 
 from .conftest import CIRCUITS

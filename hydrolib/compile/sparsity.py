@@ -118,10 +118,7 @@ def lu_structure(base, extras) -> dict[str, np.ndarray]:
     import hashlib
     import zipfile
     from ..cache import cache_dir
-    n = base.shape[0]
-    full = base[:, :n].copy()
-    for extra in extras:
-        full |= extra[:, :n]
+    full = _union(base, extras)
     key = hashlib.sha256(np.packbits(full).tobytes() + str(full.shape).encode()).hexdigest()[:32]
     path = cache_dir() / "lu" / f"{key}.npz"
     try:
@@ -140,6 +137,15 @@ def lu_structure(base, extras) -> dict[str, np.ndarray]:
     return out
 
 
+def _union(base, extras) -> np.ndarray:
+    """The state columns of every switch's pattern together."""
+    n = base.shape[0]
+    full = base[:, :n].copy()
+    for extra in extras:
+        full |= extra[:, :n]
+    return full
+
+
 def lu_structure_of(base, extras) -> dict[str, np.ndarray]:
     """The structure of M = I/(h γ) - J for the integrator's sparse L U (solve/rodas.py): an
     order that keeps the fill small, and the fill itself, found once at compile time.
@@ -153,10 +159,7 @@ def lu_structure_of(base, extras) -> dict[str, np.ndarray]:
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import reverse_cuthill_mckee
     n = base.shape[0]
-    full = base[:, :n].copy()
-    for extra in extras:
-        full |= extra[:, :n]
-    full |= np.eye(n, dtype=bool)
+    full = _union(base, extras) | np.eye(n, dtype=bool)
     perm = np.asarray(reverse_cuthill_mckee(csr_matrix(full | full.T), symmetric_mode=True), dtype=np.int64)
     where = np.empty(n, dtype=np.int64)
     where[perm] = np.arange(n)

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import inspect
 
-from .circuit import did_you_mean, table_key_of
-from ..component import REGISTRY, hook
+from .circuit import datasheet_of, did_you_mean, table_key_of
+from ..component import REGISTRY
 from ..errors import HydroError
 from ..units import display_unit, fmt
 
@@ -26,7 +26,7 @@ def describe(type_: str) -> dict:
                        t.doc))
     for key, options in cls.choices.items():
         params.append((key, "choice", options[0], "options", f"one of {', '.join(options)}"))
-    for cv, (q, dp) in hook(cls, "datasheet", {}).items():
+    for cv, (q, dp) in datasheet_of(cls).items():
         params.append((f"{q} + {dp}", "datasheet", "-", "sizing", f"instead of {cv}: Cv = Q/sqrt(Δp) (eq. 6)"))
     effects = [(e.name, ", ".join(p.name for p in e.params) or "-", e.doc) for e in cls.effects]
     states = [(s.name, display_unit(s.quantity)[0] or "-", s.doc) for s in cls.states]

@@ -34,6 +34,10 @@ def table_key_of(cls) -> str:
     return hook(cls, "table_key", TABLE_KEY)
 
 
+def datasheet_of(cls) -> dict[str, tuple[str, str]]:
+    return hook(cls, "datasheet", {})
+
+
 def in_components(cls) -> bool:
     return hook(cls, "in_components", True)
 
@@ -335,7 +339,7 @@ class _Builder:
             return None
         comp = cls(name=name, given=set(body))
         declared = {p.name: p for p in cls.params}
-        datasheet = hook(cls, "datasheet", {})
+        datasheet = datasheet_of(cls)
         ds_keys = {k for pair in datasheet.values() for k in pair}
         tables = {t.name: t for t in cls.tables}
         table_key = table_key_of(cls)

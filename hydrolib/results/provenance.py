@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ..component import hook
+from ..read.circuit import datasheet_of
 from ..units import fmt
 
 PAPER = re.compile(r"\b(Table|eq\.|Eq\.|section|Fig\.|paper)\b")
@@ -92,7 +92,7 @@ def parameter_rows(model, fitted: dict[str, str] | None = None, sets: dict[str, 
 
 def _datasheet(comp, name, src, base) -> str:
     """'from nominal_flow at nominal_pressure_drop (eq. 6)' if the file gave this Cv as a datasheet point."""
-    pair = hook(comp, "datasheet", {}).get(name)
+    pair = datasheet_of(comp).get(name)
     if pair and base + (pair[0],) in src.positions:
         return f"from {pair[0]} at {pair[1]} (eq. 6)"
     return ""

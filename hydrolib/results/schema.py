@@ -5,8 +5,7 @@ types and their parameters, choices and effects. Units, nets and values in range
 check when it reads the file; the schema never refuses what hydro reads."""
 from __future__ import annotations
 
-from ..component import hook
-from ..read.circuit import in_components, table_key_of
+from ..read.circuit import datasheet_of, in_components, table_key_of
 
 NAME = "^[A-Za-z_][A-Za-z0-9_]{0,63}$"
 VALUE = {"type": ["string", "number"], "description": "a value with its unit ('210 bar'), a bare number, or $parameter"}
@@ -24,7 +23,7 @@ def _keys(table: dict, values=None) -> dict:
 def _component(cls) -> dict:
     props = {"type": {"const": cls.type}, "doc": {"type": "string"},
              **{p.name: {**VALUE, "description": p.doc} for p in cls.params},
-             **{k: {**VALUE, "description": f"instead of {cv}"} for cv, pair in hook(cls, "datasheet", {}).items() for k in pair},
+             **{k: {**VALUE, "description": f"instead of {cv}"} for cv, pair in datasheet_of(cls).items() for k in pair},
              **{k: {"enum": list(v), "description": f"one of {', '.join(v)}"} for k, v in cls.choices.items()}}
     if cls.tables:
         props[table_key_of(cls)] = {"description": "; ".join(t.doc for t in cls.tables)}

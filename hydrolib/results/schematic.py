@@ -160,8 +160,8 @@ def drawing(spec, tags=None):
     sketches it drew from (`Drawing.sketches`) and the layout's roles (`Drawing.roles`)."""
     tags = tags_of(spec) if tags is None else tags
     sketches = {c: sketch_of(x) for c, x in spec.components.items()}
-    pos = place(spec, sketches, lambda c: text_cells(c, True) * CELL + 0.1)
     roles = {c: role(x) for c, x in spec.components.items()}
+    pos = place(spec, sketches, lambda c: text_cells(c, True) * CELL + 0.1, roles)
     d = lay_out(spec, pos, sketches, roles, lambda net: net_label(net, tags), text_cells)
     d.sketches, d.roles = sketches, roles
     return d

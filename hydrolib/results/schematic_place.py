@@ -129,13 +129,6 @@ def functions(spec, roles) -> tuple[list[Function], list[str]]:
     return cols, rest
 
 
-@dataclass
-class Row:
-    """Symbols of one row in a column's own frame: name -> x centre, and each footprint."""
-    x: dict = field(default_factory=dict)
-    extent: dict = field(default_factory=dict)   # name -> (left, right) about its centre
-
-
 def pack(desired: dict, extent: dict) -> dict:
     """x centres as near the desired ones as their footprints allow, in the desired order."""
     order = sorted(desired, key=lambda c: desired[c])
@@ -148,10 +141,9 @@ def pack(desired: dict, extent: dict) -> dict:
     return {c: v + shift for c, v in x.items()}
 
 
-def place(spec, sketches, name_width) -> dict[str, tuple[float, float]]:
+def place(spec, sketches, name_width, roles) -> dict[str, tuple[float, float]]:
     """Each component's centre. sketches[c] is its recorded symbol (box size and port anchors);
-    name_width(c) the width its name takes beside the box."""
-    roles = {c: role(x) for c, x in spec.components.items()}
+    name_width(c) the width its name takes beside the box; roles[c] its role()."""
     cols, rest = functions(spec, roles)
     extent = {c: (-s.w / 2, s.w / 2 + name_width(c)) for c, s in sketches.items()}
 
@@ -256,7 +248,8 @@ def place(spec, sketches, name_width) -> dict[str, tuple[float, float]]:
     for k, c in enumerate(side):
         pos_x[c], row_at[c] = left - extent[c][1], top - k
 
-    return {c: (pos_x[c], _row_y(row_at, sketches, spec, r_valve if has_valves else None)[row_at[c]]) for c in pos_x}
+    row_y = _row_y(row_at, sketches, spec, r_valve if has_valves else None)
+    return {c: (pos_x[c], row_y[row_at[c]]) for c in pos_x}
 
 
 def _touches_power(spec, comp, roles) -> bool:
