@@ -457,6 +457,31 @@ def unique_kernels(fns) -> list:
     return list(out.values())
 
 
+# HYDRO_JACOBIAN=differences keeps the integrator's column-coloured differences (the check on the
+# exact Jacobian, and the bench's baseline); by default the Jacobian is generated (forward.py)
+JACOBIAN_STUB = """@jit
+def jac_exact(t, y: np.ndarray, th: np.ndarray, tab: np.ndarray, jac: np.ndarray, ft: np.ndarray):
+    \"\"\"Not generated: the integrator takes differences (EXACT_JAC = 0).\"\"\"
+    return 0.0
+"""
+
+
+def jacobian_part(spec: CircuitSpec, body: list[str], n: int, kernels) -> list[str]:
+    """EXACT_JAC and jac_exact: the rhs's Jacobian by forward mode (forward.py), or, where its rules
+    do not reach or differences are asked for, a stub, and the integrator takes differences."""
+    import os
+    from .forward import NotDifferentiable, jacobian_source
+    if os.environ.get("HYDRO_JACOBIAN", "").lower() == "differences" or n == 0:
+        return ["EXACT_JAC = 0", JACOBIAN_STUB]
+    try:
+        return ["# the Jacobian, exact: forward mode generated from the rhs (forward.py)", "EXACT_JAC = 1",
+                jacobian_source(body, n, kernels)]
+    except NotDifferentiable as exc:     # said once, with the reason: slower, never silently
+        from .csolver import _say_once
+        _say_once(f"{spec.name}: the Jacobian is taken by differences ({exc} has no derivative rule)")
+        return ["EXACT_JAC = 0", JACOBIAN_STUB]
+
+
 def generate(spec: CircuitSpec, e: Emitter) -> str:
     declared = [fn for comp in spec.components.values() for fn in comp.kernels]
     kernels = unique_kernels([*SHARED_KERNELS, *declared, *e.kernels])
@@ -475,8 +500,10 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
              lu_kernels(base, [g[2] for g in gates]), ""]
     for fn in kernels:
         parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
+    raw = _drop_empty_headings(e.lines)
+    parts += jacobian_part(spec, [line for line in raw if not line.startswith("rec[")], n, kernels)
     names = index_names(e.layout)
-    lines = [annotate(line, names) for line in _drop_empty_headings(e.lines)]
+    lines = [annotate(line, names) for line in raw]
     body = "\n".join("    " + line for line in lines)
     states = "\n".join(f"    y[{i}] {name} [{q}]" for i, (name, q) in
                        enumerate(zip(e.layout.states, e.layout.state_quantity)))

@@ -16,6 +16,7 @@ import ast
 
 from ..errors import HydroError
 from ..kernel_subset import BOOL_VALUE, CHAINED, FLOOR_DIV, MOD
+from .forward import is_jacobian
 
 MATH = {"sqrt", "exp", "log", "log10", "tanh", "sinh", "cosh", "sin", "cos", "tan", "asin", "acos", "atan",
         "atan2", "floor", "ceil", "hypot", "fabs", "pow", "isfinite"}
@@ -394,7 +395,8 @@ def translate(source: str, host_inputs: bool = True) -> str:
     """
     tree = ast.parse(source)
     defs = [n for n in tree.body if isinstance(n, ast.FunctionDef)]
-    trees = [n for n in defs if n.name not in ("rhs", "deriv")]
+    # the FMU's host integrates: the Jacobian's code (forward.py) is the simulation library's only
+    trees = [n for n in defs if n.name not in ("rhs", "deriv") and not (host_inputs and is_jacobian(n.name))]
     tops = [next(n for n in defs if n.name == "rhs")] + ([] if host_inputs else [next(n for n in defs if n.name == "deriv")])
     arities = {t.name: returns_of(t) for t in trees}
     arities.update({t.name: 1 for t in tops})

@@ -22,7 +22,9 @@ step factorises its matrix with the generated module's `lu_factor` (straight-lin
 Jacobian's structure, sparsity.lu_kernels, up to STRAIGHT_LU_MAX states) or, above SPARSE_MIN
 states, with `sparse_lu` on index arrays; either falls back to the dense inverse below, with
 partial pivoting, when it meets a small pivot.
-The Jacobian is a column-coloured forward difference (see sparsity.py), reused after a rejected step.
+The Jacobian is generated with the rhs (forward mode, compile/forward.py: EXACT_JAC = 1), or, where
+that is refused or HYDRO_JACOBIAN=differences asks, a column-coloured forward difference (see
+sparsity.py); either is reused after a rejected step.
 """
 # ruff: noqa: F821
 # --- template begins ---
@@ -418,7 +420,10 @@ def integrate_core(y0, th, tab, t_out, n_out: "int", rtol, atol, typ, h_max, max
         if t + 1.01 * h > t_end:
             h = t_end - t
         if need_jac:
-            nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, dys, col_ptr, col_row, color, n_color)
+            if EXACT_JAC:   # generated with the rhs (compile/forward.py): no rhs calls
+                jac_exact(t, y, th, tab, jac, ft)
+            else:
+                nfev += jacobian(t, y, f0, th, tab, typ, jac, ft, tmp, dys, col_ptr, col_row, color, n_color)
             njac += 1
             need_jac = False
         if not rodas_step(t, h, y, f0, jac, ft, th, tab, mat, jinv, glu, dinv, ks, ys, fs, y1, lu, w):
