@@ -16,7 +16,6 @@ import ast
 
 from ..errors import HydroError
 from ..kernel_subset import BOOL_VALUE, CHAINED, FLOOR_DIV, MOD
-from .forward import is_jacobian
 
 MATH = {"sqrt", "exp", "log", "log10", "tanh", "sinh", "cosh", "sin", "cos", "tan", "asin", "acos", "atan",
         "atan2", "floor", "ceil", "hypot", "fabs", "pow", "isfinite"}
@@ -29,6 +28,12 @@ static inline double py_min(double a, double b) { return b < a ? b : a; }
 static inline double py_max(double a, double b) { return b > a ? b : a; }
 #endif
 """
+
+
+def is_jacobian(name: str) -> bool:
+    """Whether a generated function is the Jacobian's code (compile/forward.py names it): jac_exact,
+    or a kernel's derivative k__d<mask> (a mask of 0 and 1)."""
+    return name == "jac_exact" or ("__d" in name and name.rpartition("__d")[2].strip("01") == "")
 
 
 class Refused(HydroError):

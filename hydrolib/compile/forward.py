@@ -27,13 +27,10 @@ import ast
 import inspect
 import textwrap
 
+from .ctranslate import _propagate, arrays_of, is_jacobian, returns_of  # noqa: F401  (is_jacobian: its names)
+
 LN10 = 2.302585092994046
 BUILTIN = {"min", "max", "abs", "float", "int", "range"}
-
-
-def is_jacobian(name: str) -> bool:
-    """Whether a generated function is the Jacobian's: jac_exact, or a kernel's k__d<mask>."""
-    return name == "jac_exact" or (name.rpartition("__d")[2].strip("01") == "" and "__d" in name)
 
 
 class NotDifferentiable(Exception):
@@ -42,6 +39,20 @@ class NotDifferentiable(Exception):
 
 def _p(s: str) -> str:
     return f"({s})"
+
+
+def _number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def _element(text: str) -> bool:
+    """th[12], y[3]: an array read at a constant index."""
+    head, _, rest = text.partition("[")
+    return head.isidentifier() and rest.endswith("]") and rest[:-1].isdigit()
 
 
 def _add(a: str | None, b: str | None) -> str | None:
@@ -69,8 +80,26 @@ class Tangents:
     name's tangents, `call(node)` those of a kernel call (kernels are called only as whole
     statements, so the generators hoist them first)."""
 
-    def __init__(self, read, index_tangent=None):
+    def __init__(self, read, index_tangent=None, prefix="td__"):
         self.read, self.index_tangent = read, index_tangent or (lambda node: {})
+        self.prefix, self.count, self.pending, self.bound = prefix, 0, [], {}
+
+    def bind(self, text: str) -> str:
+        """A primal subexpression the tangents read (once per column) as a local of its own, so
+        that each column costs its own product and not the whole subexpression again."""
+        bare = text[1:-1] if text.startswith("(") and text.endswith(")") else text
+        if bare.isidentifier() or _number(bare) or _element(bare):
+            return bare
+        if text not in self.bound:
+            self.count += 1
+            self.bound[text] = f"{self.prefix}{self.count}"
+            self.pending.append(f"{self.bound[text]} = {bare}")
+        return self.bound[text]
+
+    def flush(self) -> list[str]:
+        """The locals bound since the last flush (written before the statement's tangents)."""
+        out, self.pending, self.bound = self.pending, [], {}
+        return out
 
     def __call__(self, e: ast.expr) -> dict:
         if isinstance(e, ast.Constant):
@@ -99,16 +128,19 @@ class Tangents:
 
     def binop(self, e: ast.BinOp) -> dict:
         a, b = self(e.left), self(e.right)
-        A, B = _p(ast.unparse(e.left)), _p(ast.unparse(e.right))
         keys = {*a, *b}
+        if not keys:
+            return {}
         if isinstance(e.op, ast.Add):
             return {k: _add(a.get(k), b.get(k)) for k in keys}
         if isinstance(e.op, ast.Sub):
             return {k: _add(a.get(k), _neg(b.get(k))) for k in keys}
+        A = self.bind(_p(ast.unparse(e.left))) if b or isinstance(e.op, ast.Pow) else ""
+        B = self.bind(_p(ast.unparse(e.right)))
         if isinstance(e.op, ast.Mult):
             return {k: _add(_scale(B, a.get(k)), _scale(A, b.get(k))) for k in keys}
         if isinstance(e.op, ast.Div):
-            q = _p(f"{A} / {B}")
+            q = self.bind(_p(f"{A} / {B}")) if b else ""
             return {k: f"({_add(a.get(k), _neg(_scale(q, b.get(k))))}) / {B}" for k in keys}
         if isinstance(e.op, ast.Pow):
             # d(a^b) = b a^(b-1) da + a^b ln(a) db, taken as 0 where a <= 0 (a^b is then 0 or
@@ -141,16 +173,19 @@ class Tangents:
             for node, text in zip(e.args[1:], args[1:]):
                 db = self(node)
                 op = "<" if f.id == "min" else ">"
-                cond = f"{_p(text)} {op} {_p(acc)}"
+                cond = f"{self.bind(_p(text))} {op} {self.bind(_p(acc))}"
                 d = {k: f"({db.get(k, '0.0')} if {cond} else {d.get(k, '0.0')})" for k in {*d, *db}}
                 acc = f"{f.id}({acc}, {text})"
             return d
         raise NotDifferentiable(f"a call of {f.id}")
 
     def math(self, name: str, e: ast.Call, args: list[str]) -> dict:
-        value = _p(ast.unparse(e))
         if name in ("floor", "ceil", "isfinite"):
             return {}
+        if not any(self(a) for a in e.args):
+            return {}
+        value = self.bind(_p(ast.unparse(e)))
+        args = [self.bind(_p(a)) for a in args]
         if name in ("atan2", "hypot", "pow"):
             a, b = self(e.args[0]), self(e.args[1])
             A, B = _p(args[0]), _p(args[1])
@@ -309,7 +344,6 @@ class KernelDerivatives:
     number of outputs; `source()` the Python text of all that were made."""
 
     def __init__(self, kernels):
-        from .ctranslate import _propagate, arrays_of, returns_of
         self.trees = {fn.__name__: ast.parse(textwrap.dedent(inspect.getsource(fn))).body[0] for fn in kernels}
         self.arrays = _propagate(list(self.trees.values()), {n: arrays_of(t) for n, t in self.trees.items()})
         self.arity = {n: returns_of(t) for n, t in self.trees.items()}
@@ -376,13 +410,14 @@ class KernelDerivatives:
             out = []
             if target.id in live:
                 d = tan(s.value)
-                out = [f"{pad}{target.id}__t{i} = {d.get(i) or '0.0'}" for i in range(m)]
+                out = [pad + x for x in tan.flush()] + \
+                    [f"{pad}{target.id}__t{i} = {d.get(i) or '0.0'}" for i in range(m)]
             return out + [f"{pad}{target.id} = {ast.unparse(s.value)}"]
         if isinstance(s, ast.Return):
             values = s.value.elts if isinstance(s.value, ast.Tuple) else [s.value]
             ds = [tan(v) for v in values]
             parts = [ast.unparse(v) for v in values] + [d.get(i) or "0.0" for d in ds for i in range(m)]
-            return [f"{pad}return {', '.join(parts)}"]
+            return [pad + x for x in tan.flush()] + [f"{pad}return {', '.join(parts)}"]
         if isinstance(s, ast.If):
             out = [f"{pad}if {ast.unparse(s.test)}:"] + self._block(s.body, tan, live, m, depth + 1)
             if s.orelse:
@@ -409,7 +444,8 @@ class KernelDerivatives:
         k, used = self.arity[g], [i for i, on in enumerate(mask) if on]
         vals = [f"kd__v{j}" for j in range(k)]
         parts = [[f"kd__p{j}_{a}" for a in used] for j in range(k)]
-        lines = [f"{', '.join(vals + [p for row in parts for p in row])} = {gname}({', '.join(map(ast.unparse, call.args))})"]
+        lines = tan.flush() + \
+            [f"{', '.join(vals + [p for row in parts for p in row])} = {gname}({', '.join(map(ast.unparse, call.args))})"]
         for j, out in enumerate(outs):
             for i in range(m):
                 acc = None
@@ -478,6 +514,7 @@ def _rhs_block(body, tan, keys, derivs, n, depth=0) -> list[str]:
             out += [pad + x for x in _rhs_call(s, tan, keys, derivs)]
             continue
         d = {k: v for k, v in tan(s.value).items() if v is not None}
+        out += [pad + x for x in tan.flush()]
         if isinstance(target, ast.Subscript) and isinstance(target.value, ast.Name) and target.value.id == "dy":
             i = target.slice.value
             out += [pad + (f"jac[{i * n + c}] = {v}" if c < n else f"ft[{i}] = {v}") for c, v in sorted(d.items())]
@@ -501,11 +538,9 @@ def _rhs_call(s, tan, keys, derivs) -> list[str]:
         return [ast.unparse(s)]
     gname = derivs.need(g, mask)
     used = [i for i, on in enumerate(mask) if on]
-    base = outs[0]
     parts = [[f"{o}__p{a}" for a in used] for o in outs]
-    lines = [f"{', '.join(outs + [p for row in parts for p in row])} = {gname}({', '.join(map(ast.unparse, call.args))})"]
+    lines = tan.flush() + [f"{', '.join(outs + [p for row in parts for p in row])} = {gname}({', '.join(map(ast.unparse, call.args))})"]
     cols = sorted({c for a in used for c in dargs[a]})
-    del base
     for o, row in zip(outs, parts):
         names = {}
         for c in cols:

@@ -1,0 +1,212 @@
+"""The generated Jacobian (compile/forward.py) against truths made here: an orifice filling a volume
+differentiated by hand, central differences of the rhs on every bundled circuit (every effect
+switched on too), and the integrator's rhs calls a step as a machine grows."""
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hydrolib.api import load_model
+from hydrolib.compile import compiler, csolver, forward
+from hydrolib.errors import HydroWarning
+from hydrolib.solve.simulate import default_t_end, input_table, simulate
+
+ROOT = Path(__file__).resolve().parents[1]
+CIRCUITS = sorted((ROOT / "circuits").glob("*.yaml"))
+
+
+def exact(mod, t, y, th, tab):
+    n = y.size
+    jac, ft = np.zeros(n * n), np.zeros(n)
+    mod.jac_exact(t, y.copy(), th, tab, jac, ft)
+    return jac.reshape(n, n), ft
+
+
+def test_an_orifice_filling_a_volume_has_the_jacobian_worked_out_by_hand():
+    """dp/dt = β/V · Cv · x/(x² + Δp_t²)^¼ with x = p_s − p (eq. 4, 6, 7), so
+    ∂(dp/dt)/∂p = −β/V · Cv · (x²/2 + Δp_t²)/(x² + Δp_t²)^(5/4): in the turbulent region and in
+    the laminar one around p_s."""
+    model, values = load_model(str(ROOT / "circuits" / "orifice_volume.yaml"), {})
+    mod = model.module(compiled=False)
+    th = model.theta(values)
+    tab = input_table(model, th, None)
+    beta, volume, ps, dpt = 1.0e9, 2e-3, 100e5, 0.2e5
+    cv = (10e-3 / 60) / math.sqrt(10e5)
+    assert mod.EXACT_JAC == 1
+    for p in (0.0, 50e5, 99.9e5, 100e5, 100.05e5, 130e5):
+        x = ps - p
+        want = -beta / volume * cv * (0.5 * x * x + dpt * dpt) / (x * x + dpt * dpt) ** 1.25
+        jac, ft = exact(mod, 0.3, np.array([p]), th, tab)
+        assert jac[0, 0] == pytest.approx(want, rel=1e-9)
+        assert ft[0] == 0.0                      # nothing in it depends on time
+
+
+def _differences(mod, t, y, th, tab, j, h):
+    """Column j by central differences, and by the one-sided ones of second order on either side
+    (Fornberg's three-point formulas): on a kink the exact side is one of those."""
+    n = y.size
+    f = {}
+    for k in (-2, -1, 0, 1, 2):
+        out = np.zeros(n)
+        if j < n:
+            yk = y.copy()
+            yk[j] += k * h
+            mod.deriv(t, yk, th, tab, out)
+        else:
+            mod.deriv(t + k * h, y, th, tab, out)
+        f[k] = out
+    cen = (f[1] - f[-1]) / (2 * h)
+    fwd = (-3 * f[0] + 4 * f[1] - f[2]) / (2 * h)
+    bwd = (3 * f[0] - 4 * f[-1] + f[-2]) / (2 * h)
+    noise = 1e3 * np.finfo(float).eps * np.max(np.abs([f[k] for k in f]), axis=0) / h   # rounding
+    return cen, fwd, bwd, noise
+
+
+def _compare(model, mod, t, y, th, tab) -> tuple[int, int, list]:
+    """Entries compared, entries off, and the worst of those. Where the two one-sided differences
+    disagree the point is on a kink (a min, a max, a branch): the exact value must then equal one
+    side's, as forward.py takes the side Python's comparison picks."""
+    n = y.size
+    jac, ft = exact(mod, t, y, th, tab)
+    seen, off = 0, []
+    for j in range(n + 1):
+        scale = max(abs(y[j]), model.layout.typical[j]) if j < n else max(abs(t), 1.0)
+        cen, fwd, bwd, noise = _differences(mod, t, y, th, tab, j, 1e-6 * scale)
+        got = jac[:, j] if j < n else ft
+        for i in range(n):
+            size = max(abs(cen[i]), abs(got[i]), abs(fwd[i]), abs(bwd[i]))
+            if size < max(1e-12, noise[i]):      # zero, as far as the differences can tell
+                continue
+            seen += 1
+            row = np.max(np.abs(jac[i])) if j < n else 0.0
+            kink = abs(fwd[i] - bwd[i]) > 1e-4 * size + noise[i]
+            err = min(abs(got[i] - x) for x in ((fwd[i], bwd[i]) if kink else (cen[i],))) / max(size, 1e-6 * row)
+            err = err if err * size > noise[i] else 0.0
+            if err > 1e-4:
+                off.append((err, model.layout.states[i], model.layout.states[j] if j < n else "t", t))
+    return seen, len(off), off
+
+
+@pytest.mark.parametrize("path", CIRCUITS, ids=lambda p: p.stem)
+def test_the_jacobian_equals_central_differences_on_every_bundled_circuit(path):
+    """At twelve states along each circuit's own run, as declared and with every effect switched
+    on (their code is in the rhs, gated by its switch)."""
+    model, values = load_model(str(path), {})
+    if model.n_states == 0:
+        pytest.skip("no states")
+    mod = model.module(compiled=False)
+    assert mod.EXACT_JAC == 1, "every bundled circuit's rhs is within forward.py's rules"
+    sol = simulate(model, min(2.0, default_t_end(model)), values)
+    th = sol.theta
+    tab = input_table(model, th, None)
+    effects_on = th.copy()
+    for name, k in model.layout.param_index.items():
+        if name.endswith(".on") and not name.startswith("input."):
+            effects_on[k] = 1.0
+    seen = off = 0
+    worst = []
+    for k in np.linspace(1, sol.t.size - 2, 12).astype(int):
+        for theta in (th, effects_on):
+            s, o, w = _compare(model, mod, sol.t[k], sol.y[k].copy(), theta, tab)
+            seen, off, worst = seen + s, off + o, worst + w
+    assert seen > 0
+    assert off == 0, f"{off} of {seen} entries off, worst {max(worst)}"
+
+
+MACHINE = """name: ls_machine_{n}
+fluid: {{bulk_modulus: 1.2e9 Pa, laminar_pressure_drop: 0.2 bar}}
+components:
+  tank: {{type: tank}}
+  pump: {{type: variable_pump, control: load_sensing, displacement: {disp} cm^3/rev, speed: 1500 rpm,
+          margin_pressure: 20 bar, pressure_setting: 280 bar, control_band: 20 bar, initial_fraction: 0}}
+  pump_line: {{type: volume, volume: 0.5 l}}
+  ls_line: {{type: volume, volume: 0.5 l}}
+  ls_bleed: {{type: orifice, nominal_flow: 0.5 l/min, nominal_pressure_drop: 200 bar}}
+  u: {{type: profile, points: [[0 s, 0], [0.5 s, 0], [0.8 s, 0.4], [2 s, 0.4], [2.3 s, 1], [3 s, 1]]}}
+{sections}connections:
+  suction: [tank.t, pump.inlet, ls_bleed.b, {tanks}]
+  gallery: [pump.outlet, pump_line.a, {pumps}]
+  load_sense: [ls_line.a, ls_bleed.a, pump.load_sense, {senses}]
+{nets}  cmd: [u.out, {commands}]
+initial: {{gallery: 20 bar, load_sense: 0 bar}}
+"""
+SECTION = """  valve_{k}: {{type: valve_4_3, compensator: flow_sharing, rated_flow: 40 l/min, rated_pressure_drop: 20 bar}}
+  cyl_{k}: {{type: cylinder, piston_diameter: 100 mm, rod_diameter: 56 mm, stroke: 1 m, piston_dead_volume: 0.4 l,
+            rod_dead_volume: 0.4 l}}
+  load_{k}: {{type: mass, mass: {mass} kg, initial_position: 0.1 m}}
+"""
+
+
+def machine(n: int) -> str:
+    ks = range(n)
+    return MACHINE.format(
+        n=n, disp=50 * n, sections="".join(SECTION.format(k=k, mass=2000 + 4000 * k) for k in ks),
+        tanks=", ".join(f"valve_{k}.T" for k in ks), pumps=", ".join(f"valve_{k}.P" for k in ks),
+        senses=", ".join(f"valve_{k}.LS" for k in ks), commands=", ".join(f"valve_{k}.command" for k in ks),
+        nets="".join(f"  piston_{k}: [valve_{k}.A, cyl_{k}.piston]\n  rod_{k}: [valve_{k}.B, cyl_{k}.rod]\n"
+                     f"  mech_{k}: [cyl_{k}.mech, load_{k}.mech]\n" for k in ks))
+
+
+def test_rhs_calls_a_step_do_not_grow_with_the_machine(tmp_path, monkeypatch):
+    """n functions on one LS pump couple every section through the pump and LS lines: the coloured
+    differences need more calls as sections are added, the generated Jacobian none (a step's six
+    stages and the accepted step's derivative, fewer on a rejected one)."""
+    calls = {}
+    for how in ("differences", "exact"):
+        monkeypatch.setenv("HYDRO_JACOBIAN", how)
+        for n in (2, 6):
+            path = tmp_path / f"machine_{n}.yaml"
+            path.write_text(machine(n))
+            model, values = load_model(str(path), {})
+            st = simulate(model, 3.0, values).stats
+            calls[how, n] = st["rhs_evals"] / (st["steps"] + st["rejected"])
+    assert calls["differences", 6] > 1.3 * calls["differences", 2]        # the colours grow
+    assert calls["exact", 6] == pytest.approx(calls["exact", 2], rel=0.1)
+    assert calls["exact", 6] <= 6.0
+
+
+def test_a_rhs_outside_the_rules_keeps_the_differences_and_says_so_once(monkeypatch):
+    def refuse(*_):
+        raise forward.NotDifferentiable("a kernel called in a while loop's test")
+    monkeypatch.setattr(forward, "jacobian_source", refuse)
+    monkeypatch.setattr(csolver, "_SAID", set())
+    spec_path = str(ROOT / "circuits" / "orifice_volume.yaml")
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        for _ in range(2):
+            from hydrolib.read.circuit import load_circuit
+            source = compiler.compile_circuit(load_circuit(spec_path)).source
+    ours = [w for w in said if issubclass(w.category, HydroWarning)]
+    assert len(ours) == 1 and "taken by differences" in str(ours[0].message) and "while loop" in str(ours[0].message)
+    assert "EXACT_JAC = 0" in source
+
+
+def test_kernel_derivatives_cover_branches_loops_and_nested_kernels():
+    """The forward mode of a kernel with a branch, a loop, a nested kernel call and a power,
+    against its derivatives worked out by hand."""
+    from hydrolib.smooth_laws import signed_sqrt
+
+    def nested(x, a):
+        s = 0.0
+        for i in range(3):
+            s += x * a
+        if x > 1.0:
+            s = s + signed_sqrt(x, 0.1) ** 2.0
+        return s, a * x * x
+
+    derivs = forward.KernelDerivatives([nested, signed_sqrt])
+    name = derivs.need("nested", (True, True))
+    ns = {"math": math, "signed_sqrt": signed_sqrt}
+    exec(derivs.source().replace("@jit\n", ""), ns)
+    for x, a in ((0.5, 2.0), (3.0, 0.7)):
+        s, q, ds_dx, ds_da, dq_dx, dq_da = ns[name](x, a)
+        r = x / (x * x + 0.01) ** 0.25
+        dr = (0.5 * x * x + 0.01) / (x * x + 0.01) ** 1.25
+        assert ds_dx == pytest.approx(3 * a + (2 * r * dr if x > 1.0 else 0.0), rel=1e-12)
+        assert ds_da == pytest.approx(3 * x, rel=1e-12)
+        assert (dq_dx, dq_da) == (pytest.approx(2 * a * x), pytest.approx(x * x))
+        assert (s, q) == nested(x, a)
