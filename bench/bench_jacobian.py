@@ -20,8 +20,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hydrolib.api import load_model  # noqa: E402
-from hydrolib.solve.simulate import simulate, solver_options  # noqa: E402
+from hydrolib.api import load_model
+from hydrolib.solve.simulate import simulate, solver_options
 
 HEAD = """name: ls_machine_{n}
 description: {n} functions on one LS pump (bench)

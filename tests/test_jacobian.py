@@ -201,7 +201,7 @@ def test_kernel_derivatives_cover_branches_loops_and_nested_kernels():
     derivs = forward.KernelDerivatives([nested, signed_sqrt])
     name = derivs.need("nested", (True, True))
     ns = {"math": math, "signed_sqrt": signed_sqrt}
-    exec(derivs.source().replace("@jit\n", ""), ns)
+    exec(derivs.source().replace("@jit\n", ""), ns)   # noqa: S102 - the text forward.py made here
     for x, a in ((0.5, 2.0), (3.0, 0.7)):
         s, q, ds_dx, ds_da, dq_dx, dq_da = ns[name](x, a)
         r = x / (x * x + 0.01) ** 0.25
