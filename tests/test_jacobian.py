@@ -93,8 +93,9 @@ def _compare(model, mod, t, y, th, tab) -> tuple[int, int, list]:
 
 @pytest.mark.parametrize("path", CIRCUITS, ids=lambda p: p.stem)
 def test_the_jacobian_equals_central_differences_on_every_bundled_circuit(path):
-    """At twelve states along each circuit's own run, as declared and with every effect switched
-    on (their code is in the rhs, gated by its switch)."""
+    """At twelve states along each circuit's own run, as declared, with every effect switched on
+    (their code is in the rhs, gated by its switch), and with its inputs driven by data (∂f/∂t
+    through the table's interpolation)."""
     model, values = load_model(str(path), {})
     if model.n_states == 0:
         pytest.skip("no states")
@@ -107,11 +108,19 @@ def test_the_jacobian_equals_central_differences_on_every_bundled_circuit(path):
     for name, k in model.layout.param_index.items():
         if name.endswith(".on") and not name.startswith("input."):
             effects_on[k] = 1.0
+    cases = [(th, tab), (effects_on, tab)]
+    if model.layout.inputs:    # and driven by data: its own run's signals, sampled every 5 ms
+        data = {name: (sol.t[::5], sol[name][::5] * (1.0 + 0.1 * np.sin(sol.t[::5]))) for name in model.layout.inputs}
+        driven = th.copy()
+        for _, flag in model.layout.inputs.values():
+            driven[flag] = 1.0
+        cases.append((driven, input_table(model, driven, data)))
     seen = off = 0
     worst = []
     for k in np.linspace(1, sol.t.size - 2, 12).astype(int):
-        for theta in (th, effects_on):
-            s, o, w = _compare(model, mod, sol.t[k], sol.y[k].copy(), theta, tab)
+        for theta, table in cases:
+            t = sol.t[k] + 0.0013          # between the data's samples
+            s, o, w = _compare(model, mod, t, sol.y[k].copy(), theta, table)
             seen, off, worst = seen + s, off + o, worst + w
     assert seen > 0
     assert off == 0, f"{off} of {seen} entries off, worst {max(worst)}"

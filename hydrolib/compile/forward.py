@@ -488,10 +488,12 @@ def _rhs_block(body, tan, keys, derivs, n, depth=0) -> list[str]:
     pad, out = "    " * depth, []
     for s in body:
         if isinstance(s, ast.If):
-            sides = []
+            sides, outer = [], tan.read
             for branch in (s.body, s.orelse):
                 mine = dict(keys)
+                tan.read = lambda v, mine=mine: mine.get(v, {})     # a branch reads what it assigned
                 sides.append((_rhs_block(branch, tan, mine, derivs, n, depth + 1), mine))
+            tan.read = outer
             merged = {}
             for _, mine in sides:
                 for name, cols in mine.items():
