@@ -28,6 +28,12 @@ def compile_circuit(spec: CircuitSpec, emit: frozenset[str] = frozenset()) -> Co
     """The circuit's one ODE. `emit` ("component.effect") are effects whose code is generated
     although the file does not switch them on (the calibration's sparse terms): the theta layout
     is the same either way, so the two models' thetas are interchangeable."""
+    from . import SYNTAX
+    with SYNTAX:
+        return _compile(spec, emit)
+
+
+def _compile(spec: CircuitSpec, emit: frozenset[str]) -> CompiledModel:
     nets = check_structure(spec)
     layout = lay_out(spec, nets)
     e = Emitter(spec, nets, layout, emit=frozenset(emit))

@@ -86,6 +86,12 @@ def c_source(source: str, n_states: int, n_rec: int) -> str:
         translate_integrator(template, source) + "\n" + _TEMPLATE.read_text()
 
 
+def _translated(source: str, n_states: int, n_rec: int) -> str:
+    from . import SYNTAX
+    with SYNTAX:     # the translator reads syntax trees (compile/__init__.py)
+        return c_source(source, n_states, n_rec)
+
+
 def build(text, cc: str, stem: str = "hydro_c", key: str | None = None) -> Path:
     """Compile C text into a shared library, or find it in the cache; its path. `text` may be a
     callable that makes the text, and `key` what names it instead: a cached library then costs no
@@ -222,7 +228,7 @@ def load(source: str, n_states: int, n_rec: int) -> CModule | None:
         key = "\n".join([source, str(n_states), str(n_rec), _TEMPLATE.read_text(),
                          _TABLEAU.read_text(), *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")),
                          here.read_text()])
-        lib = build(lambda: c_source(source, n_states, n_rec), cc, key=key)
+        lib = build(lambda: _translated(source, n_states, n_rec), cc, key=key)
         return CModule(lib, n_states, n_rec)
     except Refused as exc:           # said once, with the reason: the run is slower, never silently
         _say_once(f"the C fast path is not taken ({exc}); numba runs this circuit")

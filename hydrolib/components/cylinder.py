@@ -309,15 +309,22 @@ class Cylinder(Component):
         v = sol[f"{self.name}.velocity"]
         v0 = self.values["friction_velocity"]
         c = [value(n) for n, _ in FRICTION_TERMS]
-        moving = v[np.abs(v) > v0]
+        # every speed the run passes through on its way to its extremes, the transition band
+        # below v0 too (there the law's static part is |d(v)|·F_s): a shape the samples straddle
+        # (a breakaway below 1 mm/s) is judged where it acts
+        grid = [sign * np.geomspace(1e-3 * v0, top, 80) for sign in (1.0, -1.0)
+                for top in [float(np.max(sign * v, initial=0.0))] if top > 1e-3 * v0]
+        moving = np.concatenate([v[np.abs(v) > v0], *grid])
         if moving.size == 0:
             return ""
         p = 0.0   # the pressure shapes at zero pressure: the least friction they give
-        g = np.array([friction_terms(x, self._direction(x), p, p, c, 0) for x in moving]) * np.sign(moving)
-        worst = int(np.argmin(g))
-        if self.values["static_friction"] + g[worst] < 0:
+        d = np.array([self._direction(x) for x in moving])
+        g = np.array([friction_terms(x, dx, p, p, c, 0) for x, dx in zip(moving, d)]) * np.sign(moving)
+        along = self.values["static_friction"] * np.abs(d) + g      # the friction against the motion [N]
+        worst = int(np.argmin(along))
+        if along[worst] < -1e-9 * max(1.0, self.values["static_friction"]):
             return (f"the friction would push along the motion at {moving[worst]:.3g} m/s "
-                    f"({self.values['static_friction'] + g[worst]:.3g} N)")
+                    f"({along[worst]:.3g} N)")
         return ""
 
     def check(self, sol) -> list[str]:

@@ -112,19 +112,31 @@ class SparseStage:
         # bypass of the CBV: the same flow wherever the valve is shut)
         ranked = sorted(sums, key=lambda x: x[0])
         best = [x for x in ranked if x[0] - ranked[0][0] < RIVAL][:SUMS]
-        refits = _each(lambda x: self._refit_sum(*x[3:], n_eff), best, self.runner.workers)
+        refits, out = self._refits(best, n_eff)
+        if all(out) and len(best[0][6]) > 1:
+            # every sum is out: the first without each of its shapes in turn (the one that made it
+            # unphysical, a breakaway of -98 kN below 1 mm/s beside the drag it was fitted with)
+            x = best[0]
+            fewer = [(*x[:6], [p for p in x[6] if p is not q]) for q in x[6]]
+            more, out_more = self._refits(fewer, n_eff)
+            best, refits, out = best + fewer, refits + more, out + out_more
         sums_ = [self._sum_trial(x, refit, current_bic, n_eff, rnd) for x, refit in zip(best, refits)]
-        k = 0 if min(t.bic for t in sums_) > sums_[0].bic - RIVAL else min(range(len(sums_)), key=lambda i: sums_[i].bic)
+        # a sum at a bound or unphysical on this run (a friction pushing along the motion) is out,
+        # and the next one is judged; where all are, the first is reported as refused
+        keep = [i for i in range(len(sums_)) if not out[i]] or [0]
+        first = keep[0]
+        k = first if min(sums_[i].bic for i in keep) > sums_[first].bic - RIVAL else \
+            min(keep, key=lambda i: sums_[i].bic)
         trial = sums_[k]
         (r, res, chosen), (_, comp, eff, model, th, base, _) = refits[k], best[k]
         cand = trial.candidate
         seen = {tuple(p.name for p in cand.params)}
-        for t in sums_:
+        for i, t in enumerate(sums_):
             shapes = tuple(p.name for p in t.candidate.params)
-            if shapes not in seen and abs(t.bic - trial.bic) < RIVAL:
+            if shapes not in seen and not out[i] and abs(t.bic - trial.bic) < RIVAL:
                 seen.add(shapes)
                 trial.rivals.append(t)
-        trial.at_bound = at_bound(r, len(base)) or self._implausible(comp, eff, model, res.theta(r.values))
+        trial.at_bound = out[k]
         trial.sparse = True
         trial.before = (self.after_.preds, self.theta_after_.copy(), res.theta(r.values))   # for its figure
         self.trials_.append(trial)
@@ -141,6 +153,14 @@ class SparseStage:
         self.model, self.after_, self.theta_after_ = model, r, res.theta(r.values)
         self.term_ = trial
         self._drop_stand_ins(res, n_eff)
+
+    def _refits(self, sums, n_eff) -> tuple[list, list]:
+        """Each sum refitted with the simulation, and why each is out ("" where it is not): at a
+        bound, or unphysical on this run (the component's `implausible`)."""
+        refits = _each(lambda x: self._refit_sum(*x[3:], n_eff), sums, self.runner.workers)
+        out = [at_bound(r, len(x[5])) or self._implausible(x[1], x[2], x[3], res.theta(r.values))
+               for x, (r, res, _) in zip(sums, refits)]
+        return refits, out
 
     def _drop_stand_ins(self, res, n_eff) -> None:
         """Backward steps once a sum of shapes is taken: a catalogue effect taken in an earlier round
