@@ -6,6 +6,7 @@ Read from the source with ast, so that a new special case fails here before it s
 - the module graph of hydrolib, imports inside functions counted, has no cycle.
 """
 import ast
+import re
 
 import pytest
 from pathlib import Path
@@ -132,7 +133,7 @@ def test_the_folders_are_the_stages_and_no_stage_imports_a_later_one():
     assert not late, late
     # beside the stages: the entry points, and the leaves every stage and component may use
     entries, leaves = {"api", "loading"}, {"component", "errors", "units", "rules", "smooth_laws", "design_rules",
-                                           "jsonio", "figure_canvas", "cache", "folder_lock", "kernel_subset"}
+                                           "jsonio", "figure_canvas", "cache", "folder_lock", "kernel_subset", "expr"}
     top = {m.split(".")[1] for m in files if m.count(".") == 1 and (LIBRARY / f"{m.split('.')[1]}.py").exists()}
     assert top <= entries | leaves, sorted(top - entries - leaves)
     above = [f"{m} imports {n}" for m in files if m.count(".") == 1 and m.split(".")[1] in leaves
@@ -268,8 +269,41 @@ def test_no_component_module_imports_the_solve_or_results_stage():
     assert late == [], late
 
 
+CODE_IN_TEXT = re.compile(r"(^|\s|\()[-+*/](\s|$|\()|[-+*/]\s*$|\w\(")
+
+
+def _arithmetic_in_text(tree) -> list[int]:
+    """Lines of f-strings inside a function that takes the emitter (`e`) whose text is code: an
+    operator between its values, or a call written round one. A name (f"flow_{k}") and a message
+    (anything raised or passed to an error) are not."""
+    out = []
+    for f in ast.walk(tree):
+        if not (isinstance(f, ast.FunctionDef) and "e" in [a.arg for a in f.args.args]):
+            continue
+        said = {id(n) for r in ast.walk(f) if isinstance(r, ast.Raise) for n in ast.walk(r)}
+        for n in ast.walk(f):
+            if isinstance(n, ast.JoinedStr) and id(n) not in said and \
+                    any(isinstance(v, ast.FormattedValue) for v in n.values):
+                text = "".join(v.value if isinstance(v, ast.Constant) else " x " for v in n.values)
+                if CODE_IN_TEXT.search(text):
+                    out.append(n.lineno)
+    return out
+
+
+def test_no_component_writes_arithmetic_into_text():
+    """emit builds expressions (hydrolib/expr.py): every backend, the Jacobian's pattern and its
+    exact values read one syntax tree, and no text pasted into text changes a meaning."""
+    found = [f"{p.name}:{line}" for p in sorted((LIBRARY / "components").glob("*.py"))
+             for line in _arithmetic_in_text(ast.parse(p.read_text()))]
+    assert found == [], found
+
+
 def test_the_contract_guards_can_fail():
     """The name count reads every kind of binding (the old base class had 47 public names)."""
     src = ("class Component:\n    type = ''\n    ports: tuple = ()\n    def symbol(self, pen): pass\n"
            "    @classmethod\n    def port(cls, name): pass\n    def _private(self): pass\n")
     assert _class_names(ast.parse(src), "Component") == ["symbol", "port", "ports", "type"]
+    emit = ("def emit(self, e):\n    e.flow('a', f'-{q}')\n    e.volume('a', f'{v} * (1.0 - {on})')\n"
+            "    e.deriv(f'flow_{k}', q)\n    e.flow('b', f'max({a}, {b})')\n"
+            "    raise HydroError(f'net {n} - {m}')\n")
+    assert _arithmetic_in_text(ast.parse(emit)) == [2, 3, 5]

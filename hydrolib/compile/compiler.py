@@ -5,6 +5,7 @@ dp/dt = β_eff(p)/ΣV · ΣQ (eq. 7, 10-11). Components only see names; this mod
 """
 from __future__ import annotations
 
+import ast
 import inspect
 import textwrap
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ from ..errors import HydroError
 from ..smooth_laws import clip01, follow_band, metered_flow, pwl, sat, signed_sqrt, table_bracket, table_lerp
 from .model import CompiledModel, Layout
 from .error_weights import error_weights_source
+from ..expr import Expr
 from .names import annotate, index_names
 from .powers import power_records
 from .sparsity import jacobian_pattern, lu_kernels, structure_source
@@ -267,9 +269,9 @@ class Emitter:
         # temperature): fluid parameter -> the factor that scales it
         self.fluid_factors = self.spec.fluid.emit_prelude(self)
 
-    def fluid_th(self, param) -> str:
+    def fluid_th(self, param) -> Expr:
         """A fluid parameter's theta read as the file gives it (not at the oil's temperature)."""
-        return f"th[{self.layout.param_index[f'fluid.{param}']}]"
+        return Expr.item("th", self.layout.param_index[f"fluid.{param}"])
 
     def use(self, fn) -> None:
         """A kernel the generated code calls by name in a line written as text."""
@@ -290,17 +292,23 @@ class Emitter:
     def net_of(self, port) -> str:
         return self._net(port).name
 
-    def th(self, param) -> str:
+    def th(self, param) -> Expr:
         """A parameter's theta read; one that follows another (Param.default a name) reads that one,
         so a fit or an optimisation of the other moves both."""
-        return f"th[{self.layout.param_index[f'{self.comp.name}.{follows(self.comp, param)}']}]"
+        return Expr.item("th", self.layout.param_index[f"{self.comp.name}.{follows(self.comp, param)}"])
 
-    def on(self, effect) -> str:
-        return f"th[{self.layout.param_index[f'{self.comp.name}.{effect}.on']}]"
+    def on(self, effect) -> Expr:
+        """An effect's switch, 1.0 on and 0.0 off: a term multiplied by it is gated (sparsity.py
+        keeps what it reads apart, so a dormant effect costs the Jacobian nothing)."""
+        return Expr.item("th", self.layout.param_index[f"{self.comp.name}.{effect}.on"])
 
-    def index(self, param) -> str:
+    def gated(self, effect, term) -> Expr:
+        """term while the effect is on, 0 while it is off: on × term."""
+        return self.on(effect) * term
+
+    def index(self, param) -> Expr:
         """A parameter's theta index, for a kernel that reads several in a row from th."""
-        return str(self.layout.param_index[f"{self.comp.name}.{param}"])
+        return Expr(ast.Constant(self.layout.param_index[f"{self.comp.name}.{param}"]))
 
     def emits(self, effect) -> bool:
         """Whether an effect that costs time when off generates code: switched on in the file, or asked for."""
@@ -311,16 +319,16 @@ class Emitter:
         a, n = self.layout.tables[f"{self.comp.name}.{name}"]
         return "th", str(a), str(n)
 
-    def fluid(self, param) -> str:
+    def fluid(self, param) -> Expr:
         """A fluid parameter (bulk_modulus, density, ...) as a theta read, at the oil's temperature."""
         factor = self.fluid_factors.get(param)
-        return f"({self.fluid_th(param)} * {factor})" if factor else self.fluid_th(param)
+        return self.fluid_th(param) * Expr.name(factor) if factor else self.fluid_th(param)
 
-    def dp_t(self) -> str:
+    def dp_t(self) -> Expr:
         return self.fluid("laminar_pressure_drop")
 
-    def state(self, name) -> str:
-        return f"y[{self.layout.state_index[f'{self.comp.name}.{name}']}]"
+    def state(self, name) -> Expr:
+        return Expr.item("y", self.layout.state_index[f"{self.comp.name}.{name}"])
 
     def deriv(self, name, expr) -> None:
         self.lines.append(f"dy[{self.layout.state_index[f'{self.comp.name}.{name}']}] = {expr}")
@@ -332,21 +340,30 @@ class Emitter:
         self.names[base] = k + 1
         return base if k == 0 else f"{base}{k + 1}"
 
-    def local(self, hint, expr) -> str:
+    def assign(self, names: tuple[str, ...], expr) -> None:
+        """names = expr (a kernel's tuple, named by the caller)."""
+        self.lines.append(f"{', '.join(names)} = {expr}")
+
+    def local(self, hint, expr) -> Expr:
         var = self._name(hint)
         self.lines.append(f"{var} = {expr}")
-        return var
+        return Expr.name(var)
 
     def call(self, fn, *args, n=1):
+        """outs = fn(args): a kernel's value(s) as locals (one, or a list of n)."""
         if fn not in self.kernels:
             self.kernels.append(fn)
         base = self._name(fn.__name__)
         outs = [base] if n == 1 else [f"{base}_{i}" for i in range(n)]
         self.lines.append(f"{', '.join(outs)} = {fn.__name__}({', '.join(map(str, args))})")
-        return outs[0] if n == 1 else outs
+        return Expr.name(outs[0]) if n == 1 else [Expr.name(o) for o in outs]
 
-    def p(self, port) -> str:
-        return f"p_{self.ids[self._net(port).name]}"
+    def p(self, port) -> Expr:
+        return Expr.name(f"p_{self.ids[self._net(port).name]}")
+
+    def inflow(self, port) -> Expr:
+        """Everything the components emitted so far flows into the net at port, as one sum."""
+        return Expr.text(" + ".join(self.flows.get(self._net(port).name, ["0.0"])))
 
     def set_pressure(self, port, expr) -> None:
         self.lines.append(f"{self.p(port)} = {expr}")
@@ -362,9 +379,9 @@ class Emitter:
     def connected(self, port) -> bool:
         return self._net(port) is not None
 
-    def sig_in(self, port) -> str | None:
+    def sig_in(self, port) -> Expr | None:
         net = self._net(port)
-        return f"sig_{self.ids[net.name]}" if net else None
+        return Expr.name(f"sig_{self.ids[net.name]}") if net else None
 
     def sig_out(self, port, expr) -> None:
         net = self._net(port)
@@ -378,9 +395,9 @@ class Emitter:
         row, flag = self.layout.inputs[net.input]
         return f"table_lerp(tab, {row}, tab_lo, tab_w) if th[{flag}] > 0.5 else {expr}"
 
-    def motion(self, port) -> tuple[str, str]:
+    def motion(self, port) -> tuple[Expr, Expr]:
         i = self.ids[self._net(port).name]
-        return f"s_{i}", f"v_{i}"
+        return Expr.name(f"s_{i}"), Expr.name(f"v_{i}")
 
     def set_motion(self, port, s, v) -> None:
         ms, mv = self.motion(port)
@@ -391,14 +408,14 @@ class Emitter:
         self.forces.setdefault(net.name, []).append(str(expr))
         self.delivered.setdefault((self.comp.name, port), []).append(f"{self.motion(port)[1]} * ({expr})")
 
-    def total_force(self, port) -> str:
-        return " + ".join(self.forces.get(self._net(port).name, ["0.0"]))
+    def total_force(self, port) -> Expr:
+        return Expr.text(" + ".join(self.forces.get(self._net(port).name, ["0.0"])))
 
     def record(self, name, expr, quantity) -> None:
         k = self.layout.add_record(f"{self.comp.name}.{name}", quantity)
         self.lines.append(f"rec[{k}] = {expr}")
 
-    def beta(self, p) -> str:
+    def beta(self, p) -> Expr:
         """β_eff at pressure p (eq. 7 with the fluid's effects), as the fluid writes it."""
         return self.spec.fluid.bulk_modulus_at(self, p)
 

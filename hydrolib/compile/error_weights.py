@@ -1,6 +1,7 @@
 """The integrator's error weights (solve/rodas.py's error_norm): what each state stores per unit."""
 from __future__ import annotations
 
+from ..expr import Expr
 from .names import annotate, index_names
 
 
@@ -15,6 +16,6 @@ def error_weights_source(spec, e) -> list[str]:
     beta = e.fluid_th("bulk_modulus")
     for k, q in enumerate(e.layout.state_quantity):
         if q == "pressure":
-            stiff = spec.fluid.bulk_modulus_at(e, f"y[{k}]").replace(e.fluid("bulk_modulus"), beta, 1)
+            stiff = spec.fluid.bulk_modulus_at(e, Expr.item("y", k), bulk=beta)
             lines.append("    " + annotate(f"w[{k}] = {beta} / {stiff}", index_names(e.layout)))
     return lines + [""]

@@ -3,6 +3,7 @@ limiter and a PID with anti-windup. Values are SI (a pressure signal in Pa)."""
 import math
 
 from ..component import SIGNAL, Component, Param, Port, register, state
+from ..expr import fn
 
 
 def _out(doc="the output"):
@@ -85,7 +86,7 @@ class Gain(Component):
     params = (Param("gain", "any", 1.0, "gain k", -1e12, 1e12),)
 
     def emit(self, e):
-        e.sig_out("out", f"{e.th('gain')} * {e.sig_in('in')}")
+        e.sig_out("out", e.th("gain") * e.sig_in("in"))
 
 
 @register
@@ -97,7 +98,7 @@ class Sum(Component):
               Param("gain_b", "dimensionless", 1.0, "gain on b", -1e12, 1e12))
 
     def emit(self, e):
-        e.sig_out("out", f"{e.th('gain_a')} * {e.sig_in('a')} + {e.th('gain_b')} * {e.sig_in('b')}")
+        e.sig_out("out", e.th("gain_a") * e.sig_in("a") + e.th("gain_b") * e.sig_in("b"))
 
 
 @register
@@ -112,7 +113,7 @@ class Saturation(Component):
         return [("upper", "upper must exceed lower")] if lo is not None and hi is not None and not hi > lo else []
 
     def emit(self, e):
-        e.sig_out("out", f"min({e.th('upper')}, max({e.th('lower')}, {e.sig_in('in')}))")
+        e.sig_out("out", fn.min(e.th("upper"), fn.max(e.th("lower"), e.sig_in("in"))))
 
 
 @register
@@ -128,7 +129,7 @@ class Integrator(Component):
         e.sig_out("out", e.state("value"))
 
     def emit_dynamics(self, e):
-        e.deriv("value", f"{e.th('gain')} * {e.sig_in('in')}")
+        e.deriv("value", e.th("gain") * e.sig_in("in"))
 
     def initial(self, value):
         return {"value": value("initial")}
@@ -150,7 +151,7 @@ class RateLimiter(Component):
 
     def emit_dynamics(self, e):
         r = e.th("rate")
-        e.deriv("value", f"min({r}, max(-{r}, ({e.sig_in('in')} - {e.state('value')}) / {e.th('tracking_time')}))")
+        e.deriv("value", fn.min(r, fn.max(-r, (e.sig_in("in") - e.state("value")) / e.th("tracking_time"))))
 
 
 @register
@@ -170,7 +171,7 @@ class PID(Component):
         return [("upper", "upper must exceed lower")] if lo is not None and hi is not None and not hi > lo else []
 
     def emit(self, e):
-        err = e.local("error", f"{e.sig_in('reference')} - {e.sig_in('measurement')}")
+        err = e.local("error", e.sig_in("reference") - e.sig_in("measurement"))
         u, d_int, d_der = e.call(pid_output, err, e.state("integral"), e.state("derivative"), e.th("kp"), e.th("ki"),
                                  e.th("kd"), e.th("derivative_time"), e.th("lower"), e.th("upper"), n=3)
         e.sig_out("out", u)

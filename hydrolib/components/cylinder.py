@@ -215,33 +215,33 @@ class Cylinder(Component):
         a_p, phi, v1, v2 = e.call(cylinder_chambers, s, e.th("piston_diameter"), e.th("rod_diameter"),
                                   e.th("stroke"), e.th("piston_dead_volume"), e.th("rod_dead_volume"), n=4)
         p_a, p_b = e.p("piston"), e.p("rod")
-        q_leak = e.local("q_leak", f"{e.on('leakage')} * {e.th('leakage.coefficient')} * ({p_a} - {p_b})")
+        q_leak = e.local("q_leak", e.gated("leakage", e.th("leakage.coefficient")) * (p_a - p_b))
         if e.emits("leakage_terms"):   # only a circuit that uses the sum carries its code
-            terms = e.call(leakage_terms, f"{p_a} - {p_b}", v, e.th("friction_velocity"), "th",
+            terms = e.call(leakage_terms, p_a - p_b, v, e.th("friction_velocity"), "th",
                            e.index("leakage_terms.laminar"))
-            q_leak = e.local("q_terms", f"{q_leak} + {e.on('leakage_terms')} * {terms}")
+            q_leak = e.local("q_terms", q_leak + e.gated("leakage_terms", terms))
         e.volume("piston", v1)
         e.volume("rod", v2)
-        e.flow("piston", f"-{a_p} * {v} - {q_leak}")
-        e.flow("rod", f"{phi} * {a_p} * {v} + {q_leak}")
+        e.flow("piston", -a_p * v - q_leak)
+        e.flow("rod", phi * a_p * v + q_leak)
         d = e.call(friction_direction, v, e.th("friction_velocity"), repr(self._smooth()))
         f = e.call(cylinder_force, p_a, p_b, s, v, a_p, phi, e.th("stroke"), e.th("static_friction"),
                    e.th("pressure_friction"), d, e.th("end_stop_stiffness"), e.th("end_stop_damping"))
         for effect, term in (   # each friction effect its own kernel, 0 while it is off
-                ("viscous_friction", f"{e.on('viscous_friction')} * {e.th('viscous_friction.coefficient')} * {v}"),
+                ("viscous_friction", e.gated("viscous_friction", e.th("viscous_friction.coefficient")) * v),
                 ("pressure_friction", e.call(load_friction, e.on("pressure_friction"), p_a, p_b, a_p, phi, d,
                                              e.th("pressure_friction.coefficient"))),
                 ("stribeck", e.call(stribeck_friction, e.on("stribeck"), v, d, e.th("stribeck.breakaway"),
                                     e.th("stribeck.speed"))),
                 ("direction_friction", e.call(direction_friction, e.on("direction_friction"), d,
                                               e.th("direction_friction.difference")))):
-            f = e.local(f"f_{effect}", f"{f} - {term}")
+            f = e.local(f"f_{effect}", f - term)
         law = e.call(pressure_law_friction, e.on("pressure_law"), p_a, p_b, a_p, phi, d,
                      e.th("pressure_law.coefficient"), e.th("pressure_law.exponent"))
-        f = e.local("f_law", f"{f} - {law}")
+        f = e.local("f_law", f - law)
         if e.emits("friction_terms"):   # only a circuit that uses the sum carries its code
             terms = e.call(friction_terms, v, d, p_a, p_b, "th", e.index("friction_terms.coulomb"))
-            f = e.local("f_terms", f"{f} - {e.on('friction_terms')} * {terms}")
+            f = e.local("f_terms", f - e.gated("friction_terms", terms))
         e.force("mech", f)
         e.sig_out("position", s)
         e.sig_out("force", f)

@@ -3,6 +3,7 @@ the oil's temperature."""
 import math
 
 from ..component import Component, Effect, Param, register
+from ..expr import fn
 
 P_ATM = 1e5
 
@@ -108,21 +109,22 @@ class Fluid(Component):
             return {}
         e.use(walther_viscosity)
         e.use(temperature_factors)
-        args = ", ".join(e.fluid_th(n) for n in (
+        args = [e.fluid_th(n) for n in (
             "temperature.on", "temperature.temperature", "temperature.reference_temperature",
-            "temperature.bulk_modulus_coefficient", "temperature.viscosity", "temperature.viscosity_100"))
-        e.lines += ["# the oil at its temperature (fluid effect `temperature`)",
-                    f"beta_factor, dpt_factor = temperature_factors({args})"]
+            "temperature.bulk_modulus_coefficient", "temperature.viscosity", "temperature.viscosity_100")]
+        e.lines.append("# the oil at its temperature (fluid effect `temperature`)")
+        e.assign(("beta_factor", "dpt_factor"), fn.kernel("temperature_factors", *args))
         return {"bulk_modulus": "beta_factor", "laminar_pressure_drop": "dpt_factor"}
 
-    def bulk_modulus_at(self, e, p: str) -> str:
-        """β_eff at the pressure p (code), with entrained air and cavitation (eq. 7)."""
+    def bulk_modulus_at(self, e, p, bulk=None):
+        """β_eff at the pressure p (an expression), with entrained air and cavitation (eq. 7), of
+        a liquid whose modulus is `bulk` (by default the oil's at its temperature)."""
         e.use(effective_bulk_modulus)
-        args = ", ".join([e.fluid("bulk_modulus")] + [e.fluid_th(n) for n in (
+        args = [e.fluid("bulk_modulus") if bulk is None else bulk] + [e.fluid_th(n) for n in (
             "entrained_air.on", "entrained_air.air_fraction", "entrained_air.polytropic_exponent", "cavitation.on",
             "cavitation.vapour_pressure", "cavitation.width", "cavitation.saturation_pressure",
-            "cavitation.released_fraction")])
-        return f"effective_bulk_modulus({p}, {args})"
+            "cavitation.released_fraction")]
+        return fn.kernel("effective_bulk_modulus", p, *args)
 
     def validate(self):
         if "temperature" in self.effects_on and self.values.get("temperature.viscosity_100", 0) >= \

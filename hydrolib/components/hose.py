@@ -9,6 +9,7 @@ the ends put V/(2N) into the nets at a and b. A wave runs at c = √(β/ρ); a l
 held at a rings first at c/(4L) (the quarter-wave organ pipe), which N segments approach as 1/N².
 """
 from ..component import HYDRAULIC, Component, Param, Port, State, register
+from ..expr import fn
 from ..design_rules import laminar_line_drop
 from ..rules import Result
 
@@ -76,24 +77,23 @@ class TransmissionLine(Component):
 
     def emit(self, e):
         n = int(self.values["segments"])
-        area = e.local("area", f"0.7853981633974483 * {e.th('inner_diameter')} * {e.th('inner_diameter')}")
-        dl = e.local("dl", f"{e.th('length')} / {n}.0")
+        area = e.local("area", 0.7853981633974483 * e.th("inner_diameter") * e.th("inner_diameter"))
+        dl = e.local("dl", e.th("length") / float(n))
         rho = e.fluid("density")
-        inertance = e.local("inertance", f"{rho} * {dl} / {area}")
+        inertance = e.local("inertance", rho * dl / area)
         # Hagen-Poiseuille, R = 128 μ dl / (π d⁴) = 8π ρ ν dl / A²
-        friction = e.local("friction", f"25.132741228718345 * {rho} * {e.th('kinematic_viscosity')} * {dl} / "
-                                       f"({area} * {area})")
-        node = e.local("node_volume", f"{area} * {dl}")
-        e.volume("a", f"0.5 * {node}")
-        e.volume("b", f"0.5 * {node}")
+        friction = e.local("friction", 25.132741228718345 * rho * e.th("kinematic_viscosity") * dl / (area * area))
+        node = e.local("node_volume", area * dl)
+        e.volume("a", 0.5 * node)
+        e.volume("b", 0.5 * node)
         pressures = [e.p("a"), *(e.state(f"p_{k}") for k in range(1, n)), e.p("b")]
         for k in range(n):
             q = e.state(f"flow_{k}")
-            e.deriv(f"flow_{k}", f"({pressures[k]} - {pressures[k + 1]} - {friction} * {q}) / {inertance}")
+            e.deriv(f"flow_{k}", (pressures[k] - pressures[k + 1] - friction * q) / inertance)
         for k in range(1, n):
             p = pressures[k]
-            e.deriv(f"p_{k}", f"{e.beta(p)} / {node} * ({e.state(f'flow_{k - 1}')} - {e.state(f'flow_{k}')})")
-        e.flow("a", f"-{e.state('flow_0')}")
+            e.deriv(f"p_{k}", e.beta(p) / node * (e.state(f"flow_{k - 1}") - e.state(f"flow_{k}")))
+        e.flow("a", -e.state("flow_0"))
         e.flow("b", e.state(f"flow_{n - 1}"))
         e.record("flow_a", e.state("flow_0"), "flow")
         e.record("flow_b", e.state(f"flow_{n - 1}"), "flow")

@@ -56,7 +56,7 @@ class LuGreFriction(Component):
         dz = e.call(lugre_rates, z, v, e.th("coulomb_force"), e.th("static_force"), e.th("stribeck_speed"),
                     e.th("bristle_stiffness"))
         e.deriv("bristle", dz)
-        f = e.local("force", f"-({e.th('bristle_stiffness')} * {z} + {e.th('bristle_damping')} * {dz} + "
-                             f"{e.th('viscous_friction')} * {v})")
+        f = e.local("force", -(e.th("bristle_stiffness") * z + e.th("bristle_damping") * dz +
+                               e.th("viscous_friction") * v))
         e.force("mech", f)
         e.record("force", f, "force")

@@ -2,6 +2,7 @@
 import math
 
 from ..component import MECHANICAL, SIGNAL, Component, Param, Port, register, state
+from ..expr import fn
 from ..rules import Result
 
 G = 9.81
@@ -52,7 +53,7 @@ class Boom(Component):
         theta, omega = e.state("angle"), e.state("angular_velocity")
         s, r = e.call(boom_kinematics, theta, e.th("base_x"), e.th("base_y"), e.th("rod_eye_distance"),
                       e.th("min_length"), n=2)
-        v = e.local("v", f"{r} * {omega}")
+        v = e.local("v", r * omega)
         e.set_motion("mech", s, v)
         self._r = r
         e.record("moment_arm", r, "length")
@@ -156,7 +157,7 @@ class Mass(Component):
 
     def emit_dynamics(self, e):
         e.deriv("position", e.state("velocity"))
-        g = f"{e.th('gravity')} * math.sin({e.th('incline')})"
+        g = e.th("gravity") * fn.math("sin", e.th("incline"))
         e.deriv("velocity", e.call(mass_acceleration, e.total_force("mech"), e.th("mass"), g))
 
     def initial(self, value):
@@ -195,7 +196,7 @@ class MotionSource(Component):
         k = e.th("orientation")
         s = e.sig_in("position") or e.th("position")
         v = e.sig_in("velocity") or e.th("velocity")
-        e.set_motion("mech", f"{e.th('offset')} + {k} * {s}", f"{k} * {v}")
+        e.set_motion("mech", e.th("offset") + k * s, k * v)
 
 
 @register
@@ -236,7 +237,7 @@ class Spring(Component):
 
     def emit(self, e):
         s, _ = e.motion("mech")
-        f = e.local("force", f"-{e.th('stiffness')} * ({s} - {e.th('free_position')})")
+        f = e.local("force", -e.th("stiffness") * (s - e.th("free_position")))
         e.force("mech", f)
         e.record("force", f, "force")
 
@@ -256,7 +257,7 @@ class Damper(Component):
 
     def emit(self, e):
         _, v = e.motion("mech")
-        f = e.local("force", f"-{e.th('damping')} * {v}")
+        f = e.local("force", -e.th("damping") * v)
         e.force("mech", f)
         e.record("force", f, "force")
 

@@ -3,6 +3,7 @@ and the pressure-compensated flow-control valve."""
 import math
 
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, register, state
+from ..expr import fn
 from ..smooth_laws import clip01, signed_sqrt
 from ..errors import HydroError
 
@@ -60,17 +61,17 @@ class Line(Component):
 
     def emit(self, e):
         on = e.on("resistance")
-        e.volume("a", f"{e.th('volume')} * (1.0 - 0.5 * {on})")
-        e.set_pressure("b", f"{on} * {e.state('end_pressure')} + (1.0 - {on}) * {e.p('a')}")
+        e.volume("a", e.th("volume") * (1.0 - 0.5 * on))
+        e.set_pressure("b", on * e.state("end_pressure") + (1.0 - on) * e.p("a"))
 
     def emit_dynamics(self, e):
         on, net_b = e.on("resistance"), e.net_of("b")
         if e.volumes.get(net_b):
             raise HydroError(f"net '{net_b}' is set by line '{self.name}': move its volume into the line")
-        into_b = " + ".join(e.flows.get(net_b, ["0.0"]))
-        q = e.local("q_line", f"{on} * ({e.p('a')} - {e.p('b')}) / max({e.th('resistance.coefficient')}, 1.0)")
-        e.flow("a", f"(1.0 - {on}) * ({into_b}) - {q}")
-        e.deriv("end_pressure", f"{on} * {e.beta(e.p('b'))} / (0.5 * {e.th('volume')}) * ({q} + {into_b})")
+        into_b = e.inflow("b")
+        q = e.local("q_line", on * (e.p("a") - e.p("b")) / fn.max(e.th("resistance.coefficient"), 1.0))
+        e.flow("a", (1.0 - on) * into_b - q)
+        e.deriv("end_pressure", on * e.beta(e.p("b")) / (0.5 * e.th("volume")) * (q + into_b))
         e.record("flow", q, "flow")
 
 
@@ -96,7 +97,7 @@ class Orifice(Component):
 
     def emit(self, e):
         q = e.call(orifice_flow, e.p("a"), e.p("b"), e.th("flow_coefficient"), e.dp_t())
-        e.flow("a", f"-{q}")
+        e.flow("a", -q)
         e.flow("b", q)
         e.record("flow", q, "flow")
 
@@ -138,8 +139,8 @@ class FlowControlValve(Component):
         pen.rect(-0.42, -0.32, 0.84, 0.64)
 
     def emit(self, e):
-        q = e.call(flow_control_flow, e.p("inlet"), e.p("outlet"), e.sig_in("command") or "1.0",
+        q = e.call(flow_control_flow, e.p("inlet"), e.p("outlet"), e.sig_in("command") or 1.0,
                    e.th("flow_setting"), e.th("compensator_pressure"), e.dp_t())
-        e.flow("inlet", f"-{q}")
+        e.flow("inlet", -q)
         e.flow("outlet", q)
         e.record("flow", q, "flow")

@@ -125,7 +125,7 @@ class HydraulicMotor(Component):
         _, omega = e.motion("shaft")
         q, torque = e.call(motor_flow_torque, e.p("A"), e.p("B"), omega, e.th("displacement"),
                            e.th("hydromechanical_efficiency"), e.th("leakage_coefficient"), e.th("friction_speed"), n=2)
-        e.flow("A", f"-{q}")
+        e.flow("A", -q)
         e.flow("B", q)
         e.force("shaft", torque)
         e.record("flow", q, "flow")
@@ -188,14 +188,14 @@ class Pump(Component):
 
     def emit(self, e):
         n = pump_speed(e, self)
-        q = e.local("q", f"{e.th('volumetric_efficiency')} * {e.th('displacement')} * {n}")
-        e.flow("inlet", f"-{q}")
+        q = e.local("q", e.th("volumetric_efficiency") * e.th("displacement") * n)
+        e.flow("inlet", -q)
         e.flow("outlet", q)
         e.record("flow", q, "flow")
-        torque = e.local("torque", f"{e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
-                         f"{e.th('hydromechanical_efficiency')}")
+        torque = e.local("torque", e.th("displacement") * (e.p("outlet") - e.p("inlet")) /
+                         e.th("hydromechanical_efficiency"))
         e.record("torque", torque, "torque")
-        e.record("shaft_power", f"{torque} * {n}", "power")
+        e.record("shaft_power", torque * n, "power")
 
     def sizing_rules(self):
         return [self._pump_displacement, self._pump_flow]
@@ -382,21 +382,21 @@ class VariablePump(Component):
     def emit(self, e):
         n = pump_speed(e, self)
         eps = e.state("fraction")
-        q = e.local("q", f"{e.th('volumetric_efficiency')} * {eps} * {e.th('displacement')} * {n} - "
-                         f"{e.th('leakage_coefficient')} * ({e.p('outlet')} - {e.p('inlet')})")
-        e.flow("inlet", f"-{q}")
+        q = e.local("q", e.th("volumetric_efficiency") * eps * e.th("displacement") * n -
+                    e.th("leakage_coefficient") * (e.p("outlet") - e.p("inlet")))
+        e.flow("inlet", -q)
         e.flow("outlet", q)
         e.record("flow", q, "flow")
-        torque = e.local("torque", f"{eps} * {e.th('displacement')} * ({e.p('outlet')} - {e.p('inlet')}) / "
-                         f"{e.th('hydromechanical_efficiency')}")
+        torque = e.local("torque", eps * e.th("displacement") * (e.p("outlet") - e.p("inlet")) /
+                         e.th("hydromechanical_efficiency"))
         e.record("torque", torque, "torque")
-        e.record("shaft_power", f"{torque} * {n}", "power")
+        e.record("shaft_power", torque * n, "power")
 
     def emit_dynamics(self, e):
         control = float(CONTROLS.index(self.choice.get("control", "signal")))
-        cmd = e.sig_in("command") or "0.0"
-        p_ls = e.p("load_sense") if e.connected("load_sense") else "0.0"
-        e.deriv("fraction", e.call(swash_rate, f"{control:.1f}", e.state("fraction"), cmd, e.p("outlet"), p_ls,
+        cmd = e.sig_in("command") or 0.0
+        p_ls = e.p("load_sense") if e.connected("load_sense") else 0.0
+        e.deriv("fraction", e.call(swash_rate, control, e.state("fraction"), cmd, e.p("outlet"), p_ls,
                                    e.th("margin_pressure"), e.th("pressure_setting"), e.th("control_band"),
                                    e.th("stroke_time")))
 
@@ -450,7 +450,7 @@ class WinchDrum(Component):
 
     def emit(self, e):
         e.set_motion("shaft", e.state("angle"), e.state("speed"))
-        e.record("rope_position", f"{e.th('radius')} * {e.state('angle')}", "length")
+        e.record("rope_position", e.th("radius") * e.state("angle"), "length")
 
     def sizing_rules(self):
         return [self._load_torque]

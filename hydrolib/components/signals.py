@@ -116,7 +116,7 @@ class Controller(Component):
 
     def emit(self, e):
         s_ref, s = e.sig_in("position_ref"), e.sig_in("position")
-        e.deriv("error_integral", f"{s_ref} - {s}")
+        e.deriv("error_integral", s_ref - s)
         u = e.call(controller_output, e.sig_in("velocity_ref"), s_ref, s, e.state("error_integral"),
                    e.th("kv_lift"), e.th("kv_lower"), e.th("kp"), e.th("ki"))
         e.sig_out("command", u)

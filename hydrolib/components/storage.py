@@ -1,6 +1,7 @@
 """Pressure relief, storage and switching: the direct-acting and pilot-operated relief valves, the
 gas-charged accumulator, the on-off valve."""
 from ..component import HYDRAULIC, SIGNAL, Component, Param, Port, register, state, hook
+from ..expr import fn
 from ..smooth_laws import clip01, signed_sqrt
 from .valves import check_valve_flow, emit_spring_valve
 from ..design_rules import accumulator_volume_min, relief_setting_min
@@ -135,12 +136,12 @@ class PilotReliefValve(Component):
 
     def emit(self, e):
         x = e.state("opening")
-        q = e.local("q", f"{x} * {e.th('flow_coefficient')} * signed_sqrt({e.p('P')} - {e.p('T')}, {e.dp_t()})")
-        e.flow("P", f"-{q}")
+        q = e.local("q", x * e.th("flow_coefficient") * fn.kernel("signed_sqrt", e.p("P") - e.p("T"), e.dp_t()))
+        e.flow("P", -q)
         e.flow("T", q)
         e.record("flow", q, "flow")
         demand = e.call(pilot_relief_demand, e.p("P"), e.p("T"), e.th("crack_pressure"), e.th("spring_stiffness"))
-        e.deriv("opening", f"({demand} - {x}) / {e.th('main_stage_time')}")
+        e.deriv("opening", (demand - x) / e.th("main_stage_time"))
 
     def sizing_rules(self):
         return [self._relief_setting]
@@ -179,7 +180,7 @@ class Accumulator(Component):
     def emit(self, e):
         compliance, v_oil = e.call(accumulator_compliance, e.p("a"), e.th("gas_volume"),
                                    e.th("precharge_pressure"), e.th("polytropic_exponent"), e.th("edge_width"), n=2)
-        e.volume("a", f"{e.th('port_volume')} + {e.fluid('bulk_modulus')} * {compliance}")
+        e.volume("a", e.th("port_volume") + e.fluid("bulk_modulus") * compliance)
         e.record("oil_volume", v_oil, "volume")
 
     def sizing_rules(self):
@@ -232,10 +233,11 @@ class OnOffValve(Component):
 
     def emit(self, e):
         q = e.call(on_off_flow, e.p("a"), e.p("b"), e.state("opening"), e.th("flow_coefficient"), e.dp_t())
-        e.flow("a", f"-{q}")
+        e.flow("a", -q)
         e.flow("b", q)
         e.record("flow", q, "flow")
 
     def emit_dynamics(self, e):
-        on = e.local("target", f"abs((1.0 if {e.sig_in('command')} > 0.5 else 0.0) - {e.th('normally_open')})")
-        e.deriv("opening", f"({on} - {e.state('opening')}) / {e.th('switching_time')}")
+        energised = fn.where(fn.greater(e.sig_in("command"), 0.5), 1.0, 0.0)
+        on = e.local("target", fn.abs(energised - e.th("normally_open")))
+        e.deriv("opening", (on - e.state("opening")) / e.th("switching_time"))

@@ -9,6 +9,7 @@ other way round (its u > 0 is "P→B"), so circuits/crane.yaml says which of its
 import numpy as np
 
 from ..component import HYDRAULIC, SIGNAL, Component, Effect, Param, Port, Table, register, retire, state, port_pressure
+from ..expr import fn
 from ..design_rules import flow_coefficient, metering_drop, next_rated
 from ..smooth_laws import clip01, metered_flow, pwl, signed_sqrt
 from ..rules import Missing, Result
@@ -301,7 +302,7 @@ class Valve43(Component):
                           e.th("deadband.extra_overlap"), n=4)
         o = e.th("overlap")
         if e.emits("deadband"):
-            o = e.local("overlap", f"{o} + {e.on('deadband')} * {e.th('deadband.extra_overlap')}")
+            o = e.local("overlap", o + e.gated("deadband", e.th("deadband.extra_overlap")))
         return e.call(overlap_openings, y, o, n=4)
 
     def emit(self, e):
@@ -311,11 +312,11 @@ class Valve43(Component):
         e.deriv("spool_velocity", e.call(spool_acceleration, u, y, y_dot, e.th("bandwidth"), e.th("damping")))
         xi = dict(zip(EDGES, self._openings(e, y)))
         p = {port: e.p(port) for port in ("P", "T", "A", "B")}
-        p_ls = e.p("LS") if e.connected("LS") else "0.0"
+        p_ls = e.p("LS") if e.connected("LS") else 0.0
         comp = COMPENSATORS[self.choice["compensator"]]
-        dp_pa, dp_pb, p_comp = e.call(edge_drops, y, p["P"], p["A"], p["B"], f"{comp:.1f}",
+        dp_pa, dp_pb, p_comp = e.call(edge_drops, y, p["P"], p["A"], p["B"], float(comp),
                                       e.th("compensator_pressure"), p_ls, n=3)
-        dp = {"PA": dp_pa, "PB": dp_pb, "AT": f"{p['A']} - {p['T']}", "BT": f"{p['B']} - {p['T']}"}
+        dp = {"PA": dp_pa, "PB": dp_pb, "AT": p["A"] - p["T"], "BT": p["B"] - p["T"]}
         cv = {"PA": e.th("flow_coefficient"), "PB": e.th("flow_coefficient"),
               "AT": e.th("flow_coefficient_at"), "BT": e.th("flow_coefficient_bt")}
         q = {edge: e.call(metered_flow, xi[edge], cv[edge], dp[edge], e.dp_t()) for edge in EDGES}
@@ -323,51 +324,52 @@ class Valve43(Component):
         if e.emits("edge_terms"):   # only a circuit that uses the sum carries its code
             on = e.on("edge_terms")
             for k, edge in enumerate(EDGES):
-                extra = e.call(edge_term, xi[edge], dp[edge], e.dp_t(), "th", f"{e.index('edge_terms.gain_pa')} + {k}")
-                q[edge] = e.local(f"q_{edge.lower()}_terms", f"{q[edge]} + {on} * {extra}")
-                e.record(f"terms_{edge.lower()}", f"{on} * {extra}", "flow")
-        e.flow("P", f"-({q['PA']} + {q['PB']}{' + ' + q_pt if q_pt else ''})")
-        e.flow("A", f"{q['PA']} - {q['AT']}")
-        e.flow("B", f"{q['PB']} - {q['BT']}")
-        e.flow("T", f"{q['AT']} + {q['BT']}{' + ' + q_pt if q_pt else ''}")
+                extra = e.call(edge_term, xi[edge], dp[edge], e.dp_t(), "th", e.index("edge_terms.gain_pa") + k)
+                q[edge] = e.local(f"q_{edge.lower()}_terms", q[edge] + on * extra)
+                e.record(f"terms_{edge.lower()}", on * extra, "flow")
+        centre = [q_pt] if q_pt else []
+        e.flow("P", -fn.total([q["PA"], q["PB"], *centre]))
+        e.flow("A", q["PA"] - q["AT"])
+        e.flow("B", q["PB"] - q["BT"])
+        e.flow("T", fn.total([q["AT"], q["BT"], *centre]))
         if e.connected("LS"):   # its share of the LS signal, passed by the fed edge
             self._sense(e, comp, q, xi, p, p_ls)
         for edge in EDGES:
             e.record(f"flow_{edge.lower()}", q[edge], "flow")
-        e.record("flow_pt", q_pt or "0.0", "flow")
+        e.record("flow_pt", q_pt or 0.0, "flow")
         e.record("compensated_pressure", p_comp, "pressure")
         e.record("command", u, "dimensionless")
 
     def _sense(self, e, comp, q, xi, p, p_ls) -> None:
         """The LS line's feed from the side the spool opens (load_sense_side), taken from that side's
         work port and, beyond the edge's law, from P."""
-        with_spool = f"{float(self.choice['sense_passage'] == 'with_spool'):.1f}"
+        with_spool = float(self.choice["sense_passage"] == "with_spool")
         q_s = []
         for edge, port in (("PA", "A"), ("PB", "B")):
-            s, x = e.call(load_sense_side, f"{comp:.1f}", q[edge], xi[edge], p["P"], p[port], p_ls,
+            s, x = e.call(load_sense_side, float(comp), q[edge], xi[edge], p["P"], p[port], p_ls,
                           e.th("sense_flow_coefficient"), e.dp_t(), with_spool, n=2)
             if comp == 2.0:
-                e.flow("P", f"-{x}")
-                e.flow(port, f"{x} - {s}")
+                e.flow("P", -x)
+                e.flow(port, x - s)
             else:
-                e.flow(port, f"-{s}")
+                e.flow(port, -s)
             q_s.append(s)
-        e.flow("LS", " + ".join(q_s))
-        e.record("flow_ls", " + ".join(q_s), "flow")
+        e.flow("LS", fn.total(q_s))
+        e.record("flow_ls", fn.total(q_s), "flow")
 
-    def _centre(self, e, y, p, q) -> str:
+    def _centre(self, e, y, p, q):
         """The open centre's passages (A→T, B→T added to the return edges in place); P→T's flow,
-        or "" where the centre is closed (no code)."""
+        or None where the centre is closed (no code)."""
         pt, at, bt = CENTRE_PATHS[self.choice["centre"]]
         if not (pt or at or bt):
-            return ""
+            return None
         c = e.call(centre_opening, y, e.th("overlap"))
         cv_c = e.th("centre_flow_coefficient")
         for edge, port, open_ in (("AT", "A", at), ("BT", "B", bt)):
             if open_:
-                passage = e.call(metered_flow, c, cv_c, f"{p[port]} - {p['T']}", e.dp_t())
-                q[edge] = e.local(f"q_{edge.lower()}_centre", f"{q[edge]} + {passage}")
-        return e.call(metered_flow, c, cv_c, f"{p['P']} - {p['T']}", e.dp_t()) if pt else ""
+                passage = e.call(metered_flow, c, cv_c, p[port] - p["T"], e.dp_t())
+                q[edge] = e.local(f"q_{edge.lower()}_centre", q[edge] + passage)
+        return e.call(metered_flow, c, cv_c, p["P"] - p["T"], e.dp_t()) if pt else None
 
     # --- edge_terms: its scale, its curve and its limit, for the calibration's sparse stage --------
     def term_scale(self, effect) -> float:

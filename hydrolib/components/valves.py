@@ -80,7 +80,7 @@ def emit_spring_valve(e, inlet, outlet) -> None:
     component declares crack_pressure, spring_stiffness and flow_coefficient."""
     q = e.call(check_valve_flow, e.p(inlet), e.p(outlet), e.th("crack_pressure"), e.th("spring_stiffness"),
                e.th("flow_coefficient"), e.dp_t())
-    e.flow(inlet, f"-{q}")
+    e.flow(inlet, -q)
     e.flow(outlet, q)
     e.record("flow", q, "flow")
 
@@ -170,10 +170,10 @@ class CounterbalanceValve(Component):
     def emit(self, e):
         # the memory is passed times its switch (1.0 * y when on), which the kernel ignores when
         # off anyway: so the Jacobian's pattern (sparsity.py) knows that it matters only when on
-        dp = f"{e.p('load')} - {e.p('valve')}"
+        dp = e.p("load") - e.p("valve")
         stiffness = e.call(cbv_stiffness, e.th("spring_stiffness"), dp, e.on("flow_force"), e.th("flow_force.gain"))
         balance = e.call(cbv_balance, e.p("load"), e.p("pilot"), e.th("pilot_ratio"), e.th("crack_pressure"), stiffness)
-        xi, d_mem = e.call(cbv_played, balance, f"{e.on('hysteresis')} * {e.state('opening_memory')}",
+        xi, d_mem = e.call(cbv_played, balance, e.gated("hysteresis", e.state("opening_memory")),
                            e.on("hysteresis"), e.th("hysteresis.band"), e.th("hysteresis.time_constant"), stiffness, n=2)
         q = e.call(metered_flow, xi, e.th("flow_coefficient"), dp, e.dp_t())
         q_cv = e.call(check_valve_flow, e.p("valve"), e.p("load"), e.th("check_crack_pressure"),
@@ -181,9 +181,9 @@ class CounterbalanceValve(Component):
         if e.emits("flow_terms"):   # only a circuit that uses the sum carries its code
             terms = e.call(cbv_flow_terms, dp, xi, "th",
                            e.index("flow_terms.seat_leak"))
-            q = e.local("q_terms", f"{q} + {e.on('flow_terms')} * {terms}")
-        e.flow("load", f"{q_cv} - {q}")
-        e.flow("valve", f"{q} - {q_cv}")
+            q = e.local("q_terms", q + e.gated("flow_terms", terms))
+        e.flow("load", q_cv - q)
+        e.flow("valve", q - q_cv)
         e.deriv("opening_memory", d_mem)
         e.record("opening", xi, "dimensionless")
         e.record("flow", q, "flow")
@@ -328,7 +328,7 @@ class PressureReducingValve(Component):
     def emit(self, e):
         q = e.call(reducing_valve_flow, e.p("P"), e.p("A"), e.th("setting"), e.th("spring_stiffness"),
                    e.th("flow_coefficient"), e.dp_t())
-        e.flow("P", f"-{q}")
+        e.flow("P", -q)
         e.flow("A", q)
         e.record("flow", q, "flow")
 
@@ -358,9 +358,9 @@ class ShuttleValve(Component):
     def emit(self, e):
         q_a, q_b = e.call(shuttle_flows, e.p("A"), e.p("B"), e.p("C"), e.th("flow_coefficient"),
                           e.th("switching_pressure"), e.dp_t(), n=2)
-        e.flow("A", f"-{q_a}")
-        e.flow("B", f"-{q_b}")
-        e.flow("C", f"{q_a} + {q_b}")
+        e.flow("A", -q_a)
+        e.flow("B", -q_b)
+        e.flow("C", q_a + q_b)
 
 
 @register
@@ -392,6 +392,6 @@ class PilotCheckValve(Component):
     def emit(self, e):
         q = e.call(pilot_check_flow, e.p("inlet"), e.p("outlet"), e.p("pilot"), e.th("crack_pressure"),
                    e.th("spring_stiffness"), e.th("pilot_ratio"), e.th("flow_coefficient"), e.dp_t())
-        e.flow("inlet", f"-{q}")
+        e.flow("inlet", -q)
         e.flow("outlet", q)
         e.record("flow", q, "flow")
