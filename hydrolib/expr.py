@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import ast
 
-Operand = "Expr | float | int | str"
-
 
 class Expr:
     """One expression of the generated code (a syntax tree)."""
@@ -30,16 +28,16 @@ class Expr:
 
     # --- making one -------------------------------------------------------------------------
     @staticmethod
-    def name(identifier: str) -> "Expr":
+    def name(identifier: str) -> Expr:
         return Expr(ast.Name(identifier, ast.Load()))
 
     @staticmethod
-    def item(array: str, index: int) -> "Expr":
+    def item(array: str, index: int) -> Expr:
         """array[index]: a theta, state or record read at a constant index."""
         return Expr(ast.Subscript(ast.Name(array, ast.Load()), ast.Constant(int(index)), ast.Load()))
 
     @staticmethod
-    def text(source: str) -> "Expr":
+    def text(source: str) -> Expr:
         """Code written as text elsewhere in the compiler (parsed, so it is an operand as a whole)."""
         return Expr(ast.parse(source.strip(), mode="eval").body)
 
@@ -50,7 +48,7 @@ class Expr:
         return f"Expr({self})"
 
     # --- arithmetic -------------------------------------------------------------------------
-    def _bin(self, op, other, reflected=False) -> "Expr":
+    def _bin(self, op, other, reflected=False) -> Expr:
         a, b = (node_of(other), self.node) if reflected else (self.node, node_of(other))
         return Expr(ast.BinOp(a, op, b))
 
@@ -105,7 +103,7 @@ def expr(x) -> Expr:
     return x if isinstance(x, Expr) else Expr(node_of(x))
 
 
-class fn:  # noqa: N801 - a namespace, read as fn.max(...)
+class fn:   # a namespace, read as fn.max(...)
     """The functions an emit may call in an expression (kernels are called with e.call)."""
 
     @staticmethod
