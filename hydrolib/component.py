@@ -137,11 +137,34 @@ def hook(comp, name: str, default=None):
     return getattr(comp, name, default)
 
 
-def port_pressure(comp, sol, port: str):
-    """The pressure [Pa] over a run at one of a component's hydraulic ports (its net's): what a
-    component's `check` and calibration hooks read of a run."""
-    net = next(n for n, ports in sol.model.spec.nets.items() if (comp.name, port) in ports)
-    return sol[f"{net}.p"]
+class Run:
+    """A run as a component's hooks read it (check, term_curve, implausible): a signal by name
+    (`run["cylinder.velocity"]`, SI), the times (`run.t`) and the pressure at one of its ports
+    (`run.pressure(comp, "piston")`); nothing of the solver. The stage that calls a hook makes it
+    from its own results (`Run.of(solution)`), so a part depends on this interface alone."""
+
+    __slots__ = ("_nets", "_read", "t")
+
+    def __init__(self, t, read, nets: dict):
+        self.t, self._read, self._nets = t, read, nets
+
+    @classmethod
+    def of(cls, sol) -> "Run":
+        """The view of a solution (anything with t, [name] and its circuit's nets)."""
+        return sol if isinstance(sol, Run) else cls(sol.t, sol.__getitem__, sol.model.spec.nets)
+
+    def __getitem__(self, name: str):
+        return self._read(name)
+
+    def pressure(self, comp, port: str):
+        """The pressure [Pa] over the run at one of comp's hydraulic ports (its net's)."""
+        net = next(n for n, ports in self._nets.items() if (comp.name, port) in ports)
+        return self._read(f"{net}.p")
+
+
+def port_pressure(comp, run, port: str):
+    """The pressure [Pa] over a run at one of a component's hydraulic ports (Run.pressure)."""
+    return Run.of(run).pressure(comp, port)
 
 
 REGISTRY: dict[str, type[Component]] = {}

@@ -307,3 +307,26 @@ def test_the_contract_guards_can_fail():
             "    e.deriv(f'flow_{k}', q)\n    e.flow('b', f'max({a}, {b})')\n"
             "    raise HydroError(f'net {n} - {m}')\n")
     assert _arithmetic_in_text(ast.parse(emit)) == [2, 3, 5]
+
+
+def test_a_parts_hooks_read_a_run_through_its_own_interface_not_the_solver():
+    """check, term_curve and implausible take a Run (signals by name, times, a port's pressure):
+    a run made here from plain arrays, no solver at all, is enough. A cylinder driven 3 mm past
+    its stroke from 1 to 2 s is said so, with its time and its overtravel."""
+    import numpy as np
+
+    from hydrolib.component import Run, port_pressure
+    from hydrolib.read.circuit import load_circuit
+    spec = load_circuit(ROOT / "circuits" / "crane.yaml")
+    cyl = spec.components["cylinder"]
+    t = np.linspace(0.0, 3.0, 301)
+    stroke = cyl.values["stroke"]
+    s = np.where((t >= 1.0) & (t <= 2.0), stroke + 3e-3, 0.5 * stroke)
+    nets = spec.nets
+    piston = next(n for n, ports in nets.items() if ("cylinder", "piston") in ports)
+    signals = {"cylinder.position": s, f"{piston}.p": np.full_like(t, 100e5)}
+    run = Run(t, signals.__getitem__, nets)
+    said = cyl.check(run)
+    assert len(said) == 1 and "from 1.0 s to 2.0 s" in said[0] and "3.00 mm" in said[0]
+    assert np.all(port_pressure(cyl, run, "piston") == 100e5)
+    assert cyl.check(Run(t, {"cylinder.position": 0.5 * stroke + 0 * t}.__getitem__, nets)) == []

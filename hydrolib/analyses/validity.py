@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..component import hook
+from ..component import Run, hook
 from ..rules import si_at, spans  # noqa: F401  (spans: what components use)
 
 TENSION = -1e5   # [Pa] gauge: about -1 bar, below which oil would have cavitated (vapour pressure)
@@ -105,5 +105,6 @@ def validity_warnings(sol) -> list[str]:
     model = sol.model
     out = _net_warnings(sol, read_ratings(model)) + _node_warnings(sol)
     for comp in model.spec.components.values():
-        out += hook(comp, "check", lambda sol: [])(sol)   # check(sol): sentences where its results leave its validity
+        # check(run): sentences where its results leave its validity (a Run: signals by name)
+        out += hook(comp, "check", lambda run: [])(Run.of(sol))
     return out

@@ -266,16 +266,16 @@ class Cylinder(Component):
             return 1e-3 * area
         return max(self.values["static_friction"], 1e5 * area, 1.0)
 
-    def _chamber_dp(self, sol) -> np.ndarray:
+    def _chamber_dp(self, run) -> np.ndarray:
         """p_A − p_B over a run [Pa]."""
-        return np.atleast_1d(port_pressure(self, sol, "piston") - port_pressure(self, sol, "rod"))
+        return np.atleast_1d(port_pressure(self, run, "piston") - port_pressure(self, run, "rod"))
 
-    def term_curve(self, effect, value, sol):
+    def term_curve(self, effect, value, run):
         """friction_terms over the speeds the run visits, at its median mean chamber pressure;
         leakage_terms over the pressure differences it visits, at rest."""
         if effect == "leakage_terms":
             c = [value(n) for n, _ in LEAKAGE_TERMS]
-            dp = self._chamber_dp(sol)
+            dp = self._chamber_dp(run)
             x = np.linspace(np.min(dp), np.max(dp), 401)
             q = np.array([leakage_terms(d, 0.0, self.values["friction_velocity"], c, 0) for d in x])
             # in bar and l/min; no binned residual: no circuit measures the leak itself
@@ -283,20 +283,20 @@ class Cylinder(Component):
                     None)
         if effect != "friction_terms":
             return None
-        vs = sol[f"{self.name}.velocity"]
-        pm = float(np.median(0.5 * (port_pressure(self, sol, "piston") + port_pressure(self, sol, "rod"))))
+        vs = run[f"{self.name}.velocity"]
+        pm = float(np.median(0.5 * (port_pressure(self, run, "piston") + port_pressure(self, run, "rod"))))
         c = [value(n) for n, _ in FRICTION_TERMS]
         v = np.linspace(np.min(vs), np.max(vs), 401)
         g = np.array([friction_terms(x, self._direction(x), pm, pm, c, 0) for x in v])
         return "velocity", v, g, f"{self.name} speed v [m/s]", "friction beyond the catalogue [N]", "force"
 
-    def implausible(self, effect, value, sol) -> str:
+    def implausible(self, effect, value, run) -> str:
         """friction_terms: friction that, with the declared static friction, would push the rod along
         its motion at some speed the run visits. leakage_terms: a leak that would flow up the
         pressure difference (beyond 1 bar) at some Δp the run visits."""
         if effect == "leakage_terms":
             c = [value(n) for n, _ in LEAKAGE_TERMS]
-            dp = self._chamber_dp(sol)
+            dp = self._chamber_dp(run)
             dp = dp[np.abs(dp) > 1e5]
             if dp.size == 0:
                 return ""
@@ -306,7 +306,7 @@ class Cylinder(Component):
                     if wrong.any() else "")
         if effect != "friction_terms":
             return ""
-        v = sol[f"{self.name}.velocity"]
+        v = run[f"{self.name}.velocity"]
         v0 = self.values["friction_velocity"]
         c = [value(n) for n, _ in FRICTION_TERMS]
         # every speed the run passes through on its way to its extremes, the transition band
@@ -327,15 +327,15 @@ class Cylinder(Component):
                     f"({along[worst]:.3g} N)")
         return ""
 
-    def check(self, sol) -> list[str]:
+    def check(self, run) -> list[str]:
         """Past the stroke: the end stops hold the rod, but the result then depends on their
         stiffness (a reference-page choice), not on the hydraulics."""
-        s, h = sol[f"{self.name}.position"], self.values["stroke"]
+        s, h = run[f"{self.name}.position"], self.values["stroke"]
         tol = 1e-5 + 1e-6 * h    # 10 µm: any real overtravel (the crane never goes beyond 1e-15 m)
         bad = (s < -tol) | (s > h + tol)
         if not bad.any():
             return []
-        t0, t1 = spans(sol.t, bad)
+        t0, t1 = spans(run.t, bad)
         under, beyond = -s.min(), s.max() - h
         over = max(under, beyond)
         end = "retracted end (s = 0)" if under >= beyond else f"extended end (s = {h * 1e3:.0f} mm)"

@@ -376,29 +376,29 @@ class Valve43(Component):
         """edge_terms: a hundredth of a fully open edge's flow at 100 bar."""
         return 1e-2 * self.values["flow_coefficient"] * 1e7 ** 0.5
 
-    def _edge_drops(self, sol) -> dict:
+    def _edge_drops(self, run) -> dict:
         """Each edge's pressure drop along its flow over a run (PA, PB from the compensated pressure)."""
-        pc = sol[f"{self.name}.compensated_pressure"]
-        pa, pb, pt = (port_pressure(self, sol, port) for port in ("A", "B", "T"))
+        pc = run[f"{self.name}.compensated_pressure"]
+        pa, pb, pt = (port_pressure(self, run, port) for port in ("A", "B", "T"))
         return {"PA": pc - pa, "PB": pc - pb, "AT": pa - pt, "BT": pb - pt}
 
-    def term_curve(self, effect, value, sol):
+    def term_curve(self, effect, value, run):
         """edge_terms: each edge's extra flow at the spool positions the run visits, in l/min."""
         if effect != "edge_terms":
             return None
-        y = sol[f"{self.name}.spool"]
+        y = run[f"{self.name}.spool"]
         order = np.argsort(y)
-        curves = {f"edge {edge}": sol[f"{self.name}.terms_{edge.lower()}"][order] * 6e4 for edge in EDGES
-                  if np.any(sol[f"{self.name}.terms_{edge.lower()}"] != 0)}
+        curves = {f"edge {edge}": run[f"{self.name}.terms_{edge.lower()}"][order] * 6e4 for edge in EDGES
+                  if np.any(run[f"{self.name}.terms_{edge.lower()}"] != 0)}
         return None, y[order], curves, f"{self.name} spool position y [-]", "flow beyond the catalogue [l/min]", None
 
-    def implausible(self, effect, value, sol) -> str:
+    def implausible(self, effect, value, run) -> str:
         """edge_terms: an edge whose flow, with its terms, would run up its pressure drop (beyond
         1 bar) somewhere in the run."""
         if effect != "edge_terms":
             return ""
-        for edge, dp in self._edge_drops(sol).items():
-            q = sol[f"{self.name}.flow_{edge.lower()}"]
+        for edge, dp in self._edge_drops(run).items():
+            q = run[f"{self.name}.flow_{edge.lower()}"]
             wrong = (np.abs(dp) > 1e5) & (q * dp < -1e-9)
             if wrong.any():
                 return f"edge {edge} would flow from low to high pressure at Δp = {dp[wrong][0] / 1e5:.3g} bar"

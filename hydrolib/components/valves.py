@@ -194,27 +194,27 @@ class CounterbalanceValve(Component):
         """flow_terms: a hundredth of the open valve's flow at 100 bar."""
         return 1e-2 * self.values["flow_coefficient"] * 1e7 ** 0.5
 
-    def _terms_over_run(self, value, sol):
+    def _terms_over_run(self, value, run):
         """(Δp, the sum) at every sample of a run, sorted by Δp."""
-        dp = np.atleast_1d(port_pressure(self, sol, "load") - port_pressure(self, sol, "valve"))
-        xi = np.broadcast_to(sol[f"{self.name}.opening"], dp.shape)
+        dp = np.atleast_1d(port_pressure(self, run, "load") - port_pressure(self, run, "valve"))
+        xi = np.broadcast_to(run[f"{self.name}.opening"], dp.shape)
         c = [value(n) for n, _ in FLOW_TERMS]
         q = np.array([cbv_flow_terms(d, x, c, 0) for d, x in zip(dp, xi)])
         order = np.argsort(dp)
         return dp[order], q[order]
 
-    def term_curve(self, effect, value, sol):
+    def term_curve(self, effect, value, run):
         """flow_terms at the pressure drops and openings the run visits, by Δp."""
         if effect != "flow_terms":
             return None
-        dp, q = self._terms_over_run(value, sol)   # drawn in bar and l/min
+        dp, q = self._terms_over_run(value, run)   # drawn in bar and l/min
         return None, dp / 1e5, q * 6e4, f"{self.name} Δp load − valve [bar]", "flow beyond the catalogue [l/min]", None
 
-    def implausible(self, effect, value, sol) -> str:
+    def implausible(self, effect, value, run) -> str:
         """flow_terms: a flow up the pressure difference (beyond 1 bar) somewhere in the run."""
         if effect != "flow_terms":
             return ""
-        dp, q = self._terms_over_run(value, sol)
+        dp, q = self._terms_over_run(value, run)
         wrong = (abs(dp) > 1e5) & (q * dp < 0)
         return f"the flow would run from low to high pressure at Δp = {dp[wrong][0] / 1e5:.3g} bar" if wrong.any() else ""
 

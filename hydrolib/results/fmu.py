@@ -12,6 +12,7 @@ simulate.initial_state does: the components' initial_kernels, then `initial: hol
 """
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 import tempfile
@@ -28,282 +29,6 @@ from ..component import hook
 from ..solve.simulate import (SolverOptions, default_t_end, initial_state, initial_values, input_table,
                               mechanism_velocities)
 from ..units import QUANTITIES, angle_power, quantity_of_text, registry, unit_factor
-
-# The FMI functions both interfaces share ({rhs_call}: how the circuit's rhs is called, with the
-# host's input values in u, or in a one-sample input table for the integrator's rhs).
-WRAPPER = r"""
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include "fmi2Functions.h"
-
-#define NX {nx}
-#define NTH {nth}
-#define NREC {nrec}
-#define NU {nu}
-#define NOUT {nout}
-
-{model}
-
-{start_kernels}
-static const double TH0[NTH] = {{{th0}}};
-static const double X0[NX > 0 ? NX : 1] = {{{x0}}};
-/* per FMU parameter: its theta slots (a $parameter binds several) */
-{param_slots}
-/* per output: state index (>= 0) or record index (-1 - k) */
-static const long OUT[NOUT > 0 ? NOUT : 1] = {{{outs}}};
-
-typedef struct {{
-    double t, x[NX > 0 ? NX : 1], dx[NX > 0 ? NX : 1], th[NTH], u[NU > 0 ? NU : 1], rec[NREC > 0 ? NREC : 1];
-    double p[NPAR > 0 ? NPAR : 1];
-    double tab[NU + 2], h_last, rtol;   /* co-simulation: the inputs as a one-sample table, the last step */
-    fmi2CallbackFunctions cb;
-    char name[64];
-    int fresh;
-}} Model;
-
-static double tab0[1] = {{0.0}};
-
-static void evaluate(Model *m) {{
-    {rhs_call}
-    m->fresh = 1;
-}}
-
-/* the components' initial(), from the host's parameters (their initial_kernels) */
-static void start_state(Model *m) {{
-{start}
-}}
-
-/* initial: hold, with the host's parameters (simulate.py's _hold, the same steps): the pressures of
-   the held nets that keep every mechanism at rest, linear in them, so two calls per net suffice */
-{hold}
-static int hold(Model *m) {{
-    if (NHOLD == 0) return 1;
-    double r0[NHOLD > 0 ? NHOLD : 1], a[(NHOLD > 0 ? NHOLD : 1) * (NHOLD > 0 ? NHOLD : 1)];
-    for (int j = 0; j < NHOLD; j++) m->x[HOLD[j]] = 1e6;
-    evaluate(m);
-    for (int k = 0; k < NHOLD; k++) r0[k] = m->dx[ACC[k]];
-    for (int j = 0; j < NHOLD; j++) {{
-        m->x[HOLD[j]] = 1e6 + 1e5;
-        evaluate(m);
-        for (int k = 0; k < NHOLD; k++) a[k * NHOLD + j] = (m->dx[ACC[k]] - r0[k]) / 1e5;
-        m->x[HOLD[j]] = 1e6;
-    }}
-    for (int c = 0; c < NHOLD; c++) {{          /* Gaussian elimination with partial pivoting */
-        int piv = c;
-        for (int k = c + 1; k < NHOLD; k++) if (fabs(a[k * NHOLD + c]) > fabs(a[piv * NHOLD + c])) piv = k;
-        if (a[piv * NHOLD + c] == 0.0 || !isfinite(a[piv * NHOLD + c])) return 0;
-        for (int j = 0; j < NHOLD; j++) {{ double t = a[c * NHOLD + j]; a[c * NHOLD + j] = a[piv * NHOLD + j]; a[piv * NHOLD + j] = t; }}
-        double t = r0[c]; r0[c] = r0[piv]; r0[piv] = t;
-        for (int k = c + 1; k < NHOLD; k++) {{
-            const double f = a[k * NHOLD + c] / a[c * NHOLD + c];
-            for (int j = c; j < NHOLD; j++) a[k * NHOLD + j] -= f * a[c * NHOLD + j];
-            r0[k] -= f * r0[c];
-        }}
-    }}
-    for (int c = NHOLD - 1; c >= 0; c--) {{
-        double acc = r0[c];
-        for (int j = c + 1; j < NHOLD; j++) acc -= a[c * NHOLD + j] * r0[j];
-        r0[c] = acc / a[c * NHOLD + c];
-    }}
-    for (int j = 0; j < NHOLD; j++) m->x[HOLD[j]] = 1e6 - r0[j];
-    m->fresh = 0;
-    return 1;
-}}
-
-static void say(Model *m, fmi2Status status, const char *text) {{
-    if (m->cb.logger) m->cb.logger(m->cb.componentEnvironment, m->name, status, "error", "%s", text);
-}}
-
-/* value references: states 0..NX-1, derivatives NX..2NX-1, outputs, inputs, parameters */
-#define VR_DER NX
-#define VR_OUT (2 * NX)
-#define VR_IN (VR_OUT + NOUT)
-#define VR_PAR (VR_IN + NU)
-
-const char *fmi2GetTypesPlatform(void) {{ return fmi2TypesPlatform; }}
-const char *fmi2GetVersion(void) {{ return fmi2Version; }}
-fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean l, size_t n, const fmi2String cat[]) {{ return fmi2OK; }}
-
-fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String location,
-                              const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging) {{
-    if (type != {fmi_type} || strcmp(guid, "{guid}") != 0) return NULL;
-    Model *m = (Model *)calloc(1, sizeof(Model));
-    if (!m) return NULL;
-    m->cb = *cb;
-    snprintf(m->name, sizeof(m->name), "%s", name ? name : "hydro");
-    memcpy(m->th, TH0, sizeof(TH0));
-    for (int i = 0; i < NX; i++) m->x[i] = X0[i];
-    for (int i = 0; i < NPAR; i++) m->p[i] = TH0[PSLOT[PSTART[i]]];
-    m->rtol = RTOL;
-    return m;
-}}
-void fmi2FreeInstance(fmi2Component c) {{ free(c); }}
-fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDef, fmi2Real tol, fmi2Real t0, fmi2Boolean stopDef,
-                               fmi2Real stop) {{
-    Model *m = (Model *)c;
-    m->t = t0;
-    if (tolDef && tol > 0.0) m->rtol = tol;
-    return fmi2OK;
-}}
-fmi2Status fmi2EnterInitializationMode(fmi2Component c) {{ return fmi2OK; }}
-fmi2Status fmi2ExitInitializationMode(fmi2Component c) {{
-    Model *m = (Model *)c;
-    start_state(m);
-    m->fresh = 0;
-    if (hold(m)) return fmi2OK;
-    say(m, fmi2Error, "initial: hold found no pressures that keep the mechanisms at rest with these parameters");
-    return fmi2Error;
-}}
-fmi2Status fmi2Terminate(fmi2Component c) {{ return fmi2OK; }}
-fmi2Status fmi2Reset(fmi2Component c) {{
-    Model *m = (Model *)c;
-    memcpy(m->th, TH0, sizeof(TH0));
-    for (int i = 0; i < NX; i++) m->x[i] = X0[i];
-    for (int i = 0; i < NPAR; i++) m->p[i] = TH0[PSLOT[PSTART[i]]];
-    m->rtol = RTOL;
-    m->h_last = 0.0;
-    m->fresh = 0;
-    return fmi2OK;
-}}
-
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real value[]) {{
-    Model *m = (Model *)c;
-    if (!m->fresh) evaluate(m);
-    for (size_t i = 0; i < n; i++) {{
-        fmi2ValueReference r = vr[i];
-        if (r < VR_DER) value[i] = m->x[r];
-        else if (r < VR_OUT) value[i] = m->dx[r - VR_DER];
-        else if (r < VR_IN) {{ long k = OUT[r - VR_OUT]; value[i] = k >= 0 ? m->x[k] : m->rec[-1 - k]; }}
-        else if (r < VR_PAR) value[i] = m->u[r - VR_IN];
-        else if (r < VR_PAR + NPAR) value[i] = m->p[r - VR_PAR];
-        else return fmi2Error;
-    }}
-    return fmi2OK;
-}}
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real value[]) {{
-    Model *m = (Model *)c;
-    for (size_t i = 0; i < n; i++) {{
-        fmi2ValueReference r = vr[i];
-        if (r < VR_DER) m->x[r] = value[i];
-        else if (r >= VR_IN && r < VR_PAR) m->u[r - VR_IN] = value[i];
-        else if (r >= VR_PAR && r < VR_PAR + NPAR) {{
-            long k = r - VR_PAR;
-            m->p[k] = value[i];
-            for (long j = PSTART[k]; j < PSTART[k + 1]; j++) m->th[PSLOT[j]] = value[i];
-        }} else return fmi2Error;
-    }}
-    m->fresh = 0;
-    return fmi2OK;
-}}
-
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {{ return n ? fmi2Error : fmi2OK; }}
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {{ return n ? fmi2Error : fmi2OK; }}
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {{ return n ? fmi2Error : fmi2OK; }}
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {{ return n ? fmi2Error : fmi2OK; }}
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {{ return n ? fmi2Error : fmi2OK; }}
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {{ return n ? fmi2Error : fmi2OK; }}
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {{ return fmi2Error; }}
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {{ return fmi2Error; }}
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {{ return fmi2Error; }}
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {{ return fmi2Error; }}
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {{ return fmi2Error; }}
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) {{ return fmi2Error; }}
-fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
-                                        const fmi2ValueReference z[], size_t nz, const fmi2Real dv[], fmi2Real dz[]) {{ return fmi2Error; }}
-{interface}
-"""
-
-# Model exchange: the host integrates; the rhs takes the host's inputs directly.
-ME_PART = r"""
-fmi2Status fmi2EnterEventMode(fmi2Component c) { return fmi2OK; }
-fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *e) {
-    e->newDiscreteStatesNeeded = fmi2False; e->terminateSimulation = fmi2False;
-    e->nominalsOfContinuousStatesChanged = fmi2False; e->valuesOfContinuousStatesChanged = fmi2False;
-    e->nextEventTimeDefined = fmi2False; e->nextEventTime = 0.0;
-    return fmi2OK;
-}
-fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) { return fmi2OK; }
-fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSet, fmi2Boolean *enter, fmi2Boolean *term) {
-    *enter = fmi2False; *term = fmi2False; return fmi2OK;
-}
-fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) { ((Model *)c)->t = t; ((Model *)c)->fresh = 0; return fmi2OK; }
-fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n) {
-    Model *m = (Model *)c;
-    for (size_t i = 0; i < n; i++) m->x[i] = x[i];
-    m->fresh = 0;
-    return fmi2OK;
-}
-fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t n) {
-    Model *m = (Model *)c;
-    evaluate(m);
-    for (size_t i = 0; i < n; i++) dx[i] = m->dx[i];
-    return fmi2OK;
-}
-fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t n) { return fmi2OK; }
-fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t n) {
-    Model *m = (Model *)c;
-    for (size_t i = 0; i < n; i++) x[i] = m->x[i];
-    return fmi2OK;
-}
-fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x[], size_t n) {
-    for (size_t i = 0; i < n; i++) x[i] = NOMINAL[i];
-    return fmi2OK;
-}
-
-/* for tests: the translated right-hand side itself */
-void hydro_rhs(double t, const double *y, const double *th, double *dy, double *rec, const double *u) {
-    k_rhs(t, y, th, tab0, 1, dy, rec, u);
-}
-"""
-
-# Co-simulation: hydro's RODAS4 (solve/rodas.py in C, as hydro simulate runs it) integrates each
-# communication step with its own variable steps, the inputs held over the step (FMI 2.0's
-# default), a new Jacobian at every step's start, so an input's jump at a boundary is an event.
-CS_PART = r"""
-static const double ATOL[NX > 0 ? NX : 1] = {ATOL_VALUES};
-static const double TYP[NX > 0 ? NX : 1] = {TYP_VALUES};
-
-fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
-    Model *m = (Model *)c;
-    if (h < 0.0) { say(m, fmi2Error, "a communication step must not be negative"); return fmi2Error; }
-    if (h == 0.0 || NX == 0) { m->t = t + h; m->fresh = 0; return fmi2OK; }
-    double t_out[2] = {t, t + h}, y0[NX > 0 ? NX : 1], y_out[2 * (NX > 0 ? NX : 1)], y_last[NX > 0 ? NX : 1];
-    double stats[6] = {0.0, 0.0, 0.0, 0.0, 0.0, m->h_last};
-    for (int i = 0; i < NX; i++) y0[i] = m->x[i];
-    for (int k = 0; k < NU; k++) m->tab[2 + k] = m->u[k];
-    const long status = hydro_integrate(y0, m->th, m->tab, 1, t_out, 2, m->rtol, ATOL, TYP, H_MAX, 2000000,
-                                        y_out, stats, y_last);
-    if (status != 0) {
-        char text[200];
-        static const char *why[] = {"", "the step size fell below 1e-13 s", "the iteration matrix is singular",
-                                    "the step limit was reached"};
-        snprintf(text, sizeof(text), "RODAS4 failed at t = %.6g s: %s", stats[4], why[status > 0 && status < 4 ? status : 0]);
-        say(m, fmi2Error, text);
-        return fmi2Error;
-    }
-    for (int i = 0; i < NX; i++) m->x[i] = y_last[i];
-    m->t = t + h;
-    m->h_last = stats[5];
-    m->fresh = 0;
-    return fmi2OK;
-}
-fmi2Status fmi2CancelStep(fmi2Component c) { return fmi2Error; }
-fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
-                                       const fmi2Integer order[], const fmi2Real value[]) { return n ? fmi2Error : fmi2OK; }
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
-                                        const fmi2Integer order[], fmi2Real value[]) { return n ? fmi2Error : fmi2OK; }
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v) { return fmi2Discard; }
-fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v) {
-    if (s == fmi2LastSuccessfulTime) { *v = ((Model *)c)->t; return fmi2OK; }
-    return fmi2Discard;
-}
-fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v) { return fmi2Discard; }
-fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v) { return fmi2Discard; }
-fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v) { return fmi2Discard; }
-"""
 
 
 def _c_array(xs, fmt="{!r}") -> str:
@@ -355,7 +80,7 @@ def export_fmu(model, values: dict, path: Path, compiler: str = "cc", interfaces
 
 
 def _wrapper_fields(model, th, x0, guid, params, held, start) -> dict:
-    """What WRAPPER.format takes, but for the interface's own parts."""
+    """The fields of fmi2/wrapper.c, but for the interface's own parts."""
     lay, spec = model.layout, model.spec
     slots, starts = [], [0]
     for _, targets in params:
@@ -379,25 +104,40 @@ def _wrapper_fields(model, th, x0, guid, params, held, start) -> dict:
                              f"static const double NOMINAL[{max(1, len(nominal))}] = {{{_c_array(nominal)}}};"))
 
 
+# The FMU's C glue is C, in fmi2/ beside the FMI headers: wrapper.c (what both interfaces share),
+# me_part.c and cs_part.c, each field to fill written between at signs
+GLUE = Path(__file__).with_name("fmi2")
+
+
+def glue(name: str, **fields) -> str:
+    """The C file fmi2/NAME with its fields filled; a field left unfilled is an error, never C."""
+    text = (GLUE / name).read_text()
+    for key, value in fields.items():
+        text = text.replace(f"@{key}@", str(value))
+    left = sorted(set(re.findall(r"@[A-Za-z_][A-Za-z_0-9]*@", text)))
+    if left:
+        raise RuntimeError(f"fmi2/{name}: {', '.join(left)} not filled")
+    return text
+
+
 def _fill(model_c: str, fields: dict, **interface) -> str:
     f = dict(fields)
     fns = f.pop("start_fns")
-    return WRAPPER.format(model=model_c, start_kernels=translate_functions(fns, model_c) if fns else "", **f,
-                          **interface)
+    return glue("wrapper.c", model=model_c, start_kernels=translate_functions(fns, model_c) if fns else "", **f,
+                **interface)
 
 
 def _me_source(model, fields) -> str:
-    """The model-exchange binary's C: the rhs with the host's inputs, and ME_PART."""
-    return _fill(translate(model.source), fields, fmi_type="fmi2ModelExchange", interface=ME_PART,
+    """The model-exchange binary's C: the rhs with the host's inputs, and fmi2/me_part.c."""
+    return _fill(translate(model.source), fields, fmi_type="fmi2ModelExchange", interface=glue("me_part.c"),
                  rhs_call="k_rhs(m->t, m->x, m->th, tab0, 1, m->dx, m->rec, m->u);")
 
 
 def _cs_source(model, fields) -> str:
     """The co-simulation binary's C: hydro's own simulation library (csolver.c_source: the rhs
-    reading its inputs from a table, and RODAS4), and CS_PART around it."""
+    reading its inputs from a table, and RODAS4), and fmi2/cs_part.c around it."""
     lay = model.layout
-    part = CS_PART.replace("{ATOL_VALUES}", "{" + _c_array(lay.atol) + "}").replace(
-        "{TYP_VALUES}", "{" + _c_array(lay.typical) + "}")
+    part = glue("cs_part.c", ATOL_VALUES="{" + _c_array(lay.atol) + "}", TYP_VALUES="{" + _c_array(lay.typical) + "}")
     return _fill(c_source(model.source, model.n_states, len(lay.records)), fields, fmi_type="fmi2CoSimulation",
                  interface=part, rhs_call="for (int k = 0; k < NU; k++) m->tab[2 + k] = m->u[k];\n"
                                           "    k_rhs(m->t, m->x, m->th, m->tab, 1, m->dx, m->rec);")

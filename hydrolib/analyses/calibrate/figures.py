@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...component import hook
+from ...component import Run, hook
 from ...figure_canvas import save as _save, subplots
 from .compare import signal_unit
 
@@ -95,7 +95,7 @@ def term_figure(sel, trial, exps, path: Path) -> Path:
     value = lambda n: float(th[lay.param_index[f"{cname}.{effect}.{n}"]])  # noqa: E731
     sol = predict(model, exps[0], th)[1]
     own = hook(comp, "term_curve")   # (x record, x, y, x label, y label, y record), or None
-    curve = own(effect, value, sol) if sol is not None and own is not None else None
+    curve = own(effect, value, Run.of(sol)) if sol is not None and own is not None else None
     fig, ax = subplots(figsize=(8, 4.2))
     if curve is not None:
         x_rec, x, y, x_label, y_label, y_rec = curve

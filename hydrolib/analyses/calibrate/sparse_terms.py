@@ -7,7 +7,7 @@ import itertools
 
 import numpy as np
 
-from ...component import hook
+from ...component import Run, hook
 # A component's hooks for its sparse effects (optional): term_scale(effect), the size [SI] of the
 # coefficients (their range and the step that measures each shape); implausible(effect, value, sol),
 # why a fitted sum is not physical on this run ("" if it is: the fit is then refused as at a bound);
@@ -226,4 +226,5 @@ class SparseStage:
         if sol is None:
             return "its simulation fails"
         lay = model.layout
-        return hook(comp, "implausible", lambda effect, value, sol: "")(eff.name, lambda n: float(th[lay.param_index[f"{comp.name}.{eff.name}.{n}"]]), sol)
+        value = lambda n: float(th[lay.param_index[f"{comp.name}.{eff.name}.{n}"]])  # noqa: E731
+        return hook(comp, "implausible", lambda effect, value, run: "")(eff.name, value, Run.of(sol))
