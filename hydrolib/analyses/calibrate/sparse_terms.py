@@ -114,12 +114,20 @@ class SparseStage:
         best = [x for x in ranked if x[0] - ranked[0][0] < RIVAL][:SUMS]
         refits, out = self._refits(best, n_eff)
         if all(out) and len(best[0][6]) > 1:
-            # every sum is out: the first without each of its shapes in turn (the one that made it
-            # unphysical, a breakaway of -98 kN below 1 mm/s beside the drag it was fitted with)
-            x = best[0]
-            fewer = [(*x[:6], [p for p in x[6] if p is not q]) for q in x[6]]
-            more, out_more = self._refits(fewer, n_eff)
-            best, refits, out = best + fewer, refits + more, out + out_more
+            # every sum is out: the first without the shape that made it unphysical (a breakaway of
+            # -98 kN below 1 mm/s beside the drag it was fitted with), refitted; a shape is that one
+            # if its fitted sum without it is physical (one simulation each, where a refit is many)
+            x, (r0, res0, _) = best[0], refits[0]
+            th0, lay = res0.theta(r0.values), x[3].layout
+            fewer = []
+            for q in x[6]:
+                th_q = th0.copy()
+                th_q[lay.param_index[q.name]] = 0.0
+                if not self._implausible(x[1], x[2], x[3], th_q):
+                    fewer.append((*x[:6], [p for p in x[6] if p is not q]))
+            if fewer:
+                more, out_more = self._refits(fewer, n_eff)
+                best, refits, out = best + fewer, refits + more, out + out_more
         sums_ = [self._sum_trial(x, refit, current_bic, n_eff, rnd) for x, refit in zip(best, refits)]
         # a sum at a bound or unphysical on this run (a friction pushing along the motion) is out,
         # and the next one is judged; where all are, the first is reported as refused
