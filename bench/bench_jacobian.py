@@ -4,7 +4,8 @@ line and LS line couple every section, so a coloured difference Jacobian needs m
 calls) as sections are added; the generated one (hydrolib/compile/forward.py) costs its nonzeros.
 
 Each machine runs both ways in one process (HYDRO_JACOBIAN=differences compiles the other
-library): rhs calls per step (accepted and rejected), µs per step, medians of 5 runs.
+library): rhs calls per step (accepted and rejected, median), µs per step (the fastest of 21
+runs, and their median).
 
 Run:  python bench/bench_jacobian.py       (public tools only: time.perf_counter)
 """
@@ -61,7 +62,7 @@ def machine_yaml(n: int) -> str:
     return text
 
 
-def measure(path: Path, jacobian: str, repeats: int = 5) -> dict:
+def measure(path: Path, jacobian: str, repeats: int = 21) -> dict:
     os.environ["HYDRO_JACOBIAN"] = jacobian
     model, values = load_model(str(path), {})
     opt = solver_options(model)
@@ -76,8 +77,9 @@ def measure(path: Path, jacobian: str, repeats: int = 5) -> dict:
         per_step.append(st["wall_s"] / steps * 1e6)
         calls.append(st["rhs_evals"] / steps)
         del wall
-    return {"states": model.n_states, "calls": statistics.median(calls), "us": statistics.median(per_step),
-            "steps": steps}
+    # the fastest of the repeats: a run is 3-30 ms, where a shared machine's noise is of that size
+    return {"states": model.n_states, "calls": statistics.median(calls), "us": min(per_step),
+            "median_us": statistics.median(per_step), "steps": steps}
 
 
 def main() -> None:
@@ -89,9 +91,11 @@ def main() -> None:
             for how in ("differences", "exact"):
                 rows.append((n, how, measure(path, how)))
     os.environ.pop("HYDRO_JACOBIAN", None)
-    print(f"{'functions':>9} {'states':>6} {'Jacobian':>12} {'steps':>6} {'rhs calls/step':>15} {'µs/step':>8}")
+    print(f"{'functions':>9} {'states':>6} {'Jacobian':>12} {'steps':>6} {'rhs calls/step':>15} {'µs/step':>8} "
+          f"{'(median)':>8}")
     for n, how, r in rows:
-        print(f"{n:>9} {r['states']:>6} {how:>12} {r['steps']:>6} {r['calls']:>15.1f} {r['us']:>8.1f}")
+        print(f"{n:>9} {r['states']:>6} {how:>12} {r['steps']:>6} {r['calls']:>15.1f} {r['us']:>8.1f} "
+              f"{r['median_us']:>8.1f}")
     for how in ("differences", "exact"):
         c = {n: r for n, h, r in rows if h == how}
         print(f"{how}: rhs calls a step 2/4/8 = {c[2]['calls']:.1f}/{c[4]['calls']:.1f}/{c[8]['calls']:.1f}; "
