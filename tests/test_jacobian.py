@@ -15,6 +15,8 @@ from hydrolib.compile import compiler, csolver, forward
 from hydrolib.errors import HydroWarning
 from hydrolib.solve.simulate import default_t_end, input_table, simulate
 
+from .machines import machine_yaml
+
 ROOT = Path(__file__).resolve().parents[1]
 CIRCUITS = sorted((ROOT / "circuits").glob("*.yaml"))
 
@@ -126,40 +128,6 @@ def test_the_jacobian_equals_central_differences_on_every_bundled_circuit(path):
     assert off == 0, f"{off} of {seen} entries off, worst {max(worst)}"
 
 
-MACHINE = """name: ls_machine_{n}
-fluid: {{bulk_modulus: 1.2e9 Pa, laminar_pressure_drop: 0.2 bar}}
-components:
-  tank: {{type: tank}}
-  pump: {{type: variable_pump, control: load_sensing, displacement: {disp} cm^3/rev, speed: 1500 rpm,
-          margin_pressure: 20 bar, pressure_setting: 280 bar, control_band: 20 bar, initial_fraction: 0}}
-  pump_line: {{type: volume, volume: 0.5 l}}
-  ls_line: {{type: volume, volume: 0.5 l}}
-  ls_bleed: {{type: orifice, nominal_flow: 0.5 l/min, nominal_pressure_drop: 200 bar}}
-  u: {{type: profile, points: [[0 s, 0], [0.5 s, 0], [0.8 s, 0.4], [2 s, 0.4], [2.3 s, 1], [3 s, 1]]}}
-{sections}connections:
-  suction: [tank.t, pump.inlet, ls_bleed.b, {tanks}]
-  gallery: [pump.outlet, pump_line.a, {pumps}]
-  load_sense: [ls_line.a, ls_bleed.a, pump.load_sense, {senses}]
-{nets}  cmd: [u.out, {commands}]
-initial: {{gallery: 20 bar, load_sense: 0 bar}}
-"""
-SECTION = """  valve_{k}: {{type: valve_4_3, compensator: flow_sharing, rated_flow: 40 l/min, rated_pressure_drop: 20 bar}}
-  cyl_{k}: {{type: cylinder, piston_diameter: 100 mm, rod_diameter: 56 mm, stroke: 1 m, piston_dead_volume: 0.4 l,
-            rod_dead_volume: 0.4 l}}
-  load_{k}: {{type: mass, mass: {mass} kg, initial_position: 0.1 m}}
-"""
-
-
-def machine(n: int) -> str:
-    ks = range(n)
-    return MACHINE.format(
-        n=n, disp=50 * n, sections="".join(SECTION.format(k=k, mass=2000 + 4000 * k) for k in ks),
-        tanks=", ".join(f"valve_{k}.T" for k in ks), pumps=", ".join(f"valve_{k}.P" for k in ks),
-        senses=", ".join(f"valve_{k}.LS" for k in ks), commands=", ".join(f"valve_{k}.command" for k in ks),
-        nets="".join(f"  piston_{k}: [valve_{k}.A, cyl_{k}.piston]\n  rod_{k}: [valve_{k}.B, cyl_{k}.rod]\n"
-                     f"  mech_{k}: [cyl_{k}.mech, load_{k}.mech]\n" for k in ks))
-
-
 def test_rhs_calls_a_step_do_not_grow_with_the_machine(tmp_path, monkeypatch):
     """n functions on one LS pump couple every section through the pump and LS lines: the coloured
     differences need more calls as sections are added, the generated Jacobian none (a step's six
@@ -169,7 +137,7 @@ def test_rhs_calls_a_step_do_not_grow_with_the_machine(tmp_path, monkeypatch):
         monkeypatch.setenv("HYDRO_JACOBIAN", how)
         for n in (2, 6):
             path = tmp_path / f"machine_{n}.yaml"
-            path.write_text(machine(n))
+            path.write_text(machine_yaml(n))
             model, values = load_model(str(path), {})
             st = simulate(model, 3.0, values).stats
             calls[how, n] = st["rhs_evals"] / (st["steps"] + st["rejected"])
