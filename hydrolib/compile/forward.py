@@ -363,6 +363,16 @@ class KernelDerivatives:
     def source(self) -> str:
         return "\n\n".join("@jit\n" + t for t in self.texts)
 
+    def linearised(self, call: ast.Call, tan):
+        """For a call of kernel g: (g's derivative function, the positions of the arguments that
+        carry a derivative, every argument's tangents), or None where none does."""
+        g = call.func.id
+        dargs = [tan(a) if p not in self.arrays[g] else {} for a, p in zip(call.args, self.params(g))]
+        mask = tuple(bool(d) for d in dargs)
+        if not any(mask):
+            return None
+        return self.need(g, mask), [i for i, on in enumerate(mask) if on], dargs
+
     def _make(self, name: str, mask, fname: str) -> str:
         tree = self.trees[name]
         params = self.params(name)
@@ -433,25 +443,15 @@ class KernelDerivatives:
     def _call(self, s, tan, live, m) -> list[str]:
         """outs = g(args): g's derivative function, then each out's tangent by the chain rule."""
         call, outs = s.value, _targets(s.targets[0])
-        g = call.func.id
-        arrays = self.arrays[g]
-        dargs = [tan(a) if p not in arrays else {} for a, p in zip(call.args, self.params(g))]
-        mask = tuple(bool(d) for d in dargs)
-        text = ast.unparse(s)
-        if not any(mask) or not set(outs) & live:
-            return [text]
-        gname = self.need(g, mask)
-        k, used = self.arity[g], [i for i, on in enumerate(mask) if on]
-        vals = [f"kd__v{j}" for j in range(k)]
-        parts = [[f"kd__p{j}_{a}" for a in used] for j in range(k)]
-        lines = tan.flush() + \
-            [f"{', '.join(vals + [p for row in parts for p in row])} = {gname}({', '.join(map(ast.unparse, call.args))})"]
-        for j, out in enumerate(outs):
-            for i in range(m):
-                acc = None
-                for pj, a in zip(parts[j], used):
-                    acc = _add(acc, _scale(pj, dargs[a].get(i)))
-                lines.append(f"{out}__t{i} = {acc or '0.0'}")
+        lin = self.linearised(call, tan) if set(outs) & live else None
+        if lin is None:
+            return [ast.unparse(s)]
+        gname, used, dargs = lin
+        vals = [f"kd__v{j}" for j in range(self.arity[call.func.id])]
+        parts = [[f"kd__p{j}_{a}" for a in used] for j in range(len(vals))]
+        lines = tan.flush() + [f"{', '.join(vals + [p for row in parts for p in row])} = {gname}({_args(call)})"]
+        lines += [f"{out}__t{i} = {_chain(parts[j], used, dargs, i) or '0.0'}"
+                  for j, out in enumerate(outs) for i in range(m)]
         lines.append(f"{', '.join(outs)} = {', '.join(vals)}" if len(outs) > 1 else f"{outs[0]} = {vals[0]}")
         return lines
 
@@ -531,26 +531,33 @@ def _rhs_block(body, tan, keys, derivs, n, depth=0) -> list[str]:
 
 
 def _rhs_call(s, tan, keys, derivs) -> list[str]:
+    """outs = g(args) in the rhs: g's derivative function, then each out's tangent by the chain
+    rule, for the columns its arguments carry."""
     call, outs = s.value, _targets(s.targets[0])
-    g = call.func.id
-    arrays = derivs.arrays[g]
-    dargs = [tan(a) if p not in arrays else {} for a, p in zip(call.args, derivs.params(g))]
-    mask = tuple(bool(d) for d in dargs)
-    if not any(mask):
+    lin = derivs.linearised(call, tan)
+    if lin is None:
         return [ast.unparse(s)]
-    gname = derivs.need(g, mask)
-    used = [i for i, on in enumerate(mask) if on]
+    gname, used, dargs = lin
     parts = [[f"{o}__p{a}" for a in used] for o in outs]
-    lines = tan.flush() + [f"{', '.join(outs + [p for row in parts for p in row])} = {gname}({', '.join(map(ast.unparse, call.args))})"]
+    lines = tan.flush() + [f"{', '.join(outs + [p for row in parts for p in row])} = {gname}({_args(call)})"]
     cols = sorted({c for a in used for c in dargs[a]})
     for o, row in zip(outs, parts):
-        names = {}
+        keys[o] = {}
         for c in cols:
-            acc = None
-            for pj, a in zip(row, used):
-                acc = _add(acc, _scale(pj, dargs[a].get(c)))
+            acc = _chain(row, used, dargs, c)
             if acc is not None:
-                names[c] = f"{o}__d{c}"
-                lines.append(f"{names[c]} = {acc}")
-        keys[o] = names
+                keys[o][c] = f"{o}__d{c}"
+                lines.append(f"{keys[o][c]} = {acc}")
     return lines
+
+
+def _chain(partials: list[str], used: list[int], dargs: list[dict], key) -> str | None:
+    """Σ ∂out/∂arg · (the arg's tangent at key) over the arguments that carry one (None: no term)."""
+    acc = None
+    for p, a in zip(partials, used):
+        acc = _add(acc, _scale(p, dargs[a].get(key)))
+    return acc
+
+
+def _args(call: ast.Call) -> str:
+    return ", ".join(map(ast.unparse, call.args))
