@@ -27,6 +27,7 @@ import ast
 import inspect
 import textwrap
 
+from ..read.circuit import _is_number
 from .ctranslate import _propagate, arrays_of, is_jacobian, returns_of  # noqa: F401  (is_jacobian: its names)
 
 LN10 = 2.302585092994046
@@ -39,14 +40,6 @@ class NotDifferentiable(Exception):
 
 def _p(s: str) -> str:
     return f"({s})"
-
-
-def _number(text: str) -> bool:
-    try:
-        float(text)
-        return True
-    except ValueError:
-        return False
 
 
 def _element(text: str) -> bool:
@@ -88,7 +81,7 @@ class Tangents:
         """A primal subexpression the tangents read (once per column) as a local of its own, so
         that each column costs its own product and not the whole subexpression again."""
         bare = text[1:-1] if text.startswith("(") and text.endswith(")") else text
-        if bare.isidentifier() or _number(bare) or _element(bare):
+        if bare.isidentifier() or _is_number(bare) or _element(bare):
             return bare
         if text not in self.bound:
             self.count += 1
