@@ -176,8 +176,13 @@ def _local_fit(res: Residuals, x0, scale, lo, hi, loss):
         return np.column_stack([(c - f0) / h[j] for j, c in enumerate(cols)])
 
     from scipy.optimize import least_squares   # here: reading a calibration: section (every load) needs none
+    # ftol, xtol 1e-7: a fit whose model is far from the data (the real seal: residuals of 100 σ,
+    # where soft_l1 is nearly an L1 cost) crawls at ~1e-6 of its cost a step. At 1e-8, 20 of the
+    # seal's 48 fits ran so to max_nfev: the three-record seal took 39.0 s, at 1e-7 16.3 s, with
+    # the same law and coefficient to 1e-9. At 1e-6 (15.2 s) a leave-one-record-out check of the
+    # seal's bench, fitted to that looser stop, let a direction friction in (bench/README.md)
     r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=loss, f_scale=3.0,
-                      x_scale="jac", xtol=1e-8, ftol=1e-8, gtol=1e-8, max_nfev=60)
+                      x_scale="jac", xtol=1e-7, ftol=1e-7, gtol=1e-8, max_nfev=60)
     raw = fun(r.x)
     return r, float(raw @ raw), jac, int(r.nfev) + int(r.njev or 0) * len(x0)
 

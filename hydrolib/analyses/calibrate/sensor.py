@@ -148,29 +148,31 @@ def _one_signal(model, exps, params, theta, sigma, threshold, seed, signal):
     base = fit(plain, starts=1, seed=seed)
     tied, common = level_parameters(plain, base, signal)   # the plain residual's sensitivities: levels and all
     zero_mean = bool(common) and not tied
+    unit = model.spec.outputs[signal].unit if signal in model.spec.outputs else ""
+    failed = {"unit": unit, "taken": False, "why": "a simulation of the declared model failed on these records"}
+    if any(p is None for p in base.preds):   # a run failed: nothing to read offsets from
+        return failed, None
+    quantity = signal_quantity(model, model.spec.outputs[signal].ref) if signal in model.spec.outputs else ""
+    if tied:   # told before the offsets' fit, which would only find the tied parameter's trade (1 s of the seal's)
+        return {"unit": unit, "taken": False, "quantity": quantity, "confounded_with": tied, "why": (
+            f"an offset per record of {signal} cannot be told from {', '.join(tied)}: within each record "
+            f"{'it moves' if len(tied) == 1 else 'they move'} {signal} by a constant, as an offset does; "
+            "not fitted (a record that varies what that parameter multiplies, or the parameter "
+            "fixed by a measurement, would separate them)")}, None
     shifted = _offset_residuals(plain, signal, zero_mean)
     got = fit(shifted, starts=1, seed=seed, also_from=[base.values], parallel=True)
-    unit = model.spec.outputs[signal].unit if signal in model.spec.outputs else ""
-    if any(p is None for p in base.preds + got.preds):   # a run failed: nothing to read offsets from
-        return {"unit": unit, "taken": False, "why": "a simulation of the declared model failed on these records"}, None
+    if any(p is None for p in got.preds):
+        return failed, None
     offsets = record_offsets(plain, got.preds, signal, zero_mean)
     k = 1.0 / si_factor(unit) if unit not in ("", "-") else 1.0
     measured = [signal in e.outputs and np.isfinite(e.outputs[signal]).any() for e in exps]
     rep = {"unit": unit, "offsets": {e.name: b * k for e, b, m in zip(exps, offsets, measured) if m}, "taken": False,
-           "quantity": signal_quantity(model, model.spec.outputs[signal].ref) if signal in model.spec.outputs else ""}
+           "quantity": quantity}
     if zero_mean:
         rep["common_level"] = {"with": common, "why": (
             f"{', '.join(common)} {'moves' if len(common) == 1 else 'move'} {signal} by the same level in every "
             "record (one operating point): the offsets are read as the records' differences (they sum to zero), "
             f"the common level is {'its' if len(common) == 1 else 'theirs'}")}
-    if tied:
-        del rep["offsets"]   # what the offset fit found is the tied parameter's trade, not the sensor's
-        rep["confounded_with"] = tied
-        rep["why"] = (f"an offset per record of {signal} cannot be told from {', '.join(tied)}: within each record "
-                      f"{'it moves' if len(tied) == 1 else 'they move'} {signal} by a constant, as an offset does; "
-                      "not fitted (a record that varies what that parameter multiplies, or the parameter "
-                      "fixed by a measurement, would separate them)")
-        return rep, None
     n_eff = n_effective(base.segments)
     d_bic = bic(got.rss, got.n, n_eff, len(params) + sum(measured) - zero_mean) - bic(base.rss, base.n, n_eff, len(params))
     rep["delta_bic"] = float(d_bic)
