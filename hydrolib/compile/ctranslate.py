@@ -332,11 +332,14 @@ def _propagate(trees, arrays) -> dict[str, set[str]]:
 def _spread(callers, params: dict[str, list[str]], marked: dict[str, set[str]], tails: bool = False) -> dict:
     """The fixpoint over calls: a caller's parameter passed (by name, or with `tails` as a[k:]) where
     a callee's parameter is marked is marked too (an array; a written array)."""
+    # each caller's calls found once: walking the trees again on every pass cost 0.5 s of a new
+    # circuit's 2 s of translation (the rhs and the Jacobian are long straight lines)
+    calls = [[n for n in ast.walk(t) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)] for t in callers]
     changed = True
     while changed:
         changed = False
-        for t in callers:
-            for call in (n for n in ast.walk(t) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)):
+        for t, mine in zip(callers, calls):
+            for call in mine:
                 for name, a in zip(params.get(call.func.id, []), call.args):
                     base = a.value if tails and isinstance(a, ast.Subscript) and isinstance(a.slice, ast.Slice) else a
                     if name in marked[call.func.id] and isinstance(base, ast.Name) and base.id in params[t.name] \
