@@ -20,7 +20,8 @@ components:
     friction_velocity: 1 mm/s          # v_0 of eq. 8 (the fit's start)
     transition: tanh                   # a seal's friction turns smoothly through zero speed (eq. 8's
                                        # ramp is the paper's numerical device): leave-one-out on the
-                                       # four O-ring records 1.240 N against the ramp's 1.367 (README)
+                                       # four O-ring records 1.240 N against the ramp's 1.367 when chosen
+                                       # (docs/explanation/calibration-study.md)
   drive:
     type: motion_source
     orientation: -1                    # the laser's s grows as the rod goes in (F − p·A > 0 then)

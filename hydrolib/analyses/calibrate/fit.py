@@ -88,17 +88,25 @@ class Residuals:
                 out.append((k, name, r))
         return out
 
+    def _each_record(self, fn) -> list:
+        """fn over the records, each on a thread of its own (their runs are C calls that let go of
+        the GIL): a fit's step is one run a record, which one core ran one record after another
+        (the three-record seal's calibration used 1.4 of 2 cores)."""
+        import os
+        from ...compile.csolver import map_threads
+        return map_threads(fn, self.experiments, os.cpu_count() or 1, pool="records")
+
     def vector(self, preds) -> np.ndarray:
         return np.concatenate([r for _, _, r in self.segments(preds)])
 
     def predictions(self, values) -> list:
         """The outputs only (a batch of one: no records pass where the outputs are states)."""
         th = self.theta(values)[None, :]
-        return [predict_batch(self.model, exp, th)[0] for exp in self.experiments]
+        return self._each_record(lambda exp: predict_batch(self.model, exp, th)[0])
 
     def batch(self, values_list, options=FIT_OPTIONS) -> list[np.ndarray]:
         thetas = np.array([self.theta(v) for v in values_list])
-        per_exp = [predict_batch(self.model, exp, thetas, options) for exp in self.experiments]
+        per_exp = self._each_record(lambda exp: predict_batch(self.model, exp, thetas, options))
         return [self.vector([per_exp[k][i] for k in range(len(self.experiments))]) for i in range(len(values_list))]
 
 
