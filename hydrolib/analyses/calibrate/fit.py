@@ -16,6 +16,13 @@ from .compare import FIT_OPTIONS, predict_batch
 
 FAILED = 1e3   # residual (in σ) of every sample of a failed simulation: finite, so the fit backs off
 STEP = 1e-3    # forward-difference step, relative to each parameter's scale
+# The fits stop at a relative change of TOL in their cost or step (least_squares' ftol, xtol). A
+# fit whose model is far from the data (the real seal: residuals of 100 σ, where soft_l1 is nearly
+# an L1 cost) crawls at ~1e-6 of its cost a step: at 1e-8, 20 of the seal's 48 fits ran so to
+# max_nfev and the three-record seal took 39.0 s; at 1e-7 16.3 s, the same law, its coefficient
+# equal to 1e-9. At 1e-6 (15.2 s) a leave-one-record-out check of the seal's bench let a direction
+# friction in (bench/README.md)
+TOL = 1e-7
 
 
 @dataclass(frozen=True)
@@ -88,25 +95,17 @@ class Residuals:
                 out.append((k, name, r))
         return out
 
-    def _each_record(self, fn) -> list:
-        """fn over the records, each on a thread of its own (their runs are C calls that let go of
-        the GIL): a fit's step is one run a record, which one core ran one record after another
-        (the three-record seal's calibration used 1.4 of 2 cores)."""
-        import os
-        from ...compile.csolver import map_threads
-        return map_threads(fn, self.experiments, os.cpu_count() or 1, pool="records")
-
     def vector(self, preds) -> np.ndarray:
         return np.concatenate([r for _, _, r in self.segments(preds)])
 
     def predictions(self, values) -> list:
         """The outputs only (a batch of one: no records pass where the outputs are states)."""
         th = self.theta(values)[None, :]
-        return self._each_record(lambda exp: predict_batch(self.model, exp, th)[0])
+        return [predict_batch(self.model, exp, th)[0] for exp in self.experiments]
 
     def batch(self, values_list, options=FIT_OPTIONS) -> list[np.ndarray]:
         thetas = np.array([self.theta(v) for v in values_list])
-        per_exp = self._each_record(lambda exp: predict_batch(self.model, exp, thetas, options))
+        per_exp = [predict_batch(self.model, exp, thetas, options) for exp in self.experiments]
         return [self.vector([per_exp[k][i] for k in range(len(self.experiments))]) for i in range(len(values_list))]
 
 
@@ -184,13 +183,8 @@ def _local_fit(res: Residuals, x0, scale, lo, hi, loss):
         return np.column_stack([(c - f0) / h[j] for j, c in enumerate(cols)])
 
     from scipy.optimize import least_squares   # here: reading a calibration: section (every load) needs none
-    # ftol, xtol 1e-7: a fit whose model is far from the data (the real seal: residuals of 100 σ,
-    # where soft_l1 is nearly an L1 cost) crawls at ~1e-6 of its cost a step. At 1e-8, 20 of the
-    # seal's 48 fits ran so to max_nfev: the three-record seal took 39.0 s, at 1e-7 16.3 s, with
-    # the same law and coefficient to 1e-9. At 1e-6 (15.2 s) a leave-one-record-out check of the
-    # seal's bench, fitted to that looser stop, let a direction friction in (bench/README.md)
     r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=loss, f_scale=3.0,
-                      x_scale="jac", xtol=1e-7, ftol=1e-7, gtol=1e-8, max_nfev=60)
+                      x_scale="jac", xtol=TOL, ftol=TOL, gtol=1e-8, max_nfev=60)
     raw = fun(r.x)
     return r, float(raw @ raw), jac, int(r.nfev) + int(r.njev or 0) * len(x0)
 
