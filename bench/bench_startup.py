@@ -76,9 +76,9 @@ def main():
     print(f"CPU seconds, median of {runs} (whole process):")
     print(f"  baseline  python -c 'import numpy, scipy.integrate'   {base:6.2f} s")
     print(f"  hydro simulate crane.yaml, warm cache                 {warm:6.2f} s  = {warm / base:5.1f} x baseline"
-          "  (goal <= 2)")
+          "  (goal <= 1.5)")
     print(f"  hydro simulate crane.yaml, empty compile cache        {cold:6.2f} s  = {cold / base:5.1f} x baseline"
-          "  (goal <= 5)")
+          "  (goal <= 3)")
     keep, full = batch_peak_mb("keep"), batch_peak_mb("full")
     print(f"112-design batch, peak memory growth: {keep:.0f} MB keeping the metrics' signals, {full:.0f} MB keeping "
           "everything (goal <= 200 MB)")
