@@ -220,7 +220,9 @@ class SparseStage:
             # to mimic the missing flow; from there a notch of 24 l/min came out 1 % short, with a
             # spurious 0.7 l/min on another edge and p1 at 1.4 times the noise)
             linear = better_start(res, [[p.start for p in base + chosen], declared + [p.start for p in chosen]])
-            r = fit(res, starts=0, seed=self.seed, n_eff=n_eff, loss="linear",
+            # the two starts on threads of their own (the first best is kept: the serial result);
+            # the seal's stage refits one or two sums, which left a core idle: 5.4-5.7 -> 4.7-5.0 s
+            r = fit(res, starts=0, seed=self.seed, n_eff=n_eff, loss="linear", parallel=True,
                     also_from=[linear, [p.start for p in base] + [0.0] * len(chosen)])
             kept = _weighty(chosen, r.values[len(base):])
             if len(kept) == len(chosen):
