@@ -98,9 +98,12 @@ class HeldOutChecks:
             v = test.vector(test.predictions(got.values))
             return float(v @ v)
         key = self._round_key(current_res)
-        if self._without_records.get("key") != key:
-            base = _each(predicted, [((current_res, self.after_.values), k) for k in range(len(exps))],
+        mine = [((res, trial.result.values), k) for k in range(len(exps))]
+        if self._without_records.get("key") != key:   # both models' refits in one go: fewer idle cores
+            both = _each(predicted, [((current_res, self.after_.values), k) for k in range(len(exps))] + mine,
                          self.runner.workers)
-            self._without_records = {"key": key, "rss": base}
-        with_ = _each(predicted, [((res, trial.result.values), k) for k in range(len(exps))], self.runner.workers)
+            self._without_records = {"key": key, "rss": both[:len(exps)]}
+            with_ = both[len(exps):]
+        else:
+            with_ = _each(predicted, mine, self.runner.workers)
         return {exps[k].name: (self._without_records["rss"][k], with_[k]) for k in range(len(exps))}
