@@ -103,6 +103,13 @@ def test_every_bundled_circuit_in_c_is_its_python_twin(path):
     assert c.stats["method"] == "RODAS4 (C)" and py.stats["method"] == "RODAS4 (python)"
     assert np.array_equal(c.y, py.y) and np.array_equal(c.rec, py.rec)
     assert c.stats["steps"] == py.stats["steps"]
+    # a batch that keeps only the declared outputs computes just those (the generated `outputs`,
+    # the lines they need): the same numbers as the whole rhs
+    from hydrolib.solve.simulate import simulate_batch
+    names = list(model.spec.outputs)
+    if names:
+        kept = simulate_batch(model, thetas=np.array([c.theta]), t_end=2.0, keep=names)[0]
+        assert all(np.array_equal(kept[n], c[n]) for n in names)
 
 
 @needs_cc
@@ -126,6 +133,14 @@ def test_a_circuit_driven_by_data_in_c_is_its_python_twin_and_reads_the_data():
     out = np.zeros((t_out.size, 2))
     model.module(False).observe_cols(t_out, c.y, c.theta, _table(model, c, exp), cols, out)
     assert np.array_equal(out[:, 0], c["F"]) and np.array_equal(out[:, 1], c.rec[:, 0])
+    # a batch that keeps declared outputs only computes just those (the generated `outputs`): the
+    # same numbers, in C and in Python
+    assert model.layout.output_records == [model.layout.records.index("cylinder.force")]
+    only = simulate_batch(model, thetas=np.array([c.theta]), keep=["F"], **run)
+    assert np.array_equal(only[0]["F"], c["F"])
+    out = np.zeros((t_out.size, 1))
+    model.module(False).observe_cols(t_out, c.y, c.theta, _table(model, c, exp), cols[:1], out, True)
+    assert np.array_equal(out[:, 0], c["F"])
     for name, (t, v) in exp.inputs.items():
         assert np.allclose(c[name], np.interp(t_out, t, v), rtol=1e-12, atol=1e-12 * np.abs(v).max())
 

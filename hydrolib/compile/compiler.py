@@ -505,6 +505,36 @@ def jacobian_part(spec: CircuitSpec, body: list[str], n: int, kernels) -> list[s
         return ["EXACT_JAC = 0", JACOBIAN_STUB]
 
 
+def outputs_source(spec: CircuitSpec, layout, lines: list[str]) -> str:
+    """`outputs(t, y, th, tab, dy, rec)`: rhs writing only the declared outputs' records, with only
+    the lines they need (a backward pass over the straight-line body), and layout.output_records
+    set. What a calibration compares is a few records (the crane's s of its 60), yet every sample
+    of every fit computed them all: a sixth of a crane calibration's simulations."""
+    import ast
+    keep = sorted({layout.records.index(o.ref) for o in spec.outputs.values() if o.ref in layout.records})
+    body, needed = [], set()
+    for line in reversed(lines):
+        tree = ast.parse(line).body
+        if not tree:
+            continue                                    # a comment
+        (stmt,) = tree
+        target = stmt.targets[0] if isinstance(stmt, ast.Assign) and len(stmt.targets) == 1 else None
+        if target is None:                              # none so far: kept, whatever it is
+            wanted = True
+        elif isinstance(target, ast.Subscript):         # rec[k] or dy[k]
+            wanted = target.value.id == "rec" and target.slice.value in keep
+        else:
+            names = [target] if isinstance(target, ast.Name) else target.elts
+            wanted = any(n.id in needed for n in names)
+        if wanted:
+            body.append(line)
+            needed |= {n.id for n in ast.walk(stmt) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+    layout.output_records = keep
+    text = "\n".join("    " + line for line in reversed(body)) or "    pass"
+    return "\n".join(["@jit", "def outputs(t, y, th, tab, dy, rec):",
+                      '    """rhs with only the declared outputs\' records, and the lines they need."""', text, ""])
+
+
 def generate(spec: CircuitSpec, e: Emitter) -> str:
     declared = [fn for comp in spec.components.values() for fn in comp.kernels]
     kernels = unique_kernels([*SHARED_KERNELS, *declared, *e.kernels])
@@ -537,5 +567,6 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
     # the integrator's copy: the same lines without the records, which it never reads (20 % faster)
     body = "\n".join("    " + line for line in lines if not line.startswith("rec["))
     parts += ["@jit", "def deriv(t, y, th, tab, dy):", '    """rhs without the records."""', body, ""]
+    parts.append(outputs_source(spec, e.layout, lines))
     parts += error_weights_source(spec, e)
     return "\n".join(parts)

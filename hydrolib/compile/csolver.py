@@ -146,7 +146,7 @@ class CModule:
         self._integrate_lane.argtypes = [_L, _L, _L, _D, _D, _L, _D, _L, _D, _L, _F, _D, _D, _F, _L, _D, _D, _D, _D]
         self._observe_cols_lane = lib.hydro_observe_cols_lane
         self._observe_cols_lane.restype = None
-        self._observe_cols_lane.argtypes = [_L, _L, _L, _D, _L, _D, _D, _L, _D, _L, _D, _L, _D]
+        self._observe_cols_lane.argtypes = [_L, _L, _L, _D, _L, _D, _D, _L, _D, _L, _D, _L, _D, _L]
 
     def integrate(self, y0, th, tab, t_out, rtol, atol, typ, h_max, max_steps, y_out, stats, y_last) -> int:
         y0, th, tab, t_out = (np.ascontiguousarray(a, float) for a in (y0, th, tab, t_out))
@@ -183,13 +183,14 @@ class CModule:
             _ptr(y_lasts), _ptr(codes)), range(lanes), lanes)
         status[:] = codes
 
-    def observe_cols_batch(self, t_out, y_outs, ths, tab, cols, outs, lanes) -> None:
-        """Only the records `cols` (indices as floats) of every run, into outs (runs, times, cols)."""
+    def observe_cols_batch(self, t_out, y_outs, ths, tab, cols, outs, lanes, only_outputs=False) -> None:
+        """Only the records `cols` (indices as floats) of every run, into outs (runs, times, cols);
+        only_outputs: cols are all declared outputs' (the generated `outputs` computes just those)."""
         t_out, y_outs, ths, tab, cols = (np.ascontiguousarray(a, float) for a in (t_out, y_outs, ths, tab, cols))
         _ptr(outs)
         map_threads(lambda k: self._observe_cols_lane(
             k, lanes, len(ths), _ptr(t_out), t_out.size, _ptr(y_outs), _ptr(ths), ths.shape[1], _ptr(tab),
-            tab.shape[1], _ptr(cols), cols.size, _ptr(outs)), range(lanes), lanes)
+            tab.shape[1], _ptr(cols), cols.size, _ptr(outs), int(only_outputs)), range(lanes), lanes)
 
 
 _POOLS: dict = {}

@@ -93,7 +93,7 @@ class Translator:
                 args.append(f"double {a.arg}")
         if self.n_out > 1:
             args += [f"double *out_{i}" for i in range(self.n_out)]
-        ret = "double" if self.n_out == 1 and self.name not in ("rhs", "deriv") else "void"
+        ret = "double" if self.n_out == 1 and self.name not in ("rhs", "deriv", "outputs") else "void"
         return f"static {ret} k_{self.name}({', '.join(args) or 'void'})"
 
     def typed_signature(self) -> str:
@@ -404,12 +404,16 @@ def translate(source: str, host_inputs: bool = True) -> str:
     tree = ast.parse(source)
     defs = [n for n in tree.body if isinstance(n, ast.FunctionDef)]
     # the FMU's host integrates: the Jacobian's code (forward.py) is the simulation library's only
-    trees = [n for n in defs if n.name not in ("rhs", "deriv") and not (host_inputs and is_jacobian(n.name))]
-    tops = [next(n for n in defs if n.name == "rhs")] + ([] if host_inputs else [next(n for n in defs if n.name == "deriv")])
+    # the FMU's host integrates and observes: the Jacobian's code (forward.py) and the outputs'
+    # observer are the simulation library's only
+    tops = [next(n for n in defs if n.name == "rhs")] + \
+        ([] if host_inputs else [n for n in defs if n.name in ("deriv", "outputs")])
+    trees = [n for n in defs if n.name not in ("rhs", "deriv", "outputs") and not (host_inputs and is_jacobian(n.name))]
     arities = {t.name: returns_of(t) for t in trees}
     arities.update({t.name: 1 for t in tops})
     arrays = _propagate(trees, {t.name: arrays_of(t) for t in trees})
-    arrays.update(rhs={"y", "th", "tab", "dy", "rec"}, deriv={"y", "th", "tab", "dy"})
+    arrays.update(rhs={"y", "th", "tab", "dy", "rec"}, deriv={"y", "th", "tab", "dy"},
+                  outputs={"y", "th", "tab", "dy", "rec"})
     consts = [f"static const double {n.targets[0].id} = {float(n.value.value)!r};" for n in tree.body
               if isinstance(n, ast.Assign) and len(n.targets) == 1 and isinstance(n.targets[0], ast.Name)
               and isinstance(n.value, ast.Constant) and isinstance(n.value.value, (int, float))]

@@ -25,6 +25,9 @@ class Layout:
     inputs: dict[str, tuple[int, int]] = field(default_factory=dict)  # input -> (tab row, flag index)
     records: list[str] = field(default_factory=list)
     record_quantity: list[str] = field(default_factory=list)
+    # the records the generated `outputs` writes (the declared outputs'): a batch that keeps
+    # only these calls it instead of rhs (compiler.outputs_source)
+    output_records: list[int] = field(default_factory=list)
 
     def add_state(self, name, quantity, atol, typical):
         self.state_index[name] = len(self.states)

@@ -48,13 +48,16 @@ void hydro_integrate_lane(long lane, long lanes, long n_runs, const double *y0s,
 /* rodas.py's observe_cols, one lane of a batch: only the records cols[0..n_cols-1] (as doubles). */
 void hydro_observe_cols_lane(long lane, long lanes, long n_runs, const double *t_out, long n_out,
                              const double *y_outs, const double *ths, long n_th, const double *tab, long cols,
-                             const double *idx, long n_idx, double *outs) {
+                             const double *idx, long n_idx, double *outs, long only_outputs) {
     double dy[NSX], rec[NR];
     for (long b = lane; b < n_runs; b += lanes) {
         const double *y_out = y_outs + b * n_out * NS, *th = ths + b * n_th;
         double *out = outs + b * n_out * n_idx;
         for (long k = 0; k < n_out; k++) {
-            k_rhs(t_out[k], y_out + k * NS, th, tab, cols, dy, rec);
+            if (only_outputs)   /* idx all declared outputs': the generated outputs computes just those */
+                k_outputs(t_out[k], y_out + k * NS, th, tab, cols, dy, rec);
+            else
+                k_rhs(t_out[k], y_out + k * NS, th, tab, cols, dy, rec);
             for (long j = 0; j < n_idx; j++) out[k * n_idx + j] = rec[(long)idx[j]];
         }
     }

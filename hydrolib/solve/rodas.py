@@ -511,21 +511,25 @@ def observe(t_out, y_out, th, tab, rec_out):
 
 
 @jit
-def observe_cols(t_out, y_out, th, tab, cols, out):
+def observe_cols(t_out, y_out, th, tab, cols, out, only_outputs=False):
     """The records `cols` (their indices, as floats) at the output times: a batch that keeps one
-    of a circuit's records writes one column, not all of them (the seal's 13, the crane's 60)."""
+    of a circuit's records writes one column, not all of them (the seal's 13, the crane's 60).
+    only_outputs: cols are all declared outputs', and the generated `outputs` computes just those."""
     y, dy, rec = np.empty(N_STATES), np.empty(N_STATES), np.empty(N_REC)
     for k in range(t_out.shape[0]):
         for i in range(N_STATES):
             y[i] = y_out[k, i]
-        rhs(t_out[k], y, th, tab, dy, rec)
+        if only_outputs:
+            outputs(t_out[k], y, th, tab, dy, rec)
+        else:
+            rhs(t_out[k], y, th, tab, dy, rec)
         for j in range(cols.shape[0]):
             out[k, j] = rec[int(cols[j])]
 
 
 @jit_parallel
-def observe_cols_batch(t_out, y_outs, ths, tab, cols, outs, lanes):
+def observe_cols_batch(t_out, y_outs, ths, tab, cols, outs, lanes, only_outputs=False):
     n = ths.shape[0]
     for lane in prange(lanes):
         for b in range(lane, n, lanes):
-            observe_cols(t_out, y_outs[b], ths[b], tab, cols, outs[b])
+            observe_cols(t_out, y_outs[b], ths[b], tab, cols, outs[b], only_outputs)

@@ -433,7 +433,8 @@ def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns)
     cols = list(range(len(model.layout.records))) if columns is None else columns[1]
     recs = np.zeros((b, t_out.size, max(1, len(cols)) if columns is None else len(cols)))
     if cols:
-        mod.observe_cols_batch(t_out, y_outs, thetas, tab, np.array(cols, float), recs, lanes)
+        only = columns is not None and set(cols) <= set(model.layout.output_records)
+        mod.observe_cols_batch(t_out, y_outs, thetas, tab, np.array(cols, float), recs, lanes, only)
     wall = time.perf_counter() - t0
     sols = []
     for i in range(b):

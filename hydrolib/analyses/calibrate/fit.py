@@ -23,6 +23,7 @@ STEP = 1e-3    # forward-difference step, relative to each parameter's scale
 # equal to 1e-9. At 1e-6 (15.2 s) a leave-one-record-out check of the seal's bench let a direction
 # friction in (bench/README.md)
 TOL = 1e-7
+KEPT = 4       # a local fit keeps its last points' simulations (the solution is one of them)
 
 
 @dataclass(frozen=True)
@@ -152,41 +153,53 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
     else:
         runs = [one(x0) for x0 in x0s]
     best, nfev = None, 0
-    for r, rss, jac, n in runs:
+    for r, rss, jac, n, preds in runs:
         nfev += n
         if best is None or rss < best[1]:
-            best = (r, rss, jac)
-    r, rss, jac = best
+            best = (r, rss, jac, preds)
+    r, rss, jac, preds = best
     values = r.x * scale
-    preds = res.predictions(values)
     j = jac(r.x)
     return FitResult(res.params, values, _stderr(j, rss, res.n, n_eff) * scale, rss, res.n, nfev,
                      bool(r.success), preds, res.segments(preds), j, scale)
 
 
 def _local_fit(res: Residuals, x0, scale, lo, hi, loss):
-    """One robust local fit from x0 (scaled): (scipy's result, its RSS, its Jacobian, evaluations)."""
-    memo: dict[bytes, np.ndarray] = {}
+    """One robust local fit from x0 (scaled): (scipy's result, its RSS, its Jacobian, evaluations,
+    the predictions at its solution). The last few points' simulations and the last Jacobian are
+    kept: the solution's predictions, residual and Jacobian (for the standard errors) are then
+    those the fit already made, where making them again cost p + 2 simulations a fit."""
+    memo: dict[bytes, tuple] = {}      # x -> (predictions, weighted residual)
+    last_jac: dict[bytes, np.ndarray] = {}
 
-    def fun(x):
+    def evaluate(x):
         key = x.tobytes()
         if key not in memo:
-            memo.clear()
-            memo[key] = res.vector(res.predictions(x * scale))
+            if len(memo) >= KEPT:
+                memo.pop(next(iter(memo)))
+            preds = res.predictions(x * scale)
+            memo[key] = (preds, res.vector(preds))
         return memo[key]
 
+    def fun(x):
+        return evaluate(x)[1]
+
     def jac(x):
-        f0 = fun(x)
-        h = STEP * np.maximum(np.abs(x), 1e-2)
-        h = np.where(x + h > hi, -h, h)     # step inward at an upper bound
-        cols = res.batch([(x + h[j] * np.eye(len(x))[j]) * scale for j in range(len(x))])
-        return np.column_stack([(c - f0) / h[j] for j, c in enumerate(cols)])
+        key = x.tobytes()
+        if key not in last_jac:
+            f0 = fun(x)
+            h = STEP * np.maximum(np.abs(x), 1e-2)
+            h = np.where(x + h > hi, -h, h)     # step inward at an upper bound
+            cols = res.batch([(x + h[j] * np.eye(len(x))[j]) * scale for j in range(len(x))])
+            last_jac.clear()
+            last_jac[key] = np.column_stack([(c - f0) / h[j] for j, c in enumerate(cols)])
+        return last_jac[key].copy()     # a copy: the trust region scales its Jacobian in place
 
     from scipy.optimize import least_squares   # here: reading a calibration: section (every load) needs none
     r = least_squares(fun, x0, jac=jac, bounds=(lo, hi), loss=loss, f_scale=3.0,
                       x_scale="jac", xtol=TOL, ftol=TOL, gtol=1e-8, max_nfev=60)
-    raw = fun(r.x)
-    return r, float(raw @ raw), jac, int(r.nfev) + int(r.njev or 0) * len(x0)
+    preds, raw = evaluate(r.x)
+    return r, float(raw @ raw), jac, int(r.nfev) + int(r.njev or 0) * len(x0), preds
 
 
 def _starts(params, scale, lo, hi, starts, seed, also_from) -> list[np.ndarray]:
