@@ -1,10 +1,14 @@
 """Optimisation: run time of the load-range search, and how reliably Complex and Complex-RF find the
-optimum (against the 7 x 16 grid map), over many seeds.
+optimum (against the 7 x 16 grid map), over many seeds; the loader crane's pump (one operating
+case: 50 designs as declared, about 100 with --restarts 2; goal 100 designs in 5 s), medians of 3.
 
-Run:  python bench/bench_optimize.py        (public tools only: time.perf_counter, subprocess)
+Run:  python bench/bench_optimize.py [--loader]   (public tools only: time.perf_counter, subprocess)
+      --loader: the loader crane's times alone
 """
 from __future__ import annotations
 
+import json
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -21,12 +25,26 @@ from hydrolib.analyses.metrics import read_metrics  # noqa: E402
 from hydrolib.analyses.optimize.study import grid_map, nominal_metrics, optimize  # noqa: E402
 
 
-def whole_command(*args) -> float:
+def whole_command(*args, circuit="crane.yaml", counts=None) -> float:
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "cli", "optimize", str(ROOT / "circuits" / "crane.yaml"),
+        subprocess.run([sys.executable, "-m", "cli", "optimize", str(ROOT / "circuits" / circuit),
                         *args, "--out", out], check=True, capture_output=True, cwd=ROOT)
-        return time.perf_counter() - t0
+        wall = time.perf_counter() - t0
+        if counts is not None:
+            j = json.loads((Path(out) / "optimize.json").read_text())
+            counts[:] = [j["evaluations"], j["simulations"]]
+        return wall
+
+
+def loader(runs=3):
+    """The loader crane's pump: whole-process wall, median of `runs`, designs and simulations."""
+    whole_command(circuit="loader_crane.yaml")   # compile / load the cache once
+    for args in ([], ["--restarts", "2"]):
+        counts = []
+        w = statistics.median(whole_command(*args, circuit="loader_crane.yaml", counts=counts) for _ in range(runs))
+        print(f"hydro optimize loader_crane.yaml {' '.join(args)}: {w:.2f} s wall, median of {runs} "
+              f"({counts[0]} designs, {counts[1]} simulations)")
 
 
 def reliability(seeds=20, min_load=3000.0):
@@ -53,6 +71,9 @@ def reliability(seeds=20, min_load=3000.0):
 
 
 def main():
+    loader()
+    if "--loader" in sys.argv:
+        return
     whole_command("--concept", "classical")  # compile / load the cache once
     for args in (["--concept", "dcv", "--search-load-range"], ["--concept", "cbv+dcv", "--search-load-range"],
                  ["--concept", "all", "--search-load-range", "--grid"]):

@@ -57,35 +57,60 @@ class Complex:
 
     def minimize(self, f: Callable[[np.ndarray], float], x0: Sequence[Sequence[float]] | None = None,
                  f_many: Callable[[list[np.ndarray]], list[float]] | None = None) -> ComplexResult:
-        """Minimise f; f_many, if given, evaluates the starting complex in one call (in parallel)."""
+        """Minimise f; f_many, if given, evaluates several points in one call (in parallel): the
+        starting complex, and each reflection together with the retraction that would follow it
+        (speculative: used only where the reflection fails, so the path is f's alone)."""
         rng = np.random.default_rng(self.seed)
         lo, hi = (np.array(v, float) for v in zip(*self.bounds))
         # 2n (the paper); at least 3, since with n = 1 two points collapse onto the better one
         # (the centroid of the others is that point, and every retraction moves toward it)
         k = self.size or max(2 * len(lo), 3)
         history: list[tuple[np.ndarray, float]] = []
+        ahead: dict[bytes, float] = {}      # values of points evaluated ahead of their turn
 
-        def evaluate(x):
+        def value(x):
             xs = self.snap(x)
-            val = float(f(xs)) if self._inside(xs) else self._outside(xs)
+            key = xs.tobytes()
+            val = ahead.pop(key) if key in ahead else float(f(xs)) if self._inside(xs) else self._outside(xs)
             history.append((xs, val))
             return val
+
+        def many(xs) -> list[float]:
+            snapped = [self.snap(p) for p in xs]
+            inside = [s for s in snapped if self._inside(s)]
+            got = iter(f_many(inside) if inside else [])
+            return [float(next(got)) if self._inside(s) else self._outside(s) for s in snapped]
+
+        def retract(x_new, c, best, gen):
+            # halfway toward the centroid; RF also pulls toward the best and adds noise
+            eps = self.randomization * (hi - lo) * (gen.random(len(lo)) - 0.5)
+            return 0.5 * (x_new + (1 - self.randomization) * c + self.randomization * best) + eps
+
+        def with_next(x, c, best):
+            """x's value, with the retraction after it evaluated in the same call (f_many)."""
+            if f_many is not None and self.snap(x).tobytes() not in ahead and len(history) + 1 < self.max_evaluations:
+                gen = np.random.default_rng()
+                gen.bit_generator.state = rng.bit_generator.state   # the draws the retraction would make
+                nxt = retract(x, c, best, gen)
+                a, b = self.snap(x), self.snap(nxt)
+                if a.tobytes() != b.tobytes():
+                    va, vb = many([a, b])
+                    ahead[a.tobytes()], ahead[b.tobytes()] = va, vb
+            return value(x)
 
         pts = np.array(x0, float) if x0 is not None else lo + rng.random((k, len(lo))) * (hi - lo)
         if f_many is not None:
             snapped = [self.snap(p) for p in pts]
-            inside = [s for s in snapped if self._inside(s)]
-            got = iter(f_many(inside) if inside else [])
-            vals = np.array([float(next(got)) if self._inside(s) else self._outside(s) for s in snapped])
+            vals = np.array(many(snapped))
             history += list(zip(snapped, vals))
         else:
-            vals = np.array([evaluate(p) for p in pts])
+            vals = np.array([value(p) for p in pts])
         for i in range(k):  # Box: start from feasible points; redraw any that cost the penalty
             for _ in range(50):
                 if vals[i] < self.penalty or len(history) >= self.max_evaluations:
                     break
                 pts[i] = lo + rng.random(len(lo)) * (hi - lo)
-                vals[i] = evaluate(pts[i])
+                vals[i] = value(pts[i])
         age = np.zeros(k)
         converged = False
         while len(history) < self.max_evaluations:
@@ -95,19 +120,18 @@ class Complex:
                 converged = True
                 break
             c = (pts.sum(axis=0) - pts[w]) / (k - 1)
+            best = pts[int(np.argmin(vals))]
             x_new = c + self.alpha * (c - pts[w])
-            f_new = evaluate(x_new)
+            f_new = with_next(x_new, c, best)
             others = np.delete(seen, w)
             tries = 0
             while f_new >= others.max() and len(history) < self.max_evaluations and tries < 30:
-                # retract halfway toward the centroid; RF also pulls toward the best and adds noise
-                best = pts[int(np.argmin(vals))]
-                eps = self.randomization * (hi - lo) * (rng.random(len(lo)) - 0.5)
-                x_new = 0.5 * (x_new + (1 - self.randomization) * c + self.randomization * best) + eps
-                f_new = evaluate(x_new)
+                x_new = retract(x_new, c, best, rng)
+                f_new = with_next(x_new, c, best)
                 tries += 1
             pts[w], vals[w] = x_new, f_new
             age += 1
             age[w] = 0
+            ahead.clear()     # a point evaluated ahead and not used: its turn did not come
         b = int(np.argmin(vals))
         return ComplexResult(self.snap(pts[b]), float(vals[b]), len(history), converged, history)
