@@ -68,6 +68,23 @@ def test_scan_then_complex_per_discrete_setting_finds_a_shallow_valley_at_a_clif
         assert x[0] == 2.5 and 0.13 <= x[1] < 0.135, (seed, x, f)
 
 
+def _alone_and_batched(f, rand, discrete):
+    """(f alone's result, with a batch evaluator's result, sizes of its batches, f's own calls)."""
+    def make():
+        return Complex([(-1, 1), (-1, 1)], discrete=discrete, randomization=rand, forgetting=rand, seed=3,
+                       max_evaluations=120, tol=1e-6)
+    batches, single = [], []
+
+    def one(x):
+        single.append(x)
+        return f(x)
+
+    def many(xs):
+        batches.append(len(xs))
+        return [f(x) for x in xs]
+    return make().minimize(f), make().minimize(one, f_many=many), batches, single
+
+
 def test_a_batch_evaluates_the_next_retraction_ahead_and_keeps_the_sequential_path():
     """With f_many, each reflection is evaluated with the retraction that would follow it (two
     simulations on two cores where the method waits for one, then maybe the other): the points,
@@ -75,12 +92,7 @@ def test_a_batch_evaluates_the_next_retraction_ahead_and_keeps_the_sequential_pa
     and a point evaluated ahead whose turn never came is not in it."""
     f = lambda x: float((x[0] - 0.3) ** 2 + 3 * (x[1] + 0.2) ** 2 + 0.5 * np.sin(5 * x[0]))  # noqa: E731
     for rand, discrete in ((0.0, None), (0.3, None), (0.3, [None, list(np.linspace(-1, 1, 9))])):
-        make = lambda: Complex([(-1, 1), (-1, 1)], discrete=discrete, randomization=rand, forgetting=rand,  # noqa: E731
-                               seed=3, max_evaluations=120, tol=1e-6)
-        batches, single = [], []
-        alone = make().minimize(f)
-        both = make().minimize(lambda x: single.append(x) or f(x),
-                               f_many=lambda xs: batches.append(len(xs)) or [f(x) for x in xs])
+        alone, both, batches, single = _alone_and_batched(f, rand, discrete)
         assert len(alone.history) == len(both.history) == 120
         assert all(np.array_equal(a, b) and u == v for (a, u), (b, v) in zip(alone.history, both.history))
         assert np.array_equal(alone.x, both.x) and alone.f == both.f
