@@ -162,6 +162,26 @@ def test_a_rhs_outside_the_rules_keeps_the_differences_and_says_so_once(monkeypa
     assert "EXACT_JAC = 0" in source
 
 
+@pytest.mark.skipif(csolver.compiler() is None, reason="needs a C compiler")
+def test_a_cached_library_is_found_without_making_the_jacobians_code(monkeypatch):
+    """The Jacobian's code is made only when a library is built: a run whose library is cached
+    finds it by the rest of the text (and forward.py), and the text made later is the same."""
+    from hydrolib.read.circuit import load_circuit
+    spec_path = str(ROOT / "circuits" / "crane.yaml")
+    first = compiler.compile_circuit(load_circuit(spec_path))
+    first.integrator(True)                                   # built, or found, once
+    text = first.source
+    made = []
+    real = forward.jacobian_source
+    monkeypatch.setattr(forward, "jacobian_source", lambda *a: made.append(1) or real(*a))
+    again = compiler.compile_circuit(load_circuit(spec_path))
+    assert again.integrator(True).__name__ == "hydro_c" and not made
+    assert again.source == text and made == [1]
+    # the name follows what the Jacobian's code is made from
+    monkeypatch.setenv("HYDRO_JACOBIAN", "differences")
+    assert compiler.compile_circuit(load_circuit(spec_path)).source_key != again.source_key
+
+
 def test_kernel_derivatives_cover_branches_loops_and_nested_kernels():
     """The forward mode of a kernel with a branch, a loop, a nested kernel call and a power,
     against its derivatives worked out by hand."""

@@ -49,8 +49,8 @@ def _compile(spec: CircuitSpec, emit: frozenset[str]) -> CompiledModel:
     e.finish_nets()
     power_records(e)
     check_signals(spec, layout)
-    source = generate(spec, e)
-    return CompiledModel(spec, layout, source)
+    source, key = generate(spec, e)
+    return CompiledModel(spec, layout, source, key)
 
 
 def _flat_pattern(a: np.ndarray) -> str:
@@ -535,7 +535,13 @@ def outputs_source(spec: CircuitSpec, layout, lines: list[str]) -> str:
                       '    """rhs with only the declared outputs\' records, and the lines they need."""', text, ""])
 
 
-def generate(spec: CircuitSpec, e: Emitter) -> str:
+def generate(spec: CircuitSpec, e: Emitter):
+    """(the module's source, made when first asked for; the text that names it). The Jacobian's
+    code (forward.py) is the costly part to make, 0.22 s of the crane's 0.31 s compile, and a
+    function of the rest of the text and forward.py alone: the name stands in for it, so a run
+    whose simulation library is cached never makes it."""
+    import os
+    from pathlib import Path
     declared = [fn for comp in spec.components.values() for fn in comp.kernels]
     kernels = unique_kernels([*SHARED_KERNELS, *declared, *e.kernels])
     n = len(e.layout.states)
@@ -554,19 +560,24 @@ def generate(spec: CircuitSpec, e: Emitter) -> str:
     for fn in kernels:
         parts += ["@jit", textwrap.dedent(inspect.getsource(fn)), ""]
     raw = _drop_empty_headings(e.lines)
-    parts += jacobian_part(spec, [line for line in raw if not line.startswith("rec[")], n, kernels)
+    jac_body = [line for line in raw if not line.startswith("rec[")]
     names = index_names(e.layout)
     lines = [annotate(line, names) for line in raw]
     body = "\n".join("    " + line for line in lines)
     states = "\n".join(f"    y[{i}] {name} [{q}]" for i, (name, q) in
                        enumerate(zip(e.layout.states, e.layout.state_quantity)))
-    parts += ["@jit", "def rhs(t, y, th, tab, dy, rec):",
-              f'    """{spec.name}: {len(e.layout.states)} states, {len(e.layout.theta0)} parameters.\n\n'
-              f'    States, in order:\n{states}\n    """',
-              body, ""]
+    after = ["@jit", "def rhs(t, y, th, tab, dy, rec):",
+             f'    """{spec.name}: {len(e.layout.states)} states, {len(e.layout.theta0)} parameters.\n\n'
+             f'    States, in order:\n{states}\n    """',
+             body, ""]
     # the integrator's copy: the same lines without the records, which it never reads (20 % faster)
     body = "\n".join("    " + line for line in lines if not line.startswith("rec["))
-    parts += ["@jit", "def deriv(t, y, th, tab, dy):", '    """rhs without the records."""', body, ""]
-    parts.append(outputs_source(spec, e.layout, lines))
-    parts += error_weights_source(spec, e)
-    return "\n".join(parts)
+    after += ["@jit", "def deriv(t, y, th, tab, dy):", '    """rhs without the records."""', body, ""]
+    after.append(outputs_source(spec, e.layout, lines))
+    after += error_weights_source(spec, e)
+
+    def source() -> str:
+        return "\n".join(parts + jacobian_part(spec, jac_body, n, kernels) + after)
+    forward = (Path(__file__).with_name("forward.py")).read_text()
+    key = "\n".join(parts + ["# the Jacobian of:", *jac_body, forward, os.environ.get("HYDRO_JACOBIAN", "")] + after)
+    return source, key

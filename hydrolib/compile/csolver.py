@@ -216,20 +216,22 @@ def map_threads(fn, items, workers: int, pool: str = "batch") -> list:
     return list(_POOLS[key].map(fn, items))
 
 
-def load(source: str, n_states: int, n_rec: int) -> CModule | None:
-    """The C module of a generated source, or None where there is no compiler or the source holds
-    something the translator refuses (the numba module then runs)."""
+def load(source, n_states: int, n_rec: int, key: str | None = None) -> CModule | None:
+    """The C module of a generated source (its text, or a function that makes it, with `key` the
+    text that names it: CompiledModel.source_key), or None where there is no compiler or the
+    source holds something the translator refuses (the numba module then runs)."""
     cc = compiler()
     if cc is None:
         return None
+    text = source if callable(source) else (lambda: source)
     try:
         # named by what makes the C text: the generated source (the sparse structure is in it),
         # both solver files, the translator and this file
         here = Path(__file__)
-        key = "\n".join([source, str(n_states), str(n_rec), _TEMPLATE.read_text(),
+        key = "\n".join([source if key is None else key, str(n_states), str(n_rec), _TEMPLATE.read_text(),
                          _TABLEAU.read_text(), *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")),
                          here.read_text()])
-        lib = build(lambda: _translated(source, n_states, n_rec), cc, key=key)
+        lib = build(lambda: _translated(text(), n_states, n_rec), cc, key=key)
         return CModule(lib, n_states, n_rec)
     except Refused as exc:           # said once, with the reason: the run is slower, never silently
         _say_once(f"the C fast path is not taken ({exc}); numba runs this circuit")

@@ -81,8 +81,11 @@ class Layout:
 class CompiledModel:
     """The one ODE of a circuit. Parameters by qualified or circuit name; results by name."""
 
-    def __init__(self, spec, layout: Layout, source: str):
-        self.spec, self.layout, self.source = spec, layout, source
+    def __init__(self, spec, layout: Layout, source, key: str | None = None):
+        """source: the generated module's text, or a function that makes it (compiler.generate);
+        key: the text that names it for the caches (default: the source itself)."""
+        self.spec, self.layout = spec, layout
+        self._source, self._key = source, key
         self._modules = {}
         self._load_s = 0.0   # time spent compiling or loading modules, not yet reported
 
@@ -97,6 +100,18 @@ class CompiledModel:
         mod = load()
         self._load_s += time.perf_counter() - t0
         return mod
+
+    @property
+    def source(self) -> str:
+        """The generated module's text (made on first use: a cached simulation library needs only
+        its name, source_key)."""
+        if callable(self._source):
+            self._source = self._source()
+        return self._source
+
+    @property
+    def source_key(self) -> str:
+        return self._key if self._key is not None else self.source
 
     @property
     def n_states(self) -> int:
@@ -114,7 +129,8 @@ class CompiledModel:
         numbers without numba's per-circuit compile), else module(compiled)."""
         if compiled and "c" not in self._modules:
             from ..compile import csolver
-            self._modules["c"] = self._timed(lambda: csolver.load(self.source, self.n_states, len(self.layout.records)))
+            self._modules["c"] = self._timed(lambda: csolver.load(lambda: self.source, self.n_states,
+                                                                  len(self.layout.records), key=self.source_key))
         return (compiled and self._modules["c"]) or self.module(compiled)
 
     def theta(self, values: dict[str, float] | None = None, base=None) -> np.ndarray:
