@@ -427,8 +427,9 @@ def _batch_chunk(model, mod, thetas, tab, t_out, atol, typ, opt, t_end, columns)
     status = np.zeros(b, np.int64)
     t0 = time.perf_counter()
     lanes = _lanes(b, mod)
-    mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, step_limit(opt, t_end),
-                        y_outs, stats, y_lasts, status, lanes)
+    if n:   # a model without states (the seal bench) has nothing to integrate: its outputs are records
+        mod.integrate_batch(y0s, thetas, tab, t_out, opt.rtol, atol, typ, opt.h_max, step_limit(opt, t_end),
+                            y_outs, stats, y_lasts, status, lanes)
     # every record, or only those kept (none where the kept signals are states)
     cols = list(range(len(model.layout.records))) if columns is None else columns[1]
     recs = np.zeros((b, t_out.size, max(1, len(cols)) if columns is None else len(cols)))
