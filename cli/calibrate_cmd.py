@@ -80,7 +80,7 @@ def calibrate(
     set_: Optional[list[str]] = typer.Option(None, "--set", help="NAME=VALUE circuit parameter"),
     out_: Optional[Path] = typer.Option(None, "--out", help="output folder (default out/<circuit>/calibrate/)"),
     json_: Optional[Path] = typer.Option(None, "--json", help="write the result as JSON here"),
-    workers: Optional[int] = typer.Option(None, "--workers", help="threads for the candidate fits (default: all cores)"),
+    workers: Optional[int] = typer.Option(None, "--workers", help="threads for the candidate fits (default: two a core)"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS (needs the extra: pip install 'hydro\\[dask]')"),
 ):
     """Fit, analyse the residual, add the missing effects the data ask for; before and after."""

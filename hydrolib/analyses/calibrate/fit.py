@@ -136,8 +136,8 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
     """Best of `starts` robust fits: the declared values first, then random points in the bounds,
     then any parameter sets in `also_from` (SI). loss="linear": plain least squares, the estimator
     the BIC's RSS judges (the sparse term uses it: a robust loss may trade RSS for its own cost).
-    parallel: the starts on threads of their own (each is deterministic and the first best is kept,
-    so the result is the serial one); for a fit that no other thread pool is running."""
+    parallel: the starts on threads of their own, one each (each is deterministic and the first
+    best is kept, so the result is the serial one); for a fit that no other thread pool is running."""
     if not res.params:
         preds = res.predictions([])
         r = res.vector(preds)
@@ -147,9 +147,8 @@ def fit(res: Residuals, starts: int = 3, seed: int = 0, n_eff: float | None = No
     x0s = _starts(res.params, scale, lo, hi, starts, seed, also_from)
     one = lambda x0: _local_fit(res, x0, scale, lo, hi, loss)   # noqa: E731
     if parallel and len(x0s) > 1:
-        import os
         from ...compile.csolver import map_threads
-        runs = map_threads(one, x0s, os.cpu_count() or 1, pool="starts")
+        runs = map_threads(one, x0s, len(x0s), pool="starts")
     else:
         runs = [one(x0) for x0 in x0s]
     best, nfev = None, 0

@@ -69,9 +69,11 @@ def better_start(res: Residuals, points: list) -> list:
 
 
 class LocalJobs:
-    """Jobs on this machine: one thread per core (or `workers`). The simulations inside run in C
+    """Jobs on this machine: two threads a core (or `workers`). The simulations inside run in C
     and let go of the GIL, so candidate fits overlap (each is deterministic: the order cannot
-    matter)."""
+    matter). Two a core, since a fit waits on one simulation at a time between its Jacobian's
+    batches, which left a core idle: the independent crane's calibration 0.90 and the
+    three-record seal's 0.93 of the wall time with one a core (alternating runs, 5-6 of each)."""
 
     def __init__(self, workers: int | None = None):
         self.workers = workers
@@ -87,11 +89,11 @@ class LocalJobs:
             trial = run_job(model, experiments, ij[1])
             done(ij[0], trial)
             return trial
-        return map_threads(one, list(enumerate(jobs)), self.workers or os.cpu_count() or 1, pool="fits")
+        return map_threads(one, list(enumerate(jobs)), self.workers or 2 * (os.cpu_count() or 1), pool="fits")
 
 
 def _each(fn, items: list, workers: int | None = None) -> list:
-    """fn over items on one thread per core (or `workers`), results in order."""
+    """fn over items on two threads a core (or `workers`, LocalJobs), results in order."""
     import os
     from ...compile.csolver import map_threads
-    return map_threads(fn, items, workers or os.cpu_count() or 1, pool="fits")
+    return map_threads(fn, items, workers or 2 * (os.cpu_count() or 1), pool="fits")

@@ -97,7 +97,7 @@ def sigmas(model, exps, declared: dict) -> dict[str, float]:
 def run_calibration(path, data_files, sets, out_dir, fit_options=None, effects="auto", progress=None, *,
                     workers=None, scheduler=None) -> dict:
     """Fit, select effects, write the calibrated circuit, figures and calibration.json. The
-    candidates' refits run on `workers` threads (default: every core), or as tasks on the Dask
+    candidates' refits run on `workers` threads (default: two a core), or as tasks on the Dask
     cluster at `scheduler`."""
     from ...loading import load_model
     from ...solve.simulate import set_workers
