@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import ast
 import inspect
+import os
 import textwrap
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -482,6 +484,7 @@ def unique_kernels(fns) -> list:
 
 # HYDRO_JACOBIAN=differences keeps the integrator's column-coloured differences (the check on the
 # exact Jacobian, and the bench's baseline); by default the Jacobian is generated (forward.py)
+JACOBIAN_ENV = "HYDRO_JACOBIAN"
 JACOBIAN_STUB = """@jit
 def jac_exact(t, y: np.ndarray, th: np.ndarray, tab: np.ndarray, jac: np.ndarray, ft: np.ndarray):
     \"\"\"Not generated: the integrator takes differences (EXACT_JAC = 0).\"\"\"
@@ -492,9 +495,8 @@ def jac_exact(t, y: np.ndarray, th: np.ndarray, tab: np.ndarray, jac: np.ndarray
 def jacobian_part(spec: CircuitSpec, body: list[str], n: int, kernels) -> list[str]:
     """EXACT_JAC and jac_exact: the rhs's Jacobian by forward mode (forward.py), or, where its rules
     do not reach or differences are asked for, a stub, and the integrator takes differences."""
-    import os
     from .forward import NotDifferentiable, jacobian_source
-    if os.environ.get("HYDRO_JACOBIAN", "").lower() == "differences" or n == 0:
+    if os.environ.get(JACOBIAN_ENV, "").lower() == "differences" or n == 0:
         return ["EXACT_JAC = 0", JACOBIAN_STUB]
     try:
         return ["# the Jacobian, exact: forward mode generated from the rhs (forward.py)", "EXACT_JAC = 1",
@@ -510,14 +512,10 @@ def outputs_source(spec: CircuitSpec, layout, lines: list[str]) -> str:
     the lines they need (a backward pass over the straight-line body), and layout.output_records
     set. What a calibration compares is a few records (the crane's s of its 60), yet every sample
     of every fit computed them all: a sixth of a crane calibration's simulations."""
-    import ast
     keep = sorted({layout.records.index(o.ref) for o in spec.outputs.values() if o.ref in layout.records})
     body, needed = [], set()
-    for line in reversed(lines):
-        tree = ast.parse(line).body
-        if not tree:
-            continue                                    # a comment
-        (stmt,) = tree
+    for stmt in reversed(ast.parse("\n".join(lines)).body):   # one statement a line, comments dropped
+        line = lines[stmt.lineno - 1]
         target = stmt.targets[0] if isinstance(stmt, ast.Assign) and len(stmt.targets) == 1 else None
         if target is None:                              # none so far: kept, whatever it is
             wanted = True
@@ -540,8 +538,6 @@ def generate(spec: CircuitSpec, e: Emitter):
     code (forward.py) is the costly part to make, 0.22 s of the crane's 0.31 s compile, and a
     function of the rest of the text and forward.py alone: the name stands in for it, so a run
     whose simulation library is cached never makes it."""
-    import os
-    from pathlib import Path
     declared = [fn for comp in spec.components.values() for fn in comp.kernels]
     kernels = unique_kernels([*SHARED_KERNELS, *declared, *e.kernels])
     n = len(e.layout.states)
@@ -578,6 +574,6 @@ def generate(spec: CircuitSpec, e: Emitter):
 
     def source() -> str:
         return "\n".join(parts + jacobian_part(spec, jac_body, n, kernels) + after)
-    forward = (Path(__file__).with_name("forward.py")).read_text()
-    key = "\n".join(parts + ["# the Jacobian of:", *jac_body, forward, os.environ.get("HYDRO_JACOBIAN", "")] + after)
+    forward = Path(__file__).with_name("forward.py").read_text()
+    key = "\n".join(parts + ["# the Jacobian of:", *jac_body, forward, os.environ.get(JACOBIAN_ENV, "")] + after)
     return source, key

@@ -88,14 +88,13 @@ class Complex:
 
         def with_next(x, c, best):
             """x's value, with the retraction after it evaluated in the same call (f_many)."""
-            if f_many is not None and self.snap(x).tobytes() not in ahead and len(history) + 1 < self.max_evaluations:
+            a = self.snap(x)
+            if f_many is not None and a.tobytes() not in ahead and len(history) + 1 < self.max_evaluations:
                 gen = np.random.default_rng()
                 gen.bit_generator.state = rng.bit_generator.state   # the draws the retraction would make
-                nxt = retract(x, c, best, gen)
-                a, b = self.snap(x), self.snap(nxt)
+                b = self.snap(retract(x, c, best, gen))
                 if a.tobytes() != b.tobytes():
-                    va, vb = many([a, b])
-                    ahead[a.tobytes()], ahead[b.tobytes()] = va, vb
+                    ahead[a.tobytes()], ahead[b.tobytes()] = many([a, b])
             return value(x)
 
         pts = np.array(x0, float) if x0 is not None else lo + rng.random((k, len(lo))) * (hi - lo)
