@@ -13,7 +13,6 @@ from .solve.simulate import default_t_end, simulate, solver_options
 def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt="csv", output_rate=None,
                    check_convergence=False, figures=True) -> dict:
     from .analyses.metrics import check_windows, evaluate, read_metrics
-    from .results.plots import simulation_figures
     from .results.files import FORMATS, write_results
     from .analyses.validity import read_ratings, validity_warnings
 
@@ -50,7 +49,10 @@ def run_simulation(path, sets, t_end, out_dir, compiled=True, progress=None, fmt
         from .analyses.convergence import convergence_check
         summary["convergence"] = convergence_check(model, values, t_end, options, metrics, found)
         summary["warnings"] += summary["convergence"]["warnings"]
-    summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)] if figures else []
+    summary["figures"] = []
+    if figures:   # matplotlib only where a figure is drawn (its import is 0.45 s of CPU)
+        from .results.plots import simulation_figures
+        summary["figures"] = [str(f) for f in simulation_figures(sol, out, model.spec.name)]
     audit = _energy(sol, out, model.spec.name, figures)
     if audit is not None:
         summary["energy"] = audit
@@ -65,7 +67,6 @@ def _energy(sol, out, title, figure: bool = True) -> dict | None:
     `energy`: per phase the supplied energy, the balance and each component's in, out and loss."""
     import csv
     from .analyses.energy import energy_audit, energy_rows
-    from .results.plots import energy_figure
     audit = energy_audit(sol)
     if not audit["supplied_J"]:
         return None   # nothing supplies power (a bench driven by data): no audit to show
@@ -74,6 +75,7 @@ def _energy(sol, out, title, figure: bool = True) -> dict | None:
         csv.writer(fh).writerows(energy_rows(audit))
     tmp.replace(out / "energy.csv")
     if figure:
+        from .results.plots import energy_figure
         energy_figure(audit, out / "energy.png", title)
     return {"supplied_J": audit["supplied_J"], "balance": audit["balance"], "csv": str(out / "energy.csv"),
             "phases": {ph: {"supplied_J": row["supplied_J"], "stored_J": row["stored_J"], "balance_J": row["balance_J"],

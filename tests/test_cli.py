@@ -74,3 +74,18 @@ def test_simulate_without_figures_writes_the_same_numbers_and_no_png(tmp_path):
     assert (runs["with"] / "energy.csv").read_bytes() == (runs["without"] / "energy.csv").read_bytes()
     a, b = (json.loads((runs[t] / "summary.json").read_text())["metrics"] for t in ("with", "without"))
     assert a == b
+
+
+def test_simulate_without_figures_does_not_load_matplotlib(tmp_path):
+    """A scripted run pays for no figure: matplotlib (0.45 s of CPU to import, half a warm crane
+    simulate) is not loaded at all under --no-figures, and is where figures are drawn."""
+    import subprocess
+    import sys
+    code = ("import sys; from cli.main import main; sys.argv = ['hydro', *sys.argv[1:]]\n"
+            "try:\n    main()\nexcept SystemExit:\n    pass\n"
+            "print('matplotlib' in sys.modules)")
+    for extra, loaded in (([], "True"), (["--no-figures"], "False")):
+        r = subprocess.run([sys.executable, "-c", code, "simulate", str(CIRCUITS / "meter_out.yaml"),
+                            "--out", str(tmp_path / loaded), *extra], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        assert r.stdout.strip().splitlines()[-1] == loaded, r.stdout
