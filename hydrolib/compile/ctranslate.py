@@ -13,6 +13,7 @@ and a call may stand as a statement.
 from __future__ import annotations
 
 import ast
+from functools import lru_cache
 
 from ..errors import HydroError
 from ..kernel_subset import BOOL_VALUE, CHAINED, FLOOR_DIV, MOD
@@ -40,10 +41,51 @@ class Refused(HydroError):
     pass
 
 
+class _Facts:
+    """What the translator asks of one function's syntax tree, found in one walk and kept on the
+    tree: the crane's rhs and Jacobian are 50 000 nodes, and seven walks of each (one per question,
+    for the kernels and again for the integrator) were most of a new circuit's translation."""
+
+    def __init__(self, tree: ast.FunctionDef):
+        self.return_sizes, self.valued = set(), False
+        self.subscripted, self.stored, self.shaped, self.sliced = set(), set(), set(), set()
+        self.targets, self.calls = set(), []
+        for n in ast.walk(tree):
+            if isinstance(n, ast.Return) and n.value is not None:
+                self.valued = True
+                self.return_sizes.add(len(n.value.elts) if isinstance(n.value, ast.Tuple) else 1)
+            elif isinstance(n, ast.Subscript) and isinstance(n.value, ast.Name):
+                self.subscripted.add(n.value.id)
+                if isinstance(n.ctx, ast.Store):
+                    self.stored.add(n.value.id)
+            elif isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name) and n.attr == "shape":
+                self.shaped.add(n.value.id)
+            elif isinstance(n, ast.Call) and isinstance(n.func, ast.Name):
+                self.calls.append(n)
+            if isinstance(n, ast.Assign) and isinstance(n.value, ast.Subscript) and \
+                    isinstance(n.value.slice, ast.Slice) and isinstance(n.value.value, ast.Name):
+                self.sliced.add(n.value.value.id)
+            self.targets.update(_targets(n))
+
+
+def facts(tree: ast.FunctionDef) -> _Facts:
+    """The tree's _Facts, found on first use (a tree is never changed once parsed)."""
+    found = getattr(tree, "_hydro_facts", None)
+    if found is None:
+        found = tree._hydro_facts = _Facts(tree)
+    return found
+
+
+@lru_cache(maxsize=2)
+def parse(source: str) -> ast.Module:
+    """A generated module's syntax tree, parsed once for the kernels' and the integrator's
+    translation (and their facts kept on it)."""
+    return ast.parse(source)
+
+
 def returns_of(tree: ast.FunctionDef) -> int:
     """How many values the function returns (1, or the length of its returned tuples)."""
-    sizes = {len(r.value.elts) if isinstance(r.value, ast.Tuple) else 1 for r in ast.walk(tree)
-             if isinstance(r, ast.Return) and r.value is not None}
+    sizes = set(facts(tree).return_sizes)
     if len(sizes) > 1:
         raise Refused(f"kernel '{tree.name}' returns tuples of different lengths")
     return sizes.pop() if sizes else 1
@@ -54,10 +96,7 @@ def arrays_of(tree: ast.FunctionDef) -> set[str]:
     goes)."""
     params = {a.arg for a in tree.args.args}
     typed = {a.arg for a in tree.args.args if isinstance(a.annotation, ast.Attribute) and a.annotation.attr == "ndarray"}
-    used = {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Subscript) and isinstance(n.value, ast.Name)}
-    used |= {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name)
-             and n.attr == "shape"}
-    return (params & used) | typed
+    return (params & (facts(tree).subscripted | facts(tree).shaped)) | typed
 
 
 class Translator:
@@ -109,13 +148,13 @@ class Translator:
                 args.append(f"{const}double *{a.arg}")
             else:
                 args.append(f"{'long' if kind == 'int' else 'double'} {a.arg}")
-        valued = any(isinstance(n, ast.Return) and n.value is not None for n in ast.walk(self.tree))
+        valued = facts(self.tree).valued
         ret = {"int": "long"}.get(_annotation(self.tree.returns), "double") if valued else "void"
         return f"static {ret} k_{self.name}({', '.join(args) or 'void'})"
 
     def function(self) -> str:
         params = {a.arg for a in self.tree.args.args}
-        local = sorted({t for n in ast.walk(self.tree) for t in _targets(n)} - params)
+        local = sorted(facts(self.tree).targets - params)
         body = [s for s in self.tree.body if not _is_docstring(s)]
         lines = [self.signature() + " {"]
         if self.typed:
@@ -334,7 +373,7 @@ def _spread(callers, params: dict[str, list[str]], marked: dict[str, set[str]], 
     a callee's parameter is marked is marked too (an array; a written array)."""
     # each caller's calls found once: walking the trees again on every pass cost 0.5 s of a new
     # circuit's 2 s of translation (the rhs and the Jacobian are long straight lines)
-    calls = [[n for n in ast.walk(t) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)] for t in callers]
+    calls = [facts(t).calls for t in callers]
     changed = True
     while changed:
         changed = False
@@ -354,8 +393,7 @@ def _annotation(a) -> str | None:
 
 
 def _stored(tree) -> set[str]:
-    return {n.value.id for n in ast.walk(tree) if isinstance(n, ast.Subscript)
-            and isinstance(n.ctx, ast.Store) and isinstance(n.value, ast.Name)}
+    return set(facts(tree).stored)
 
 
 def _int_locals(tree) -> set[str]:
@@ -401,7 +439,7 @@ def translate(source: str, host_inputs: bool = True) -> str:
     the host's u. Otherwise (the simulation library, csolver.py) inputs come from the table as in
     Python, and deriv(t, y, th, tab, tab_cols, dy), rhs without the records, is translated too.
     """
-    tree = ast.parse(source)
+    tree = parse(source)
     defs = [n for n in tree.body if isinstance(n, ast.FunctionDef)]
     # the FMU's host integrates: the Jacobian's code (forward.py) is the simulation library's only
     # the FMU's host integrates and observes: the Jacobian's code (forward.py) and the outputs'
@@ -450,7 +488,7 @@ def translate_integrator(template: str, source: str) -> str:
     in the typed subset (Translator.typed). The template's scalar constants come with it; its
     arrays and the module's are the caller's (csolver.c_source)."""
     text = template.split("# --- template begins ---", 1)[1].split("# --- Python only ---", 1)[0]
-    tree, module = ast.parse(text), ast.parse(source)
+    tree, module = ast.parse(text), parse(source)
     own = [n for n in tree.body if isinstance(n, ast.FunctionDef)]
     others = [n for n in module.body if isinstance(n, ast.FunctionDef)]
     clash = {t.name for t in own} & {t.name for t in others}
@@ -475,8 +513,5 @@ def _written(own, others) -> dict[str, set[str]]:
     """Each function's parameters it writes: stored into, sliced into a local, or passed (whole or
     as a[k:]) where a callee writes, so that the rest can be const."""
     params = {t.name: [a.arg for a in t.args.args] for t in own + others}
-    out = {t.name: (_stored(t) | {n.value.value.id for n in ast.walk(t) if isinstance(n, ast.Assign)
-                                  and isinstance(n.value, ast.Subscript) and isinstance(n.value.slice, ast.Slice)
-                                  and isinstance(n.value.value, ast.Name)}) & set(params[t.name])
-           for t in own + others}
+    out = {t.name: (_stored(t) | facts(t).sliced) & set(params[t.name]) for t in own + others}
     return _spread(own, params, out, tails=True)
