@@ -373,6 +373,8 @@ def set_workers(n: int | None) -> None:
 def _lanes(b: int, mod) -> int:
     """Parallel lanes for a batch of b runs: the cores (or set_workers) for the C library, the numba
     threads in use for numba (1 for plain Python)."""
+    if b <= 1:      # one run has one lane, whatever the cores (a fit's every step: no os.cpu_count)
+        return 1
     if mod.__name__ == "hydro_c":
         return max(1, min(b, _WORKERS[0] or os.cpu_count() or 1))
     if not mod.__name__.endswith("nb"):
