@@ -1,5 +1,5 @@
 """What a user waits for: whole-process CPU time of `hydro simulate circuits/crane.yaml` (figures
-included) with a warm and with an empty compile cache, against the same run's baseline
+included, and a scripted run's --no-figures) with a warm and with an empty compile cache, against the same run's baseline
 `python -c "import numpy, scipy.integrate"`, and the peak memory of a 112-design batch.
 
 Run:  python bench/bench_startup.py [--runs 5]     (public tools only: subprocess, resource)
@@ -73,12 +73,18 @@ def main():
         base = median_cpu([sys.executable, "-c", "import numpy, scipy.integrate"], runs)
         warm = median_cpu(sim, runs)
         cold = median_cpu(sim, runs, lambda: {"HYDRO_CACHE_DIR": tempfile.mkdtemp(prefix="hydro-cold-")})
+        # a scripted run (--no-figures) draws nothing and imports no matplotlib
+        bare = median_cpu(sim + ["--no-figures"], runs)
+        bare_cold = median_cpu(sim + ["--no-figures"], runs,
+                               lambda: {"HYDRO_CACHE_DIR": tempfile.mkdtemp(prefix="hydro-cold-")})
     print(f"CPU seconds, median of {runs} (whole process):")
     print(f"  baseline  python -c 'import numpy, scipy.integrate'   {base:6.2f} s")
     print(f"  hydro simulate crane.yaml, warm cache                 {warm:6.2f} s  = {warm / base:5.1f} x baseline"
           "  (goal <= 1.5)")
     print(f"  hydro simulate crane.yaml, empty compile cache        {cold:6.2f} s  = {cold / base:5.1f} x baseline"
           "  (goal <= 3)")
+    print(f"  the same, --no-figures, warm cache                    {bare:6.2f} s  = {bare / base:5.1f} x baseline")
+    print(f"  the same, --no-figures, empty compile cache           {bare_cold:6.2f} s  = {bare_cold / base:5.1f} x baseline")
     keep, full = batch_peak_mb("keep"), batch_peak_mb("full")
     print(f"112-design batch, peak memory growth: {keep:.0f} MB keeping the metrics' signals, {full:.0f} MB keeping "
           "everything (goal <= 200 MB)")
