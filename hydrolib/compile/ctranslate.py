@@ -76,10 +76,10 @@ def facts(tree: ast.FunctionDef) -> _Facts:
     return found
 
 
-@lru_cache(maxsize=2)
+@lru_cache(maxsize=1)
 def parse(source: str) -> ast.Module:
     """A generated module's syntax tree, parsed once for the kernels' and the integrator's
-    translation (and their facts kept on it)."""
+    translation (and their facts kept on it); only the last is kept (the crane's is 6 MB)."""
     return ast.parse(source)
 
 
