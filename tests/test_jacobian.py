@@ -182,6 +182,18 @@ def test_a_cached_library_is_found_without_making_the_jacobians_code(monkeypatch
     assert compiler.compile_circuit(load_circuit(spec_path)).source_key != again.source_key
 
 
+@pytest.mark.skipif(csolver.compiler() is None, reason="needs a C compiler")
+def test_a_source_given_as_a_function_names_its_library_by_its_text():
+    """csolver.load takes the text or a function that makes it; without a key, the function's
+    text names the library, so both forms find the same one."""
+    from hydrolib.read.circuit import load_circuit
+    model = compiler.compile_circuit(load_circuit(str(ROOT / "circuits" / "orifice_volume.yaml")))
+    n, n_rec = model.n_states, len(model.layout.records)
+    by_text = csolver.load(model.source, n, n_rec)
+    by_function = csolver.load(lambda: model.source, n, n_rec)
+    assert by_text is not None and by_function.path == by_text.path
+
+
 def test_kernel_derivatives_cover_branches_loops_and_nested_kernels():
     """The forward mode of a kernel with a branch, a loop, a nested kernel call and a power,
     against its derivatives worked out by hand."""

@@ -228,10 +228,10 @@ def load(source, n_states: int, n_rec: int, key: str | None = None) -> CModule |
         # named by what makes the C text: the generated source (the sparse structure is in it),
         # both solver files, the translator and this file
         here = Path(__file__)
-        key = "\n".join([source if key is None else key, str(n_states), str(n_rec), _TEMPLATE.read_text(),
+        name = "\n".join([text() if key is None else key, str(n_states), str(n_rec), _TEMPLATE.read_text(),
                          _TABLEAU.read_text(), *(here.with_name(f).read_text() for f in ("ctranslate.py", "sparsity.py")),
                          here.read_text()])
-        lib = build(lambda: _translated(text(), n_states, n_rec), cc, key=key)
+        lib = build(lambda: _translated(text(), n_states, n_rec), cc, key=name)
         return CModule(lib, n_states, n_rec)
     except Refused as exc:           # said once, with the reason: the run is slower, never silently
         _say_once(f"the C fast path is not taken ({exc}); numba runs this circuit")
