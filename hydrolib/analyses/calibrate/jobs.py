@@ -2,6 +2,7 @@
 (remote.py): the scans, then one local fit."""
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,18 +83,14 @@ class LocalJobs:
         """Nothing to release: the threads are kept for the next calibration."""
 
     def map(self, model, experiments, jobs, done) -> list[Trial]:
-        import os
-        from ...compile.csolver import map_threads
-
         def one(ij):
             trial = run_job(model, experiments, ij[1])
             done(ij[0], trial)
             return trial
-        return map_threads(one, list(enumerate(jobs)), self.workers or 2 * (os.cpu_count() or 1), pool="fits")
+        return _each(one, list(enumerate(jobs)), self.workers)
 
 
 def _each(fn, items: list, workers: int | None = None) -> list:
     """fn over items on two threads a core (or `workers`, LocalJobs), results in order."""
-    import os
     from ...compile.csolver import map_threads
     return map_threads(fn, items, workers or 2 * (os.cpu_count() or 1), pool="fits")
