@@ -441,7 +441,6 @@ def translate(source: str, host_inputs: bool = True) -> str:
     """
     tree = parse(source)
     defs = [n for n in tree.body if isinstance(n, ast.FunctionDef)]
-    # the FMU's host integrates: the Jacobian's code (forward.py) is the simulation library's only
     # the FMU's host integrates and observes: the Jacobian's code (forward.py) and the outputs'
     # observer are the simulation library's only
     tops = [next(n for n in defs if n.name == "rhs")] + \
