@@ -46,6 +46,7 @@ def test_a_square_root_pressure_law_is_taken_across_records_and_predicts_a_fourt
     law = next(c for c in cal["candidates"] if c["effect"] == "pressure_law" and c["accepted"])
     assert set(law["held_out_records"]) == {f.stem for f in files}     # each record left out in turn
     assert all(v["with"] < v["without"] for v in law["held_out_records"].values())
+    assert law["held_out_records_stalled"] == []      # clean data of this very law: every refit converges
     # the hand fit (eq. 8-9, C_p linear in the load) beside it, on the same records
     assert cal["hand_fit"] and cal["hand_fit"]["error"]["signals"]["F"]["rms"] > cal["error_after"]["signals"]["F"]["rms"]
     assert "beside the hand fit" in r.output
@@ -72,12 +73,41 @@ def test_the_verdict_says_why_an_effect_that_passed_the_held_out_checks_was_not_
         return t
     won = trial("pressure_friction", {"a": (9.0, 2.0), "b": (9.0, 3.0), "c": (9.0, 1.0)}, True)
     lost = trial("pressure_law", {"a": (9.0, 2.5), "b": (9.0, 3.0), "c": (9.0, 1.5)}, False)
+    lost.held_out_stalled = ["a"]     # not what decided it (it passed, and the other predicted better)
     sel = SimpleNamespace(trials_=[won, lost], selected_=[won.candidate], white_after_=None, model=None)
     e = {"total_nrmse": 0.01, "signals": {"F": {"nrmse": 0.01, "rms": 1.0, "unit": "N"}}}
     text = verdict(sel, e, e)
     assert "cylinder.pressure_law also lowered the error on held-out time blocks and on the records left " \
            "out, but cylinder.pressure_friction predicted those records better (6 against 7)" in text
     assert "not the error on the other half" not in text
+    assert "evaluation limit" not in text
+
+
+def test_a_record_whose_refit_stops_at_its_limit_is_named_in_the_json_and_the_verdict(tmp_path, monkeypatch):
+    """A leave-one-record-out refit that stops at its evaluation limit predicts from wherever it
+    stopped (on the O-ring bench such a refit decided one fold, and the last bit of tanh flipped it):
+    the records it concerns are named beside the check, in calibration.json and in the verdict. The
+    refit of the model fitted without the 4 bar record is made to stop here (its success taken away)."""
+    import dataclasses
+
+    import hydrolib.analyses.calibrate.heldout as heldout
+    files = [seal_record(tmp_path / f"seal_{p}bar.csv", p, seed) for seed, p in enumerate((1, 4, 7))]
+    real = heldout.fit
+
+    def stalls_without_4bar(res, **kw):
+        got = real(res, **kw)
+        fitted_on = {e.name for e in res.experiments}
+        return dataclasses.replace(got, success=False) if fitted_on == {"seal_1bar", "seal_7bar"} else got
+    monkeypatch.setattr(heldout, "fit", stalls_without_4bar)
+    r = CliRunner().invoke(app, ["calibrate", str(CIRCUITS / "seal_friction.yaml"), *map(str, files),
+                                 "--out", str(tmp_path / "cal"), "--json", str(tmp_path / "cal.json")])
+    assert r.exit_code == 0, r.output
+    cal = json.loads((tmp_path / "cal.json").read_text())
+    law = next(c for c in cal["candidates"] if c["effect"] == "pressure_law" and c["accepted"])
+    assert law["held_out_records_stalled"] == ["seal_4bar"]
+    assert all(c["held_out_records_stalled"] in ([], ["seal_4bar"]) for c in cal["candidates"])
+    words = " ".join(cal["verdict"].split())
+    assert "stopped at their evaluation limit before converging: cylinder.pressure_law (seal_4bar left out)" in words
 
 
 def test_effects_that_cannot_reach_the_force_are_named_and_not_tried(tmp_path):

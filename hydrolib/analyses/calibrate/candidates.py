@@ -99,6 +99,9 @@ class Trial:
     held_out: tuple | None = None   # (RSS before, RSS after) on the held-out time blocks, when checked
     # with three records or more: per record, (RSS without, RSS with) predicting it from the others
     held_out_records: dict | None = None
+    # the records of that check whose refit (with the effect or without) stopped at its evaluation
+    # limit before converging: a prediction from wherever it stopped, which the last bit can move
+    held_out_stalled: list = field(default_factory=list)
     inclusion: float | None = None  # bootstrap share of resampled records on which it is still taken
     partner: Candidate | None = None   # a pair: the second effect, switched on with `candidate`
     rivals: list = field(default_factory=list)   # Trials within RIVAL of this one, when accepted

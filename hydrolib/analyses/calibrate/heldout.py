@@ -56,7 +56,7 @@ class HeldOutChecks:
         if trial.held_out[1] >= trial.held_out[0]:
             return False
         if len(self.experiments) >= 3:
-            trial.held_out_records = self._held_out_records(trial, res, current_res)
+            trial.held_out_records, trial.held_out_stalled = self._held_out_records(trial, res, current_res)
             return predicts_records(trial.held_out_records)
         return True
 
@@ -84,9 +84,10 @@ class HeldOutChecks:
         self._without_blocks = {"key": key, "rss": out[0]}
         return out[0], out[1]
 
-    def _held_out_records(self, trial: Trial, res, current_res) -> dict:
-        """{record: (RSS without, RSS with the effect)} on each record, both models refitted on the
-        other records from their fits on all of them."""
+    def _held_out_records(self, trial: Trial, res, current_res) -> tuple[dict, list]:
+        """({record: (RSS without, RSS with the effect)} on each record, both models refitted on the
+        other records from their fits on all of them; the records where either refit stopped at its
+        evaluation limit before converging)."""
         exps = self.experiments
 
         def predicted(job):
@@ -96,7 +97,7 @@ class HeldOutChecks:
             got = fit(rest, starts=1, seed=self.seed)
             test = Residuals(r.model, [exps[k]], params, r.theta0, self.sigma)
             v = test.vector(test.predictions(got.values))
-            return float(v @ v)
+            return float(v @ v), got.success
         key = self._round_key(current_res)
         mine = [((res, trial.result.values), k) for k in range(len(exps))]
         if self._without_records.get("key") != key:   # both models' refits in one go: fewer idle cores
@@ -106,4 +107,6 @@ class HeldOutChecks:
             with_ = both[len(exps):]
         else:
             with_ = _each(predicted, mine, self.runner.workers)
-        return {exps[k].name: (self._without_records["rss"][k], with_[k]) for k in range(len(exps))}
+        without = self._without_records["rss"]
+        return ({exps[k].name: (without[k][0], with_[k][0]) for k in range(len(exps))},
+                [exps[k].name for k in range(len(exps)) if not (without[k][1] and with_[k][1])])

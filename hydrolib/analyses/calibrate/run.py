@@ -273,7 +273,8 @@ def _trial_json(model, t, exps) -> dict:
             "with": None if t.partner is None else f"{t.partner.component}.{t.partner.effect}",
             "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]},
             "held_out_records": None if t.held_out_records is None else
-            {name: {"without": wo, "with": w} for name, (wo, w) in t.held_out_records.items()}}
+            {name: {"without": wo, "with": w} for name, (wo, w) in t.held_out_records.items()},
+            "held_out_records_stalled": t.held_out_stalled}
 
 
 def _paper_estimate(model, exps) -> dict | None:
@@ -390,6 +391,7 @@ def verdict(sel, e_before, e_after, reaches_noise=True, as_written=None) -> str:
                         f"time blocks, but fitted on the other records it does not predict {', '.join(_failed_records(t))} "
                         "better than the model without it: it fits these operating points, not another, and is "
                         "not added." for t in held if _failed_records(t))
+    held_txt += _stalled(sel)
     white = sel.white_after_
     if not sel.selected_ and white == 0:
         return (f"The declared model, fitted, leaves total NRMSE {b:.3g}{written} and a residual that is white "
@@ -430,6 +432,18 @@ def _outpredicted(sel, t) -> str:
     return (f" {t.candidate.component}.{t.candidate.effect} also lowered the error on held-out time blocks and "
             f"on the records left out, but {won.candidate.component}.{won.candidate.effect} predicted those "
             f"records better ({theirs:.4g} against {mine:.4g}) and was taken instead.")
+
+
+def _stalled(sel) -> str:
+    """Where the leave-one-record-out checks that decided effects (taken, or refused for a record
+    they did not predict) rest on refits that stopped at their evaluation limit: a prediction from
+    wherever the fit stopped, so the choice there is weakly determined by the data."""
+    weak = [f"{t.candidate.component}.{t.candidate.effect} ({', '.join(t.held_out_stalled)} left out)"
+            for t in sel.trials_ if t.held_out_stalled and (t.accepted or _failed_records(t))]
+    if not weak:
+        return ""
+    return (" The checks on the records left out rest in part on refits that stopped at their evaluation limit "
+            f"before converging: {'; '.join(weak)}. Those records determine the choice only weakly.")
 
 
 def _failed_records(t) -> list[str]:
