@@ -266,6 +266,34 @@ def test_friction_terms_vanish_at_rest_and_the_symmetric_shapes_turn_with_the_mo
     assert friction_terms(0.1, 0.005, 0.0, 0.0, one, 0) == pytest.approx(1000.0)
 
 
+def test_friction_terms_are_each_shape_as_described_to_the_bit_with_most_coefficients_zero():
+    """The sum as FRICTION_TERMS describes it, written here shape by shape, for coefficient sets
+    with most shapes at 0 (as a fitted sum of two or three has them; the kernel skips those): close
+    to the described sum, and equal to the bit to every shape evaluated and grouped as before."""
+    import math
+
+    import numpy as np
+
+    from hydrolib.components.cylinder import FRICTION_TERMS, friction_terms
+
+    def described(v, d, p_a, p_b):
+        x, pm = v / 0.1, 0.5 * (p_a + p_b) / 1e7
+        return [d, x, d * x * x, d * math.sqrt(abs(x)), d * math.exp(-(v / 0.001) ** 2),
+                d * math.exp(-(v / 0.01) ** 2), d * math.exp(-abs(v) / 0.003), d * pm, abs(d), abs(d) * pm]
+    rng = np.random.default_rng(11)
+    for _ in range(300):
+        c = rng.normal(0, 100, len(FRICTION_TERMS)) * (rng.random(len(FRICTION_TERMS)) < 0.3)
+        v = rng.choice([-1, 1]) * 10 ** rng.uniform(-5, -0.5)
+        d, p_a, p_b = math.tanh(v / 0.004), rng.uniform(0, 3e7), rng.uniform(0, 3e7)
+        got = friction_terms(v, d, p_a, p_b, c, 0)
+        assert got == pytest.approx(sum(ci * s for ci, s in zip(c, described(v, d, p_a, p_b))), rel=1e-12, abs=1e-9)
+        x, pm, a1, a10 = v / 0.1, 0.5 * (p_a + p_b) / 1e7, v / 0.001, v / 0.01
+        assert got == (d * (c[0] + c[2] * x * x + c[3] * math.sqrt(abs(x)) + c[4] * math.exp(-a1 * a1)
+                            + c[5] * math.exp(-a10 * a10) + c[6] * math.exp(-abs(v) / 0.003) + c[7] * pm)
+                       + c[1] * x + abs(d) * (c[8] + c[9] * pm))
+    assert friction_terms(0.02, 1.0, 0.0, 0.0, np.zeros(len(FRICTION_TERMS)), 0) == 0.0
+
+
 def _rod_force(v, p_a=80e5, p_b=10e5, **on):
     """The rod force at mid stroke, a 63/36 mm cylinder, F_s 500 N, C_p 0.02, as the cylinder emits
     it: cylinder_force less each friction effect's own kernel; effects given by name."""

@@ -112,8 +112,14 @@ def friction_terms(v, d, p_a, p_b, c, k):
     pm = 0.5 * (p_a + p_b) / 1e7     # mean chamber pressure at the 100 bar scale
     a1 = v / 0.001
     a10 = v / 0.01
-    return (d * (c[k] + c[k + 2] * x * x + c[k + 3] * math.sqrt(abs(x)) + c[k + 4] * math.exp(-a1 * a1)
-                 + c[k + 5] * math.exp(-a10 * a10) + c[k + 6] * math.exp(-abs(v) / 0.003) + c[k + 7] * pm)
+    # a shape whose coefficient is 0 (all but the two or three a sum is fitted with) is not
+    # evaluated: a seal sample with three shapes, 100 -> 62 ns. Each is finite, so the sum is the
+    # same to the bit
+    root = c[k + 3] * math.sqrt(abs(x)) if c[k + 3] != 0.0 else 0.0
+    near_1mm = c[k + 4] * math.exp(-a1 * a1) if c[k + 4] != 0.0 else 0.0
+    near_10mm = c[k + 5] * math.exp(-a10 * a10) if c[k + 5] != 0.0 else 0.0
+    decay = c[k + 6] * math.exp(-abs(v) / 0.003) if c[k + 6] != 0.0 else 0.0
+    return (d * (c[k] + c[k + 2] * x * x + root + near_1mm + near_10mm + decay + c[k + 7] * pm)
             + c[k + 1] * x + abs(d) * (c[k + 8] + c[k + 9] * pm))
 
 
