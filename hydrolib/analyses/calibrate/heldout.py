@@ -103,10 +103,10 @@ class HeldOutChecks:
         if self._without_records.get("key") != key:   # both models' refits in one go: fewer idle cores
             both = _each(predicted, [((current_res, self.after_.values), k) for k in range(len(exps))] + mine,
                          self.runner.workers)
-            self._without_records = {"key": key, "rss": both[:len(exps)]}
+            self._without_records = {"key": key, "refits": both[:len(exps)]}   # (RSS, converged) a record
             with_ = both[len(exps):]
         else:
             with_ = _each(predicted, mine, self.runner.workers)
-        without = self._without_records["rss"]
+        without = self._without_records["refits"]
         return ({exps[k].name: (without[k][0], with_[k][0]) for k in range(len(exps))},
                 [exps[k].name for k in range(len(exps)) if not (without[k][1] and with_[k][1])])
