@@ -47,6 +47,9 @@ def test_a_square_root_pressure_law_is_taken_across_records_and_predicts_a_fourt
     assert set(law["held_out_records"]) == {f.stem for f in files}     # each record left out in turn
     assert all(v["with"] < v["without"] for v in law["held_out_records"].values())
     assert law["held_out_records_stalled"] == []      # clean data of this very law: every refit converges
+    # a candidate never put to the records' check says so in both keys (null), not an empty list
+    assert all((c["held_out_records"] is None) == (c["held_out_records_stalled"] is None) for c in cal["candidates"])
+    assert any(c["held_out_records_stalled"] is None for c in cal["candidates"])
     # the hand fit (eq. 8-9, C_p linear in the load) beside it, on the same records
     assert cal["hand_fit"] and cal["hand_fit"]["error"]["signals"]["F"]["rms"] > cal["error_after"]["signals"]["F"]["rms"]
     assert "beside the hand fit" in r.output
@@ -105,7 +108,7 @@ def test_a_record_whose_refit_stops_at_its_limit_is_named_in_the_json_and_the_ve
     cal = json.loads((tmp_path / "cal.json").read_text())
     law = next(c for c in cal["candidates"] if c["effect"] == "pressure_law" and c["accepted"])
     assert law["held_out_records_stalled"] == ["seal_4bar"]
-    assert all(c["held_out_records_stalled"] in ([], ["seal_4bar"]) for c in cal["candidates"])
+    assert all(c["held_out_records_stalled"] in (None, [], ["seal_4bar"]) for c in cal["candidates"])
     words = " ".join(cal["verdict"].split())
     assert "stopped at their evaluation limit before converging: cylinder.pressure_law (seal_4bar left out)" in words
 

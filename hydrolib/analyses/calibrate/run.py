@@ -274,7 +274,8 @@ def _trial_json(model, t, exps) -> dict:
             "held_out_rss": None if t.held_out is None else {"without": t.held_out[0], "with": t.held_out[1]},
             "held_out_records": None if t.held_out_records is None else
             {name: {"without": wo, "with": w} for name, (wo, w) in t.held_out_records.items()},
-            "held_out_records_stalled": t.held_out_stalled}
+            # null, as held_out_records, where the records were never put to that check
+            "held_out_records_stalled": None if t.held_out_records is None else t.held_out_stalled}
 
 
 def _paper_estimate(model, exps) -> dict | None:
