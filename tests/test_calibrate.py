@@ -274,6 +274,33 @@ def test_overlay_lines_break_where_the_record_has_a_gap():
     assert not np.isnan(broken_at_gaps(np.arange(0, 1, 0.01))[0]).any()     # a record without gaps is drawn whole
 
 
+def test_overlay_figure_keeps_every_spike_of_a_long_record(tmp_path, monkeypatch):
+    """A 40 000-sample record with one outlier of 9 bar and a gap: the overlay's measured points and
+    its residual line hold the outlier (a stride of 10 drew it only if it fell on a kept sample),
+    each line stays broken at the gap, and no more points are drawn than a screen shows."""
+    from types import SimpleNamespace
+    from hydrolib.analyses.calibrate import figures
+    t = np.concatenate([np.arange(0, 20, 1e-3), 25 + np.arange(0, 20, 1e-3)])   # 5 s pause
+    meas = 50e5 + 1e5 * np.sin(2 * np.pi * 3 * t)
+    meas[12_347] += 9e5                                                          # the outlier
+    pred = 50e5 + 1e5 * np.sin(2 * np.pi * 3 * t)
+    exp = SimpleNamespace(t=t, outputs={"p": meas})
+    monkeypatch.setattr(figures, "signal_unit", lambda model, name: ("bar", 1e-5))
+    drawn = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, path, margins=None: drawn.setdefault("fig", fig) and path)
+    figures.overlay_figure(None, exp, {"after": {"p": pred}}, tmp_path / "o.png", "spike")
+    top, residual = drawn["fig"].axes[:2]
+    points, model_line = top.lines[0], top.lines[1]
+    r_line = residual.lines[0]
+    assert np.nanmax(points.get_ydata()) == pytest.approx(59.0 + np.sin(2 * np.pi * 3 * t[12_347]))
+    assert np.nanmin(r_line.get_ydata()) == pytest.approx(-9.0)                  # model − measured
+    for line in (points, model_line, r_line):
+        x = np.asarray(line.get_xdata(), float)
+        assert x.size <= 2 * figures.ENVELOPE_BINS + 4                           # a screen's worth
+        assert np.isnan(x).sum() == 1 and x[np.argmax(np.isnan(x)) + 1] == 25.0     # the line resumes after the pause
+        assert np.all(np.diff(x[~np.isnan(x)]) >= 0)                             # in time order
+
+
 def test_a_dictionary_shape_the_refit_shrank_to_nothing_is_dropped():
     """A sum of shapes is refitted without any coefficient below 1 % of its largest (all are sizes
     at one common scale): on the clean independent CBV bench with only ψ free, the sum had kept a

@@ -5,36 +5,21 @@ from pathlib import Path
 
 import numpy as np
 
-from ..figure_canvas import save as _save, subplots
+from ..figure_canvas import envelope, save as _save, subplots
 from ..component import hook
 from ..compile.model import output_label, outputs_of  # noqa: F401  (read from here too)
 
 
-ENVELOPE_BINS = 2000   # columns of a figure's time axis that each keep their min and max (a 9 in figure is ~900 px)
-
-
 class _Envelope:
-    """A solution drawn as a screen shows it: where it has more samples than 2·ENVELOPE_BINS, each
-    of ENVELOPE_BINS stretches of time keeps its lowest and its highest sample, in their order, so
-    every peak of an oscillation stays drawn however long the run (and draws fast)."""
+    """A solution drawn as a screen shows it (figure_canvas.envelope): every peak of an
+    oscillation stays drawn however long the run, and draws fast."""
 
     def __init__(self, sol):
-        self.sol, n = sol, sol.t.size
-        self.k = n // ENVELOPE_BINS if n > 2 * ENVELOPE_BINS else 0
-
-    def _pairs(self, x, t):
-        m = (x.size // self.k) * self.k
-        xb, tb = x[:m].reshape(-1, self.k), t[:m].reshape(-1, self.k)
-        lo, hi = np.argmin(xb, axis=1), np.argmax(xb, axis=1)
-        first, second = np.minimum(lo, hi), np.maximum(lo, hi)
-        rows = np.arange(xb.shape[0])
-        return (np.column_stack([tb[rows, first], tb[rows, second]]).ravel(),
-                np.column_stack([xb[rows, first], xb[rows, second]]).ravel())
+        self.sol = sol
 
     def series(self, name, scale):
         """(t, values·scale) of a signal, enveloped where it is long."""
-        x = self.sol[name] * scale
-        return (self.sol.t, x) if not self.k else self._pairs(x, self.sol.t)
+        return envelope(self.sol.t, self.sol[name] * scale)
 
 
 # figure file per quantity of the declared outputs (position.png keeps the paper's Fig. 10-11 name)

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from ...component import Run, hook
-from ...figure_canvas import save as _save, subplots
+from ...figure_canvas import ENVELOPE_BINS, envelope, save as _save, subplots
 from .compare import signal_unit
 
 
@@ -21,25 +21,44 @@ def broken_at_gaps(t: np.ndarray, *ys: np.ndarray) -> tuple:
     return tuple(np.insert(np.asarray(x, float), gaps, np.nan) for x in (t, *ys))
 
 
+def drawn(t: np.ndarray, y: np.ndarray) -> tuple:
+    """(t, y) as the figure draws them: broken at the record's gaps, and each piece between them
+    enveloped (its share of the screen's columns keeps its min and max): every spike of a record,
+    or of its residual, stays in the figure, where a stride would show one sample in a few."""
+    tb, yb = broken_at_gaps(t, y)
+    cuts = np.flatnonzero(np.isnan(tb))
+    pieces = np.split(np.arange(tb.size), cuts)
+    out_t, out_y = [], []
+    for piece in pieces:
+        piece = piece[~np.isnan(tb[piece])]
+        if not piece.size:
+            continue
+        bins = max(1, round(ENVELOPE_BINS * piece.size / max(t.size, 1)))
+        pt, py = envelope(tb[piece], yb[piece], bins)
+        out_t += [pt, [np.nan]]
+        out_y += [py, [np.nan]]
+    if not out_t:
+        return tb, yb
+    return np.concatenate(out_t[:-1]), np.concatenate(out_y[:-1])
+
+
 def overlay_figure(model, exp, curves: dict, path: Path, title: str, fine=None) -> Path:
     """Measured vs model (one curve per label, e.g. before/after), and the residuals below; `fine`
     (a solution on a uniform grid) draws the model between the data's samples too."""
     names = list(exp.outputs)
     fig, axes = subplots(len(names), 2, figsize=(12, 2.6 * len(names)), squeeze=False, sharex=True)
-    step = max(1, exp.t.size // 4000)
     for row, name in enumerate(names):
         unit, k = signal_unit(model, name)
         meas = exp.outputs[name]
         a, b = axes[row]
-        a.plot(exp.t[::step], k * meas[::step], ".", ms=1.5, color="0.45", label="measured")
+        a.plot(*drawn(exp.t, k * meas), ".", ms=1.5, color="0.45", label="measured")
         for label, pred in curves.items():
             if pred is None:
                 continue
-            t, y, r = broken_at_gaps(exp.t[::step], k * pred[name][::step], k * (pred[name] - meas)[::step])
-            a.plot(t, y, lw=1.0, label=label)
-            b.plot(t, r, lw=0.7, label=label)
+            a.plot(*drawn(exp.t, k * pred[name]), lw=1.0, label=label)
+            b.plot(*drawn(exp.t, k * (pred[name] - meas)), lw=0.7, label=label)
         if fine is not None:
-            a.plot(fine.t, k * fine[name], lw=0.6, color="k", alpha=0.6, label="model between samples")
+            a.plot(*envelope(fine.t, k * fine[name]), lw=0.6, color="k", alpha=0.6, label="model between samples")
         a.set_ylabel(f"{name} [{unit}]")
         b.set_ylabel(f"residual {name} [{unit}]")
         b.axhline(0, color="k", lw=0.5)
