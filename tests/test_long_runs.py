@@ -70,6 +70,30 @@ def test_a_figure_keeps_every_peak_of_a_long_oscillation():
     assert np.all(np.diff(t) >= 0)                      # drawn in time order
 
 
+def test_the_optimum_figure_keeps_the_pressure_peak_it_is_judged_by(tmp_path, monkeypatch):
+    """The optimum's pressures over 25 001 samples with one 1 ms spike of 40 bar: the drawn line
+    holds it (one sample in five, as drawn before, missed it four times in five)."""
+    from hydrolib.analyses.optimize import figures
+    model = load_model(CIRCUITS / "volume_charge.yaml")
+    model = model[0] if isinstance(model, tuple) else model
+
+    class Run:
+        t = np.linspace(0.0, 25.0, 25_001)
+        p = 100e5 + 1e5 * np.sin(2 * math.pi * 0.5 * t)
+        p[12_346] = 140e5
+
+        def __init__(self):
+            self.model = model
+
+        def __getitem__(self, name):
+            return self.p
+    drawn = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, path, margins=None: drawn.setdefault("fig", fig) and path)
+    figures.optimum_figure([Run()], ["lowering"], "optimum", tmp_path / "o.png")
+    line = drawn["fig"].axes[0].lines[0]
+    assert np.max(line.get_ydata()) == 140.0 and line.get_xdata().size <= 4 * 2000
+
+
 PROFILE = """name: long_profile
 fluid: {{bulk_modulus: 1.0e9 Pa}}
 components:

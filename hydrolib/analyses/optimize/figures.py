@@ -7,7 +7,7 @@ import numpy as np
 
 import matplotlib
 
-from ...figure_canvas import save as _save, subplots
+from ...figure_canvas import envelope, save as _save, subplots
 
 
 def _axis_label(model, name) -> tuple[str, float]:
@@ -94,7 +94,8 @@ def optimum_figure(sols: list, labels: list[str], title: str, path: Path) -> Pat
     for ax, sol, label in zip(axes[:, 0], sols, labels):
         (quantity, names), = list(outputs_of(sol.model, "pressure").items())[:1] or [("pressure", [])]
         for name in names:
-            ax.plot(sol.t[::5], sol[name][::5] / 1e5, lw=0.9, label=output_label(sol.model, name))
+            # every column's min and max (one sample in five hid the peaks the optimum is judged by)
+            ax.plot(*envelope(sol.t, sol[name] / 1e5), lw=0.9, label=output_label(sol.model, name))
         ax.set_ylabel("pressure [bar]")
         ax.set_title(label, fontsize=10)
         ax.grid(alpha=0.3)
