@@ -1,6 +1,8 @@
 """The real commands: files written, JSON keys, exit codes."""
 import json
 
+import pytest
+
 from typer.testing import CliRunner
 
 from cli.main import app
@@ -22,6 +24,30 @@ def test_simulate_crane_writes_results_figures_and_summary(tmp_path):
     assert header.startswith("time [s],u_ref [-],p1 [bar],p2 [bar],p3 [bar],s [m],line.p [bar]")
     for png in ("position.png", "pressures.png", "openings.png"):
         assert (tmp_path / png).stat().st_size > 10_000
+
+
+def test_the_crane_figures_show_the_peaks_of_its_results(tmp_path, monkeypatch):
+    """The pressures figure of a default `hydro simulate` on the crane (25 001 samples) holds
+    max |p2| and max |p3| of results.csv to 0.1 bar, from a few thousand of its points."""
+    import numpy as np
+    from hydrolib.figure_canvas import ENVELOPE_BINS
+    from hydrolib.results import plots
+    drawn, real = {}, plots._save
+
+    def keep(fig, path, margins=None):   # the sheet is drawn again for each figure: read it now
+        drawn[path.name] = {ln.get_label(): np.asarray(ln.get_ydata(), float) for ln in fig.axes[0].lines}
+        return real(fig, path, margins)
+    monkeypatch.setattr(plots, "_save", keep)
+    r = CliRunner().invoke(app, ["simulate", str(CIRCUITS / "crane.yaml"), "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    rows = np.loadtxt(tmp_path / "results.csv", delimiter=",", skiprows=1)
+    header = (tmp_path / "results.csv").read_text().splitlines()[0].split(",")
+    lines = drawn["pressures.png"]
+    for name in ("p2", "p3"):
+        col = rows[:, header.index(f"{name} [bar]")]
+        line = next(y for label, y in lines.items() if label.split()[0] == name)
+        assert np.max(np.abs(line)) == pytest.approx(np.max(np.abs(col)), abs=0.1)
+        assert line.size <= 4 * ENVELOPE_BINS + 2 < col.size      # a few thousand of 25 001
 
 
 def test_results_read_back_like_measured_data(tmp_path):
