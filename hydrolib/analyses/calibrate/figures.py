@@ -13,32 +13,31 @@ from .compare import signal_unit
 GAP = 5.0   # a sample interval this many times the median one is a gap in the record
 
 
+def _gaps(t: np.ndarray) -> np.ndarray:
+    """Indices of the samples that follow a gap in the record (an interval GAP times the median)."""
+    dt = np.diff(t)
+    return np.flatnonzero(dt > GAP * np.median(dt)) + 1 if dt.size else np.array([], int)
+
+
 def broken_at_gaps(t: np.ndarray, *ys: np.ndarray) -> tuple:
     """t and each y with a NaN put into every gap of the record, so that a line is not drawn across
     time without data (the seal bench pauses for seconds: a straight line there looks measured)."""
-    dt = np.diff(t)
-    gaps = np.flatnonzero(dt > GAP * np.median(dt)) + 1 if dt.size else np.array([], int)
+    gaps = _gaps(t)
     return tuple(np.insert(np.asarray(x, float), gaps, np.nan) for x in (t, *ys))
 
 
 def drawn(t: np.ndarray, y: np.ndarray) -> tuple:
-    """(t, y) as the figure draws them: broken at the record's gaps, and each piece between them
-    enveloped (its share of the screen's columns keeps its min and max): every spike of a record,
-    or of its residual, stays in the figure, where a stride would show one sample in a few."""
-    tb, yb = broken_at_gaps(t, y)
-    cuts = np.flatnonzero(np.isnan(tb))
-    pieces = np.split(np.arange(tb.size), cuts)
+    """(t, y) as the figure draws them: each piece of the record between its gaps enveloped (its
+    share of the screen's columns keeps its min and max), a NaN between pieces (broken_at_gaps):
+    every spike of a record, or of its residual, stays in the figure, where a stride would show
+    one sample in a few."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    cuts = _gaps(t)
     out_t, out_y = [], []
-    for piece in pieces:
-        piece = piece[~np.isnan(tb[piece])]
-        if not piece.size:
-            continue
-        bins = max(1, round(ENVELOPE_BINS * piece.size / max(t.size, 1)))
-        pt, py = envelope(tb[piece], yb[piece], bins)
-        out_t += [pt, [np.nan]]
-        out_y += [py, [np.nan]]
-    if not out_t:
-        return tb, yb
+    for pt, py in zip(np.split(t, cuts), np.split(y, cuts)):
+        et, ey = envelope(pt, py, max(1, round(ENVELOPE_BINS * pt.size / max(t.size, 1))))
+        out_t += [et, [np.nan]]
+        out_y += [ey, [np.nan]]
     return np.concatenate(out_t[:-1]), np.concatenate(out_y[:-1])
 
 
